@@ -1,0 +1,115 @@
+"""Entry point of the ``uuvkit`` command.
+
+Subcommands are loaded lazily (``uuvkit --help`` imports no numerics). Every user-facing error
+(:class:`uuvkit.errors.UuvkitError`) becomes one line on stderr and exit code 2; any other
+exception is a bug in uuvkit and is reported as one, with a hint to rerun with ``--debug``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import traceback
+from typing import Any
+
+import click
+
+from uuvkit import __version__
+from uuvkit.errors import UuvkitError
+
+#: subcommand name -> (module, attribute, one-line help shown by ``uuvkit --help``)
+COMMANDS: dict[str, tuple[str, str, str]] = {
+    "demo": ("uuvkit.cli.demo", "demo", "Run the richest end-to-end job and write its results."),
+    "scenes": ("uuvkit.cli.scenes", "scenes", "List the preset scenes."),
+    "scene": ("uuvkit.cli.scenes", "scene", "Show or check a scene (preset name or TOML file)."),
+    "vehicle": ("uuvkit.cli.vehicle", "vehicle", "Show a vehicle or simulate it open loop."),
+    "plan": ("uuvkit.cli.plan", "plan", "Plan a collision-free spline path through a scene."),
+    "tune": ("uuvkit.cli.control", "tune", "Tune a controller with Nelder-Mead (Table 4)."),
+    "track": ("uuvkit.cli.control", "track", "Track a planned path in closed loop."),
+    "experiment": ("uuvkit.cli.experiment", "experiment", "Run one of the paper's experiments."),
+    "reproduce": ("uuvkit.cli.reproduce", "reproduce", "Reproduce the whole paper in one command."),
+    "view": ("uuvkit.cli.view", "view", "Write an interactive 3-D page for a result."),
+}
+
+
+class LazyGroup(click.Group):
+    """A click group whose subcommands are imported only when they are used."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        return [name for name, (module, _, _) in COMMANDS.items() if _module_exists(module)]
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        if cmd_name not in COMMANDS:
+            return None
+        module, attr, _ = COMMANDS[cmd_name]
+        if not _module_exists(module):
+            return None
+        return getattr(importlib.import_module(module), attr)
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        rows = [(name, COMMANDS[name][2]) for name in self.list_commands(ctx)]
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
+
+def _module_exists(module: str) -> bool:
+    from importlib.util import find_spec
+
+    return find_spec(module) is not None
+
+
+@click.group(cls=LazyGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, "--version", "-V", prog_name="uuvkit")
+@click.option("--debug", is_flag=True, help="Show the full traceback of any error.")
+@click.pass_context
+def cli(ctx: click.Context, debug: bool) -> None:
+    """uuvkit: plan and track 3-D paths of unmanned underwater vehicles.
+
+    Spline-ICA path planning and PID / type-1 / interval type-2 fuzzy control of the 6-DOF
+    mUUV-WJ-1, after Zakeri et al. (2016).
+    """
+    ctx.ensure_object(dict)
+    ctx.obj["debug"] = debug
+
+
+def main(argv: list[str] | None = None) -> Any:
+    """Run the CLI; return its exit code (0 success, 2 bad input, 1 bug, 130 interrupted)."""
+    args = sys.argv[1:] if argv is None else argv
+    debug = "--debug" in args
+    try:
+        cli.main(args=args, prog_name="uuvkit", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return _exit(exc.exit_code)
+    except click.ClickException as exc:
+        exc.show()
+        return _exit(exc.exit_code)
+    except click.exceptions.Abort:
+        click.echo("uuvkit: interrupted; finished work is kept.", err=True)
+        return _exit(130)
+    except KeyboardInterrupt:
+        click.echo("uuvkit: interrupted; finished work is kept.", err=True)
+        return _exit(130)
+    except UuvkitError as exc:
+        if debug:
+            traceback.print_exc()
+        click.echo(f"uuvkit: {exc.message}", err=True)
+        return _exit(2)
+    except Exception as exc:  # noqa: BLE001 - anything else is a bug, said as one
+        if debug:
+            traceback.print_exc()
+        click.echo(
+            f"uuvkit: internal error ({type(exc).__name__}: {exc}). This is a bug in uuvkit; "
+            "rerun with --debug for the traceback and report it.",
+            err=True,
+        )
+        return _exit(1)
+    return _exit(0)
+
+
+def _exit(code: int | None) -> int:
+    return 0 if code is None else int(code)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
