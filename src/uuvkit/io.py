@@ -22,8 +22,13 @@ from uuvkit.errors import InvalidInputError
 MAX_INPUT_BYTES = 16 * 1024 * 1024
 
 
-def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (temporary file + fsync + rename)."""
+def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, fsync: bool = True) -> Path:
+    """Write ``data`` to ``path`` atomically (temporary file + fsync + rename).
+
+    ``fsync=False`` skips the flush to disk (about 4-15 ms): the rename still makes the write
+    atomic against a killed process, but not durable across an OS crash; use it only for files
+    whose readers detect damage themselves (the experiment runner's checksummed records).
+    """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
@@ -31,7 +36,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
-            os.fsync(fh.fileno())
+            if fsync:
+                os.fsync(fh.fileno())
         os.replace(tmp, target)
     except BaseException:
         try:
@@ -42,9 +48,9 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
     return target
 
 
-def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
+def atomic_write_text(path: str | os.PathLike[str], text: str, *, fsync: bool = True) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
-    return atomic_write_bytes(path, text.encode("utf-8"))
+    return atomic_write_bytes(path, text.encode("utf-8"), fsync=fsync)
 
 
 def _json_default(obj: Any) -> Any:
@@ -67,10 +73,12 @@ def _finite(obj: Any) -> Any:
     return obj
 
 
-def atomic_write_json(path: str | os.PathLike[str], obj: Any, *, indent: int | None = 2) -> Path:
+def atomic_write_json(
+    path: str | os.PathLike[str], obj: Any, *, indent: int | None = 2, fsync: bool = True
+) -> Path:
     """Write ``obj`` as JSON atomically; numpy values become lists, NaN/inf become null."""
-    text = json.dumps(json.loads(json.dumps(obj, default=_json_default)), indent=indent)
-    return atomic_write_text(path, text + "\n")
+    text = json.dumps(_finite(json.loads(json.dumps(obj, default=_json_default))), indent=indent)
+    return atomic_write_text(path, text + "\n", fsync=fsync)
 
 
 def write_figure(fig: Any, path: str | os.PathLike[str], **savefig_kwargs: Any) -> Path:

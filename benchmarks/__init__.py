@@ -1,0 +1,1 @@
+"""uuvkit's benchmarks: uuvkit and its peers measured side by side in one run (`make bench`)."""

@@ -1,0 +1,134 @@
+"""Constant-speed reference along a planned curve (eq. 68-70).
+
+The vehicle is to travel the curve f(k), k in [0, 1], at the constant speed V_d. Eq. 68 says
+``|f'(k)| dk/dt = V_d``; rather than integrating eq. 70 step by step, we tabulate the arc
+length s(k) once on a fine grid and invert ``s(k(t)) = V_d t``: the result is the same k(t)
+without any drift of an ODE integrator. Desired signals (eq. 69)::
+
+    x_d, y_d, z_d = f(k(t));  yaw_d = atan2(f_y'(k), f_x'(k)) (made continuous);  roll_d = pitch_d = 0
+
+with time derivatives ``v_d = V_d f'/|f'|`` and ``yaw_d' = (f_x' f_y'' - f_y' f_x'') /
+(f_x'^2 + f_y'^2) dk/dt``. After the curve ends the reference holds at the goal, at rest.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uuvkit.errors import ParameterError
+from uuvkit.guidance.reference import Reference
+
+FloatArray = NDArray[np.float64]
+
+#: Default cruise speed V_d along the path, m/s (section 5 of the paper).
+DEFAULT_SPEED = 0.2
+#: Default controller sample time, s (100 Hz).
+DEFAULT_SAMPLE_TIME = 0.01
+#: Grid points of the arc-length table; trapezoid error ~ (1/n)^2, about 1e-10 relative.
+_TABLE_POINTS = 100_001
+
+
+class Curve(Protocol):
+    """What guidance needs of a path: position and derivatives at parameters k in [0, 1]."""
+
+    def position(self, k: FloatArray) -> FloatArray: ...  # (n,) -> (n, 3)
+
+    def derivative(self, k: FloatArray, order: int = 1) -> FloatArray: ...  # (n,) -> (n, 3)
+
+
+@dataclass(frozen=True)
+class ArcLengthTable:
+    """Arc length s(k) of a curve on a fine grid, and its inverse k(s).
+
+    Attributes
+    ----------
+    k
+        (M,) parameter grid on [0, 1].
+    s
+        (M,) arc length from k = 0, m, non-decreasing.
+    """
+
+    k: FloatArray
+    s: FloatArray
+
+    @classmethod
+    def of(cls, curve: Curve, points: int = _TABLE_POINTS) -> ArcLengthTable:
+        """Tabulate s(k) by the trapezoid rule on the curve's speed |f'(k)|."""
+        k = np.linspace(0.0, 1.0, points)
+        speed = np.linalg.norm(curve.derivative(k, 1), axis=1)
+        s = np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(k))])
+        return cls(k=k, s=s)
+
+    @property
+    def length(self) -> float:
+        """Total arc length, m."""
+        return float(self.s[-1])
+
+    def parameter_at(self, s: FloatArray) -> FloatArray:
+        """k at arc lengths ``s`` (m), clipped to [0, length]."""
+        return np.interp(np.clip(s, 0.0, self.length), self.s, self.k)
+
+
+def path_reference(
+    curve: Curve,
+    *,
+    speed: float = DEFAULT_SPEED,
+    sample_time: float = DEFAULT_SAMPLE_TIME,
+    hold: float = 5.0,
+) -> Reference:
+    """Reference signals for travelling ``curve`` at constant ``speed`` (eq. 68-70).
+
+    Parameters
+    ----------
+    curve
+        Path with ``position(k)`` and ``derivative(k, order)`` for k in [0, 1].
+    speed
+        V_d, m/s (> 0).
+    sample_time
+        Spacing of the samples (the controller's sample time), s (> 0).
+    hold
+        Extra time at the goal after the curve ends, s (>= 0): the reference holds there.
+
+    Returns
+    -------
+    Reference sampled at ``t = 0, sample_time, ...`` up to ``length / speed + hold``.
+    """
+    for name, value, low in (("speed", speed, 0.0), ("sample_time", sample_time, 0.0)):
+        if not np.isfinite(value) or value <= low:
+            raise ParameterError(f"must be a finite number > 0, got {value}", field=name)
+    if not np.isfinite(hold) or hold < 0:
+        raise ParameterError(f"must be a finite number >= 0, got {hold}", field="hold")
+    table = ArcLengthTable.of(curve)
+    if table.length <= 0:
+        raise ParameterError("the path has zero length", field="path")
+    travel = table.length / speed
+    n = int(np.floor((travel + hold) / sample_time + 1e-9)) + 1
+    t = np.arange(n) * sample_time
+    moving = speed * t < table.length * (1.0 - 1e-12)  # the final sample is at rest
+    k = table.parameter_at(speed * t)
+    d1 = curve.derivative(k, 1)
+    d2 = curve.derivative(k, 2)
+    norm = np.linalg.norm(d1, axis=1)
+    dk_dt = np.where(moving, speed / np.maximum(norm, 1e-300), 0.0)  # eq. 70
+
+    position = curve.position(k)  # eq. 69
+    velocity = d1 * dk_dt[:, None]
+    yaw = np.unwrap(np.arctan2(d1[:, 1], d1[:, 0]))  # eq. 69, made continuous
+    horizontal = d1[:, 0] ** 2 + d1[:, 1] ** 2
+    yaw_rate = np.where(
+        horizontal > 1e-18,
+        (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.maximum(horizontal, 1e-300) * dk_dt,
+        0.0,
+    )
+    zeros = np.zeros(n)
+    return Reference(
+        t=t,
+        position=position,
+        attitude=np.column_stack([zeros, zeros, yaw]),
+        velocity=velocity,
+        attitude_rate=np.column_stack([zeros, zeros, yaw_rate]),
+    )

@@ -1,0 +1,310 @@
+"""The optimisation task: objective, bounds, budget, exact evaluation count and best-so-far record.
+
+Every optimiser in :mod:`uuvkit.optimize` drives one :class:`Task`. The task owns the rules
+that must be the same for all of them, so that comparisons are fair:
+
+- **Bounds**: every row passed to the objective lies in ``[lower, upper]`` (the task clips each
+  batch as a last guard; the optimisers keep their populations inside the bounds themselves).
+- **Budget**: ``max_iterations`` (iterations as each algorithm's paper counts them) and/or
+  ``max_evaluations`` (rows evaluated). The run stops when either is reached. A batch that
+  would exceed ``max_evaluations`` is truncated: only its first rows are evaluated, and the
+  optimiser treats the others as not moved. With neither given the budget is
+  :data:`DEFAULT_MAX_ITERATIONS` iterations, the paper's setting.
+- **Counting**: ``nfev`` is the number of rows evaluated, not the number of calls.
+- **Checks**: the objective must return an array of shape ``(n,)`` for ``n`` rows (else
+  :class:`~uuvkit.errors.ParameterError`) of finite values. A NaN or infinite cost raises
+  :class:`~uuvkit.errors.NumericalError` naming the algorithm and the first bad row: treating
+  NaN as ``+inf`` would hide a bug in the cost function, and the ICA's normalised costs
+  (eq. 72, 77) are undefined with infinite costs. Use a large finite penalty instead (the
+  paper's cost adds 10^10).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uuvkit.errors import InfeasibleError, NumericalError, ParameterError
+from uuvkit.optimize.result import OptimizeResult, Progress
+
+#: Iterations run when neither ``max_iterations`` nor ``max_evaluations`` is given (the paper's).
+DEFAULT_MAX_ITERATIONS = 1000
+
+#: A vectorised objective: ``(n, d)`` candidate points to ``(n,)`` costs.
+Objective = Callable[[NDArray[np.float64]], ArrayLike]
+#: Called after each iteration; returning ``True`` stops the run.
+Callback = Callable[[Progress], bool | None]
+#: Seeds accepted by every optimiser.
+Seed = int | np.random.SeedSequence
+
+
+def parse_bounds(bounds: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Read ``bounds`` as ``(lower, upper)`` arrays of shape ``(d,)``.
+
+    Parameters
+    ----------
+    bounds
+        A pair ``(lower, upper)`` of array-likes of shape ``(d,)`` (scipy's ``Bounds`` order), or
+        any object with ``lb`` and ``ub`` attributes such as ``scipy.optimize.Bounds``.
+
+    Raises
+    ------
+    ParameterError
+        Wrong shapes, non-finite values, or ``lower >= upper`` in some dimension.
+    """
+    if hasattr(bounds, "lb") and hasattr(bounds, "ub"):
+        pair = (bounds.lb, bounds.ub)
+    else:
+        try:
+            pair = tuple(bounds)
+        except TypeError:
+            raise ParameterError("must be a pair (lower, upper)", field="bounds") from None
+        if len(pair) != 2:
+            raise ParameterError(
+                f"must be a pair (lower, upper) of arrays, got {len(pair)} items", field="bounds"
+            )
+    try:
+        lower = np.array(pair[0], dtype=np.float64).reshape(-1)
+        upper = np.array(pair[1], dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise ParameterError("lower and upper must be arrays of numbers", field="bounds") from None
+    if lower.size == 0 or lower.shape != upper.shape:
+        raise ParameterError(
+            f"lower and upper must have the same non-zero length, got {lower.size} and "
+            f"{upper.size}",
+            field="bounds",
+        )
+    if not (np.isfinite(lower).all() and np.isfinite(upper).all()):
+        raise ParameterError("must be finite", field="bounds")
+    bad = np.flatnonzero(lower >= upper)
+    if bad.size:
+        i = int(bad[0])
+        raise ParameterError(
+            f"lower must be < upper, got lower={lower[i]:g} >= upper={upper[i]:g}",
+            field=f"bounds[{i}]",
+        )
+    return lower, upper
+
+
+def _check_budget(name: str, value: object) -> int | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise ParameterError(f"must be an integer, got {value!r}", field=name)
+    if value < 0:
+        raise ParameterError(f"must be >= 1, got {value}", field=name)
+    if value == 0:
+        raise InfeasibleError(f"a budget of 0 allows no work (must be >= 1)", field=name)
+    return int(value)
+
+
+def make_rng(seed: Seed) -> np.random.Generator:
+    """The one random generator of a run, built from ``seed`` (an int >= 0 or a SeedSequence)."""
+    if isinstance(seed, np.random.SeedSequence):
+        return np.random.default_rng(seed)
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ParameterError(
+            f"must be an integer >= 0 or a numpy SeedSequence, got {seed!r}", field="seed"
+        )
+    return np.random.default_rng(int(seed))
+
+
+class _Stop(Exception):
+    """Raised inside wrapped third-party loops (scipy, cma) when the budget is used up."""
+
+
+class Task:
+    """Objective, bounds and budget of one run, with exact counting.
+
+    Parameters
+    ----------
+    fun
+        Vectorised objective, ``(n, d)`` -> ``(n,)``.
+    bounds
+        ``(lower, upper)``, see :func:`parse_bounds`.
+    algorithm
+        Name used in messages and in the result.
+    max_iterations, max_evaluations
+        Budget (see the module docstring); each ``>= 1`` when given.
+    callback
+        Called with a :class:`Progress` after each iteration; returning ``True`` stops the run.
+
+    Attributes
+    ----------
+    lower, upper, span
+        Bounds and ``upper - lower``, shape ``(d,)``.
+    nfev, nit
+        Rows evaluated and iterations completed so far.
+    best_x, best_fun
+        Best point evaluated so far and its cost.
+    """
+
+    def __init__(
+        self,
+        fun: Objective,
+        bounds: Any,
+        *,
+        algorithm: str,
+        max_iterations: int | None = None,
+        max_evaluations: int | None = None,
+        callback: Callback | None = None,
+    ) -> None:
+        if not callable(fun):
+            raise ParameterError(f"must be callable, got {type(fun).__name__}", field="fun")
+        self.fun = fun
+        self.algorithm = algorithm
+        self.lower, self.upper = parse_bounds(bounds)
+        self.span = self.upper - self.lower
+        self.dim = int(self.lower.size)
+        iters = _check_budget("max_iterations", max_iterations)
+        evals = _check_budget("max_evaluations", max_evaluations)
+        if iters is None and evals is None:
+            iters = DEFAULT_MAX_ITERATIONS
+        self.max_iterations = iters
+        self.max_evaluations = evals
+        self.callback = callback
+        self.nfev = 0
+        self.nit = 0
+        self.best_fun = math.inf
+        self.best_x = 0.5 * (self.lower + self.upper)
+        self._history: list[float] = []
+        self._nfev_history: list[int] = []
+        self._stopped_by_callback = False
+        self._start = time.perf_counter()
+
+    # ------------------------------------------------------------------ budget
+    def require_initial(self, n: int, what: str) -> None:
+        """Refuse a ``max_evaluations`` smaller than the initial population of ``n`` ``what``."""
+        if self.max_evaluations is not None and self.max_evaluations < n:
+            raise InfeasibleError(
+                f"{self.algorithm}: max_evaluations={self.max_evaluations} cannot evaluate the "
+                f"initial population of {n} {what}",
+                field="max_evaluations",
+            )
+
+    def iteration_horizon(self, evaluations_per_iteration: int, initial: int) -> int:
+        """Number of iterations the budget allows (for schedules such as PSO's inertia)."""
+        horizon = math.inf if self.max_iterations is None else self.max_iterations
+        if self.max_evaluations is not None:
+            left = max(self.max_evaluations - initial, 0)
+            horizon = min(horizon, math.ceil(left / evaluations_per_iteration))
+        return max(int(horizon), 1)
+
+    @property
+    def done(self) -> bool:
+        """True once the iteration or evaluation budget is used up or a callback asked to stop."""
+        return (
+            self._stopped_by_callback
+            or (self.max_iterations is not None and self.nit >= self.max_iterations)
+            or (self.max_evaluations is not None and self.nfev >= self.max_evaluations)
+        )
+
+    # ------------------------------------------------------------------ geometry
+    def clip(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``points`` clipped into the bounds (a new array)."""
+        return np.clip(points, self.lower, self.upper)
+
+    def random_points(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]:
+        """``n`` points drawn uniformly in the bounds, shape ``(n, d)``."""
+        return self.clip(self.lower + rng.random((n, self.dim)) * self.span)
+
+    # ------------------------------------------------------------------ evaluation
+    def evaluate(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Costs of the first rows of ``points`` that the evaluation budget allows.
+
+        Parameters
+        ----------
+        points
+            Candidates, shape ``(n, d)``.
+
+        Returns
+        -------
+        costs
+            Shape ``(m,)`` with ``m = min(n, evaluations left)``: rows ``m:`` were not
+            evaluated (the batch was truncated; the run ends after this iteration).
+        """
+        n = points.shape[0]
+        m = n
+        if self.max_evaluations is not None:
+            m = max(min(n, self.max_evaluations - self.nfev), 0)
+        if m == 0:
+            return np.empty(0)
+        batch = self.clip(points[:m])  # a new array: the objective cannot alter the population
+        costs = np.asarray(self.fun(batch), dtype=np.float64)
+        if costs.shape != (m,):
+            raise ParameterError(
+                f"{self.algorithm}: the objective returned shape {costs.shape} for {m} points; "
+                f"it must return one cost per row, shape ({m},)",
+                field="fun",
+            )
+        finite = np.isfinite(costs)
+        if not finite.all():
+            bad = np.flatnonzero(~finite)
+            i = int(bad[0])
+            raise NumericalError(
+                f"{self.algorithm}: the objective returned {costs[i]} for {bad.size} of {m} "
+                f"points (first: row {i}, x = {np.array2string(batch[i], precision=6)}); "
+                "costs must be finite (use a large finite penalty)",
+                field="fun",
+            )
+        self.nfev += m
+        i = int(np.argmin(costs))
+        if costs[i] < self.best_fun:
+            self.best_fun = float(costs[i])
+            self.best_x = batch[i].copy()
+        return costs
+
+    # ------------------------------------------------------------------ records
+    def start(self) -> None:
+        """Record the state after the initial population (entry 0 of the history)."""
+        self._history.append(self.best_fun)
+        self._nfev_history.append(self.nfev)
+
+    def end_iteration(self) -> None:
+        """Count one completed iteration, record the best cost and call the callback."""
+        self.nit += 1
+        self._history.append(self.best_fun)
+        self._nfev_history.append(self.nfev)
+        if self.callback is not None:
+            progress = Progress(
+                nit=self.nit, nfev=self.nfev, fun=self.best_fun, x=self.best_x.copy()
+            )
+            if self.callback(progress):
+                self._stopped_by_callback = True
+
+    def message(self) -> str:
+        """Why the run stopped (or is about to)."""
+        if self._stopped_by_callback:
+            return "stopped by the callback"
+        if self.max_evaluations is not None and self.nfev >= self.max_evaluations:
+            return f"maximum number of evaluations reached ({self.max_evaluations})"
+        if self.max_iterations is not None and self.nit >= self.max_iterations:
+            return f"maximum number of iterations reached ({self.max_iterations})"
+        return "stopped"
+
+    def result(self, seed: Seed, message: str | None = None) -> OptimizeResult:
+        """The :class:`OptimizeResult` of the run so far."""
+        if not self._history or self._nfev_history[-1] != self.nfev:
+            # evaluations after the last record (a budget hit inside a third-party loop)
+            self._history.append(self.best_fun)
+            self._nfev_history.append(self.nfev)
+            if len(self._history) > self.nit + 1:
+                self.nit = len(self._history) - 1
+        return OptimizeResult(
+            x=self.best_x.copy(),
+            fun=self.best_fun,
+            nfev=self.nfev,
+            nit=self.nit,
+            history=np.array(self._history, dtype=np.float64),
+            nfev_history=np.array(self._nfev_history, dtype=np.int64),
+            algorithm=self.algorithm,
+            seed=seed,
+            wall_time_s=time.perf_counter() - self._start,
+            message=message if message is not None else self.message(),
+        )

@@ -1,0 +1,95 @@
+"""Validation of scene fields: one place that turns user values into floats and 3-vectors.
+
+Every check raises :class:`uuvkit.errors.SceneError` naming the field it was given, so that an
+obstacle can say ``radius: must be > 0, got -1.0`` and the scene loader can put
+``obstacles[1].`` in front (:meth:`uuvkit.errors.UuvkitError.with_prefix`).
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from uuvkit.errors import SceneError
+
+Vector3 = tuple[float, float, float]
+
+
+def describe(value: Any) -> str:
+    """Short description of a value of the wrong type, for an error message."""
+    if isinstance(value, str):
+        return f"string {value!r}"
+    if isinstance(value, bool):
+        return f"boolean {str(value).lower()}"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list | tuple):
+        return f"a list of {len(value)}"
+    return type(value).__name__
+
+
+def as_float(value: Any, field: str) -> float:
+    """A finite real number (int or float, not bool) as ``float``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise SceneError(f"must be a number, got {describe(value)}", field=field)
+    number = float(value)
+    if not math.isfinite(number):
+        raise SceneError(f"must be finite, got {number}", field=field)
+    return number
+
+
+def positive(value: Any, field: str) -> float:
+    """A finite number > 0."""
+    number = as_float(value, field)
+    if number <= 0.0:
+        raise SceneError(f"must be > 0, got {number}", field=field)
+    return number
+
+
+def non_negative(value: Any, field: str) -> float:
+    """A finite number >= 0."""
+    number = as_float(value, field)
+    if number < 0.0:
+        raise SceneError(f"must be >= 0, got {number}", field=field)
+    return number
+
+
+def as_vector3(value: Any, field: str) -> Vector3:
+    """Three finite numbers (a list, tuple or array of length 3) as a tuple of floats."""
+    if isinstance(value, str | bytes | dict) or not isinstance(value, Sequence | np.ndarray):
+        raise SceneError(f"must be a list of 3 numbers, got {describe(value)}", field=field)
+    if isinstance(value, np.ndarray) and value.ndim != 1:
+        raise SceneError(f"must be a list of 3 numbers, got shape {value.shape}", field=field)
+    items = list(value)
+    if len(items) != 3:
+        raise SceneError(f"must be a list of 3 numbers, got {len(items)}", field=field)
+    x, y, z = (as_float(item, f"{field}[{i}]") for i, item in enumerate(items))
+    return (x, y, z)
+
+
+def nonzero_vector3(value: Any, field: str) -> Vector3:
+    """A 3-vector that is not zero (a direction)."""
+    vector = as_vector3(value, field)
+    if math.hypot(*vector) == 0.0:
+        raise SceneError("must not be the zero vector", field=field)
+    return vector
+
+
+def as_name(value: Any, field: str) -> str:
+    """A non-empty one-line string."""
+    if not isinstance(value, str):
+        raise SceneError(f"must be a string, got {describe(value)}", field=field)
+    if not value.strip() or "\n" in value:
+        raise SceneError("must be a non-empty single-line string", field=field)
+    return value
+
+
+def as_text(value: Any, field: str) -> str:
+    """Any string (may be empty)."""
+    if not isinstance(value, str):
+        raise SceneError(f"must be a string, got {describe(value)}", field=field)
+    return value

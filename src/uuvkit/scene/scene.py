@@ -1,0 +1,198 @@
+"""A scene: start, goal, search bounds and obstacles, with the paper's collision function OF.
+
+Collision (eq. 62, with the strict inequalities of eq. 83-84): a point collides when it lies
+strictly inside an obstacle grown by ``clearance`` (``signed_distance < 0``) **or** outside the
+closed bounds box (the water surface z = 0 and the operating area are limits too). Points on an
+obstacle's surface or on the bounds do not collide.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uuvkit.errors import SceneError
+from uuvkit.scene.checks import Vector3, as_name, as_text, as_vector3, non_negative
+from uuvkit.scene.obstacles import PARAM_WIDTH, FloatArray, Obstacle, as_points
+
+#: Most obstacles a scene may hold (a guard against runaway files; the kernels loop over all).
+MAX_OBSTACLES = 10_000
+
+
+class PackedScene(NamedTuple):
+    """A scene as plain arrays for the compiled kernels of :mod:`uuvkit.scene.kernels`.
+
+    Attributes
+    ----------
+    codes
+        ``(m,)`` int64 obstacle type codes (:data:`uuvkit.scene.obstacles.SPHERE_CODE`, ...).
+    params
+        ``(m, PARAM_WIDTH)`` float64 obstacle parameters (see :meth:`Obstacle.packed`).
+    clearance
+        Margin (m) subtracted from every obstacle distance.
+    lower, upper
+        ``(3,)`` float64 corners of the bounds box (m).
+    """
+
+    codes: NDArray[np.int64]
+    params: FloatArray
+    clearance: float
+    lower: FloatArray
+    upper: FloatArray
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Start, goal, search bounds and obstacles of a planning problem (world frame, z up).
+
+    Parameters
+    ----------
+    name
+        Short name (a preset's name, or the file's ``name``).
+    start, goal
+        Start and goal positions (m); each must lie inside the bounds and outside every obstacle
+        grown by ``clearance``.
+    bounds_min, bounds_max
+        Corners (m) of the box the control points are searched in and the path must stay in
+        (``bounds.min`` / ``bounds.max`` in files); ``min < max`` in every axis.
+    obstacles
+        The obstacles (at most :data:`MAX_OBSTACLES`).
+    clearance
+        Margin (m), >= 0, added around every obstacle.
+    description
+        Free text.
+    """
+
+    name: str
+    start: Vector3
+    goal: Vector3
+    bounds_min: Vector3
+    bounds_max: Vector3
+    obstacles: tuple[Obstacle, ...] = ()
+    clearance: float = 0.0
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "name", as_name(self.name, "name"))
+        object.__setattr__(self, "description", as_text(self.description, "description"))
+        object.__setattr__(self, "start", as_vector3(self.start, "start"))
+        object.__setattr__(self, "goal", as_vector3(self.goal, "goal"))
+        low = as_vector3(self.bounds_min, "bounds.min")
+        high = as_vector3(self.bounds_max, "bounds.max")
+        for i in range(3):
+            if not low[i] < high[i]:
+                raise SceneError(
+                    f"must be > bounds.min in every axis, got max[{i}] = {high[i]} "
+                    f"<= min[{i}] = {low[i]}",
+                    field="bounds.max",
+                )
+        object.__setattr__(self, "bounds_min", low)
+        object.__setattr__(self, "bounds_max", high)
+        object.__setattr__(self, "clearance", non_negative(self.clearance, "clearance"))
+        obstacles = _obstacle_tuple(self.obstacles)
+        object.__setattr__(self, "obstacles", obstacles)
+        for label in ("start", "goal"):
+            self._check_free(label, getattr(self, label))
+
+    def _check_free(self, label: str, point: Vector3) -> None:
+        for i, (value, low, high) in enumerate(
+            zip(point, self.bounds_min, self.bounds_max, strict=True)
+        ):
+            if not low <= value <= high:
+                raise SceneError(
+                    f"outside the bounds: {label}[{i}] = {value} is not in [{low}, {high}]",
+                    field=label,
+                )
+        for j, obstacle in enumerate(self.obstacles):
+            distance = float(obstacle.signed_distance(point)) - self.clearance
+            if distance < 0.0:
+                raise SceneError(
+                    f"inside obstacles[{j}] ({obstacle.kind}): signed distance "
+                    f"{distance:.6g} m (clearance {self.clearance} m included)",
+                    field=label,
+                )
+
+    # ----------------------------------------------------------------- geometry (numpy)
+
+    def signed_distance(self, points: ArrayLike) -> FloatArray:
+        """Distance (m) from points ``(..., 3)`` to the nearest obstacle grown by ``clearance``.
+
+        The minimum over obstacles of their signed distance, minus ``clearance``: negative
+        inside an obstacle. ``+inf`` everywhere when the scene has no obstacle. The bounds do
+        not enter: see :meth:`inside_bounds`.
+        """
+        array = as_points(points)
+        distance = np.full(array.shape[:-1], math.inf)
+        for obstacle in self.obstacles:
+            distance = np.minimum(distance, obstacle.signed_distance(array))
+        return distance - self.clearance
+
+    def inside_bounds(self, points: ArrayLike) -> NDArray[np.bool_]:
+        """True where ``bounds_min <= p <= bounds_max`` in every axis, shape ``(...)``."""
+        array = as_points(points)
+        inside = (array >= np.asarray(self.bounds_min)) & (array <= np.asarray(self.bounds_max))
+        return np.all(inside, axis=-1)
+
+    def collides(self, points: ArrayLike) -> NDArray[np.bool_]:
+        """The paper's OF (eq. 62) at points ``(..., 3)``: True inside an obstacle or out of bounds.
+
+        Inside means strictly (``signed_distance < 0``, clearance included), as eq. 83-84 use
+        strict inequalities.
+        """
+        array = as_points(points)
+        return (self.signed_distance(array) < 0.0) | ~self.inside_bounds(array)
+
+    def packed(self) -> PackedScene:
+        """The scene as arrays for :mod:`uuvkit.scene.kernels`."""
+        codes = np.array([o.packed()[0] for o in self.obstacles], dtype=np.int64)
+        params = np.array(
+            [o.packed()[1] for o in self.obstacles], dtype=np.float64
+        ).reshape(len(self.obstacles), PARAM_WIDTH)
+        return PackedScene(
+            codes=codes,
+            params=params,
+            clearance=float(self.clearance),
+            lower=np.asarray(self.bounds_min, dtype=np.float64),
+            upper=np.asarray(self.bounds_max, dtype=np.float64),
+        )
+
+    # ----------------------------------------------------------------- files
+
+    @classmethod
+    def from_mapping(cls, data: Mapping[str, Any]) -> Scene:
+        """Build a scene from the TOML schema of ``docs/scenes.md`` (a parsed mapping)."""
+        from uuvkit.scene.serialize import scene_from_mapping
+
+        return scene_from_mapping(data)
+
+    def to_mapping(self) -> dict[str, Any]:
+        """The scene as a mapping in the TOML schema (inverse of :meth:`from_mapping`)."""
+        from uuvkit.scene.serialize import scene_to_mapping
+
+        return scene_to_mapping(self)
+
+    def to_toml(self) -> str:
+        """The scene as TOML text."""
+        from uuvkit.scene.serialize import scene_to_toml
+
+        return scene_to_toml(self)
+
+
+def _obstacle_tuple(obstacles: Any) -> tuple[Obstacle, ...]:
+    if isinstance(obstacles, str | bytes) or not isinstance(obstacles, Sequence):
+        raise SceneError("must be a sequence of obstacles", field="obstacles")
+    if len(obstacles) > MAX_OBSTACLES:
+        raise SceneError(
+            f"at most {MAX_OBSTACLES} obstacles, got {len(obstacles)}", field="obstacles"
+        )
+    for j, obstacle in enumerate(obstacles):
+        if not isinstance(obstacle, Obstacle):
+            raise SceneError(
+                f"must be an obstacle, got {type(obstacle).__name__}", field=f"obstacles[{j}]"
+            )
+    return tuple(obstacles)

@@ -1,0 +1,135 @@
+"""Compiled (numba) versions of the vehicle equations for closed-loop simulation.
+
+These kernels compute exactly what :meth:`uuvkit.vehicle.model.VehicleModel.derivative` and
+:func:`uuvkit.vehicle.integrate.rk4_step` compute (the tests compare them to 1e-12), from the
+model's constants packed into plain arrays by :meth:`VehicleModel.packed`. They can be called
+from other ``@njit`` code::
+
+    packed = model.packed()
+    state = rk4_step(state, thrusts, dt, packed)
+
+Importing this module imports numba; the first call compiles (cached on disk, cache=True).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from uuvkit.frames import euler_rate_matrix as _euler_rate_matrix
+from uuvkit.frames import rotation_matrix as _rotation_matrix
+from uuvkit.vehicle.model import PackedModel
+
+# The very same scalar-style code as the plain frames functions, compiled.
+rotation_matrix = njit(cache=True)(_rotation_matrix)
+euler_rate_matrix = njit(cache=True)(_euler_rate_matrix)
+
+
+@njit(cache=True)
+def _matvec(A, x):  # type: ignore[no-untyped-def]
+    out = np.zeros(A.shape[0])
+    for i in range(A.shape[0]):
+        acc = 0.0
+        for j in range(A.shape[1]):
+            acc += A[i, j] * x[j]
+        out[i] = acc
+    return out
+
+
+@njit(cache=True)
+def _cross(a0, a1, a2, b0, b1, b2):  # type: ignore[no-untyped-def]
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@njit(cache=True)
+def derivative(state, thrusts, packed):  # type: ignore[no-untyped-def]
+    """d(state)/dt, (12,), for state (12,) and thrusts (n,) in N (see the model docstring)."""
+    out = np.empty(12)
+    R = rotation_matrix(state[3], state[4], state[5])
+    T = euler_rate_matrix(state[3], state[4])
+    u, v, w, p, q, r = state[6], state[7], state[8], state[9], state[10], state[11]
+    for i in range(3):
+        out[i] = R[i, 0] * u + R[i, 1] * v + R[i, 2] * w  # eq. 2
+        out[3 + i] = T[i, 0] * p + T[i, 1] * q + T[i, 2] * r
+
+    nu = state[6:12]
+    force = _matvec(packed.configuration, thrusts)  # B u
+
+    # C(nu) nu from the momentum [p1; p2] = M nu (Kirchhoff: C_RB + C_A)
+    h = _matvec(packed.mass_matrix, nu)
+    c0, c1, c2 = _cross(p, q, r, h[0], h[1], h[2])
+    c3, c4, c5 = _cross(p, q, r, h[3], h[4], h[5])
+    d3, d4, d5 = _cross(u, v, w, h[0], h[1], h[2])
+    force[0] -= c0
+    force[1] -= c1
+    force[2] -= c2
+    force[3] -= c3 + d3
+    force[4] -= c4 + d4
+    force[5] -= c5 + d5
+
+    # D(nu) nu (eq. 24-25)
+    for i in range(6):
+        force[i] -= (packed.linear_damping[i] + packed.quadratic_damping[i] * abs(nu[i])) * nu[i]
+
+    # weight at P_G and buoyancy at the origin, in body axes (eq. 27-28): world z is R[2, :]
+    net = packed.buoyancy[0] - packed.weight[0]
+    fw0 = -packed.weight[0] * R[2, 0]
+    fw1 = -packed.weight[0] * R[2, 1]
+    fw2 = -packed.weight[0] * R[2, 2]
+    force[0] += net * R[2, 0]
+    force[1] += net * R[2, 1]
+    force[2] += net * R[2, 2]
+    g = packed.center_of_mass
+    m0, m1, m2 = _cross(g[0], g[1], g[2], fw0, fw1, fw2)
+    force[3] += m0
+    force[4] += m1
+    force[5] += m2
+
+    accel = _matvec(packed.inverse_mass_matrix, force)
+    for i in range(6):
+        out[6 + i] = accel[i]
+    return out
+
+
+@njit(cache=True)
+def rk4_step(state, thrusts, dt, packed):  # type: ignore[no-untyped-def]
+    """One classical Runge-Kutta 4 step of length dt (s), thrusts (N) held over the step."""
+    k1 = derivative(state, thrusts, packed)
+    k2 = derivative(state + 0.5 * dt * k1, thrusts, packed)
+    k3 = derivative(state + 0.5 * dt * k2, thrusts, packed)
+    k4 = derivative(state + dt * k3, thrusts, packed)
+    return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@njit(cache=True)
+def outside_envelope(state, max_speed, max_rate, max_distance, max_pitch):  # type: ignore[no-untyped-def]
+    """True when a state is non-finite or outside the sane envelope (see integrate.Envelope)."""
+    for i in range(12):
+        if not np.isfinite(state[i]):
+            return True
+    speed = np.sqrt(state[6] ** 2 + state[7] ** 2 + state[8] ** 2)
+    rate = np.sqrt(state[9] ** 2 + state[10] ** 2 + state[11] ** 2)
+    distance = np.sqrt(state[0] ** 2 + state[1] ** 2 + state[2] ** 2)
+    return (speed > max_speed or rate > max_rate or distance > max_distance
+            or abs(state[4]) > max_pitch)
+
+
+@njit(cache=True)
+def integrate(state0, times, thrust_table, packed, out,  # type: ignore[no-untyped-def]
+              max_speed, max_rate, max_distance, max_pitch):
+    """RK4 over ``times`` (m + 1,), thrusts ``thrust_table[k]`` held on step k, into ``out``.
+
+    ``out`` (m + 1, 12) receives the states. Returns -1, or the index of the first state outside
+    the envelope (that state is stored; later rows are left untouched).
+    """
+    out[0] = state0
+    if outside_envelope(state0, max_speed, max_rate, max_distance, max_pitch):
+        return 0
+    for k in range(times.shape[0] - 1):
+        out[k + 1] = rk4_step(out[k], thrust_table[k], times[k + 1] - times[k], packed)
+        if outside_envelope(out[k + 1], max_speed, max_rate, max_distance, max_pitch):
+            return k + 1
+    return -1
+
+
+__all__ = ["PackedModel", "derivative", "integrate", "outside_envelope", "rk4_step"]

@@ -1,0 +1,265 @@
+"""The 6-DOF vehicle model in body-frame Newton-Euler form.
+
+State (12,): ``[x, y, z, roll, pitch, yaw, u, v, w, p, q, r]``: world position (m, z up), Z-Y-X
+Euler angles (rad), body linear (m/s) and angular (rad/s) velocity nu. Thrusts (n,): eq. 31, N.
+
+Equations of motion (the same physics as the paper's Lagrange form, eq. 5-30)::
+
+    [x y z]'              = R(roll, pitch, yaw) @ nu[:3]                          # eq. 2
+    [roll pitch yaw]'     = T(roll, pitch) @ nu[3:]
+    (M_RB + M_A) nu' + C(nu) nu + D(nu) nu + g(eta) = B @ thrusts
+
+* M_RB = [[m I, -m S(P_G)], [m S(P_G), I_G - m S(P_G)^2]]: rigid body about the origin of {B}
+  with the centre of mass at P_G (kinetic energy of eq. 5).
+* M_A = diag(added_mass) (eq. 20-21), acting at the origin of {B}.
+* C(nu) nu = [w x p1; w x p2 + v x p1] with [p1; p2] = (M_RB + M_A) nu, v = nu[:3], w = nu[3:]:
+  Kirchhoff's equations for the kinetic energy 1/2 nu^T (M_RB + M_A) nu, which is C_RB + C_A
+  (Fossen's forms; C_A for a diagonal M_A replaces the garbled eq. 22). nu^T C(nu) nu = 0.
+* D(nu) = diag(linear_damping + quadratic_damping * |nu|) on all six axes (eq. 24-25).
+* g(eta) = -[f_W + f_B; P_G x f_W]: weight f_W = R^T [0, 0, -m g] at P_G and buoyancy
+  f_B = R^T [0, 0, rho g V] at the origin of {B} (eq. 27-28), both in body axes.
+* B: thruster configuration matrix (:mod:`uuvkit.vehicle.allocation`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uuvkit.errors import InvalidInputError
+from uuvkit.frames import euler_rate_matrix, rotation_matrix
+from uuvkit.vehicle.allocation import (
+    Allocation,
+    AllocationMethod,
+    configuration_matrix,
+    make_allocation,
+)
+from uuvkit.vehicle.params import VehicleParams
+
+FloatArray = NDArray[np.float64]
+
+
+class PackedModel(NamedTuple):
+    """The constants of a model as plain float arrays, for the numba kernels.
+
+    Attributes
+    ----------
+    mass_matrix
+        (6, 6) M_RB + M_A, kg and kg m^2.
+    inverse_mass_matrix
+        (6, 6) its inverse.
+    configuration
+        (6, n) thruster configuration matrix B.
+    linear_damping, quadratic_damping
+        (6,) diagonal damping coefficients (eq. 25).
+    center_of_mass
+        (3,) P_G in {B}, m.
+    weight, buoyancy
+        (1,) arrays: W = m g and B = rho g V, N.
+    """
+
+    mass_matrix: FloatArray
+    inverse_mass_matrix: FloatArray
+    configuration: FloatArray
+    linear_damping: FloatArray
+    quadratic_damping: FloatArray
+    center_of_mass: FloatArray
+    weight: FloatArray
+    buoyancy: FloatArray
+
+
+def skew(vector: FloatArray) -> FloatArray:
+    """S(a), (3, 3), with S(a) @ b = a x b."""
+    a = np.asarray(vector, dtype=float)
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+def rigid_body_mass_matrix(params: VehicleParams) -> FloatArray:
+    """M_RB, (6, 6), about the origin of {B} with the centre of mass at P_G."""
+    S = skew(np.array(params.center_of_mass))
+    m = params.mass
+    M = np.zeros((6, 6))
+    M[:3, :3] = m * np.eye(3)
+    M[:3, 3:] = -m * S
+    M[3:, :3] = m * S
+    M[3:, 3:] = np.array(params.inertia) - m * S @ S  # parallel-axis theorem
+    return M
+
+
+def _readonly(array: FloatArray) -> FloatArray:
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class VehicleModel:
+    """A vehicle's equations of motion (module docstring), built from its parameters.
+
+    Parameters
+    ----------
+    params
+        The vehicle.
+
+    Attributes
+    ----------
+    rigid_body_mass_matrix, added_mass_matrix, mass_matrix
+        (6, 6) M_RB, M_A and their sum, kg and kg m^2.
+    configuration_matrix
+        (6, n) B: body wrench = B @ thrusts.
+    allocation
+        The default ("auto") allocation: eq. 37-38 for a layout it decouples, else pinv(B).
+
+    All arrays are read-only; no method modifies its inputs.
+    """
+
+    params: VehicleParams
+    rigid_body_mass_matrix: FloatArray = field(init=False, repr=False)
+    added_mass_matrix: FloatArray = field(init=False, repr=False)
+    mass_matrix: FloatArray = field(init=False, repr=False)
+    inverse_mass_matrix: FloatArray = field(init=False, repr=False)
+    configuration_matrix: FloatArray = field(init=False, repr=False)
+    allocation: Allocation = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.params, VehicleParams):
+            raise InvalidInputError(
+                f"must be VehicleParams, got {type(self.params).__name__}", field="params"
+            )
+        put = object.__setattr__
+        M_RB = rigid_body_mass_matrix(self.params)
+        M_A = np.diag(np.array(self.params.added_mass))
+        put(self, "rigid_body_mass_matrix", _readonly(M_RB))
+        put(self, "added_mass_matrix", _readonly(M_A))
+        put(self, "mass_matrix", _readonly(M_RB + M_A))
+        put(self, "inverse_mass_matrix", _readonly(np.linalg.inv(M_RB + M_A)))
+        put(self, "configuration_matrix",
+            _readonly(configuration_matrix(self.params.thrusters)))
+        put(self, "allocation", make_allocation(self.params.thrusters, "auto"))
+
+    @property
+    def n_thrusters(self) -> int:
+        """Number of thrusters n (6 for mUUV-WJ-1)."""
+        return len(self.params.thrusters)
+
+    # -- the terms of the equations of motion, for one state -------------------------------
+
+    def coriolis(self, nu: FloatArray) -> FloatArray:
+        """C(nu) nu, (6,): rigid-body plus added-mass Coriolis and centripetal terms."""
+        nu = np.asarray(nu, dtype=float)
+        momentum = self.mass_matrix @ nu
+        out = np.empty(6)
+        out[:3] = np.cross(nu[3:], momentum[:3])
+        out[3:] = np.cross(nu[3:], momentum[3:]) + np.cross(nu[:3], momentum[:3])
+        return out
+
+    def damping(self, nu: FloatArray) -> FloatArray:
+        """D(nu) nu, (6,), N and N m (eq. 24-25)."""
+        nu = np.asarray(nu, dtype=float)
+        p = self.params
+        return (np.array(p.linear_damping) + np.array(p.quadratic_damping) * np.abs(nu)) * nu
+
+    def restoring(self, state: FloatArray) -> FloatArray:
+        """g(eta), (6,): minus the body wrench of weight (at P_G) and buoyancy (at the origin)."""
+        s = np.asarray(state, dtype=float)
+        up = rotation_matrix(s[3], s[4], s[5])[2, :]  # world z in body axes: R^T e_z
+        f_weight = -self.params.weight * up
+        f_buoyancy = self.params.buoyancy * up  # eq. 27
+        out = np.empty(6)
+        out[:3] = -(f_weight + f_buoyancy)
+        out[3:] = -np.cross(np.array(self.params.center_of_mass), f_weight)
+        return out
+
+    def body_acceleration(self, state: FloatArray, thrusts: FloatArray) -> FloatArray:
+        """nu', (6,): M^-1 (B u - C(nu) nu - D(nu) nu - g(eta))."""
+        s = np.asarray(state, dtype=float)
+        nu = s[6:]
+        force = (self.configuration_matrix @ np.asarray(thrusts, dtype=float)
+                 - self.coriolis(nu) - self.damping(nu) - self.restoring(s))
+        return self.inverse_mass_matrix @ force
+
+    # -- public API -------------------------------------------------------------------------
+
+    def derivative(self, state: FloatArray, thrusts: FloatArray) -> FloatArray:
+        """d(state)/dt.
+
+        Parameters
+        ----------
+        state
+            (12,) or (k, 12) ``[x, y, z, roll, pitch, yaw, u, v, w, p, q, r]`` (m, rad, m/s,
+            rad/s).
+        thrusts
+            (n,) or (k, n) thrusts of eq. 31, N; one row is applied to every state.
+
+        Returns
+        -------
+        (12,) or (k, 12): ``[x', y', z', roll', pitch', yaw', u', v', w', p', q', r']``.
+        A batch is a plain loop; use :mod:`uuvkit.vehicle.kernels` for speed.
+        """
+        s = np.asarray(state, dtype=float)
+        f = np.asarray(thrusts, dtype=float)
+        if s.shape[-1:] != (12,) or s.ndim > 2:
+            raise InvalidInputError(f"must have shape (12,) or (k, 12), got {s.shape}",
+                                    field="state")
+        if f.shape[-1:] != (self.n_thrusters,) or f.ndim > 2:
+            raise InvalidInputError(
+                f"must have shape ({self.n_thrusters},) or (k, {self.n_thrusters}), "
+                f"got {f.shape}", field="thrusts")
+        if s.ndim == 2:
+            f = np.broadcast_to(f, (s.shape[0], self.n_thrusters))
+            return np.array([self.derivative(si, fi) for si, fi in zip(s, f, strict=True)])
+        if f.ndim == 2:
+            raise InvalidInputError("a batch of thrusts needs a batch of states",
+                                    field="thrusts")
+        out = np.empty(12)
+        out[:3] = rotation_matrix(s[3], s[4], s[5]) @ s[6:9]  # eq. 2
+        out[3:6] = euler_rate_matrix(s[3], s[4]) @ s[9:12]
+        out[6:] = self.body_acceleration(s, f)
+        return out
+
+    def kinetic_energy(self, state: FloatArray) -> float:
+        """1/2 nu^T (M_RB + M_A) nu, J: rigid body plus added mass."""
+        nu = np.asarray(state, dtype=float)[6:12]
+        return float(0.5 * nu @ self.mass_matrix @ nu)
+
+    def paper_form(
+        self, state: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """M(q), C(q, q'), G(q), H(q) of eq. 30 in the paper's q = [x, y, z, yaw, pitch, roll].
+
+        ``M @ q'' + C + G = H @ thrusts`` holds along every trajectory of :meth:`derivative`.
+        See :func:`uuvkit.vehicle.paper.paper_form`.
+        """
+        from uuvkit.vehicle.paper import paper_form
+
+        return paper_form(self, state)
+
+    def allocate(self, tau: FloatArray, method: AllocationMethod = "auto") -> FloatArray:
+        """Thrusts (n,) or (k, n), N, for generalised commands [surge, sway, heave, roll, pitch,
+        yaw] (6,) or (k, 6).
+
+        ``"paper"`` is eq. 37-38 (Mr = 0.5 for mUUV-WJ-1): a unit command gives 2 N surge, 1 N
+        sway, 2 N heave, 0.13 N m roll, 0.22 N m pitch or 0.11 N m yaw, and nothing on the other
+        axes (the gains are ``model.allocation.gains``). ``"pinv"``: the command is the wrench
+        [X, Y, Z, K, M, N] in N and N m, thrusts = pinv(B) @ tau. ``"auto"`` (default): "paper"
+        where eq. 37 decouples the layout, else "pinv". See :mod:`uuvkit.vehicle.allocation`.
+        """
+        allocation = (self.allocation if method == "auto"
+                      else make_allocation(self.params.thrusters, method))
+        return allocation(tau)
+
+    def packed(self) -> PackedModel:
+        """The constants as plain arrays for :mod:`uuvkit.vehicle.kernels` (fresh copies)."""
+        p = self.params
+        return PackedModel(
+            mass_matrix=np.array(self.mass_matrix),
+            inverse_mass_matrix=np.array(self.inverse_mass_matrix),
+            configuration=np.ascontiguousarray(self.configuration_matrix),
+            linear_damping=np.array(p.linear_damping),
+            quadratic_damping=np.array(p.quadratic_damping),
+            center_of_mass=np.array(p.center_of_mass),
+            weight=np.array([p.weight]),
+            buoyancy=np.array([p.buoyancy]),
+        )

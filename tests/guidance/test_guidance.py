@@ -1,0 +1,124 @@
+"""Guidance: constant-speed references (eq. 68-70) against curves with analytic answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from uuvkit.errors import ParameterError
+from uuvkit.guidance import TuningReferenceSpec, path_reference, tuning_reference
+
+
+class Line:
+    """f(k) = a + (b - a) k^2: a straight segment traversed with a non-uniform parameter."""
+
+    def __init__(self, a, b):
+        self.a, self.b = np.asarray(a, float), np.asarray(b, float)
+
+    def position(self, k):
+        return self.a + np.outer(np.asarray(k) ** 2, self.b - self.a)
+
+    def derivative(self, k, order=1):
+        k = np.asarray(k)
+        if order == 1:
+            return np.outer(2 * k, self.b - self.a)
+        return np.outer(np.full_like(k, 2.0), self.b - self.a)
+
+
+class Helix:
+    """f(k) = (R cos(w k), R sin(w k), c k): constant speed sqrt((R w)^2 + c^2) in k."""
+
+    def __init__(self, radius, turns, climb):
+        self.R, self.w, self.c = radius, 2 * np.pi * turns, climb
+
+    def position(self, k):
+        k = np.asarray(k)
+        return np.column_stack([self.R * np.cos(self.w * k), self.R * np.sin(self.w * k),
+                                self.c * k])
+
+    def derivative(self, k, order=1):
+        k = np.asarray(k)
+        R, w, c = self.R, self.w, self.c
+        if order == 1:
+            return np.column_stack([-R * w * np.sin(w * k), R * w * np.cos(w * k),
+                                    np.full_like(k, c)])
+        return np.column_stack([-R * w * w * np.cos(w * k), -R * w * w * np.sin(w * k),
+                                np.zeros_like(k)])
+
+
+def test_straight_line_is_travelled_at_constant_speed():
+    a, b = np.array([0.5, 0.5, -10.5]), np.array([10.0, 0.5, -10.5])
+    ref = path_reference(Line(a, b), speed=0.2, sample_time=0.05, hold=2.0)
+    travel = 9.5 / 0.2
+    moving = ref.t < travel - 1e-9
+    expected = a + np.outer(0.2 * ref.t[moving], (b - a) / 9.5)
+    # the parameter k ~ sqrt(s) is steep near 0: the table's interpolation error stays < 1 mm
+    np.testing.assert_allclose(ref.position[moving], expected, atol=1e-3)
+    speed = np.linalg.norm(ref.velocity[moving][1:], axis=1)
+    np.testing.assert_allclose(speed, 0.2, rtol=1e-9)
+    np.testing.assert_allclose(ref.attitude[:, 2], 0.0, atol=1e-12)
+    # holds at the goal, at rest, after the curve ends
+    np.testing.assert_allclose(ref.position[~moving], np.broadcast_to(b, (np.sum(~moving), 3)),
+                               atol=1e-9)
+    np.testing.assert_allclose(ref.velocity[~moving], 0.0)
+    assert ref.duration == pytest.approx(travel + 2.0, abs=0.05)
+
+
+def test_helix_yaw_rate_and_continuity():
+    R, turns, climb, V = 2.0, 2.5, 1.0, 0.5
+    helix = Helix(R, turns, climb)
+    ref = path_reference(helix, speed=V, sample_time=0.02, hold=0.0)
+    length = np.hypot(2 * np.pi * turns * R, climb)
+    assert ref.duration == pytest.approx(length / V, abs=0.02)
+    horizontal_speed = V * (2 * np.pi * turns * R) / length
+    inner = slice(1, -2)
+    np.testing.assert_allclose(ref.attitude_rate[inner, 2], horizontal_speed / R, rtol=1e-6)
+    yaw = ref.attitude[:, 2]
+    assert np.max(np.abs(np.diff(yaw))) < 0.1  # continuous: no 2 pi jumps
+    assert yaw[-2] - yaw[0] == pytest.approx(2 * np.pi * turns, rel=1e-3)
+    # yaw is the direction of the horizontal tangent
+    d = ref.velocity[inner]
+    np.testing.assert_allclose(np.cos(yaw[inner]), d[:, 0] / np.hypot(d[:, 0], d[:, 1]),
+                               atol=1e-9)
+    # velocity is the time derivative of position
+    fd = np.gradient(ref.position, ref.t, axis=0)
+    np.testing.assert_allclose(fd[2:-3], ref.velocity[2:-3], atol=2e-4)
+
+
+@pytest.mark.parametrize("kwargs", [{"speed": 0.0}, {"speed": float("nan")},
+                                    {"sample_time": -1.0}, {"hold": -1.0}])
+def test_bad_guidance_options_are_refused(kwargs):
+    with pytest.raises(ParameterError):
+        path_reference(Line([0, 0, 0], [1, 0, 0]), **kwargs)
+
+
+def test_tuning_reference_is_seeded_and_consistent():
+    spec = TuningReferenceSpec(duration=10.0, sample_time=0.01, n_steps=0, seed=7)
+    a, b = tuning_reference(spec), tuning_reference(spec)
+    np.testing.assert_array_equal(a.stacked(), b.stacked())
+    other = tuning_reference(TuningReferenceSpec(duration=10.0, n_steps=0, seed=8))
+    assert not np.allclose(a.position, other.position)
+    # without steps the rates are the exact derivatives of the values
+    fd = np.gradient(a.pose(), a.t, axis=0)
+    rates = np.hstack([a.velocity, a.attitude_rate])
+    np.testing.assert_allclose(fd[1:-1], rates[1:-1], atol=5e-4)
+    # it starts at the start pose and every channel moves
+    np.testing.assert_allclose(a.pose()[0], [*spec.start_position, 0, 0, 0], atol=1e-12)
+    assert np.all(np.ptp(a.pose(), axis=0) > 0)
+
+
+def test_tuning_reference_steps_have_the_drawn_sizes():
+    spec = TuningReferenceSpec(duration=10.0, n_sines=0, n_steps=2, seed=3)
+    ref = tuning_reference(spec)
+    jumps = np.abs(np.diff(ref.pose(), axis=0))
+    # each channel jumps exactly at its two step times and is flat elsewhere
+    assert np.all(np.sum(jumps > 1e-12, axis=0) <= 2)
+    assert np.all(np.max(jumps, axis=0) <= np.array([spec.position_step] * 3
+                                                    + [spec.attitude_step] * 3) * 2 + 1e-12)
+
+
+def test_bad_tuning_spec_is_refused():
+    with pytest.raises(ParameterError, match="duration"):
+        TuningReferenceSpec(duration=0.0)
+    with pytest.raises(ParameterError, match="frequency"):
+        TuningReferenceSpec(frequency=(0.5, 0.1))
