@@ -16,6 +16,7 @@ Records are plain JSON; :func:`load_records` reads them back (skipping damaged o
 from __future__ import annotations
 
 import csv
+import datetime as _dt
 import hashlib
 import io as _stdio
 import json
@@ -72,6 +73,11 @@ def canonical_json(obj: Any) -> str:
 def sha256_hex(text: str) -> str:
     """sha256 of UTF-8 ``text``, as 64 hex digits."""
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def utc_now() -> str:
+    """The current UTC time, ISO 8601 to the second."""
+    return _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat()
 
 
 def params_hash(params: Mapping[str, Any]) -> str:

@@ -100,7 +100,7 @@ def _check_budget(name: str, value: object) -> int | None:
     if value < 0:
         raise ParameterError(f"must be >= 1, got {value}", field=name)
     if value == 0:
-        raise InfeasibleError(f"a budget of 0 allows no work (must be >= 1)", field=name)
+        raise InfeasibleError("a budget of 0 allows no work (must be >= 1)", field=name)
     return int(value)
 
 
@@ -113,10 +113,6 @@ def make_rng(seed: Seed) -> np.random.Generator:
             f"must be an integer >= 0 or a numpy SeedSequence, got {seed!r}", field="seed"
         )
     return np.random.default_rng(int(seed))
-
-
-class _Stop(Exception):
-    """Raised inside wrapped third-party loops (scipy, cma) when the budget is used up."""
 
 
 class Task:
@@ -290,12 +286,6 @@ class Task:
 
     def result(self, seed: Seed, message: str | None = None) -> OptimizeResult:
         """The :class:`OptimizeResult` of the run so far."""
-        if not self._history or self._nfev_history[-1] != self.nfev:
-            # evaluations after the last record (a budget hit inside a third-party loop)
-            self._history.append(self.best_fun)
-            self._nfev_history.append(self.nfev)
-            if len(self._history) > self.nit + 1:
-                self.nit = len(self._history) - 1
         return OptimizeResult(
             x=self.best_x.copy(),
             fun=self.best_fun,

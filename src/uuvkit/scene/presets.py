@@ -15,6 +15,7 @@ collision penalty (see ``/work/shared/ANCHORS.md``: detours are >= 17.3 m, the h
 
 from __future__ import annotations
 
+import functools
 import os
 from pathlib import Path
 
@@ -49,7 +50,12 @@ def _paper_scene(name: str, description: str, obstacles: tuple = ()) -> Scene:
 
 def presets() -> dict[str, Scene]:
     """The presets by name, in the paper's order (env 1, 2, 3)."""
-    return {
+    return dict(_build_presets())
+
+
+@functools.cache
+def _build_presets() -> tuple[tuple[str, Scene], ...]:
+    scenes = {
         "open-water": _paper_scene(
             "open-water", "Paper env 1 (eq. 82): no obstacle; the shortest path is 9.5 m."
         ),
@@ -77,6 +83,7 @@ def presets() -> dict[str, Scene]:
             ),
         ),
     }
+    return tuple(scenes.items())
 
 
 def preset_names() -> tuple[str, ...]:

@@ -10,6 +10,7 @@ outside the bounds. Saving then loading gives back an equal scene (floats are wr
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -130,11 +131,24 @@ def scene_to_mapping(scene: Scene) -> dict[str, Any]:
     return out
 
 
+#: A multi-line array of number literals as tomli_w writes it (strings never match: tomli_w
+#: escapes newlines inside them).
+_NUMBER_ARRAY = re.compile(r"\[\n((?:[ ]+[-+0-9.eE]+,\n)+)[ ]*\]")
+
+
+def _one_line_arrays(text: str) -> str:
+    """``[\n    1.0,\n    2.0,\n]`` -> ``[1.0, 2.0]``, as people write vectors by hand."""
+    return _NUMBER_ARRAY.sub(
+        lambda m: "[" + ", ".join(v.strip().rstrip(",") for v in m.group(1).splitlines()) + "]",
+        text,
+    )
+
+
 def scene_to_toml(scene: Scene) -> str:
-    """The scene as TOML text."""
+    """The scene as TOML text (vectors on one line)."""
     import tomli_w
 
-    return tomli_w.dumps(scene_to_mapping(scene))
+    return _one_line_arrays(tomli_w.dumps(scene_to_mapping(scene)))
 
 
 def load_scene(path: str | os.PathLike[str]) -> Scene:

@@ -1,0 +1,529 @@
+"""Controller parameters (eq. 47): frozen dataclasses, the optimiser's vector, JSON mappings.
+
+Three families, each a frozen dataclass validated when built:
+
+- :class:`PIDParams`: six channels x (kp, ki, kd), 18 numbers (parallel PID of Moezi et al. 2016).
+- :class:`T1Params`: the 29 variables of the type-1 fuzzy controller (eq. 47).
+- :class:`IT2Params`: the 31 variables of the interval type-2 fuzzy controller (eq. 47).
+
+Each has ``to_vector()`` / ``from_vector(v)`` (the reals Nelder-Mead moves; every vector maps to
+parameters that satisfy eq. 47, see :mod:`uuvkit.control.reparam`), ``to_mapping()`` /
+``from_mapping(d)`` (named values for JSON), ``hand_tuned()`` (the documented starting point of
+the tuning) and ``packed()`` with ``kind_code`` (the flat array the compiled kernels read, see
+:mod:`uuvkit.control.layout`).
+
+Units. Channel c's error is in m (surge, sway, heave: body-frame position error o_T, eq. 33) or
+rad (roll, pitch, yaw: axis-angle attitude error o_R, eq. 34); its rate in m/s or rad/s. A
+channel's output is the command tau_c handed to the thrust allocation of eq. 37; the hand-tuned
+values assume it is a force in N (surge, sway, heave) or a moment in N m (roll, pitch, yaw).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from typing import Any, ClassVar, TypeVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uuvkit.control import layout
+from uuvkit.control.reparam import (
+    above_one_from_free,
+    free_from_above_one,
+    free_from_non_negative,
+    free_from_ordered,
+    free_from_positive,
+    free_vector,
+    non_negative_from_free,
+    ordered_from_free,
+    positive_from_free,
+)
+from uuvkit.errors import ParameterError, UuvkitError
+
+FloatArray = NDArray[np.float64]
+
+#: The six control channels, in the order of errors, rates and outputs.
+CHANNELS: tuple[str, ...] = ("surge", "sway", "heave", "roll", "pitch", "yaw")
+
+
+def _number(value: Any, name: str) -> float:
+    """``value`` as a finite float, or a ParameterError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise ParameterError(f"must be a number, got {type(value).__name__} {value!r}", field=name)
+    out = float(value)
+    if not math.isfinite(out):
+        raise ParameterError(f"must be finite, got {out}", field=name)
+    return out
+
+
+def _positive(value: Any, name: str) -> float:
+    out = _number(value, name)
+    if out <= 0.0:
+        raise ParameterError(f"must be > 0, got {out}", field=name)
+    return out
+
+
+def _check_keys(data: Any, expected: tuple[str, ...]) -> Mapping[str, Any]:
+    """``data`` as a mapping with exactly the keys ``expected``."""
+    if not isinstance(data, Mapping):
+        raise ParameterError(f"must be a mapping, got {type(data).__name__}")
+    missing = [k for k in expected if k not in data]
+    if missing:
+        raise ParameterError("missing key", field=missing[0])
+    unknown = sorted(set(data) - set(expected))
+    if unknown:
+        raise ParameterError(f"unknown key (expected one of {', '.join(expected)})",
+                             field=str(unknown[0]))
+    return data
+
+
+def _set_floats(obj: object, names: tuple[str, ...], check: Any) -> None:
+    """Validate and normalise float fields of a frozen dataclass in ``__post_init__``."""
+    for name in names:
+        object.__setattr__(obj, name, check(getattr(obj, name), name))
+
+
+# --------------------------------------------------------------------------------------------
+# Per-channel gain triples (shared by PID and fuzzy controllers)
+# --------------------------------------------------------------------------------------------
+
+GainsT = TypeVar("GainsT", bound="_PositiveGains")
+
+
+@dataclass(frozen=True)
+class _PositiveGains:
+    """Three positive numbers of one channel; subclasses name them."""
+
+    def __post_init__(self) -> None:
+        _set_floats(self, self.names(), _positive)
+
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in fields(cls))
+
+    def values(self) -> tuple[float, ...]:
+        return tuple(getattr(self, name) for name in self.names())
+
+    @classmethod
+    def from_mapping(cls: type[GainsT], data: Any) -> GainsT:
+        data = _check_keys(data, cls.names())
+        return cls(**{name: data[name] for name in cls.names()})
+
+    def to_mapping(self) -> dict[str, float]:
+        return dict(zip(self.names(), self.values(), strict=True))
+
+
+@dataclass(frozen=True)
+class PIDGains(_PositiveGains):
+    """Gains of one PID channel: u = kp e + ki int(e) dt + kd e' (all > 0).
+
+    Attributes
+    ----------
+    kp
+        Proportional gain, N/m or N m/rad.
+    ki
+        Integral gain, N/(m s) or N m/(rad s).
+    kd
+        Derivative gain, N s/m or N m s/rad.
+    """
+
+    kp: float
+    ki: float
+    kd: float
+
+
+@dataclass(frozen=True)
+class FuzzyScaling(_PositiveGains):
+    """Scaling of one fuzzy channel (Figure 10): inputs into [-1, 1], the output back out.
+
+    Attributes
+    ----------
+    input_gain
+        Error scaling, 1/m or 1/rad: the normalised error is clip(input_gain * e, -1, 1).
+    rate_gain
+        Rate scaling, s/m or s/rad: the normalised rate is clip(rate_gain * e', -1, 1).
+    output_gain
+        Output scaling, N or N m: tau = output_gain * fuzzy output (in [-1, 1]).
+    """
+
+    input_gain: float
+    rate_gain: float
+    output_gain: float
+
+
+def _check_channels(obj: object, kind: type[_PositiveGains]) -> None:
+    for channel in CHANNELS:
+        if not isinstance(getattr(obj, channel), kind):
+            raise ParameterError(f"must be a {kind.__name__}", field=channel)
+
+
+def _channels_free(obj: object) -> list[float]:
+    """Log of every channel gain, channel by channel (18 values)."""
+    out: list[float] = []
+    for channel in CHANNELS:
+        gains: _PositiveGains = getattr(obj, channel)
+        out.extend(free_from_positive(v, f"{channel}.{n}")
+                   for n, v in zip(gains.names(), gains.values(), strict=True))
+    return out
+
+
+def _channels_from_free(kind: type[GainsT], x: FloatArray) -> dict[str, GainsT]:
+    """Inverse of :func:`_channels_free`: (18,) free reals -> one gain triple per channel."""
+    triples = x.reshape(len(CHANNELS), 3)
+    return {channel: kind(*(positive_from_free(float(v)) for v in row))
+            for channel, row in zip(CHANNELS, triples, strict=True)}
+
+
+def _channels_from_mapping(kind: type[GainsT], data: Mapping[str, Any]) -> dict[str, GainsT]:
+    out = {}
+    for channel in CHANNELS:
+        try:
+            out[channel] = kind.from_mapping(data[channel])
+        except UuvkitError as error:
+            raise error.with_prefix(channel) from None
+    return out
+
+
+def _channel_array(obj: object) -> FloatArray:
+    """(6, 3) gains, one row per channel."""
+    return np.array([getattr(obj, channel).values() for channel in CHANNELS])
+
+
+# --------------------------------------------------------------------------------------------
+# PID
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class PIDParams:
+    """Six parallel PID channels (18 numbers): tau_c = kp e_c + ki int(e_c) dt + kd e_c'.
+
+    Vector form (18 reals): ``log`` of (kp, ki, kd) for surge, sway, heave, roll, pitch, yaw.
+    """
+
+    surge: PIDGains
+    sway: PIDGains
+    heave: PIDGains
+    roll: PIDGains
+    pitch: PIDGains
+    yaw: PIDGains
+
+    kind: ClassVar[str] = "pid"
+    kind_code: ClassVar[int] = layout.KIND_PID
+    size: ClassVar[int] = 18
+
+    def __post_init__(self) -> None:
+        _check_channels(self, PIDGains)
+
+    @classmethod
+    def hand_tuned(cls) -> PIDParams:
+        """The documented start of the tuning (docs/controllers.md).
+
+        Each axis as a decoupled mass-damper M s^2 + (D + kd) s + kp (M = rigid + added mass,
+        D = linear damping, Tables 2-3), placed at natural frequency w = 1.5 rad/s (translation)
+        or 2 rad/s (rotation) with damping ratio about 1: kp = M w^2, kd = 2 M w - D, and a slow
+        integral ki ~ kp w / 10 that removes the 0.29 N heave offset (weight above buoyancy).
+        """
+        return cls(
+            surge=PIDGains(kp=8.0, ki=1.0, kd=6.0),
+            sway=PIDGains(kp=8.0, ki=1.0, kd=7.0),
+            heave=PIDGains(kp=10.0, ki=1.5, kd=6.0),
+            roll=PIDGains(kp=0.10, ki=0.02, kd=0.08),
+            pitch=PIDGains(kp=0.13, ki=0.03, kd=0.11),
+            yaw=PIDGains(kp=0.14, ki=0.03, kd=0.12),
+        )
+
+    def gains(self) -> FloatArray:
+        """(6, 3) array of [kp, ki, kd] per channel."""
+        return _channel_array(self)
+
+    def to_vector(self) -> FloatArray:
+        """(18,) free reals for the optimiser."""
+        return np.array(_channels_free(self))
+
+    @classmethod
+    def from_vector(cls, vector: object) -> PIDParams:
+        """Parameters of any (18,) real vector (inverse of :meth:`to_vector`)."""
+        x = free_vector(vector, cls.size, cls.__name__)
+        return cls(**_channels_from_free(PIDGains, x))
+
+    def to_mapping(self) -> dict[str, Any]:
+        """Named values: ``{"surge": {"kp": ..., "ki": ..., "kd": ...}, ...}``."""
+        return {channel: getattr(self, channel).to_mapping() for channel in CHANNELS}
+
+    @classmethod
+    def from_mapping(cls, data: Any) -> PIDParams:
+        """Inverse of :meth:`to_mapping`; every key required, no other accepted."""
+        return cls(**_channels_from_mapping(PIDGains, _check_keys(data, CHANNELS)))
+
+    def packed(self) -> FloatArray:
+        """(PID_SIZE,) array for the kernels: kp of the six channels, then ki, then kd."""
+        return np.ascontiguousarray(self.gains().T.reshape(-1))
+
+
+# --------------------------------------------------------------------------------------------
+# Type-1 fuzzy
+# --------------------------------------------------------------------------------------------
+
+_T1_SHAPE = ("width_0", "width_1", "width_2", "slope")
+_T1_KEYS = (*_T1_SHAPE, "centre_1", "centre_2", "consequents", *CHANNELS)
+
+
+@dataclass(frozen=True)
+class T1Params:
+    """The 29 variables of the type-1 fuzzy controller (eq. 40-42, 47).
+
+    Both inputs (normalised error and rate) share the membership functions (a_i = c_i,
+    b_i = d_i) and all six channels share them and the consequents; only the scalings differ.
+
+    Attributes
+    ----------
+    width_0, width_1, width_2
+        a_0, a_1, a_2 > 0: Gaussian MFs exp(-a_i (o - b_i)^2) at b_0 = 0 and +-b_1, +-b_2
+        (a_-i = a_i), in 1/(normalised unit)^2.
+    slope
+        a_3 > 0: slope of the end sigmoids 1 / (1 + exp(-+a_3 (o -+ 1))) centred at b_+-3 = +-1.
+    centre_1, centre_2
+        b_1, b_2 with 0 < b_1 < b_2 < 1 (b_-i = -b_i).
+    consequents
+        (T_1, ..., T_5) with 0 < T_1 < ... < T_5 < 1; T_0 = 0, T_6 = 1, T_-m = -T_m.
+        Rule (i, j) gives T_{i+j} (Table 1).
+    surge, sway, heave, roll, pitch, yaw
+        The channel scalings (input, rate and output gains).
+
+    Vector form (29 reals): log a_0..a_3 (4); b_1, b_2 as cumulative softmax gaps of (0, 1) (2);
+    T_1..T_5 likewise (5); log of (input, rate, output) gain per channel (18).
+    """
+
+    width_0: float
+    width_1: float
+    width_2: float
+    slope: float
+    centre_1: float
+    centre_2: float
+    consequents: tuple[float, float, float, float, float]
+    surge: FuzzyScaling
+    sway: FuzzyScaling
+    heave: FuzzyScaling
+    roll: FuzzyScaling
+    pitch: FuzzyScaling
+    yaw: FuzzyScaling
+
+    kind: ClassVar[str] = "t1"
+    kind_code: ClassVar[int] = layout.KIND_T1
+    size: ClassVar[int] = 29
+
+    def __post_init__(self) -> None:
+        _set_floats(self, _T1_SHAPE, _positive)
+        _set_floats(self, ("centre_1", "centre_2"), _number)
+        if not 0.0 < self.centre_1 < self.centre_2 < 1.0:
+            raise ParameterError(
+                f"must satisfy 0 < centre_1 < centre_2 < 1, got {self.centre_1}, {self.centre_2}",
+                field="centre_1",
+            )
+        raw = self.consequents
+        if isinstance(raw, np.ndarray):
+            raw = tuple(raw.tolist())
+        if not isinstance(raw, tuple | list) or len(raw) != 5:
+            raise ParameterError("must be 5 numbers T_1..T_5", field="consequents")
+        values = tuple(_number(v, f"consequents[{k}]") for k, v in enumerate(raw))
+        if not all(a < b for a, b in zip((0.0, *values), (*values, 1.0), strict=True)):
+            raise ParameterError(f"must satisfy 0 < T_1 < ... < T_5 < 1, got {values}",
+                                 field="consequents")
+        object.__setattr__(self, "consequents", values)
+        _check_channels(self, FuzzyScaling)
+
+    @classmethod
+    def hand_tuned(cls) -> T1Params:
+        """The documented start of the tuning (docs/controllers.md).
+
+        A near-linear rule base: evenly spaced centres (b = 1/3, 2/3) and consequents
+        (T_m = m / 6), Gaussians that cross at 1/2 midway between centres (a = 36 ln 2 ~ 25),
+        end sigmoids of slope 12. Input gains 2 (saturation at 0.5 m or 0.5 rad); rate and
+        output gains chosen so that the small-signal slopes match the hand-tuned PID's kp and kd.
+        """
+        return cls(
+            width_0=25.0, width_1=25.0, width_2=25.0, slope=12.0,
+            centre_1=1.0 / 3.0, centre_2=2.0 / 3.0,
+            consequents=(1.0 / 6.0, 2.0 / 6.0, 3.0 / 6.0, 4.0 / 6.0, 5.0 / 6.0),
+            surge=FuzzyScaling(input_gain=2.0, rate_gain=1.5, output_gain=8.0),
+            sway=FuzzyScaling(input_gain=2.0, rate_gain=1.75, output_gain=8.0),
+            heave=FuzzyScaling(input_gain=2.0, rate_gain=1.2, output_gain=10.0),
+            roll=FuzzyScaling(input_gain=2.0, rate_gain=1.6, output_gain=0.10),
+            pitch=FuzzyScaling(input_gain=2.0, rate_gain=1.7, output_gain=0.13),
+            yaw=FuzzyScaling(input_gain=2.0, rate_gain=1.7, output_gain=0.14),
+        )
+
+    # ---- the rule base as arrays (eq. 40-41) -------------------------------------------------
+
+    def centres(self) -> FloatArray:
+        """(7,) MF centres b_-3..b_3 = [-1, -b_2, -b_1, 0, b_1, b_2, 1]."""
+        b1, b2 = self.centre_1, self.centre_2
+        return np.array([-1.0, -b2, -b1, 0.0, b1, b2, 1.0])
+
+    def widths(self) -> FloatArray:
+        """(7,) MF widths a_-3..a_3 = [a_3, a_2, a_1, a_0, a_1, a_2, a_3] (end entries: slopes)."""
+        a = (self.width_0, self.width_1, self.width_2, self.slope)
+        return np.array([a[3], a[2], a[1], a[0], a[1], a[2], a[3]])
+
+    def levels(self) -> FloatArray:
+        """(13,) consequent levels T_-6..T_6, strictly increasing."""
+        t = np.array([0.0, *self.consequents, 1.0])
+        return np.concatenate((-t[:0:-1], t))
+
+    def scalings(self) -> FloatArray:
+        """(6, 3) array of [input_gain, rate_gain, output_gain] per channel."""
+        return _channel_array(self)
+
+    # ---- optimiser vector, mapping, packing ------------------------------------------------
+
+    def to_vector(self) -> FloatArray:
+        """(29,) free reals for the optimiser."""
+        shape = [free_from_positive(getattr(self, n), n) for n in _T1_SHAPE]
+        centres = free_from_ordered((self.centre_1, self.centre_2), "centre_1")
+        consequents = free_from_ordered(self.consequents, "consequents")
+        return np.concatenate((shape, centres, consequents, _channels_free(self)))
+
+    @classmethod
+    def from_vector(cls, vector: object) -> T1Params:
+        """Parameters of any (29,) real vector, always satisfying eq. 47."""
+        x = free_vector(vector, cls.size, cls.__name__)
+        return cls._from_free(x)
+
+    @classmethod
+    def _from_free(cls, x: FloatArray) -> T1Params:
+        shape = {n: positive_from_free(float(v)) for n, v in zip(_T1_SHAPE, x[:4], strict=True)}
+        centre_1, centre_2 = ordered_from_free(x[4:6])
+        consequents = ordered_from_free(x[6:11])
+        return cls(**shape, centre_1=centre_1, centre_2=centre_2,
+                   consequents=consequents,  # type: ignore[arg-type]
+                   **_channels_from_free(FuzzyScaling, x[11:29]))
+
+    def to_mapping(self) -> dict[str, Any]:
+        """Named values (JSON-ready)."""
+        out: dict[str, Any] = {n: getattr(self, n) for n in (*_T1_SHAPE, "centre_1", "centre_2")}
+        out["consequents"] = list(self.consequents)
+        out.update({channel: getattr(self, channel).to_mapping() for channel in CHANNELS})
+        return out
+
+    @classmethod
+    def from_mapping(cls, data: Any) -> T1Params:
+        """Inverse of :meth:`to_mapping`; every key required, no other accepted."""
+        data = _check_keys(data, _T1_KEYS)
+        scalar = {n: data[n] for n in (*_T1_SHAPE, "centre_1", "centre_2")}
+        consequents = data["consequents"]
+        if not isinstance(consequents, list | tuple):
+            raise ParameterError("must be a list of 5 numbers", field="consequents")
+        return cls(**scalar, consequents=tuple(consequents),  # type: ignore[arg-type]
+                   **_channels_from_mapping(FuzzyScaling, data))
+
+    def packed(self) -> FloatArray:
+        """(FUZZY_SIZE,) array for the kernels: lower MFs = upper MFs, point consequents."""
+        widths, levels = self.widths(), self.levels()
+        return _pack_fuzzy(self.centres(), widths, widths, levels, levels, self.scalings())
+
+
+def _pack_fuzzy(centres: FloatArray, upper: FloatArray, lower: FloatArray, left: FloatArray,
+                right: FloatArray, scalings: FloatArray) -> FloatArray:
+    """Lay the fuzzy arrays out as :mod:`uuvkit.control.layout` says."""
+    # The kernels' type reduction needs ascending consequents; eq. 47's ordering gives them.
+    assert np.all(np.diff(left) > 0) and np.all(np.diff(right) > 0)
+    out = np.concatenate((centres, upper, lower, left, right, scalings.T.reshape(-1)))
+    assert out.shape == (layout.FUZZY_SIZE,)
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Interval type-2 fuzzy
+# --------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class IT2Params:
+    """The 31 variables of the interval type-2 fuzzy controller (eq. 43-47).
+
+    Attributes
+    ----------
+    type1
+        The 29 type-1 variables: its MFs are the upper MFs, its consequents the interval
+        centres T_m, its scalings the channel scalings.
+    bg
+        BG > 1: each lower MF is the upper one with its width (or slope) a times BG (eq. 43, 47).
+    alpha
+        alpha >= 0: rule (i, j) has the interval consequent [T_{i+j} - alpha, T_{i+j} + alpha].
+
+    Vector form (31 reals): the type-1 vector, then log(BG - 1), then sqrt(alpha).
+    """
+
+    type1: T1Params
+    bg: float
+    alpha: float
+
+    kind: ClassVar[str] = "it2"
+    kind_code: ClassVar[int] = layout.KIND_IT2
+    size: ClassVar[int] = 31
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.type1, T1Params):
+            raise ParameterError("must be a T1Params", field="type1")
+        bg = _number(self.bg, "bg")
+        if bg <= 1.0:
+            raise ParameterError(f"must be > 1, got {bg}", field="bg")
+        alpha = _number(self.alpha, "alpha")
+        if alpha < 0.0:
+            raise ParameterError(f"must be >= 0, got {alpha}", field="alpha")
+        object.__setattr__(self, "bg", bg)
+        object.__setattr__(self, "alpha", alpha)
+
+    @classmethod
+    def hand_tuned(cls) -> IT2Params:
+        """The hand-tuned type-1 controller as upper MFs, BG = 1.5, alpha = 0.05."""
+        return cls(type1=T1Params.hand_tuned(), bg=1.5, alpha=0.05)
+
+    def lower_widths(self) -> FloatArray:
+        """(7,) widths of the lower MFs, BG times the upper ones (eq. 43)."""
+        return self.bg * self.type1.widths()
+
+    def to_vector(self) -> FloatArray:
+        """(31,) free reals for the optimiser."""
+        return np.concatenate((self.type1.to_vector(),
+                               [free_from_above_one(self.bg, "bg"),
+                                free_from_non_negative(self.alpha, "alpha")]))
+
+    @classmethod
+    def from_vector(cls, vector: object) -> IT2Params:
+        """Parameters of any (31,) real vector, always satisfying eq. 47."""
+        x = free_vector(vector, cls.size, cls.__name__)
+        return cls(type1=T1Params._from_free(x[:29]), bg=above_one_from_free(float(x[29])),
+                   alpha=non_negative_from_free(float(x[30])))
+
+    def to_mapping(self) -> dict[str, Any]:
+        """Named values: ``{"type1": {...}, "bg": ..., "alpha": ...}``."""
+        return {"type1": self.type1.to_mapping(), "bg": self.bg, "alpha": self.alpha}
+
+    @classmethod
+    def from_mapping(cls, data: Any) -> IT2Params:
+        """Inverse of :meth:`to_mapping`; every key required, no other accepted."""
+        data = _check_keys(data, ("type1", "bg", "alpha"))
+        try:
+            type1 = T1Params.from_mapping(data["type1"])
+        except UuvkitError as error:
+            raise error.with_prefix("type1") from None
+        return cls(type1=type1, bg=data["bg"], alpha=data["alpha"])
+
+    def packed(self) -> FloatArray:
+        """(FUZZY_SIZE,) array for the kernels."""
+        t1 = self.type1
+        levels = t1.levels()
+        return _pack_fuzzy(t1.centres(), t1.widths(), self.lower_widths(),
+                           levels - self.alpha, levels + self.alpha, t1.scalings())
+
+
+ControllerParams = PIDParams | T1Params | IT2Params
+
+#: The parameter class of each controller name (``"pid"``, ``"t1"``, ``"it2"``).
+PARAMS_TYPES: dict[str, type[PIDParams] | type[T1Params] | type[IT2Params]] = {
+    "pid": PIDParams, "t1": T1Params, "it2": IT2Params,
+}

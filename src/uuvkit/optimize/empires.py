@@ -1,0 +1,348 @@
+"""The ICA's operators (paper section 4.4, eq. 71-81) as small pure functions over the population.
+
+The whole population lives in one :class:`Empires` value: every country's position and cost,
+the empire each country belongs to, and which country rules each empire. Each operator takes
+such a value (and a random generator where it draws) and returns a new one, so every step of
+the algorithm can be tested alone. Nothing loops over countries: groups are handled with
+``bincount`` and ``lexsort`` over an empire label per country.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class Empires:
+    """The countries of an ICA run and their empires.
+
+    Attributes
+    ----------
+    positions
+        Country positions, shape ``(n, d)``.
+    costs
+        Country costs, shape ``(n,)``.
+    empire
+        Empire label of each country, shape ``(n,)``, values ``0 .. k-1``; an imperialist
+        carries the label of the empire it rules.
+    imperialists
+        Country index of each empire's imperialist, shape ``(k,)``.
+    """
+
+    positions: FloatArray
+    costs: FloatArray
+    empire: IntArray
+    imperialists: IntArray
+
+    @property
+    def n_empires(self) -> int:
+        """Number of empires alive, ``k``."""
+        return int(self.imperialists.size)
+
+    def is_imperialist(self) -> NDArray[np.bool_]:
+        """Mask of the imperialists, shape ``(n,)``."""
+        mask = np.zeros(self.costs.size, dtype=bool)
+        mask[self.imperialists] = True
+        return mask
+
+    def colonies(self) -> IntArray:
+        """Indices of the colonies (every country that is not an imperialist), ascending."""
+        return np.flatnonzero(~self.is_imperialist())
+
+    def colony_counts(self) -> IntArray:
+        """Number of colonies of each empire, shape ``(k,)``."""
+        counts = np.bincount(self.empire, minlength=self.n_empires)
+        return counts - 1  # each empire's own imperialist carries its label
+
+    def moved(self, index: IntArray, positions: FloatArray, costs: FloatArray) -> Empires:
+        """The same empires with countries ``index`` moved to ``positions`` at ``costs``."""
+        new_positions = self.positions.copy()
+        new_positions[index] = positions
+        new_costs = self.costs.copy()
+        new_costs[index] = costs
+        return replace(self, positions=new_positions, costs=new_costs)
+
+
+def _round_half_up(values: FloatArray) -> IntArray:
+    # MATLAB's round (halves away from zero; values here are >= 0), not numpy's round-half-even
+    return np.floor(values + 0.5).astype(np.int64)
+
+
+def colony_shares(
+    imperialist_costs: FloatArray, n_colonies: int, *, power_margin: float = 0.0
+) -> IntArray:
+    """Number of colonies each imperialist receives at the start (eq. 72-74).
+
+    Parameters
+    ----------
+    imperialist_costs
+        Costs of the ``k`` imperialists, shape ``(k,)``.
+    n_colonies
+        Colonies to share out, ``N_col``.
+    power_margin
+        0 for the paper's normalisation ``C_n = c_n - max c`` (eq. 72), under which the weakest
+        imperialist has zero power and receives no colony; ``m > 0`` for
+        ``C_n = c_n - max c - m |max c|``, which with ``m = 0.3`` is Atashpaz-Gargari's
+        ``1.3 max c - c`` (``0.7 max c - c`` for a negative maximum).
+
+    Returns
+    -------
+    shares
+        Shape ``(k,)``, non-negative, summing to exactly ``n_colonies``: the rounded shares
+        of eq. 74, with a shortfall given to the strongest imperialist and an excess taken
+        from the weakest ones first. Equal costs (zero total power) share out evenly.
+    """
+    costs = np.asarray(imperialist_costs, dtype=np.float64)
+    worst = costs.max()
+    normalised = costs - worst - power_margin * abs(worst)  # eq. 72
+    total = normalised.sum()
+    if total == 0.0:
+        power = np.full(costs.size, 1.0 / costs.size)
+    else:
+        power = np.abs(normalised / total)  # eq. 73
+    shares = _round_half_up(power * n_colonies)  # eq. 74
+    surplus = int(shares.sum()) - n_colonies
+    if surplus < 0:
+        shares[int(np.argmin(costs))] -= surplus
+    for i in np.argsort(-costs, kind="stable"):  # weakest first
+        if surplus <= 0:
+            break
+        taken = min(int(shares[i]), surplus)
+        shares[i] -= taken
+        surplus -= taken
+    return shares
+
+
+def create_empires(
+    positions: FloatArray,
+    costs: FloatArray,
+    n_imperialists: int,
+    rng: np.random.Generator,
+    *,
+    power_margin: float = 0.0,
+) -> Empires:
+    """Form the initial empires: the ``n_imperialists`` best countries rule, colonies at random.
+
+    Empire ``e`` is ruled by the ``e``-th best country; its share of the colonies follows
+    :func:`colony_shares` and the colonies are drawn at random (a random permutation).
+    """
+    order = np.argsort(costs, kind="stable")
+    imperialists = order[:n_imperialists].astype(np.int64)
+    colonies = order[n_imperialists:]
+    shares = colony_shares(costs[imperialists], colonies.size, power_margin=power_margin)
+    empire = np.empty(costs.size, dtype=np.int64)
+    empire[imperialists] = np.arange(n_imperialists)
+    empire[rng.permutation(colonies)] = np.repeat(np.arange(n_imperialists), shares)
+    return Empires(
+        positions=positions.copy(), costs=costs.copy(), empire=empire, imperialists=imperialists
+    )
+
+
+def assimilate(
+    empires: Empires,
+    rng: np.random.Generator,
+    *,
+    beta: float,
+    gamma: float,
+    lower: FloatArray,
+    upper: FloatArray,
+) -> tuple[IntArray, FloatArray]:
+    """Move every colony towards its imperialist (eq. 75).
+
+    A colony at distance ``d`` from its imperialist advances ``x ~ U(0, beta d)`` along the
+    line towards it and strays sideways by ``x tan(theta)``, ``theta ~ U(-gamma, gamma)``,
+    along a random unit direction orthogonal to that line (uniform on the orthogonal
+    sphere). The step thus deviates from the line by the angle ``theta``, as in the 2-D
+    picture of Atashpaz-Gargari and Lucas (2007), in any dimension (in 1-D there is no
+    orthogonal direction and the deviation is zero). New positions are clipped to the bounds.
+
+    Returns
+    -------
+    index
+        The colonies moved, shape ``(m,)`` (all of them, ascending).
+    positions
+        Their new positions, shape ``(m, d)``.
+    """
+    index = empires.colonies()
+    here = empires.positions[index]
+    towards = empires.positions[empires.imperialists[empires.empire[index]]] - here
+    distance = np.sqrt(np.einsum("ij,ij->i", towards, towards))
+    safe = np.where(distance > 0.0, distance, 1.0)
+    unit = towards / safe[:, None]
+    step = rng.random(index.size) * (beta * distance)  # eq. 75: x ~ U(0, beta d)
+    theta = rng.uniform(-gamma, gamma, index.size)  # eq. 75: theta ~ U(-gamma, gamma)
+    side = rng.standard_normal(here.shape)
+    side -= np.einsum("ij,ij->i", side, unit)[:, None] * unit
+    side_norm = np.sqrt(np.einsum("ij,ij->i", side, side))
+    side /= np.where(side_norm > 1e-12, side_norm, np.inf)[:, None]
+    direction = unit + np.tan(theta)[:, None] * side
+    return index, np.clip(here + step[:, None] * direction, lower, upper)
+
+
+def revolve(
+    empire_of_moved: IntArray,
+    positions: FloatArray,
+    rate: float,
+    n_empires: int,
+    rng: np.random.Generator,
+    *,
+    lower: FloatArray,
+    upper: FloatArray,
+) -> FloatArray:
+    """Revolution of the original ICA: in each empire, ``round(rate * n_colonies)`` colonies
+    chosen at random are re-drawn uniformly in the bounds.
+
+    Parameters
+    ----------
+    empire_of_moved
+        Empire label of each moved colony, shape ``(m,)``.
+    positions
+        Their positions after assimilation, shape ``(m, d)`` (not modified).
+
+    Returns
+    -------
+    positions
+        A new ``(m, d)`` array with the revolving rows replaced.
+    """
+    keys = rng.random(empire_of_moved.size)
+    order = np.lexsort((keys, empire_of_moved))  # by empire, random within each empire
+    counts = np.bincount(empire_of_moved, minlength=n_empires)
+    starts = np.cumsum(counts) - counts
+    grouped = empire_of_moved[order]
+    rank = np.arange(order.size) - starts[grouped]
+    chosen = order[rank < _round_half_up(rate * counts)[grouped]]
+    out = positions.copy()
+    out[chosen] = np.clip(
+        lower + rng.random((chosen.size, lower.size)) * (upper - lower), lower, upper
+    )
+    return out
+
+
+def swap_imperialists(empires: Empires) -> Empires:
+    """In each empire the best country becomes the imperialist if it is strictly better.
+
+    A colony that has become better than its imperialist exchanges roles with it (the paper's
+    swap); positions stay, only who rules changes. Ties keep the current imperialist.
+    """
+    is_colony = ~empires.is_imperialist()
+    order = np.lexsort((is_colony, empires.costs, empires.empire))
+    grouped = empires.empire[order]
+    first = np.flatnonzero(np.r_[True, grouped[1:] != grouped[:-1]])
+    best = order[first].astype(np.int64)
+    if np.array_equal(best, empires.imperialists):
+        return empires
+    return replace(empires, imperialists=best)
+
+
+def total_costs(empires: Empires, zeta: float) -> FloatArray:
+    """Total cost of each empire, ``cost(imperialist) + zeta mean(cost(colonies))`` (eq. 76).
+
+    An empire without colonies has the cost of its imperialist (it is eliminated at the end
+    of the decade). Shape ``(k,)``.
+    """
+    k = empires.n_empires
+    imperialist_costs = empires.costs[empires.imperialists]
+    sums = np.bincount(empires.empire, weights=empires.costs, minlength=k) - imperialist_costs
+    counts = empires.colony_counts()
+    mean = np.divide(sums, counts, out=np.zeros(k), where=counts > 0)
+    return imperialist_costs + zeta * mean  # eq. 76
+
+
+def possession_probabilities(total: FloatArray) -> FloatArray:
+    """Probability of each empire to take the next colony (eq. 77-78).
+
+    ``|NTC_n / sum NTC|`` with ``NTC_n = TC_n - max TC``: the weakest empire gets 0. When all
+    total costs are equal the probabilities are equal.
+    """
+    normalised = total - total.max()  # eq. 77
+    s = normalised.sum()
+    if s == 0.0:
+        return np.full(total.size, 1.0 / total.size)
+    return np.abs(normalised / s)  # eq. 78
+
+
+def compete(
+    empires: Empires, total: FloatArray, rng: np.random.Generator
+) -> tuple[Empires, int]:
+    """Imperialistic competition (eq. 77-81): the weakest colony of the weakest empire moves.
+
+    The weakest empire is the one of largest total cost. The host is the index of the largest
+    component of ``D = P - R`` (eq. 81), ``P`` the possession probabilities (eq. 79), ``R``
+    uniform in ``[0, 1)`` (eq. 80), the weakest empire itself excluded ("joins one of the
+    rest of the empires"). The colony is moved, not copied: the population size is unchanged.
+    If the weakest empire has no colony, nothing moves (it is eliminated afterwards).
+
+    Returns
+    -------
+    empires
+        The new empires.
+    host
+        Label of the host empire (the competition's winner).
+    """
+    k = empires.n_empires
+    if k == 1:
+        return empires, 0
+    weakest = int(np.argmax(total))
+    gap = possession_probabilities(total) - rng.random(k)  # eq. 79-81: D = P - R
+    gap[weakest] = -np.inf
+    host = int(np.argmax(gap))
+    members = np.flatnonzero((empires.empire == weakest) & ~empires.is_imperialist())
+    if members.size == 0:
+        return empires, host
+    loser = members[int(np.argmax(empires.costs[members]))]
+    empire = empires.empire.copy()
+    empire[loser] = host
+    return replace(empires, empire=empire), host
+
+
+def _merge(empires: Empires, absorbed: NDArray[np.bool_], into: IntArray) -> Empires:
+    """Dissolve the empires of mask ``absorbed``: all their countries (the imperialist
+    included, which becomes a colony) join empire ``into[e]``; labels are renumbered."""
+    target = np.arange(empires.n_empires)
+    target[absorbed] = into[absorbed]
+    keep = ~absorbed
+    renumber = np.cumsum(keep) - 1
+    return replace(
+        empires,
+        empire=renumber[target[empires.empire]],
+        imperialists=empires.imperialists[keep],
+    )
+
+
+def eliminate_empty(empires: Empires, heir: int) -> Empires:
+    """Eliminate every empire that has no colony: its imperialist becomes a colony of ``heir``
+    (the competition's winner, as in Atashpaz-Gargari's code). ``heir`` itself is kept."""
+    empty = empires.colony_counts() == 0
+    empty[heir] = False
+    if not empty.any():
+        return empires
+    return _merge(empires, empty, np.full(empires.n_empires, heir))
+
+
+def unite_similar(empires: Empires, threshold: float) -> Empires:
+    """Unite the two closest empires if their imperialists are closer than ``threshold``.
+
+    The weaker imperialist and all its colonies join the stronger empire (one union per
+    decade, as in Atashpaz-Gargari's code, which unites the first pair it finds; here the
+    closest pair).
+    """
+    k = empires.n_empires
+    if k < 2 or threshold <= 0.0:
+        return empires
+    rulers = empires.positions[empires.imperialists]
+    gaps = np.sqrt(((rulers[:, None, :] - rulers[None, :, :]) ** 2).sum(axis=2))
+    gaps[np.tril_indices(k)] = np.inf
+    i, j = np.unravel_index(int(np.argmin(gaps)), gaps.shape)
+    if gaps[i, j] >= threshold:
+        return empires
+    cost = empires.costs[empires.imperialists]
+    strong, weak = (i, j) if cost[i] <= cost[j] else (j, i)
+    absorbed = np.zeros(k, dtype=bool)
+    absorbed[weak] = True
+    return _merge(empires, absorbed, np.full(k, strong))

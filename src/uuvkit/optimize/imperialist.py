@@ -1,0 +1,216 @@
+"""Imperialist Competitive Algorithm as the paper describes it (section 4.4, eq. 71-81).
+
+Atashpaz-Gargari and Lucas (2007). One iteration (a *decade*) is: assimilation of every
+colony (eq. 75), optional revolution, evaluation of the moved colonies, swap of colony and
+imperialist, total cost (eq. 76), optional union of similar empires, imperialistic competition
+(eq. 77-81) and elimination of empires left without colony. It evaluates one point per colony
+per decade: ``countries - empires`` points (90 to 99 with the defaults).
+The operators live in :mod:`uuvkit.optimize.empires`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from uuvkit.errors import ParameterError
+from uuvkit.optimize import empires as ops
+from uuvkit.optimize._validate import check_float, check_int
+from uuvkit.optimize.result import OptimizeResult
+from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
+
+
+@dataclass(frozen=True)
+class ICAOptions:
+    """Parameters of the ICA. The paper's Table 5 is lost; these are uuvkit's choices.
+
+    Attributes
+    ----------
+    countries
+        Population size ``N_pop`` (default 100: about 100 evaluations per decade, the same
+        budget per iteration as PSO's 100 particles and ABC's 2 x 50 bees).
+    imperialists
+        Initial number of empires ``N_imp`` (default 10, the 10 % common in the ICA literature;
+        Atashpaz-Gargari's code uses 8 of 200). ``1 <= imperialists < countries``.
+    beta
+        Assimilation coefficient: a colony advances ``x ~ U(0, beta d)`` (eq. 75). Default 2,
+        the paper's and the original's; the paper asks for ``beta > 1`` so that colonies can
+        overshoot their imperialist and search around it. Must be > 0.
+    gamma
+        Maximum deviation angle (rad), ``theta ~ U(-gamma, gamma)`` (eq. 75). Default pi/4, the
+        value the paper calls usual. ``0 <= gamma < pi/2``.
+    zeta
+        Weight of the colonies' mean cost in an empire's total cost (eq. 76). Default 0.1
+        ("a positive value smaller than one"; the original code uses 0.02). ``0 <= zeta < 1``.
+    revolution_rate
+        Fraction of each empire's colonies re-drawn at random every decade (the original
+        algorithm's revolution, which the paper does not mention). Default 0 (paper mode);
+        the original uses 0.3. ``0 <= revolution_rate <= 1``.
+    revolution_damping
+        Factor applied to the revolution rate each decade, before it is used (original: 0.99).
+    competition_probability
+        Probability that the competition takes place in a decade. Default 1 (the paper: "at each
+        step"); the original code competes with probability 0.11.
+    power_margin
+        Normalisation of the imperialists' costs when colonies are first shared out:
+        ``C_n = c_n - max c - power_margin |max c|``. Default 0, eq. 72 exactly (the weakest
+        imperialist then receives no colony and is eliminated in the first decade); 0.3 gives
+        the original's ``1.3 max c - c``.
+    uniting_threshold
+        Two empires unite when their imperialists are closer than this fraction of the
+        diagonal of the bounds. Default 0 (off, as in the paper); the original uses 0.02.
+    stop_when_one_empire
+        End the run when a single empire is left (original option; default False, so the last
+        empire keeps assimilating until the budget is spent).
+    """
+
+    countries: int = 100
+    imperialists: int = 10
+    beta: float = 2.0
+    gamma: float = math.pi / 4
+    zeta: float = 0.1
+    revolution_rate: float = 0.0
+    revolution_damping: float = 0.99
+    competition_probability: float = 1.0
+    power_margin: float = 0.0
+    uniting_threshold: float = 0.0
+    stop_when_one_empire: bool = False
+
+    def __post_init__(self) -> None:
+        owner = "ica"
+        check_int(owner, "countries", self.countries, minimum=2)
+        check_int(owner, "imperialists", self.imperialists, minimum=1)
+        if self.imperialists >= self.countries:
+            raise ParameterError(
+                f"must be < countries ({self.countries}) so that some colonies exist, "
+                f"got {self.imperialists}",
+                field="ica.imperialists",
+            )
+        check_float(owner, "beta", self.beta, low=0.0, low_open=True)
+        check_float(owner, "gamma", self.gamma, low=0.0, high=math.pi / 2, high_open=True)
+        check_float(owner, "zeta", self.zeta, low=0.0, high=1.0, high_open=True)
+        check_float(owner, "revolution_rate", self.revolution_rate, low=0.0, high=1.0)
+        check_float(
+            owner, "revolution_damping", self.revolution_damping, low=0.0, high=1.0, low_open=True
+        )
+        check_float(
+            owner,
+            "competition_probability",
+            self.competition_probability,
+            low=0.0,
+            high=1.0,
+            low_open=True,
+        )
+        check_float(owner, "power_margin", self.power_margin, low=0.0)
+        check_float(owner, "uniting_threshold", self.uniting_threshold, low=0.0)
+        if not isinstance(self.stop_when_one_empire, bool):
+            raise ParameterError(
+                f"must be true or false, got {self.stop_when_one_empire!r}",
+                field="ica.stop_when_one_empire",
+            )
+
+    @classmethod
+    def original(cls, **overrides: Any) -> ICAOptions:
+        """The settings of Atashpaz-Gargari's published code on top of the paper's operators:
+        revolution 0.3 damped by 0.99, competition with probability 0.11, power margin 0.3,
+        uniting threshold 0.02, zeta 0.02 (``overrides`` replace any field)."""
+        values: dict[str, Any] = {
+            "revolution_rate": 0.3,
+            "revolution_damping": 0.99,
+            "competition_probability": 0.11,
+            "power_margin": 0.3,
+            "uniting_threshold": 0.02,
+            "zeta": 0.02,
+        }
+        values.update(overrides)
+        return cls(**values)
+
+
+def ica(
+    fun: Objective,
+    bounds: Any,
+    *,
+    options: ICAOptions | None = None,
+    max_iterations: int | None = None,
+    max_evaluations: int | None = None,
+    seed: Seed = 0,
+    callback: Callback | None = None,
+) -> OptimizeResult:
+    """Minimise ``fun`` over ``bounds`` with the Imperialist Competitive Algorithm.
+
+    Parameters
+    ----------
+    fun
+        Vectorised objective: ``(n, d)`` points to ``(n,)`` finite costs.
+    bounds
+        ``(lower, upper)``, arrays of shape ``(d,)`` (see :func:`uuvkit.optimize.task.parse_bounds`).
+    options
+        :class:`ICAOptions` (defaults: the paper's operators, 100 countries, 10 empires).
+    max_iterations
+        Decades to run (the paper runs 1000).
+    max_evaluations
+        Evaluations allowed (the initial 100 countries included); the last decade is
+        truncated so that it is never exceeded.
+    seed
+        Seed of the run's one random generator: the same seed gives the same result.
+    callback
+        Called with a :class:`~uuvkit.optimize.result.Progress` after each decade; returning
+        True stops the run.
+
+    Returns
+    -------
+    OptimizeResult
+    """
+    opts = options if options is not None else ICAOptions()
+    task = Task(
+        fun,
+        bounds,
+        algorithm="ica",
+        max_iterations=max_iterations,
+        max_evaluations=max_evaluations,
+        callback=callback,
+    )
+    task.require_initial(opts.countries, "countries")
+    rng = make_rng(seed)
+    lower, upper = task.lower, task.upper
+    countries = task.random_points(rng, opts.countries)
+    costs = task.evaluate(countries)
+    task.start()
+    state = ops.create_empires(
+        countries, costs, opts.imperialists, rng, power_margin=opts.power_margin
+    )
+    unite_distance = opts.uniting_threshold * float(np.linalg.norm(task.span))
+    rate = opts.revolution_rate
+    message = None
+    while not task.done:
+        index, moved = ops.assimilate(
+            state, rng, beta=opts.beta, gamma=opts.gamma, lower=lower, upper=upper
+        )
+        if rate > 0.0:
+            rate *= opts.revolution_damping
+            moved = ops.revolve(
+                state.empire[index], moved, rate, state.n_empires, rng, lower=lower, upper=upper
+            )
+        new_costs = task.evaluate(moved)
+        done = new_costs.size  # a truncated last batch: the other colonies stay where they were
+        state = state.moved(index[:done], moved[:done], new_costs)
+        state = ops.swap_imperialists(state)
+        total = ops.total_costs(state, opts.zeta)
+        if unite_distance > 0.0:
+            united = ops.unite_similar(state, unite_distance)
+            if united is not state:
+                state = united
+                total = ops.total_costs(state, opts.zeta)
+        if opts.competition_probability >= 1.0 or rng.random() < opts.competition_probability:
+            state, heir = ops.compete(state, total, rng)
+        else:
+            heir = int(np.argmin(total))
+        state = ops.eliminate_empty(state, heir)
+        task.end_iteration()
+        if opts.stop_when_one_empire and state.n_empires == 1:
+            message = "one empire left"
+            break
+    return task.result(seed, message)

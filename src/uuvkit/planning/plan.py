@@ -1,0 +1,246 @@
+"""`uuvkit.plan`: a spline path through a scene whose control points an optimiser places.
+
+Paper mode (section 4, eq. 59-67) minimises the paper's cost exactly; the returned path is then
+checked over the whole curve (dense samples and a certified bound, :mod:`.certify`), not only
+at its ``nop`` samples, because a path checked at 100 samples can cut an obstacle between them.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uuvkit.errors import ParameterError
+
+FloatArray = NDArray[np.float64]
+
+Mode = Literal["paper", "robust"]
+ALGORITHMS = ("ica", "pso", "abc", "cmaes", "de")
+#: Largest spacing between the dense samples written with a path, m (issue 3: at most 5 cm).
+DENSE_SPACING = 0.02
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """A planned path and how it was found (the fields of ``path.json``).
+
+    Attributes
+    ----------
+    scene
+        The scene, as its mapping (TOML schema).
+    algorithm, seed, mode
+        How it was planned.
+    iterations, nfev
+        Iterations run and objective evaluations used.
+    cost
+        Best cost of the objective (paper mode: eq. 67).
+    length
+        Arc length of the curve, m (from the dense samples).
+    collision_free
+        True when the whole curve is proven clear of every obstacle and inside the bounds.
+    min_clearance
+        Smallest signed distance along the dense path, m (negative: inside an obstacle).
+    control_points
+        (n, 3) optimised control points, m.
+    knots
+        (n + 2, 3) start, control points, goal: the points the spline passes through.
+    samples
+        (m, 3) dense path, spacing at most ``DENSE_SPACING``.
+    history
+        Best cost after each iteration.
+    wall_time_s
+        Planning time, s.
+    extra
+        Mode-specific figures (robust mode: curvature, turn rate, ...).
+    """
+
+    scene: dict[str, Any]
+    algorithm: str
+    seed: int
+    mode: str
+    iterations: int
+    nfev: int
+    cost: float
+    length: float
+    collision_free: bool
+    min_clearance: float
+    control_points: FloatArray
+    knots: FloatArray
+    samples: FloatArray
+    history: FloatArray
+    wall_time_s: float
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``path.json`` document."""
+        return {
+            "format": "uuvkit.path",
+            "version": 1,
+            "scene": self.scene,
+            "algorithm": self.algorithm,
+            "mode": self.mode,
+            "seed": self.seed,
+            "iterations": self.iterations,
+            "nfev": self.nfev,
+            "cost": self.cost,
+            "length": self.length,
+            "collision_free": self.collision_free,
+            "min_clearance": self.min_clearance,
+            "control_points": self.control_points.tolist(),
+            "knots": self.knots.tolist(),
+            "samples": self.samples.tolist(),
+            "history": self.history.tolist(),
+            "wall_time_s": self.wall_time_s,
+            **self.extra,
+        }
+
+    def path(self) -> Any:
+        """The curve as a :class:`uuvkit.planning.spline.SplinePath`."""
+        from uuvkit.planning.spline import SplinePath
+
+        return SplinePath(self.knots)
+
+
+def optimizer_options(algorithm: str, population: int | None) -> Any:
+    """The options object of ``algorithm`` with its population set to ``population``."""
+    from uuvkit import optimize
+
+    classes = {"ica": ("ICAOptions", "countries"), "pso": ("PSOOptions", "particles"),
+               "abc": ("ABCOptions", "food_sources"), "cmaes": ("CMAESOptions", "population"),
+               "de": ("DEOptions", "population")}
+    if algorithm not in classes:
+        raise ParameterError(f"unknown algorithm {algorithm!r}; choose one of "
+                             f"{', '.join(ALGORITHMS)}", field="algorithm")
+    name, population_field = classes[algorithm]
+    cls = getattr(optimize, name)
+    if population is None:
+        return cls()
+    if algorithm == "ica":
+        base = cls()
+        imperialists = min(base.imperialists, max(1, population // 10))
+        return cls(countries=population, imperialists=imperialists)
+    if algorithm == "abc":
+        return cls(**{population_field: max(2, population // 2)})
+    return cls(**{population_field: population})
+
+
+def check_path(scene: Any, knots: FloatArray, *, margin: float = 0.0) -> dict[str, Any]:
+    """Dense samples, length, smallest clearance and a certified collision check of a curve."""
+    from uuvkit.planning.certify import certify_curve
+    from uuvkit.planning.spline import SplinePath
+
+    path = SplinePath(knots)
+    samples = path.resample(DENSE_SPACING)
+    clearance = scene_distance(scene)
+    distances = clearance(samples)
+    certificate = certify_curve(knots, clearance, margin=margin)
+    return {
+        "samples": samples,
+        "length": float(path.length),
+        "min_clearance": float(min(np.min(distances), certificate.min_sampled)),
+        "collision_free": bool(certificate.clear),
+    }
+
+
+def scene_distance(scene: Any) -> Callable[[FloatArray], FloatArray]:
+    """Signed distance to the nearest obstacle or bound (1-Lipschitz; > 0 in free water)."""
+    lower = np.asarray(scene.bounds_min, dtype=float)
+    upper = np.asarray(scene.bounds_max, dtype=float)
+
+    def distance(points: FloatArray) -> FloatArray:
+        inside_box = np.minimum(np.min(points - lower, axis=-1), np.min(upper - points, axis=-1))
+        return np.minimum(scene.signed_distance(points), inside_box)
+
+    return distance
+
+
+def plan(
+    scene: Any,
+    *,
+    algorithm: str = "ica",
+    iterations: int | None = 1000,
+    max_evaluations: int | None = None,
+    population: int | None = None,
+    control_points: int = 5,
+    samples: int = 100,
+    seed: int = 0,
+    mode: Mode = "paper",
+    clearance: float = 0.0,
+    options: Any = None,
+    callback: Callable[[Any], Any] | None = None,
+) -> PlanResult:
+    """Plan a path from the scene's start to its goal.
+
+    Parameters
+    ----------
+    scene
+        A :class:`uuvkit.scene.Scene`, a preset name or a TOML file path.
+    algorithm
+        ``ica`` (the paper's), ``pso``, ``abc``, or the baselines ``cmaes``, ``de``.
+    iterations, max_evaluations
+        Budget: iterations as the algorithm counts them, and/or objective evaluations.
+    population
+        Population size (ICA countries, PSO particles, ABC: twice the food sources).
+    control_points
+        n of eq. 59-61 (default 5: 15 variables).
+    samples
+        nop of eq. 63-66 (default 100).
+    seed
+        Seed of every random draw.
+    mode
+        ``paper`` (eq. 63-67 exactly) or ``robust`` (graded penalty, multi-start, polish,
+        certified at ``clearance``).
+    clearance
+        Safety margin added around every obstacle, m (robust mode).
+    options
+        Algorithm options object (overrides ``population``).
+    callback
+        Called with the optimiser's progress after each iteration.
+    """
+    from uuvkit.scene import resolve_scene
+
+    scene = resolve_scene(scene)
+    if mode == "robust":
+        from uuvkit.planning.robust import plan_robust
+
+        return plan_robust(scene, algorithm=algorithm, iterations=iterations,
+                           max_evaluations=max_evaluations, population=population,
+                           control_points=control_points, samples=samples, seed=seed,
+                           clearance=clearance, options=options, callback=callback)
+    if mode != "paper":
+        raise ParameterError(f"unknown mode {mode!r}; choose paper or robust", field="mode")
+    from uuvkit.optimize import minimize
+    from uuvkit.planning.cost import PaperCost
+
+    if iterations is None and max_evaluations is None:
+        raise ParameterError("give iterations or max_evaluations", field="iterations")
+    start = time.perf_counter()
+    cost = PaperCost(scene, n_control_points=control_points, samples=samples)
+    options = options if options is not None else optimizer_options(algorithm, population)
+    result = minimize(cost, cost.bounds, algorithm=algorithm, options=options,
+                      max_iterations=iterations, max_evaluations=max_evaluations, seed=seed,
+                      callback=callback)
+    knots = cost.knots(result.x)
+    checked = check_path(scene, knots, margin=0.0)
+    return PlanResult(
+        scene=scene.to_mapping(),
+        algorithm=algorithm,
+        seed=int(seed),
+        mode="paper",
+        iterations=int(result.nit),
+        nfev=int(result.nfev),
+        cost=float(result.fun),
+        length=checked["length"],
+        collision_free=checked["collision_free"],
+        min_clearance=checked["min_clearance"],
+        control_points=knots[1:-1],
+        knots=knots,
+        samples=checked["samples"],
+        history=np.asarray(result.history, dtype=float),
+        wall_time_s=time.perf_counter() - start,
+    )

@@ -1,0 +1,330 @@
+"""The path curve of eq. 59-61: a not-a-knot cubic spline through start, control points, goal.
+
+MATLAB's ``spline(i, p, k)`` with the knot parameters ``i = 0, 1/(n+1), ..., n/(n+1), 1``
+(eq. 61) and ``k`` in [0, 1]. Each coordinate (x, y, z) is an independent spline of the same
+parameter. With fewer than four knots MATLAB (and scipy) fall back to the interpolating
+polynomial: a parabola through three knots (n = 1), a line through two (n = 0); so does uuvkit.
+
+Spline values at fixed parameters are **linear** in the knot values: ``f(params) = B @ knots``
+with ``B = spline_matrix(n_knots, params)`` of shape ``(len(params), n_knots)``. That matrix is
+derived here once from the not-a-knot moment equations (no scipy) and cached, so a whole
+population of candidate paths is sampled with one matrix product (:func:`path_samples`).
+
+Moment form (uniform knots t_i = i h, h = 1 / (n_knots - 1), moments M_i = f''(t_i))::
+
+    M_{i-1} + 4 M_i + M_{i+1} = 6 (y_{i-1} - 2 y_i + y_{i+1}) / h^2,   i = 1 .. N-2
+    M_0 - 2 M_1 + M_2 = 0,   M_{N-3} - 2 M_{N-2} + M_{N-1} = 0         (not-a-knot: f''' continuous
+                                                                        at t_1 and t_{N-2})
+    on [t_k, t_k + h], s = t - t_k:
+    f = y_k + b_k s + M_k s^2 / 2 + (M_{k+1} - M_k) s^3 / (6 h),
+    b_k = (y_{k+1} - y_k) / h - h (2 M_k + M_{k+1}) / 6.
+
+Outside [0, 1] the end polynomials are extended (as MATLAB and scipy do).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uuvkit.errors import ParameterError
+
+FloatArray = NDArray[np.float64]
+
+#: Gauss-Legendre nodes per sub-interval for arc length.
+_GAUSS_NODES = 8
+#: Sub-intervals per knot interval for arc length and arc-length resampling.
+_SUBDIVISIONS = 32
+#: Newton steps that invert arc length in :meth:`SplinePath.resample_parameters`.
+_NEWTON_STEPS = 6
+
+
+def knot_parameters(n_knots: int) -> FloatArray:
+    """Uniform knot parameters 0, 1/(N-1), ..., 1 (eq. 61), shape ``(n_knots,)``."""
+    _check_knot_count(n_knots)
+    return np.linspace(0.0, 1.0, n_knots)
+
+
+def sample_parameters(nop: int) -> FloatArray:
+    """The nop sample parameters o_1 = 0, ..., o_nop = 1 of eq. 65, shape ``(nop,)``."""
+    if isinstance(nop, bool) or not isinstance(nop, int | np.integer) or nop < 2:
+        raise ParameterError(f"must be an integer >= 2, got {nop!r}", field="samples")
+    return np.linspace(0.0, 1.0, int(nop))
+
+
+def _check_knot_count(n_knots: int) -> None:
+    if isinstance(n_knots, bool) or not isinstance(n_knots, int | np.integer) or n_knots < 2:
+        raise ParameterError(
+            f"a spline needs >= 2 knots (start and goal), got {n_knots!r}", field="n_knots"
+        )
+
+
+@functools.cache
+def moment_matrix(n_knots: int) -> FloatArray:
+    """Matrix ``(N, N)`` mapping knot values to the moments f''(t_i) of the not-a-knot spline."""
+    _check_knot_count(n_knots)
+    n = int(n_knots)
+    h = 1.0 / (n - 1)
+    if n == 2:  # a line
+        moments = np.zeros((2, 2))
+    elif n == 3:  # a parabola: one constant second derivative
+        moments = np.tile(np.array([1.0, -2.0, 1.0]) / h**2, (3, 1))
+    else:
+        lhs = np.zeros((n, n))
+        rhs = np.zeros((n, n))
+        lhs[0, :3] = (1.0, -2.0, 1.0)
+        lhs[-1, -3:] = (1.0, -2.0, 1.0)
+        for i in range(1, n - 1):
+            lhs[i, i - 1 : i + 2] = (1.0, 4.0, 1.0)
+            rhs[i, i - 1 : i + 2] = np.array([1.0, -2.0, 1.0]) * (6.0 / h**2)
+        moments = np.linalg.solve(lhs, rhs)
+    moments.setflags(write=False)
+    return moments
+
+
+def spline_matrix(n_knots: int, params: ArrayLike, order: int = 0) -> FloatArray:
+    """Matrix ``B (len(params), n_knots)`` with ``f^(order)(params) = B @ knot_values``.
+
+    Parameters
+    ----------
+    n_knots
+        Number of knots N = n + 2 (start, n control points, goal), >= 2.
+    params
+        Curve parameters k (1-D), normally in [0, 1].
+    order
+        Derivative order with respect to k: 0 (values), 1, 2 or 3.
+    """
+    if order not in (0, 1, 2, 3):
+        raise ParameterError(f"must be 0, 1, 2 or 3, got {order!r}", field="order")
+    t = np.atleast_1d(np.asarray(params, dtype=np.float64))
+    if t.ndim != 1 or not np.all(np.isfinite(t)):
+        raise ParameterError("must be a 1-D array of finite numbers", field="params")
+    moments = moment_matrix(n_knots)
+    n = int(n_knots)
+    h = 1.0 / (n - 1)
+    segment = np.clip(np.floor(t / h).astype(np.int64), 0, n - 2)
+    s = (t - segment * h)[:, None]
+    eye = np.eye(n)
+    y0, y1 = eye[segment], eye[segment + 1]
+    m0, m1 = moments[segment], moments[segment + 1]
+    if order == 0:
+        slope = (y1 - y0) / h - h * (2.0 * m0 + m1) / 6.0
+        return y0 + slope * s + m0 * s**2 / 2.0 + (m1 - m0) * s**3 / (6.0 * h)
+    if order == 1:
+        slope = (y1 - y0) / h - h * (2.0 * m0 + m1) / 6.0
+        return slope + m0 * s + (m1 - m0) * s**2 / (2.0 * h)
+    if order == 2:
+        return m0 + (m1 - m0) * s / h
+    return np.broadcast_to((m1 - m0) / h, (t.size, n)).copy()
+
+
+@functools.cache
+def sample_matrix(n_knots: int, nop: int, order: int = 0) -> FloatArray:
+    """Cached (read-only) :func:`spline_matrix` at the nop samples of eq. 65, ``(nop, n_knots)``."""
+    matrix = spline_matrix(n_knots, sample_parameters(nop), order)
+    matrix.setflags(write=False)
+    return matrix
+
+
+def _as_point(value: ArrayLike, name: str) -> FloatArray:
+    point = np.asarray(value, dtype=np.float64)
+    if point.shape != (3,) or not np.all(np.isfinite(point)):
+        raise ParameterError(f"must be 3 finite numbers, got shape {point.shape}", field=name)
+    return point
+
+
+def path_samples(
+    control_points: ArrayLike, start: ArrayLike, goal: ArrayLike, nop: int = 100
+) -> FloatArray:
+    """Sample a population of spline paths at the nop parameters of eq. 65.
+
+    Parameters
+    ----------
+    control_points
+        ``(pop, n, 3)`` control points (m) of each candidate, n >= 0.
+    start, goal
+        ``(3,)`` common end points (m).
+    nop
+        Samples per path (eq. 65), >= 2.
+
+    Returns
+    -------
+    ``(pop, nop, 3)`` sample positions (m); a view of a sample-major array (see
+    :func:`sample_major_samples`), made with one matrix product.
+    """
+    return sample_major_samples(control_points, start, goal, nop).transpose(1, 0, 2)
+
+
+def sample_major_samples(
+    control_points: ArrayLike, start: ArrayLike, goal: ArrayLike, nop: int = 100
+) -> FloatArray:
+    """As :func:`path_samples`, laid out ``(nop, pop, 3)`` (C-contiguous) for streaming kernels.
+
+    One BLAS product ``B_inner (nop, n) @ C (n, pop*3)`` plus the constant start/goal term.
+    """
+    points = np.asarray(control_points, dtype=np.float64)
+    if points.ndim != 3 or points.shape[2] != 3:
+        raise ParameterError(
+            f"must have shape (pop, n, 3), got {points.shape}", field="control_points"
+        )
+    pop, n = points.shape[0], points.shape[1]
+    matrix = sample_matrix(n + 2, nop)
+    ends = np.outer(matrix[:, 0], _as_point(start, "start")) + np.outer(
+        matrix[:, -1], _as_point(goal, "goal")
+    )
+    by_knot = points.transpose(1, 0, 2).reshape(n, pop * 3)
+    out = (matrix[:, 1:-1] @ by_knot).reshape(len(matrix), pop, 3)
+    out += ends[:, None, :]
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class SplinePath:
+    """A not-a-knot cubic spline path through its knots (start, control points, goal).
+
+    Parameters
+    ----------
+    knots
+        ``(N, 3)`` positions (m), N >= 2, visited at the uniform parameters of eq. 61.
+        Stored as a read-only copy.
+
+    The curve parameter k runs from 0 (start) to 1 (goal); derivatives are with respect to k.
+    """
+
+    knots: FloatArray
+    _moments: FloatArray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        knots = np.array(self.knots, dtype=np.float64)
+        if knots.ndim != 2 or knots.shape[1] != 3 or knots.shape[0] < 2:
+            raise ParameterError(f"must have shape (N >= 2, 3), got {knots.shape}", field="knots")
+        if not np.all(np.isfinite(knots)):
+            raise ParameterError("must be finite", field="knots")
+        knots.setflags(write=False)
+        moments = moment_matrix(knots.shape[0]) @ knots
+        moments.setflags(write=False)
+        object.__setattr__(self, "knots", knots)
+        object.__setattr__(self, "_moments", moments)
+
+    @classmethod
+    def from_points(
+        cls, start: ArrayLike, control_points: ArrayLike, goal: ArrayLike
+    ) -> SplinePath:
+        """Path through ``start (3,)``, ``control_points (n, 3)`` and ``goal (3,)``."""
+        middle = np.asarray(control_points, dtype=np.float64).reshape(-1, 3)
+        return cls(np.vstack([_as_point(start, "start"), middle, _as_point(goal, "goal")]))
+
+    @property
+    def start(self) -> FloatArray:
+        """First knot (m)."""
+        return self.knots[0]
+
+    @property
+    def goal(self) -> FloatArray:
+        """Last knot (m)."""
+        return self.knots[-1]
+
+    @property
+    def control_points(self) -> FloatArray:
+        """Inner knots ``(n, 3)`` (m)."""
+        return self.knots[1:-1]
+
+    def _evaluate(self, k: ArrayLike, order: int) -> FloatArray:
+        scalar = np.ndim(k) == 0
+        values = spline_matrix(len(self.knots), np.ravel(k), order) @ self.knots
+        return values[0] if scalar else values.reshape(*np.shape(k), 3)
+
+    def position(self, k: ArrayLike) -> FloatArray:
+        """Position (m) at parameters ``k`` (scalar -> ``(3,)``, shape ``(...)`` -> ``(..., 3)``)."""
+        return self._evaluate(k, 0)
+
+    def derivative(self, k: ArrayLike, order: int = 1) -> FloatArray:
+        """Derivative d^order f / dk^order (m per unit k^order), order 1, 2 or 3."""
+        if order not in (1, 2, 3):
+            raise ParameterError(f"must be 1, 2 or 3, got {order!r}", field="order")
+        return self._evaluate(k, order)
+
+    def speed(self, k: ArrayLike) -> FloatArray:
+        """|df/dk| (m per unit k), shape of ``k``."""
+        return np.linalg.norm(self.derivative(k, 1), axis=-1)
+
+    def curvature(self, k: ArrayLike) -> FloatArray:
+        """Curvature (1/m) ``|f' x f''| / |f'|^3`` at ``k``; ``inf`` where the speed is 0."""
+        first = self.derivative(k, 1)
+        second = self.derivative(k, 2)
+        speed = np.linalg.norm(first, axis=-1)
+        bend = np.linalg.norm(np.cross(first, second), axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(speed > 0.0, bend / np.where(speed > 0.0, speed, 1.0) ** 3, np.inf)
+
+    # ------------------------------------------------------------ arc length
+
+    def _grid(self) -> FloatArray:
+        """Parameters splitting every knot interval into equal sub-intervals (no node spans a
+        knot, where f''' jumps)."""
+        return np.linspace(0.0, 1.0, (len(self.knots) - 1) * _SUBDIVISIONS + 1)
+
+    def _integrate_speed(self, a: FloatArray, b: FloatArray) -> FloatArray:
+        """Gauss-Legendre integral of the speed over each [a_i, b_i] (one polynomial piece)."""
+        nodes, weights = np.polynomial.legendre.leggauss(_GAUSS_NODES)
+        mid, half = 0.5 * (a + b), 0.5 * (b - a)
+        k = mid[:, None] + half[:, None] * nodes
+        return half * (self.speed(k) @ weights)
+
+    def _cumulative_length(self) -> tuple[FloatArray, FloatArray]:
+        grid = self._grid()
+        pieces = self._integrate_speed(grid[:-1], grid[1:])
+        return grid, np.concatenate([[0.0], np.cumsum(pieces)])
+
+    def arc_length(self, k0: float = 0.0, k1: float = 1.0) -> float:
+        """Arc length (m) from parameter ``k0`` to ``k1`` (negative if k1 < k0).
+
+        Composite Gauss-Legendre (8 nodes on 32 sub-intervals of every knot interval):
+        relative error below 1e-12 for paths without cusps.
+        """
+        lo, hi = (float(k0), float(k1)) if k0 <= k1 else (float(k1), float(k0))
+        grid = self._grid()
+        inner = grid[(grid > lo) & (grid < hi)]
+        cuts = np.concatenate([[lo], inner, [hi]])
+        total = float(np.sum(self._integrate_speed(cuts[:-1], cuts[1:])))
+        return total if k0 <= k1 else -total
+
+    @property
+    def length(self) -> float:
+        """Arc length (m) of the whole path."""
+        return self.arc_length(0.0, 1.0)
+
+    def resample_parameters(self, spacing: float) -> FloatArray:
+        """Parameters of points equally spaced by arc length, at most ``spacing`` (m) apart.
+
+        Returns ``(m + 1,)`` parameters from 0 to 1 with m = ceil(length / spacing): consecutive
+        points are ``length / m <= spacing`` apart along the curve, so also in a straight line.
+        """
+        if not (isinstance(spacing, int | float) and math.isfinite(spacing) and spacing > 0):
+            raise ParameterError(f"must be a finite number > 0, got {spacing!r}", field="spacing")
+        grid, cumulative = self._cumulative_length()
+        total = cumulative[-1]
+        # a hair more intervals so that Newton's last-digit error cannot exceed the spacing
+        count = max(1, math.ceil(total / spacing * (1.0 + 1e-9)))
+        targets = total * np.arange(count + 1) / count
+        piece = np.clip(np.searchsorted(cumulative, targets, side="right") - 1, 0, len(grid) - 2)
+        a, b = grid[piece], grid[piece + 1]
+        span = cumulative[piece + 1] - cumulative[piece]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fraction = np.where(span > 0, (targets - cumulative[piece]) / span, 0.0)
+        k = a + fraction * (b - a)
+        for _ in range(_NEWTON_STEPS):
+            error = cumulative[piece] + self._integrate_speed(a, k) - targets
+            speed = self.speed(k)
+            step = np.divide(error, speed, out=np.zeros_like(error), where=speed > 0)
+            k = np.clip(k - step, a, b)
+        k[0], k[-1] = 0.0, 1.0
+        return k
+
+    def resample(self, spacing: float) -> FloatArray:
+        """Positions ``(m + 1, 3)`` (m) equally spaced by arc length, at most ``spacing`` apart."""
+        return self.position(self.resample_parameters(spacing))

@@ -1,0 +1,15 @@
+"""Closed-loop simulation: controller at a fixed sample time, zero-order hold, RK4 vehicle.
+
+:func:`simulate` runs one closed loop (compiled with numba) and returns a
+:class:`ClosedLoopResult` with time, state, reference, thrusts and the running J of eq. 48.
+"""
+
+from uuvkit.simulation.closed_loop import (
+    ClosedLoopResult,
+    SimulationOptions,
+    simulate,
+    tracking_cost,
+)
+from uuvkit.simulation.weights import CostWeights
+
+__all__ = ["ClosedLoopResult", "CostWeights", "SimulationOptions", "simulate", "tracking_cost"]

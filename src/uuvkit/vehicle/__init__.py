@@ -1,0 +1,73 @@
+"""The 6-DOF mUUV-WJ-1 vehicle model (section 2 of the paper): parameters, dynamics, thrust
+allocation and an RK4 integrator.
+
+>>> from uuvkit import vehicle
+>>> model = vehicle.preset("mUUV-WJ-1")
+>>> model.derivative(state, thrusts)          # state (12,), thrusts (6,) N -> (12,)
+
+Submodules: :mod:`~uuvkit.vehicle.params` (VehicleParams, TOML), :mod:`~uuvkit.vehicle.model`
+(VehicleModel), :mod:`~uuvkit.vehicle.allocation` (eq. 37-38), :mod:`~uuvkit.vehicle.paper`
+(eq. 30), :mod:`~uuvkit.vehicle.integrate` (RK4) and :mod:`~uuvkit.vehicle.kernels` (numba).
+Importing this package does not import numba: the kernels load on first use.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from importlib import resources
+
+from uuvkit.errors import ParameterError
+from uuvkit.vehicle.allocation import Allocation
+from uuvkit.vehicle.integrate import (
+    DEFAULT_DT,
+    Envelope,
+    OpenLoopResult,
+    rk4_step,
+    simulate_open_loop,
+)
+from uuvkit.vehicle.model import PackedModel, VehicleModel
+from uuvkit.vehicle.params import Thruster, VehicleParams, load_vehicle, save_vehicle
+
+#: Preset name -> TOML file in uuvkit/data.
+_PRESETS = {"mUUV-WJ-1": "mUUV-WJ-1.toml"}
+
+
+def presets() -> tuple[str, ...]:
+    """Names of the shipped vehicle presets."""
+    return tuple(_PRESETS)
+
+
+@cache
+def preset_params(name: str = "mUUV-WJ-1") -> VehicleParams:
+    """The parameters of a shipped preset (read from ``uuvkit/data/<name>.toml``)."""
+    if name not in _PRESETS:
+        raise ParameterError(
+            f"unknown vehicle preset {name!r}; known: {', '.join(_PRESETS)}", field="name"
+        )
+    resource = resources.files("uuvkit").joinpath("data", _PRESETS[name])
+    with resources.as_file(resource) as path:
+        return load_vehicle(path)
+
+
+def preset(name: str = "mUUV-WJ-1") -> VehicleModel:
+    """The model of a shipped preset vehicle (Tables 2 and 3 of the paper for mUUV-WJ-1)."""
+    return VehicleModel(preset_params(name))
+
+
+__all__ = [
+    "DEFAULT_DT",
+    "Allocation",
+    "Envelope",
+    "OpenLoopResult",
+    "PackedModel",
+    "Thruster",
+    "VehicleModel",
+    "VehicleParams",
+    "load_vehicle",
+    "preset",
+    "preset_params",
+    "presets",
+    "rk4_step",
+    "save_vehicle",
+    "simulate_open_loop",
+]
