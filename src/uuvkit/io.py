@@ -18,6 +18,14 @@ from typing import Any
 
 from uuvkit.errors import InvalidInputError
 
+def _current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _current_umask()
+
 #: Largest input file uuvkit reads (bytes); larger ones are refused rather than parsed.
 MAX_INPUT_BYTES = 16 * 1024 * 1024
 
@@ -32,6 +40,7 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, fsync: bool
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are shared like any file
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)

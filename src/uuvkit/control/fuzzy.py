@@ -21,24 +21,25 @@ from uuvkit.control.type_reduction import center_of_sets
 FloatArray = NDArray[np.float64]
 
 
-def memberships(o: float, centres: FloatArray, widths: FloatArray) -> FloatArray:
+def memberships(o: float | FloatArray, centres: FloatArray, widths: FloatArray) -> FloatArray:
     """Grades of the 7 MFs i = -3..3 at the normalised input ``o`` (eq. 40).
 
     Parameters
     ----------
     o
-        Normalised input.
+        Normalised input, a number or an array of any shape.
     centres, widths
         (7,) b_i and a_i; the end entries are the sigmoids' centres and slopes.
 
     Returns
     -------
-    (7,) grades in [0, 1].
+    (7,) grades in [0, 1] (``o.shape + (7,)`` for an array ``o``).
     """
+    d = np.asarray(o, dtype=float)[..., None] - centres
     with np.errstate(over="ignore"):  # exp overflow -> inf -> sigmoid 0: the right limit
-        mu = np.exp(-widths * (o - centres) ** 2)
-        mu[0] = 1.0 / (1.0 + np.exp(widths[0] * (o - centres[0])))
-        mu[-1] = 1.0 / (1.0 + np.exp(-widths[-1] * (o - centres[-1])))
+        mu = np.exp(-widths * d**2)
+        mu[..., 0] = 1.0 / (1.0 + np.exp(widths[0] * d[..., 0]))
+        mu[..., -1] = 1.0 / (1.0 + np.exp(-widths[-1] * d[..., -1]))
     return mu
 
 

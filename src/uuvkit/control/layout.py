@@ -13,7 +13,7 @@ The seven membership functions are ordered i = -3..3; the 13 consequent levels m
 sorted ascending once, when the array is built (T is strictly increasing, eq. 47)::
 
     packed[CENTRES : CENTRES + 7]              b_i: [-1, -b_2, -b_1, 0, b_1, b_2, 1]
-    packed[UPPER_WIDTHS : UPPER_WIDTHS + 7]    a_i of the upper MFs: [a_3, a_2, a_1, a_0, a_1, a_2, a_3]
+    packed[UPPER_WIDTHS : UPPER_WIDTHS + 7]    upper MFs' a_i: [a_3, a_2, a_1, a_0, a_1, a_2, a_3]
     packed[LOWER_WIDTHS : LOWER_WIDTHS + 7]    BG * a_i (type-1: equal to the upper ones)
     packed[LEFT_LEVELS : LEFT_LEVELS + 13]     T_m - alpha (type-1: T_m)
     packed[RIGHT_LEVELS : RIGHT_LEVELS + 13]   T_m + alpha (type-1: T_m)

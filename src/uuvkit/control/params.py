@@ -341,19 +341,20 @@ class T1Params:
 
         A near-linear rule base: evenly spaced centres (b = 1/3, 2/3) and consequents
         (T_m = m / 6), Gaussians that cross at 1/2 midway between centres (a = 36 ln 2 ~ 25),
-        end sigmoids of slope 12. Input gains 2 (saturation at 0.5 m or 0.5 rad); rate and
-        output gains chosen so that the small-signal slopes match the hand-tuned PID's kp and kd.
+        end sigmoids of slope 12. Input gains 2 (saturation at 0.5 m or 0.5 rad). This surface
+        has slope du/do = du/do' = 0.3076 at the origin, so output gain kp / (2 * 0.3076) and
+        rate gain 2 kd / kp make the small-signal behaviour that of the hand-tuned PID's kp, kd.
         """
         return cls(
             width_0=25.0, width_1=25.0, width_2=25.0, slope=12.0,
             centre_1=1.0 / 3.0, centre_2=2.0 / 3.0,
             consequents=(1.0 / 6.0, 2.0 / 6.0, 3.0 / 6.0, 4.0 / 6.0, 5.0 / 6.0),
-            surge=FuzzyScaling(input_gain=2.0, rate_gain=1.5, output_gain=8.0),
-            sway=FuzzyScaling(input_gain=2.0, rate_gain=1.75, output_gain=8.0),
-            heave=FuzzyScaling(input_gain=2.0, rate_gain=1.2, output_gain=10.0),
-            roll=FuzzyScaling(input_gain=2.0, rate_gain=1.6, output_gain=0.10),
-            pitch=FuzzyScaling(input_gain=2.0, rate_gain=1.7, output_gain=0.13),
-            yaw=FuzzyScaling(input_gain=2.0, rate_gain=1.7, output_gain=0.14),
+            surge=FuzzyScaling(input_gain=2.0, rate_gain=1.5, output_gain=13.0),
+            sway=FuzzyScaling(input_gain=2.0, rate_gain=1.75, output_gain=13.0),
+            heave=FuzzyScaling(input_gain=2.0, rate_gain=1.2, output_gain=16.0),
+            roll=FuzzyScaling(input_gain=2.0, rate_gain=1.6, output_gain=0.16),
+            pitch=FuzzyScaling(input_gain=2.0, rate_gain=1.7, output_gain=0.21),
+            yaw=FuzzyScaling(input_gain=2.0, rate_gain=1.7, output_gain=0.23),
         )
 
     # ---- the rule base as arrays (eq. 40-41) -------------------------------------------------
@@ -394,12 +395,13 @@ class T1Params:
 
     @classmethod
     def _from_free(cls, x: FloatArray) -> T1Params:
-        shape = {n: positive_from_free(float(v)) for n, v in zip(_T1_SHAPE, x[:4], strict=True)}
-        centre_1, centre_2 = ordered_from_free(x[4:6])
-        consequents = ordered_from_free(x[6:11])
-        return cls(**shape, centre_1=centre_1, centre_2=centre_2,
-                   consequents=consequents,  # type: ignore[arg-type]
-                   **_channels_from_free(FuzzyScaling, x[11:29]))
+        values: dict[str, Any] = {
+            n: positive_from_free(float(v)) for n, v in zip(_T1_SHAPE, x[:4], strict=True)
+        }
+        values["centre_1"], values["centre_2"] = ordered_from_free(x[4:6])
+        values["consequents"] = ordered_from_free(x[6:11])
+        values.update(_channels_from_free(FuzzyScaling, x[11:29]))
+        return cls(**values)
 
     def to_mapping(self) -> dict[str, Any]:
         """Named values (JSON-ready)."""
@@ -412,12 +414,13 @@ class T1Params:
     def from_mapping(cls, data: Any) -> T1Params:
         """Inverse of :meth:`to_mapping`; every key required, no other accepted."""
         data = _check_keys(data, _T1_KEYS)
-        scalar = {n: data[n] for n in (*_T1_SHAPE, "centre_1", "centre_2")}
+        values: dict[str, Any] = {n: data[n] for n in (*_T1_SHAPE, "centre_1", "centre_2")}
         consequents = data["consequents"]
         if not isinstance(consequents, list | tuple):
             raise ParameterError("must be a list of 5 numbers", field="consequents")
-        return cls(**scalar, consequents=tuple(consequents),  # type: ignore[arg-type]
-                   **_channels_from_mapping(FuzzyScaling, data))
+        values["consequents"] = tuple(consequents)
+        values.update(_channels_from_mapping(FuzzyScaling, data))
+        return cls(**values)
 
     def packed(self) -> FloatArray:
         """(FUZZY_SIZE,) array for the kernels: lower MFs = upper MFs, point consequents."""

@@ -7,7 +7,7 @@ Nelder-Mead proposes arbitrary real vectors. Instead of rejecting points that br
 - ordered values ``0 < v_1 < ... < v_k < 1``: the k + 1 gaps between ``0, v_1, ..., v_k, 1``
   are a softmax of ``(x_1, ..., x_k, 0)``, each gap kept >= :data:`MIN_GAP` so that the order is
   strict also in floating point;
-- ``v > 1``: ``v = 1 + exp(x)``;  ``v >= 0``: ``v = x**2``.
+- ``v > 1``: ``v = 1 + MIN_GAP + exp(x)``;  ``v >= 0``: ``v = x**2``.
 
 Every free coordinate is first clipped to ``[-FREE_BOUND, FREE_BOUND]``, so every finite vector
 gives finite, valid values (``exp(50)`` is about 5e21). The inverse maps raise
@@ -56,13 +56,16 @@ def free_from_positive(value: float, name: str) -> float:
 
 
 def above_one_from_free(x: float) -> float:
-    """v = 1 + exp(x) > 1."""
-    return 1.0 + math.exp(x)
+    """v = 1 + MIN_GAP + exp(x) > 1 (the gap keeps v - 1 representable)."""
+    return 1.0 + MIN_GAP + math.exp(x)
 
 
 def free_from_above_one(value: float, name: str) -> float:
     """Inverse of :func:`above_one_from_free`."""
-    x = math.log(value - 1.0)
+    if value - 1.0 <= MIN_GAP:
+        raise ParameterError(f"must exceed 1 by more than {MIN_GAP:g} to be reparameterised",
+                             field=name)
+    x = math.log(value - 1.0 - MIN_GAP)
     _check_bound(x, name)
     return x
 

@@ -162,18 +162,25 @@ def run_dask(
         for payload in payloads:
             future = client.submit(execute_run, fn, payload, None, pure=False)
             futures[future] = payload
-        for future in as_completed(list(futures)):
+        for future in as_completed(list(futures), loop=client.loop):
             payload = futures.pop(future)
             if future.status == "finished":
                 record = future.result()
-            else:
-                exc = future.exception()
-                tb = "".join(traceback.format_tb(future.traceback()))
-                record = build_record(payload, result=None, error=exc, traceback_text=tb,
-                                      wall_time_s=0.0)
+            else:  # the task itself was lost: a dead worker, an unimportable function
+                record = _lost_task_record(future, payload)
             write_record(out_dir, record)
             yield record
     finally:
         if futures:
             client.cancel(list(futures))
         client.close()
+
+
+def _lost_task_record(future: Any, payload: Payload) -> dict[str, Any]:
+    """The failed record of a Dask task that ended in error or was cancelled."""
+    if future.status == "error":
+        lost: BaseException = future.exception()
+        tb = "".join(traceback.format_tb(future.traceback()))
+    else:
+        lost, tb = RuntimeError(f"the Dask task ended {future.status}"), None
+    return build_record(payload, result=None, error=lost, traceback_text=tb, wall_time_s=0.0)

@@ -22,7 +22,7 @@ import io as _stdio
 import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -104,7 +104,7 @@ class RunSpec:
     """
 
     experiment: str
-    params: dict[str, Any] = field(repr=True)
+    params: dict[str, Any]
     index: int = 0
 
     def __post_init__(self) -> None:

@@ -233,6 +233,9 @@ def run_experiment(
         Ctrl-C: the pool was stopped, finished runs are kept; rerun to resume.
     """
     start = time.perf_counter()
+    if not isinstance(experiment, str) or not experiment.strip():
+        raise ParameterError(f"must be a non-empty name, got {experiment!r}",
+                             field="experiment")
     if not callable(fn):
         raise ParameterError(f"must be a function, got {type(fn).__name__}", field="fn")
     check_master_seed(master_seed)

@@ -10,9 +10,12 @@ the algorithm can be tested alone. Nothing loops over countries: groups are hand
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
+
+from uuvkit.optimize._arrays import clip_into, group_starts
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -45,15 +48,18 @@ class Empires:
         """Number of empires alive, ``k``."""
         return int(self.imperialists.size)
 
+    @cached_property
     def is_imperialist(self) -> NDArray[np.bool_]:
-        """Mask of the imperialists, shape ``(n,)``."""
+        """Mask of the imperialists, shape ``(n,)`` (cached: do not modify)."""
         mask = np.zeros(self.costs.size, dtype=bool)
         mask[self.imperialists] = True
         return mask
 
+    @cached_property
     def colonies(self) -> IntArray:
-        """Indices of the colonies (every country that is not an imperialist), ascending."""
-        return np.flatnonzero(~self.is_imperialist())
+        """Indices of the colonies (every country that is not an imperialist), ascending
+        (cached: do not modify)."""
+        return np.flatnonzero(~self.is_imperialist)
 
     def colony_counts(self) -> IntArray:
         """Number of colonies of each empire, shape ``(k,)``."""
@@ -169,20 +175,21 @@ def assimilate(
     positions
         Their new positions, shape ``(m, d)``.
     """
-    index = empires.colonies()
+    index = empires.colonies
     here = empires.positions[index]
     towards = empires.positions[empires.imperialists[empires.empire[index]]] - here
-    distance = np.sqrt(np.einsum("ij,ij->i", towards, towards))
-    safe = np.where(distance > 0.0, distance, 1.0)
-    unit = towards / safe[:, None]
-    step = rng.random(index.size) * (beta * distance)  # eq. 75: x ~ U(0, beta d)
+    squared = np.einsum("ij,ij->i", towards, towards)
+    advance = rng.random(index.size) * beta  # eq. 75: x = advance * d ~ U(0, beta d)
     theta = rng.uniform(-gamma, gamma, index.size)  # eq. 75: theta ~ U(-gamma, gamma)
-    side = rng.standard_normal(here.shape)
-    side -= np.einsum("ij,ij->i", side, unit)[:, None] * unit
-    side_norm = np.sqrt(np.einsum("ij,ij->i", side, side))
-    side /= np.where(side_norm > 1e-12, side_norm, np.inf)[:, None]
-    direction = unit + np.tan(theta)[:, None] * side
-    return index, np.clip(here + step[:, None] * direction, lower, upper)
+    moved = here + advance[:, None] * towards
+    if here.shape[1] > 1:
+        side = rng.standard_normal(here.shape)
+        along = np.einsum("ij,ij->i", side, towards) / np.maximum(squared, 1e-300)
+        side -= along[:, None] * towards  # orthogonal to the line to the imperialist
+        side_squared = np.maximum(np.einsum("ij,ij->i", side, side), 1e-300)
+        sideways = advance * np.sqrt(squared / side_squared) * np.tan(theta)  # x tan(theta)
+        moved += sideways[:, None] * side
+    return index, clip_into(moved, lower, upper)
 
 
 def revolve(
@@ -218,7 +225,7 @@ def revolve(
     rank = np.arange(order.size) - starts[grouped]
     chosen = order[rank < _round_half_up(rate * counts)[grouped]]
     out = positions.copy()
-    out[chosen] = np.clip(
+    out[chosen] = clip_into(
         lower + rng.random((chosen.size, lower.size)) * (upper - lower), lower, upper
     )
     return out
@@ -230,11 +237,9 @@ def swap_imperialists(empires: Empires) -> Empires:
     A colony that has become better than its imperialist exchanges roles with it (the paper's
     swap); positions stay, only who rules changes. Ties keep the current imperialist.
     """
-    is_colony = ~empires.is_imperialist()
+    is_colony = ~empires.is_imperialist
     order = np.lexsort((is_colony, empires.costs, empires.empire))
-    grouped = empires.empire[order]
-    first = np.flatnonzero(np.r_[True, grouped[1:] != grouped[:-1]])
-    best = order[first].astype(np.int64)
+    best = order[group_starts(empires.empire[order])].astype(np.int64)
     if np.array_equal(best, empires.imperialists):
         return empires
     return replace(empires, imperialists=best)
@@ -292,7 +297,7 @@ def compete(
     gap = possession_probabilities(total) - rng.random(k)  # eq. 79-81: D = P - R
     gap[weakest] = -np.inf
     host = int(np.argmax(gap))
-    members = np.flatnonzero((empires.empire == weakest) & ~empires.is_imperialist())
+    members = np.flatnonzero((empires.empire == weakest) & ~empires.is_imperialist)
     if members.size == 0:
         return empires, host
     loser = members[int(np.argmax(empires.costs[members]))]

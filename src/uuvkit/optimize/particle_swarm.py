@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.optimize._validate import check_choice, check_float, check_int
+from uuvkit.optimize._arrays import clip_into
 from uuvkit.optimize.result import OptimizeResult
 from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
 
@@ -162,9 +163,9 @@ def pso(
             + c1 * r1 * (best_positions - positions)
             + c2 * r2 * (leader - positions)
         )
-        velocities = np.clip(velocities, -vmax, vmax)
+        velocities = clip_into(velocities, -vmax, vmax)
         moved = positions + velocities
-        positions = np.clip(moved, lower, upper)
+        positions = clip_into(moved, lower, upper)
         velocities = np.where(moved == positions, velocities, 0.0)  # absorbing walls
         costs = task.evaluate(positions)
         best_positions, best_costs = update_personal_best(

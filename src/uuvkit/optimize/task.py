@@ -204,7 +204,7 @@ class Task:
     # ------------------------------------------------------------------ geometry
     def clip(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """``points`` clipped into the bounds (a new array)."""
-        return np.clip(points, self.lower, self.upper)
+        return np.minimum(np.maximum(points, self.lower), self.upper)
 
     def random_points(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]:
         """``n`` points drawn uniformly in the bounds, shape ``(n, d)``."""
@@ -231,8 +231,9 @@ class Task:
             m = max(min(n, self.max_evaluations - self.nfev), 0)
         if m == 0:
             return np.empty(0)
-        batch = self.clip(points[:m])  # a new array: the objective cannot alter the population
-        costs = np.asarray(self.fun(batch), dtype=np.float64)
+        batch = self.clip(points[:m])
+        # the objective gets its own copy: writing into it cannot alter population or best x
+        costs = np.asarray(self.fun(batch.copy()), dtype=np.float64)
         if costs.shape != (m,):
             raise ParameterError(
                 f"{self.algorithm}: the objective returned shape {costs.shape} for {m} points; "
@@ -261,6 +262,11 @@ class Task:
         """Record the state after the initial population (entry 0 of the history)."""
         self._history.append(self.best_fun)
         self._nfev_history.append(self.nfev)
+
+    @property
+    def history_started(self) -> bool:
+        """True once :meth:`start` has recorded the initial population."""
+        return bool(self._history)
 
     def end_iteration(self) -> None:
         """Count one completed iteration, record the best cost and call the callback."""

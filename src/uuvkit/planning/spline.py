@@ -69,6 +69,7 @@ def moment_matrix(n_knots: int) -> FloatArray:
     _check_knot_count(n_knots)
     n = int(n_knots)
     h = 1.0 / (n - 1)
+    moments: FloatArray
     if n == 2:  # a line
         moments = np.zeros((2, 2))
     elif n == 3:  # a parabola: one constant second derivative
@@ -81,7 +82,7 @@ def moment_matrix(n_knots: int) -> FloatArray:
         for i in range(1, n - 1):
             lhs[i, i - 1 : i + 2] = (1.0, 4.0, 1.0)
             rhs[i, i - 1 : i + 2] = np.array([1.0, -2.0, 1.0]) * (6.0 / h**2)
-        moments = np.linalg.solve(lhs, rhs)
+        moments = np.asarray(np.linalg.solve(lhs, rhs), dtype=np.float64)
     moments.setflags(write=False)
     return moments
 
@@ -153,18 +154,19 @@ def path_samples(
 
     Returns
     -------
-    ``(pop, nop, 3)`` sample positions (m); a view of a sample-major array (see
-    :func:`sample_major_samples`), made with one matrix product.
+    ``(pop, nop, 3)`` sample positions (m): a transposed view of :func:`sample_planes`.
     """
-    return sample_major_samples(control_points, start, goal, nop).transpose(1, 0, 2)
+    return sample_planes(control_points, start, goal, nop).transpose(2, 0, 1)
 
 
-def sample_major_samples(
+def sample_planes(
     control_points: ArrayLike, start: ArrayLike, goal: ArrayLike, nop: int = 100
 ) -> FloatArray:
-    """As :func:`path_samples`, laid out ``(nop, pop, 3)`` (C-contiguous) for streaming kernels.
+    """As :func:`path_samples`, laid out ``(nop, 3, pop)`` (C-contiguous) for compiled kernels.
 
-    One BLAS product ``B_inner (nop, n) @ C (n, pop*3)`` plus the constant start/goal term.
+    ``out[j, d, c]`` is coordinate d of sample j of candidate c: every coordinate of one sample
+    of the whole population is a contiguous row. One BLAS product ``B (nop, n + 2) @ K``
+    with ``K (n + 2, 3 pop)`` the knot coordinates (start and goal repeated per candidate).
     """
     points = np.asarray(control_points, dtype=np.float64)
     if points.ndim != 3 or points.shape[2] != 3:
@@ -173,12 +175,11 @@ def sample_major_samples(
         )
     pop, n = points.shape[0], points.shape[1]
     matrix = sample_matrix(n + 2, nop)
-    ends = np.outer(matrix[:, 0], _as_point(start, "start")) + np.outer(
-        matrix[:, -1], _as_point(goal, "goal")
-    )
-    by_knot = points.transpose(1, 0, 2).reshape(n, pop * 3)
-    out = (matrix[:, 1:-1] @ by_knot).reshape(len(matrix), pop, 3)
-    out += ends[:, None, :]
+    by_knot = np.empty((n + 2, 3, pop))
+    by_knot[0] = _as_point(start, "start")[:, None]
+    by_knot[1:-1] = points.transpose(1, 2, 0)
+    by_knot[-1] = _as_point(goal, "goal")[:, None]
+    out = (matrix @ by_knot.reshape(n + 2, 3 * pop)).reshape(len(matrix), 3, pop)
     return out
 
 
@@ -239,7 +240,7 @@ class SplinePath:
         return values[0] if scalar else values.reshape(*np.shape(k), 3)
 
     def position(self, k: ArrayLike) -> FloatArray:
-        """Position (m) at parameters ``k`` (scalar -> ``(3,)``, shape ``(...)`` -> ``(..., 3)``)."""
+        """Position (m) at parameters ``k``: scalar -> ``(3,)``, ``(...)`` -> ``(..., 3)``."""
         return self._evaluate(k, 0)
 
     def derivative(self, k: ArrayLike, order: int = 1) -> FloatArray:

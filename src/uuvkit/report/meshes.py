@@ -188,7 +188,7 @@ def clip_line_to_box(
     hi = np.asarray(upper, dtype=float)
     t0, t1 = -np.inf, np.inf
     for k in range(3):
-        if d[k] == 0.0:
+        if abs(d[k]) < 1e-12:  # parallel to this pair of faces (no overflow in the division)
             if not lo[k] <= p[k] <= hi[k]:
                 return None
             continue

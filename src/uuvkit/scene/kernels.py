@@ -5,6 +5,12 @@ written point by point over :class:`uuvkit.scene.scene.PackedScene` arrays so th
 path cost (:mod:`uuvkit.planning.cost`) runs without Python in its loop. The tests compare every
 function here with the numpy definition.
 
+The geometry is written once per primitive over scalars (:func:`sphere_gaps`, :func:`box_gaps`,
+:func:`axisymmetric_gaps`), read as a distance or as a collision test. Loops over points never
+call a helper that takes arrays per point (such a compiled call pays reference counting each
+time, measured at 10x the geometry), and :func:`mark_collisions` runs obstacle-outer,
+point-inner over coordinate rows so that the point loop vectorises.
+
 Importing this module imports numba; :mod:`uuvkit.scene` itself does not.
 """
 
@@ -16,138 +22,222 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from uuvkit.scene.obstacles import AXISYMMETRIC_CODE, BOX_CODE, SPHERE_CODE, as_points
+from uuvkit.scene.obstacles import BOX_CODE, SPHERE_CODE, as_points
 from uuvkit.scene.scene import PackedScene, Scene
 
 FloatArray = NDArray[np.float64]
 
 
-@njit(cache=True)
-def obstacle_signed_distance(code: int, p: FloatArray, x: float, y: float, z: float) -> float:
-    """Signed distance (m) from (x, y, z) to one packed obstacle (code, params ``p``)."""
-    dx = x - p[0]
-    dy = y - p[1]
-    dz = z - p[2]
-    if code == SPHERE_CODE:
-        return math.sqrt(dx * dx + dy * dy + dz * dz) - p[3]
-    if code == BOX_CODE:
-        gx = abs(dx) - p[3]
-        gy = abs(dy) - p[4]
-        gz = abs(dz) - p[5]
-        ox = max(gx, 0.0)
-        oy = max(gy, 0.0)
-        oz = max(gz, 0.0)
-        return math.sqrt(ox * ox + oy * oy + oz * oz) + min(max(gx, max(gy, gz)), 0.0)
-    # AXISYMMETRIC_CODE: rectangle inner <= radial <= outer, |axial| <= half in the meridian plane
-    axial = dx * p[3] + dy * p[4] + dz * p[5]
-    rx = dx - axial * p[3]
-    ry = dy - axial * p[4]
-    rz = dz - axial * p[5]
-    radial = math.sqrt(rx * rx + ry * ry + rz * rz)
-    inner = p[6]
-    radial_gap = radial - p[7]
-    if inner > 0.0:
-        radial_gap = max(inner - radial, radial_gap)
-    axial_gap = abs(axial) - p[8]
-    orad = max(radial_gap, 0.0)
-    oax = max(axial_gap, 0.0)
-    return math.sqrt(orad * orad + oax * oax) + min(max(radial_gap, axial_gap), 0.0)
+# Every primitive is written once, as its "gaps": signed distances to the slabs whose
+# intersection it is (at most three; unused ones are -inf). The signed distance and the
+# collision test are then two readings of the same gaps:
+#     sd = |max(g, 0)| + min(max(g), 0)                         (exact for such intersections)
+#     sd < c  <=>  max(g) < 0  or  |max(g, 0)|^2 < c^2            (c >= 0; one sqrt fewer)
 
 
 @njit(cache=True)
-def point_signed_distance(
-    x: float, y: float, z: float, codes: NDArray[np.int64], params: FloatArray
-) -> float:
-    """Minimum signed distance over all obstacles (``inf`` with none), clearance not included."""
-    best = math.inf
-    for j in range(codes.shape[0]):
-        best = min(best, obstacle_signed_distance(codes[j], params[j], x, y, z))
-    return best
+def sphere_gaps(
+    x: float, y: float, z: float, cx: float, cy: float, cz: float, r: float
+) -> tuple[float, float, float]:
+    """Gaps of a ball of centre (cx, cy, cz) and radius r: (|p - c| - r, -inf, -inf)."""
+    dx = x - cx
+    dy = y - cy
+    dz = z - cz
+    return math.sqrt(dx * dx + dy * dy + dz * dz) - r, -math.inf, -math.inf
 
 
 @njit(cache=True)
-def point_collides(
+def box_gaps(
+    x: float, y: float, z: float, cx: float, cy: float, cz: float, hx: float, hy: float, hz: float
+) -> tuple[float, float, float]:
+    """Gaps of an axis-aligned box of centre (cx, cy, cz) and half sizes (hx, hy, hz)."""
+    return abs(x - cx) - hx, abs(y - cy) - hy, abs(z - cz) - hz
+
+
+@njit(cache=True)
+def axisymmetric_gaps(
     x: float,
     y: float,
     z: float,
+    cx: float,
+    cy: float,
+    cz: float,
+    ux: float,
+    uy: float,
+    uz: float,
+    inner: float,
+    outer: float,
+    half: float,
+) -> tuple[float, float, float]:
+    """Gaps of ``inner <= radial <= outer, |axial| <= half`` about the line through (cx, cy, cz)
+    along the unit vector (ux, uy, uz): (radial gap, axial gap, -inf). inner = 0: no hole (the
+    axis is inside); half = inf: infinite. In the meridian half-plane this is a rectangle."""
+    dx = x - cx
+    dy = y - cy
+    dz = z - cz
+    axial = dx * ux + dy * uy + dz * uz
+    rx = dx - axial * ux
+    ry = dy - axial * uy
+    rz = dz - axial * uz
+    radial = math.sqrt(rx * rx + ry * ry + rz * rz)
+    radial_gap = max(inner - radial, radial - outer) if inner > 0.0 else radial - outer
+    return radial_gap, abs(axial) - half, -math.inf
+
+
+@njit(cache=True)
+def gaps_signed_distance(g1: float, g2: float, g3: float) -> float:
+    """Signed distance (m) from the gaps: outside part plus inside part."""
+    o1 = max(g1, 0.0)
+    o2 = max(g2, 0.0)
+    o3 = max(g3, 0.0)
+    return math.sqrt(o1 * o1 + o2 * o2 + o3 * o3) + min(max(g1, max(g2, g3)), 0.0)
+
+
+@njit(cache=True)
+def gaps_within(g1: float, g2: float, g3: float, clearance: float) -> bool:
+    """``gaps_signed_distance(g) < clearance`` for clearance >= 0, without its square root."""
+    o1 = max(g1, 0.0)
+    o2 = max(g2, 0.0)
+    o3 = max(g3, 0.0)
+    inside = max(g1, max(g2, g3)) < 0.0
+    return inside | (o1 * o1 + o2 * o2 + o3 * o3 < clearance * clearance)
+
+
+@njit(cache=True)
+def obstacle_gaps(
+    code: int, p: FloatArray, x: float, y: float, z: float
+) -> tuple[float, float, float]:
+    """Gaps of one packed obstacle (type code, params row ``p``) at (x, y, z)."""
+    if code == SPHERE_CODE:
+        return sphere_gaps(x, y, z, p[0], p[1], p[2], p[3])
+    if code == BOX_CODE:
+        return box_gaps(x, y, z, p[0], p[1], p[2], p[3], p[4], p[5])
+    return axisymmetric_gaps(x, y, z, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8])
+
+
+@njit(cache=True)
+def obstacle_signed_distance(code: int, p: FloatArray, x: float, y: float, z: float) -> float:
+    """Signed distance (m) from (x, y, z) to one packed obstacle."""
+    g1, g2, g3 = obstacle_gaps(code, p, x, y, z)
+    return gaps_signed_distance(g1, g2, g3)
+
+
+@njit(cache=True)
+def mark_collisions(
+    x: FloatArray,
+    y: FloatArray,
+    z: FloatArray,
     codes: NDArray[np.int64],
     params: FloatArray,
     clearance: float,
     lower: FloatArray,
     upper: FloatArray,
-) -> bool:
-    """OF (eq. 62): out of the closed bounds, or strictly inside an obstacle grown by clearance."""
-    if not (lower[0] <= x <= upper[0] and lower[1] <= y <= upper[1] and lower[2] <= z <= upper[2]):
-        return True
-    for j in range(codes.shape[0]):
-        if obstacle_signed_distance(codes[j], params[j], x, y, z) < clearance:
-            return True
-    return False
+    hit: NDArray[np.bool_],
+) -> None:
+    """Set ``hit[i]`` to OF (eq. 62) of point (x[i], y[i], z[i]): out of the closed bounds, or
+    strictly inside an obstacle grown by clearance (``d - clearance < 0``, i.e. ``d < clearance``).
+
+    Obstacle-outer, point-inner loops over the coordinate rows, with each obstacle's parameters
+    held in local scalars, so that the compiler vectorises the inner loop over points.
+    """
+    x0, y0, z0 = lower[0], lower[1], lower[2]
+    x1, y1, z1 = upper[0], upper[1], upper[2]
+    n = x.shape[0]
+    for i in range(n):
+        hit[i] = (x[i] < x0) | (x[i] > x1) | (y[i] < y0) | (y[i] > y1) | (z[i] < z0) | (z[i] > z1)
+    for q in range(codes.shape[0]):
+        p = params[q]
+        c0, c1, c2, c3, c4, c5, c6, c7, c8 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8]
+        if codes[q] == SPHERE_CODE:
+            for i in range(n):
+                g1, g2, g3 = sphere_gaps(x[i], y[i], z[i], c0, c1, c2, c3)
+                hit[i] |= gaps_within(g1, g2, g3, clearance)
+        elif codes[q] == BOX_CODE:
+            for i in range(n):
+                g1, g2, g3 = box_gaps(x[i], y[i], z[i], c0, c1, c2, c3, c4, c5)
+                hit[i] |= gaps_within(g1, g2, g3, clearance)
+        else:
+            for i in range(n):
+                g1, g2, g3 = axisymmetric_gaps(
+                    x[i], y[i], z[i], c0, c1, c2, c3, c4, c5, c6, c7, c8
+                )
+                hit[i] |= gaps_within(g1, g2, g3, clearance)
 
 
 @njit(cache=True)
 def signed_distance_rows(
     points: FloatArray, codes: NDArray[np.int64], params: FloatArray, clearance: float
 ) -> FloatArray:
-    """Scene signed distance (clearance included) of points ``(m, 3)`` -> ``(m,)``."""
+    """Scene signed distance of points ``(m, 3)`` -> ``(m,)``: min over obstacles minus
+    clearance; ``inf`` with no obstacle."""
     out = np.empty(points.shape[0])
     for i in range(points.shape[0]):
-        out[i] = point_signed_distance(points[i, 0], points[i, 1], points[i, 2], codes, params)
-        out[i] -= clearance
+        best = math.inf
+        for q in range(codes.shape[0]):
+            d = obstacle_signed_distance(
+                codes[q], params[q], points[i, 0], points[i, 1], points[i, 2]
+            )
+            best = min(best, d)
+        out[i] = best - clearance
     return out
 
 
 @njit(cache=True)
 def collides_rows(
-    points: FloatArray,
+    xyz: FloatArray,
     codes: NDArray[np.int64],
     params: FloatArray,
     clearance: float,
     lower: FloatArray,
     upper: FloatArray,
 ) -> NDArray[np.bool_]:
-    """OF of points ``(m, 3)`` -> ``(m,)`` booleans."""
-    out = np.empty(points.shape[0], dtype=np.bool_)
-    for i in range(points.shape[0]):
-        out[i] = point_collides(
-            points[i, 0], points[i, 1], points[i, 2], codes, params, clearance, lower, upper
-        )
-    return out
+    """OF of points given as coordinate rows ``xyz (3, m)`` -> ``(m,)`` booleans."""
+    hit = np.empty(xyz.shape[1], dtype=np.bool_)
+    mark_collisions(xyz[0], xyz[1], xyz[2], codes, params, clearance, lower, upper, hit)
+    return hit
 
 
 @njit(cache=True)
 def polyline_length_and_collisions(
-    samples: FloatArray,
+    vertices: FloatArray,
     codes: NDArray[np.int64],
     params: FloatArray,
     clearance: float,
     lower: FloatArray,
     upper: FloatArray,
 ) -> tuple[FloatArray, NDArray[np.int64]]:
-    """Length and number of colliding vertices of each polyline in ``samples (pop, nop, 3)``.
+    """Length and number of colliding vertices of ``pop`` polylines given as coordinate planes.
 
-    Returns ``lengths (pop,)`` = sum of the distances between consecutive vertices (eq. 63-64)
-    and ``counts (pop,)`` = number of vertices where OF = 1 (eq. 66: sum of CF^2 with CF in {0, 1}).
+    Parameters
+    ----------
+    vertices
+        ``(nop, 3, pop)`` C-contiguous: ``vertices[j, :, c]`` is vertex j of polyline c (m), so
+        that each coordinate of vertex j of all polylines is one contiguous row
+        (:func:`uuvkit.planning.spline.sample_planes` makes this layout).
+
+    Returns
+    -------
+    lengths
+        ``(pop,)`` sums of the distances between consecutive vertices (m), eq. 63-64.
+    counts
+        ``(pop,)`` numbers of vertices where OF = 1, i.e. the sum of CF^2 of eq. 66 (CF in {0, 1}).
     """
-    pop, nop = samples.shape[0], samples.shape[1]
+    nop, pop = vertices.shape[0], vertices.shape[2]
     lengths = np.zeros(pop)
     counts = np.zeros(pop, dtype=np.int64)
-    for c in range(pop):
-        length = 0.0
-        count = 0
-        for j in range(nop):
-            x = samples[c, j, 0]
-            y = samples[c, j, 1]
-            z = samples[c, j, 2]
-            if j > 0:
-                dx = x - samples[c, j - 1, 0]
-                dy = y - samples[c, j - 1, 1]
-                dz = z - samples[c, j - 1, 2]
-                length += math.sqrt(dx * dx + dy * dy + dz * dz)
-            if point_collides(x, y, z, codes, params, clearance, lower, upper):
-                count += 1
-        lengths[c] = length
-        counts[c] = count
+    hit = np.empty(pop, dtype=np.bool_)
+    for j in range(nop):
+        x, y, z = vertices[j, 0], vertices[j, 1], vertices[j, 2]
+        mark_collisions(x, y, z, codes, params, clearance, lower, upper, hit)
+        for c in range(pop):
+            counts[c] += hit[c]
+        if j > 0:
+            px, py, pz = vertices[j - 1, 0], vertices[j - 1, 1], vertices[j - 1, 2]
+            for c in range(pop):
+                dx = x[c] - px[c]
+                dy = y[c] - py[c]
+                dz = z[c] - pz[c]
+                lengths[c] += math.sqrt(dx * dx + dy * dy + dz * dz)
     return lengths, counts
 
 
@@ -168,8 +258,8 @@ def collides(scene: Scene | PackedScene, points: ArrayLike) -> NDArray[np.bool_]
     """Compiled :meth:`Scene.collides`: points ``(..., 3)`` -> ``(...)`` booleans."""
     packed = _packed(scene)
     array = as_points(points)
-    rows = np.ascontiguousarray(array.reshape(-1, 3))
+    xyz = np.ascontiguousarray(array.reshape(-1, 3).T)
     out = collides_rows(
-        rows, packed.codes, packed.params, packed.clearance, packed.lower, packed.upper
+        xyz, packed.codes, packed.params, packed.clearance, packed.lower, packed.upper
     )
     return out.reshape(array.shape[:-1])

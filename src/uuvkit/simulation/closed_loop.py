@@ -13,6 +13,7 @@ from numpy.typing import NDArray
 from uuvkit.errors import ParameterError, SimulationDiverged
 from uuvkit.guidance.reference import Reference
 from uuvkit.simulation.weights import CostWeights
+from uuvkit.vehicle.integrate import Envelope
 
 FloatArray = NDArray[np.float64]
 
@@ -40,27 +41,24 @@ class SimulationOptions:
         Largest |thrust| of each jet, N (inf: ideal thrusters, the paper's assumption).
     thrust_lag
         Time constant of a first-order thruster lag, s (0: none).
-    max_speed, max_rate, max_distance, max_pitch
-        The sane envelope: a run whose state leaves it (or turns NaN) stops with
-        :class:`~uuvkit.errors.SimulationDiverged`. m/s, rad/s, m (from the world origin), rad.
+    envelope
+        The sane envelope (:class:`uuvkit.vehicle.Envelope`): a run whose state leaves it (or
+        turns NaN) stops with :class:`~uuvkit.errors.SimulationDiverged`. Closed loops are held
+        to tighter limits than open-loop runs: 20 m/s, 50 rad/s, 10 km, |pitch| 1.4 rad.
     """
 
     substeps: int = 1
     thrust_limit: float = math.inf
     thrust_lag: float = 0.0
-    max_speed: float = 20.0
-    max_rate: float = 50.0
-    max_distance: float = 1.0e4
-    max_pitch: float = 1.4
+    envelope: Envelope = field(default_factory=lambda: Envelope(
+        max_speed=20.0, max_rate=50.0, max_distance=1.0e4, max_pitch=1.4))
 
     def __post_init__(self) -> None:
         if not isinstance(self.substeps, int) or self.substeps < 1:
             raise ParameterError(f"must be an integer >= 1, got {self.substeps!r}",
                                  field="substeps")
-        for name in ("thrust_limit", "max_speed", "max_rate", "max_distance", "max_pitch"):
-            value = getattr(self, name)
-            if math.isnan(value) or value <= 0:
-                raise ParameterError(f"must be > 0, got {value}", field=name)
+        if math.isnan(self.thrust_limit) or self.thrust_limit <= 0:
+            raise ParameterError(f"must be > 0, got {self.thrust_limit}", field="thrust_limit")
         if not math.isfinite(self.thrust_lag) or self.thrust_lag < 0:
             raise ParameterError(f"must be a finite number >= 0, got {self.thrust_lag}",
                                  field="thrust_lag")
@@ -173,8 +171,8 @@ def simulate(
     thrusts = np.zeros((n, n_thr))
     cost = np.zeros(n)
     lag = 1.0 if options.thrust_lag == 0 else 1.0 - math.exp(-sample_time / options.thrust_lag)
-    envelope = np.array([options.max_speed, options.max_rate, options.max_distance,
-                         options.max_pitch])
+    env = options.envelope
+    envelope = np.array([env.max_speed, env.max_rate, env.max_distance, env.max_pitch])
     start = time.perf_counter()
     status = closed_loop(
         state0, reference.stacked(), sample_time, options.substeps, model.packed(),
@@ -187,11 +185,14 @@ def simulate(
         bad = states[status]
         described = ", ".join(f"{name}={value:.3g}" for name, value in zip(_STATE_NAMES, bad,
                                                                            strict=True))
-        raise SimulationDiverged(
-            f"the run diverged at t = {reference.t[status]:.2f} s (state {described}); "
-            "the controller or its parameters cannot hold this vehicle",
+        error = SimulationDiverged(
+            f"the closed loop diverged at t = {reference.t[status]:.2f} s: "
+            f"{env.violation(bad) or 'the state left the envelope'} (state {described})",
             field="simulation",
         )
+        error.time = float(reference.t[status])  # type: ignore[attr-defined]
+        error.state = np.array(bad)  # type: ignore[attr-defined]
+        raise error
     return ClosedLoopResult(t=reference.t, states=states, reference=reference, thrusts=thrusts,
                             cost=cost, wall_time_s=wall, weights=weights)
 

@@ -24,10 +24,11 @@ wrong sign in our frames (z up, y = z x x) and are negated:
 ====== ===================================== ===================== ===========================
 
 The printed roll row pushes up the front jet at y < 0 (ZFL), which rolls the vehicle about -x_B;
-the printed yaw row pushes harder on the surge jet at y > 0 (XR), which yaws it about -z_B. It is used only when the layout
-makes ``B @ A`` diagonal with positive entries (checked to a relative 1e-12); otherwise, and for
-``method="pinv"``, A is the pseudo-inverse of B and the gains are 1: the command is the wrench
-itself (N, N m), met exactly when B has full row rank and in the least-squares sense otherwise.
+the printed yaw row pushes harder on the surge jet at y > 0 (XR), which yaws it about -z_B.
+Eq. 37 is used only when the layout makes ``B @ A`` diagonal with positive entries (checked to a
+relative 1e-12); otherwise, and for ``method="pinv"``, A is the pseudo-inverse of B and the gains
+are 1: the command is the wrench itself (N, N m), met exactly when B has full row rank and in the
+least-squares sense otherwise.
 """
 
 from __future__ import annotations
@@ -119,8 +120,8 @@ def paper_allocation(thrusters: Sequence[Thruster]) -> Allocation | None:
 
 def pinv_allocation(thrusters: Sequence[Thruster]) -> Allocation:
     """Pseudo-inverse of the configuration matrix: the command is the wrench (N, N m)."""
-    return _frozen(Allocation("pinv", np.linalg.pinv(configuration_matrix(thrusters)),
-                              np.ones(6)))
+    inverse = np.asarray(np.linalg.pinv(configuration_matrix(thrusters)), dtype=np.float64)
+    return _frozen(Allocation("pinv", inverse, np.ones(6)))
 
 
 def make_allocation(thrusters: Sequence[Thruster], method: AllocationMethod) -> Allocation:

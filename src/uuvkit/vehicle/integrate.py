@@ -119,7 +119,7 @@ def time_grid(duration: float, dt: float) -> FloatArray:
         if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
             raise ParameterError(f"must be a finite number > 0 s, got {value!r}", field=name)
     steps = max(1, math.ceil(duration / dt - 1e-9))
-    t = np.arange(steps + 1) * float(dt)
+    t = np.asarray(np.arange(steps + 1) * float(dt), dtype=np.float64)
     t[-1] = float(duration)
     return t
 

@@ -134,7 +134,8 @@ class VehicleModel:
         put(self, "rigid_body_mass_matrix", _readonly(M_RB))
         put(self, "added_mass_matrix", _readonly(M_A))
         put(self, "mass_matrix", _readonly(M_RB + M_A))
-        put(self, "inverse_mass_matrix", _readonly(np.linalg.inv(M_RB + M_A)))
+        inverse = np.asarray(np.linalg.inv(M_RB + M_A), dtype=np.float64)
+        put(self, "inverse_mass_matrix", _readonly(inverse))
         put(self, "configuration_matrix",
             _readonly(configuration_matrix(self.params.thrusters)))
         put(self, "allocation", make_allocation(self.params.thrusters, "auto"))

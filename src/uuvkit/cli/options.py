@@ -1,0 +1,45 @@
+"""Options and helpers shared by several subcommands."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from uuvkit.errors import ParameterError
+
+
+def out_option(default: str) -> Any:
+    """``--out DIR``: where results are written."""
+    return click.option("--out", "out", type=click.Path(file_okay=False, path_type=Path),
+                        default=default, show_default=True, help="Folder to write results to.")
+
+
+def seed_option() -> Any:
+    return click.option("--seed", type=int, default=0, show_default=True,
+                        help="Seed of every random draw (same seed, same numbers).")
+
+
+def force_option() -> Any:
+    return click.option("--force", is_flag=True,
+                        help="Write into a folder that holds other results.")
+
+
+def load_vehicle_model(ref: str) -> Any:
+    """A vehicle preset name or a TOML file -> VehicleModel."""
+    from uuvkit import vehicle
+
+    if ref in vehicle.presets():
+        return vehicle.preset(ref)
+    path = Path(ref)
+    if not path.suffix:
+        raise ParameterError(f"unknown vehicle {ref!r}: not a preset "
+                             f"({', '.join(vehicle.presets())}) and not a .toml file",
+                             field="--vehicle")
+    return vehicle.VehicleModel(vehicle.load_vehicle(path))
+
+
+def positive_int(name: str, value: int | None) -> None:
+    if value is not None and value < 1:
+        raise ParameterError(f"must be >= 1, got {value}", field=name)

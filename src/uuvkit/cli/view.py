@@ -1,0 +1,32 @@
+"""``uuvkit view RESULT``: an interactive 3-D page for a path, a track or a result folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+#: Name of the page written beside RESULT when --out is not given.
+DEFAULT_PAGE = "view.html"
+
+
+@click.command("view")
+@click.argument("result", type=click.Path(path_type=Path))
+@click.option("--out", "out", type=click.Path(path_type=Path), default=None,
+              help=f"Page to write [default: {DEFAULT_PAGE} beside RESULT, or in the folder].")
+@click.option("--open", "open_page", is_flag=True, help="Open the page in a web browser.")
+def view(result: Path, out: Path | None, open_page: bool) -> None:
+    """Write an interactive 3-D page (obstacles, path, trajectory, start and goal) for RESULT:
+    a path.json, a track.json, or a folder of them. The page works offline."""
+    from uuvkit.report.results import read_results, view_report
+
+    views = read_results(result)
+    if out is None:
+        out = (result if result.is_dir() else result.parent) / DEFAULT_PAGE
+    page = view_report(views).write_html(out)
+    click.echo(f"wrote {page}")
+    if open_page:
+        import webbrowser
+
+        if not webbrowser.open(page.resolve().as_uri()):
+            click.echo("could not start a web browser; open the file yourself", err=True)

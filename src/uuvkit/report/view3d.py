@@ -1,0 +1,307 @@
+"""Interactive 3-D views (plotly) of a scene with its planned paths and travelled trajectories.
+
+The scene comes as a mapping in the scene file schema (``docs/scenes.md``; what
+``uuvkit.scene.Scene.to_mapping()`` returns and ``path.json`` holds), so a view can be drawn
+from a result file alone. Obstacles are solid, semi-transparent surfaces (an infinite cylinder
+is drawn over the stretch of its axis inside the scene bounds); start and goal are markers;
+paths are solid lines, trajectories dashed; the bounds are a thin wire box. Hovering shows each
+object's numbers; the axes keep true proportions (``aspectmode="data"``).
+
+plotly is imported when a figure is made, not when this module is imported.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uuvkit.errors import InvalidInputError, SceneError
+from uuvkit.report import fields
+from uuvkit.report.meshes import (
+    DEFAULT_SEGMENTS,
+    TriangleMesh,
+    annulus_slab_mesh,
+    box_mesh,
+    clip_line_to_box,
+    sphere_mesh,
+)
+
+FloatArray = NDArray[np.float64]
+
+#: Most vertices drawn per polyline; longer ones are thinned evenly (ends kept). A 100 Hz
+#: trajectory of 60 s has 6000 samples, more than a screen shows, and each costs page size.
+MAX_POLYLINE_POINTS = 4000
+#: Opacity of obstacle surfaces: solid enough to read as objects, clear enough to show a
+#: path behind or through them (the env-3 hole).
+OBSTACLE_OPACITY = 0.55
+OBSTACLE_COLOR = "#7f8fa6"
+#: Colours of paths and trajectories in turn (plotly's default qualitative set).
+PALETTE = (
+    "#636efa", "#ef553b", "#00cc96", "#ab63fa", "#ffa15a",
+    "#19d3f3", "#ff6692", "#b6e880", "#ff97ff", "#fecb52",
+)
+
+
+def decimate(points: ArrayLike, max_points: int = MAX_POLYLINE_POINTS) -> FloatArray:
+    """Every k-th row of ``points`` (n, 3) so that at most ``max_points`` remain; ends kept."""
+    p = np.asarray(points, dtype=float)
+    if max_points < 2:
+        raise InvalidInputError(f"must be >= 2, got {max_points}", field="max_points")
+    if len(p) <= max_points:
+        return p
+    step = -(-(len(p) - 1) // (max_points - 1))  # ceil: (n - 1) / step + 1 <= max_points
+    keep = np.arange(0, len(p), step)
+    if keep[-1] != len(p) - 1:
+        keep = np.append(keep[:-1] if len(keep) == max_points else keep, len(p) - 1)
+    return p[keep]
+
+
+def _error(problem: str, field: str) -> SceneError:
+    return SceneError(problem, field=field)
+
+
+def obstacle_mesh(
+    obstacle: Mapping[str, Any],
+    bounds_min: ArrayLike,
+    bounds_max: ArrayLike,
+    field: str = "obstacle",
+    segments: int = DEFAULT_SEGMENTS,
+) -> TriangleMesh | None:
+    """The closed surface of one obstacle mapping; ``None`` if nothing of it is in the bounds.
+
+    Only an infinite cylinder whose axis misses the bounds box gives ``None``; every other
+    obstacle is drawn whole, even where it reaches outside the bounds.
+    """
+    err = SceneError
+    kind = fields.require(obstacle, "type", f"{field}.type", err)
+
+    def get(key: str) -> Any:
+        return fields.require(obstacle, key, f"{field}.{key}", err)
+
+    if kind == "sphere":
+        center = fields.vector3(get("center"), f"{field}.center", err)
+        radius = fields.number(get("radius"), f"{field}.radius", err, 0.0, strict=True)
+        return sphere_mesh(center, radius, segments)
+    if kind == "box":
+        lower = fields.vector3(get("min"), f"{field}.min", err)
+        upper = fields.vector3(get("max"), f"{field}.max", err)
+        if not np.all(upper > lower):
+            raise _error("must be > min in every coordinate", f"{field}.max")
+        return box_mesh(lower, upper)
+    if kind == "cylinder":
+        center = fields.vector3(get("center"), f"{field}.center", err)
+        radius = fields.number(get("radius"), f"{field}.radius", err, 0.0, strict=True)
+        axis = _axis(obstacle.get("axis", [0.0, 0.0, 1.0]), f"{field}.axis")
+        length = obstacle.get("length")
+        if length is not None:
+            half = 0.5 * fields.number(length, f"{field}.length", err, 0.0, strict=True)
+            return annulus_slab_mesh(center, axis, 0.0, radius, half, segments)
+        span = clip_line_to_box(center, axis, bounds_min, bounds_max)
+        if span is None:
+            return None
+        middle = center + 0.5 * (span[0] + span[1]) * axis / np.linalg.norm(axis)
+        return annulus_slab_mesh(middle, axis, 0.0, radius, 0.5 * (span[1] - span[0]), segments)
+    if kind == "disk":
+        center = fields.vector3(get("center"), f"{field}.center", err)
+        axis = _axis(get("axis"), f"{field}.axis")
+        thickness = fields.number(get("thickness"), f"{field}.thickness", err, 0.0, strict=True)
+        radius = fields.number(get("radius"), f"{field}.radius", err, 0.0, strict=True)
+        hole = fields.number(obstacle.get("hole_radius", 0.0), f"{field}.hole_radius", err, 0.0)
+        if hole >= radius:
+            raise _error(f"must be < radius ({radius:g}), got {hole:g}", f"{field}.hole_radius")
+        return annulus_slab_mesh(center, axis, hole, radius, 0.5 * thickness, 2 * segments)
+    raise _error(
+        f"unknown obstacle type {fields.describe(kind)}; types: sphere, cylinder, box, disk",
+        f"{field}.type",
+    )
+
+
+def _axis(value: Any, field: str) -> FloatArray:
+    axis = fields.vector3(value, field, SceneError)
+    if not np.any(axis != 0.0):
+        raise _error("must not be zero", field)
+    return axis
+
+
+def _fmt(v: ArrayLike) -> str:
+    return "(" + ", ".join(f"{x:.4g}" for x in np.asarray(v, dtype=float).ravel()) + ")"
+
+
+def obstacle_label(obstacle: Mapping[str, Any]) -> str:
+    """One-line description of an (already checked) obstacle mapping, for hover text."""
+    kind = obstacle["type"]
+    if kind == "sphere":
+        return f"sphere, centre {_fmt(obstacle['center'])} m, radius {obstacle['radius']:.4g} m"
+    if kind == "box":
+        return f"box from {_fmt(obstacle['min'])} to {_fmt(obstacle['max'])} m"
+    if kind == "cylinder":
+        length = obstacle.get("length")
+        extent = "infinite" if length is None else f"length {length:.4g} m"
+        return (
+            f"cylinder, axis {_fmt(obstacle.get('axis', (0, 0, 1)))} through "
+            f"{_fmt(obstacle['center'])} m, radius {obstacle['radius']:.4g} m, {extent}"
+        )
+    hole = obstacle.get("hole_radius", 0.0)
+    return (
+        f"disk, centre {_fmt(obstacle['center'])} m, axis {_fmt(obstacle['axis'])}, "
+        f"radius {obstacle['radius']:.4g} m, thickness {obstacle['thickness']:.4g} m"
+        + (f", hole radius {hole:.4g} m" if hole else "")
+    )
+
+
+def read_scene(scene: Mapping[str, Any]) -> dict[str, Any]:
+    """Check the fields a view needs; return name, start, goal, bounds_min/max, obstacles.
+
+    Raises :class:`uuvkit.errors.SceneError` naming the field (``bounds.min[2]``).
+    """
+    err = SceneError
+    if not isinstance(scene, Mapping):
+        raise err(f"must be an object, got {fields.describe(scene)}", field=None)
+    bounds = fields.require(scene, "bounds", "bounds", err)
+    lower = fields.vector3(fields.require(bounds, "min", "bounds.min", err), "bounds.min", err)
+    upper = fields.vector3(fields.require(bounds, "max", "bounds.max", err), "bounds.max", err)
+    if not np.all(upper > lower):
+        raise err("must be > bounds.min in every coordinate", field="bounds.max")
+    obstacles = scene.get("obstacles", [])
+    if not isinstance(obstacles, list | tuple):
+        raise err(f"must be a list, got {fields.describe(obstacles)}", field="obstacles")
+    name = scene.get("name", "scene")
+    return {
+        "name": name if isinstance(name, str) else "scene",
+        "start": fields.vector3(fields.require(scene, "start", "start", err), "start", err),
+        "goal": fields.vector3(fields.require(scene, "goal", "goal", err), "goal", err),
+        "bounds_min": lower,
+        "bounds_max": upper,
+        "obstacles": tuple(obstacles),
+    }
+
+
+def scene_figure(
+    scene: Mapping[str, Any],
+    paths: Mapping[str, ArrayLike] | None = None,
+    trajectories: Mapping[str, ArrayLike] | None = None,
+    points: Mapping[str, ArrayLike] | None = None,
+    *,
+    title: str | None = None,
+    segments: int = DEFAULT_SEGMENTS,
+) -> Any:
+    """A plotly figure of a scene, its paths and trajectories.
+
+    Parameters
+    ----------
+    scene
+        Scene mapping (schema of ``docs/scenes.md``): ``start``, ``goal``, ``bounds.min/max``,
+        ``obstacles``; positions in m.
+    paths
+        Planned paths by name, each (n, 3) positions, m; drawn as solid lines.
+    trajectories
+        Travelled trajectories by name, each (n, 3), m; drawn as dashed lines.
+    points
+        Named point sets (n, 3), m, drawn as markers (e.g. spline control points).
+    title
+        Figure title; the scene's name by default.
+    segments
+        Facets around the axis of round obstacles.
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+    """
+    import plotly.graph_objects as go
+
+    spec = read_scene(scene)
+    traces: list[Any] = [_bounds_trace(go, spec["bounds_min"], spec["bounds_max"])]
+    first_obstacle = True
+    for j, obstacle in enumerate(spec["obstacles"]):
+        mesh = obstacle_mesh(
+            obstacle, spec["bounds_min"], spec["bounds_max"], f"obstacles[{j}]", segments
+        )
+        if mesh is None:
+            continue
+        label = obstacle_label(obstacle)
+        traces.append(
+            go.Mesh3d(
+                x=mesh.vertices[:, 0], y=mesh.vertices[:, 1], z=mesh.vertices[:, 2],
+                i=mesh.triangles[:, 0], j=mesh.triangles[:, 1], k=mesh.triangles[:, 2],
+                color=OBSTACLE_COLOR, opacity=OBSTACLE_OPACITY, flatshading=False,
+                lighting={"ambient": 0.55, "diffuse": 0.7, "specular": 0.15, "roughness": 0.6},
+                name="obstacles", legendgroup="obstacles", showlegend=first_obstacle,
+                hovertemplate=f"obstacle {j + 1}: {label}<extra></extra>",
+            )
+        )
+        first_obstacle = False
+    colour = iter(PALETTE * 100)
+    for group, dash, named in (("path", "solid", paths), ("trajectory", "dash", trajectories)):
+        for name, polyline in (named or {}).items():
+            xyz = decimate(fields.points(_as_list(polyline), f"{group} {name!r}",
+                                         InvalidInputError, 2))
+            traces.append(
+                go.Scatter3d(
+                    x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2], mode="lines", name=str(name),
+                    line={"color": next(colour), "width": 5, "dash": dash},
+                    hovertemplate=(
+                        f"{group} {_escape(str(name))}<br>x = %{{x:.3f}} m<br>y = %{{y:.3f}} m"
+                        "<br>z = %{z:.3f} m<extra></extra>"
+                    ),
+                )
+            )
+    for name, cloud in (points or {}).items():
+        xyz = fields.points(_as_list(cloud), f"points {name!r}", InvalidInputError, 1)
+        traces.append(_marker_trace(go, xyz, str(name), "#444444", "circle-open", 4))
+    traces.append(_marker_trace(go, spec["start"][None], "start", "#2ca02c", "circle", 7))
+    traces.append(_marker_trace(go, spec["goal"][None], "goal", "#d62728", "diamond", 7))
+    axis_style = {"showbackground": True, "backgroundcolor": "#f4f6fa", "gridcolor": "#d5dae3"}
+    figure = go.Figure(traces)
+    figure.update_layout(
+        title={"text": _escape(title if title is not None else spec["name"])},
+        scene={
+            "aspectmode": "data",
+            "xaxis": {"title": {"text": "x (m)"}, **axis_style},
+            "yaxis": {"title": {"text": "y (m)"}, **axis_style},
+            "zaxis": {"title": {"text": "z (m), up"}, **axis_style},
+        },
+        legend={"itemsizing": "constant"},
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        height=620,
+    )
+    return figure
+
+
+def _as_list(value: ArrayLike) -> Any:
+    """Arrays become nested lists so that one reader checks shape and finiteness of both."""
+    return value.tolist() if isinstance(value, np.ndarray) else value
+
+
+def _escape(text: str) -> str:
+    """Plotly renders a subset of HTML in names and templates: show user text literally."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+
+
+def _marker_trace(go: Any, xyz: FloatArray, name: str, color: str, symbol: str, size: int) -> Any:
+    return go.Scatter3d(
+        x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2], mode="markers", name=name,
+        marker={"color": color, "symbol": symbol, "size": size},
+        hovertemplate=(
+            f"{_escape(name)}<br>x = %{{x:.3f}} m<br>y = %{{y:.3f}} m<br>z = %{{z:.3f}} m"
+            "<extra></extra>"
+        ),
+    )
+
+
+def _bounds_trace(go: Any, lower: FloatArray, upper: FloatArray) -> Any:
+    """The 12 edges of the bounds box as one broken line (``None`` between edges)."""
+    corners = np.array([np.where([(k >> b) & 1 for b in range(3)], upper, lower) for k in range(8)])
+    xyz: list[Any] = []
+    for a in range(8):
+        for bit in range(3):
+            b = a | (1 << bit)
+            if b != a:
+                xyz += [corners[a].tolist(), corners[b].tolist(), [None, None, None]]
+    x, y, z = (list(col) for col in zip(*xyz, strict=True))
+    return go.Scatter3d(
+        x=x, y=y, z=z, mode="lines", name="bounds", hoverinfo="skip",
+        line={"color": "#9aa3b2", "width": 1},
+    )

@@ -1,0 +1,121 @@
+"""A sweep killed with SIGKILL (or stopped with Ctrl-C) resumes to the uninterrupted result."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+from runner_helpers import PYTHON, clean_env, stable_table, sweep_params, sweep_script
+
+from uuvkit.experiments._selftest import random_sum
+from uuvkit.experiments.records import RunSpec, read_record, record_path
+from uuvkit.experiments.runner import run_experiment
+
+RUNS = 40
+DELAY = 0.06  # s per run: 40 runs on 2 workers take about 1.2 s
+
+
+def start_sweep(out_dir: Path) -> subprocess.Popen:
+    """The sweep in its own process group (like a command started from a shell)."""
+    return subprocess.Popen([PYTHON, "-c", sweep_script(out_dir, RUNS, DELAY, workers=2)],
+                            env=clean_env(), start_new_session=True,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def wait_for_records(out_dir: Path, count: int, proc: subprocess.Popen) -> None:
+    deadline = time.monotonic() + 60
+    while len(list((out_dir / "runs").glob("*.json"))) < count:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the sweep never got going"
+        time.sleep(0.01)
+
+
+def live_members(pgid: int) -> list[int]:
+    """Processes of group ``pgid`` that still run (zombies awaiting their reaper left out)."""
+    members = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue  # the process ended while we looked
+        state, group = fields[0], int(fields[2])
+        if group == pgid and state != "Z":
+            members.append(int(stat.parent.name))
+    return members
+
+
+def group_gone(pgid: int, timeout: float = 10.0) -> bool:
+    """True once no process of the group runs any more (pool workers included)."""
+    deadline = time.monotonic() + timeout
+    while live_members(pgid):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.02)
+    return True
+
+
+def intact_ok(out_dir: Path) -> set[str]:
+    keys = set()
+    for path in (out_dir / "runs").glob("*.json"):
+        record = read_record(path)
+        if record is not None and record["status"] == "ok":
+            keys.add(record["key"])
+    return keys
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> list[dict]:
+    out = tmp_path_factory.mktemp("uninterrupted")
+    result = run_experiment("sweep", random_sum, sweep_params(RUNS, delay=DELAY), out_dir=out,
+                            workers=2, progress=False)
+    assert result.done == RUNS
+    return stable_table(result.records)
+
+
+@pytest.mark.slow
+def test_sigkill_halfway_then_rerun_equals_uninterrupted(tmp_path: Path, uninterrupted) -> None:
+    out = tmp_path / "killed"
+    proc = start_sweep(out)
+    wait_for_records(out, RUNS // 2, proc)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=10)
+    assert proc.returncode == -signal.SIGKILL
+    assert group_gone(proc.pid)
+    before = intact_ok(out)
+    assert RUNS // 2 <= len(before) < RUNS  # really killed halfway
+    resumed = run_experiment("sweep", random_sum, sweep_params(RUNS, delay=DELAY),
+                             out_dir=out, workers=2, progress=False)
+    assert resumed.skipped == len(before)
+    assert resumed.done == RUNS - len(before) and resumed.failed == 0
+    assert {r["key"] for r in resumed.records if r["key"] in before} == before
+    keys = [r["key"] for r in resumed.records]
+    assert len(set(keys)) == RUNS
+    assert sorted(p.stem for p in (out / "runs").glob("*.json")) == sorted(keys)
+    assert not list((out / "runs").glob(".*.tmp"))
+    assert stable_table(resumed.records) == uninterrupted
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_cleanly_keeps_finished_runs_and_resumes(tmp_path: Path,
+                                                              uninterrupted) -> None:
+    out = tmp_path / "interrupted"
+    proc = start_sweep(out)
+    wait_for_records(out, RUNS // 4, proc)
+    os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
+    _, stderr = proc.communicate(timeout=30)
+    assert proc.returncode == 130, stderr
+    assert group_gone(proc.pid, timeout=2.0), "the worker pool was left running"
+    kept = intact_ok(out)
+    assert f"{out}: interrupted: {len(kept)} of {RUNS} runs finished and kept" in stderr
+    assert len(kept) < RUNS
+    assert "Traceback" not in stderr
+    resumed = run_experiment("sweep", random_sum, sweep_params(RUNS, delay=DELAY),
+                             out_dir=out, workers=1, progress=False)
+    assert (resumed.skipped, resumed.done) == (len(kept), RUNS - len(kept))
+    assert stable_table(resumed.records) == uninterrupted
+    for spec in (RunSpec("sweep", p, 0) for p in sweep_params(RUNS, delay=DELAY)):
+        assert read_record(record_path(out, spec.key)) is not None

@@ -1,0 +1,270 @@
+"""A real headless Chromium, driven over the DevTools protocol on a pipe (standard library only).
+
+``--remote-debugging-pipe`` makes Chromium read JSON commands on fd 3 and write replies and
+events on fd 4, each message ended by a NUL byte: no websocket, no extra package. The page is
+opened from ``file://`` with networking off (a fresh network namespace where the system allows
+it, and in any case a dead proxy and a resolver that resolves nothing), and we record every
+console message, uncaught exception, log entry and network request while it loads, then wait
+until the page's own self-check (``#uuvkit-status``) has a verdict.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from html.parser import HTMLParser
+import select
+import shutil
+import subprocess
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+#: Most time one page may take to load and draw (s): a page takes 3-8 s, but software WebGL
+#: on a shared 2-core machine under load can take several times longer, and a timeout is
+#: meant to catch a page that never finishes, not a slow machine.
+PAGE_TIMEOUT = 40.0
+
+
+def chromium_executable() -> str:
+    """The Chromium binary: $UUVKIT_CHROMIUM, else ``chromium`` on PATH; fails (never skips)."""
+    candidate = os.environ.get("UUVKIT_CHROMIUM") or shutil.which("chromium")
+    if not candidate or not os.access(candidate, os.X_OK):
+        pytest.fail(
+            "Chromium is not installed: the browser tests need a real headless Chromium. "
+            "Run `make test`, which installs it (Debian package `chromium`), or set "
+            "UUVKIT_CHROMIUM to a Chromium binary.",
+            pytrace=False,
+        )
+    return candidate
+
+
+def _network_namespace_works() -> bool:
+    unshare = shutil.which("unshare")
+    if unshare is None:
+        return False
+    try:
+        return subprocess.run([unshare, "--net", "true"], capture_output=True,
+                              timeout=5).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+
+
+@dataclass
+class PageLoad:
+    """What happened while a page loaded."""
+
+    status_state: str
+    status: dict[str, Any]
+    html: str
+    console: list[tuple[str, str]] = field(default_factory=list)  # (level, text)
+    exceptions: list[str] = field(default_factory=list)
+    log: list[tuple[str, str]] = field(default_factory=list)  # (level, text)
+    requests: list[str] = field(default_factory=list)
+
+    @property
+    def errors(self) -> list[str]:
+        """Console errors, uncaught exceptions and error log entries, as text."""
+        return (
+            [text for level, text in self.console if level in ("error", "assert")]
+            + self.exceptions
+            + [text for level, text in self.log if level == "error"]
+        )
+
+
+class Browser:
+    """One headless Chromium process; :meth:`load` opens pages in new tabs."""
+
+    def __init__(self, executable: str, profile: Path):
+        self._to_browser_r, self._to_browser_w = os.pipe()
+        self._from_browser_r, self._from_browser_w = os.pipe()
+        flags = [
+            "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+            "--disable-background-networking", "--disable-component-update", "--disable-sync",
+            "--disable-extensions", "--disable-default-apps", "--mute-audio",
+            "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+            "--proxy-server=http://127.0.0.1:9", "--proxy-bypass-list=<-loopback>",
+            "--host-resolver-rules=MAP * ~NOTFOUND", "--window-size=1100,900",
+            f"--user-data-dir={profile}", "--remote-debugging-pipe", "about:blank",
+        ]
+        prefix = [shutil.which("unshare") or "unshare", "--net"] if _network_namespace_works() \
+            else []
+        reader, writer = self._to_browser_r, self._from_browser_w
+
+        def wire_fds() -> None:  # in the child: fd 3 = commands in, fd 4 = replies out
+            # reader < writer (the command pipe is made first), so writer is never fd 3
+            os.dup2(reader, 3)
+            os.dup2(writer, 4)
+
+        self.process = subprocess.Popen(
+            [*prefix, executable, *flags], stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            # 3 and 4 are open here (the pipes took the lowest free fds, or something else
+            # holds them), and must be kept past the child's closing of other fds
+            preexec_fn=wire_fds, pass_fds=tuple(sorted({reader, writer, 3, 4})),
+        )
+        os.close(reader)
+        os.close(writer)
+        self._buffer = b""
+        self._next_id = 0
+        self._events: list[dict[str, Any]] = []
+
+    def _send(self, method: str, params: dict[str, Any] | None = None,
+              session: str | None = None) -> int:
+        self._next_id += 1
+        message: dict[str, Any] = {"id": self._next_id, "method": method, "params": params or {}}
+        if session:
+            message["sessionId"] = session
+        os.write(self._to_browser_w, json.dumps(message).encode() + b"\0")
+        return self._next_id
+
+    def _receive(self, deadline: float) -> dict[str, Any]:
+        while b"\0" not in self._buffer:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise TimeoutError("Chromium did not answer in time")
+            ready, _, _ = select.select([self._from_browser_r], [], [], remaining)
+            if ready:
+                chunk = os.read(self._from_browser_r, 1 << 20)
+                if not chunk:
+                    raise RuntimeError("Chromium closed the DevTools pipe (did it crash?)")
+                self._buffer += chunk
+        message, _, self._buffer = self._buffer.partition(b"\0")
+        return json.loads(message)
+
+    def call(self, method: str, params: dict[str, Any] | None = None,
+             session: str | None = None, timeout: float = PAGE_TIMEOUT) -> dict[str, Any]:
+        """Send a command and wait for its reply; events that arrive meanwhile are kept."""
+        wanted = self._send(method, params, session)
+        deadline = time.monotonic() + timeout
+        while True:
+            message = self._receive(deadline)
+            if message.get("id") == wanted:
+                if "error" in message:
+                    raise RuntimeError(f"{method}: {message['error']}")
+                return message.get("result", {})
+            self._events.append(message)
+
+    def load(self, page: Path, timeout: float = PAGE_TIMEOUT) -> PageLoad:
+        """Open ``page`` from file://, record everything, wait for its self-check verdict."""
+        deadline = time.monotonic() + timeout
+        target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]
+        session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})[
+            "sessionId"]
+        for domain in ("Runtime", "Log", "Network", "Page"):
+            self.call(f"{domain}.enable", session=session)
+        self._events.clear()
+        self.call("Page.navigate", {"url": page.resolve().as_uri()}, session=session)
+        state = "pending"
+        while time.monotonic() < deadline:
+            result = self.call("Runtime.evaluate", {
+                "expression": "(document.getElementById('uuvkit-status') || {}).dataset"
+                              " ? document.getElementById('uuvkit-status').dataset.state : 'none'",
+                "returnByValue": True}, session=session)
+            state = result.get("result", {}).get("value", "none")
+            if state in ("ready", "error"):
+                break
+            time.sleep(0.1)
+        html = self.call("Runtime.evaluate", {
+            "expression": "document.documentElement.outerHTML", "returnByValue": True},
+            session=session)["result"]["value"]
+        status_text = self.call("Runtime.evaluate", {
+            "expression": "(document.getElementById('uuvkit-status') || {}).textContent || '{}'",
+            "returnByValue": True}, session=session)["result"]["value"]
+        load = PageLoad(status_state=state, status=json.loads(status_text), html=html)
+        for event in self._events:
+            if event.get("sessionId") != session:
+                continue
+            method, params = event.get("method"), event.get("params", {})
+            if method == "Runtime.consoleAPICalled":
+                text = " ".join(str(a.get("value", a.get("description", "")))
+                                for a in params.get("args", []))
+                load.console.append((params.get("type", ""), text))
+            elif method == "Runtime.exceptionThrown":
+                details = params.get("exceptionDetails", {})
+                load.exceptions.append(
+                    details.get("exception", {}).get("description") or details.get("text", ""))
+            elif method == "Log.entryAdded":
+                entry = params.get("entry", {})
+                load.log.append((entry.get("level", ""), entry.get("text", "")))
+            elif method == "Network.requestWillBeSent":
+                load.requests.append(params.get("request", {}).get("url", ""))
+        self.call("Target.closeTarget", {"targetId": target})
+        return load
+
+    def close(self) -> None:
+        """Ask Chromium to quit; kill it if it does not."""
+        try:
+            self.call("Browser.close", timeout=5)
+        except (TimeoutError, RuntimeError, OSError):
+            pass
+        try:
+            self.process.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        os.close(self._to_browser_w)
+        os.close(self._from_browser_r)
+
+
+class _TableReader(HTMLParser):
+    """Collects, per ``<table data-table=NAME>``, its rows as lists of (column, value, text)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.tables: dict[str, list[list[tuple[str, str, str]]]] = {}
+        self._table: str | None = None
+        self._cell: dict[str, str | None] | None = None
+        self._text: list[str] = []
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        a = dict(attrs)
+        if tag == "table" and a.get("data-table") is not None:
+            self._table = a["data-table"]
+            self.tables[self._table] = []
+        elif tag == "tr" and self._table is not None:
+            self.tables[self._table].append([])
+        elif tag == "td" and self._table is not None:
+            self._cell, self._text = a, []
+
+    def handle_data(self, data: str) -> None:
+        if self._cell is not None:
+            self._text.append(data)
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag == "td" and self._cell is not None and self._table is not None:
+            self.tables[self._table][-1].append(
+                (self._cell.get("data-column") or "", self._cell.get("data-value") or "",
+                 "".join(self._text)))
+            self._cell = None
+        elif tag == "table":
+            self._table = None
+
+
+def html_tables(page: str) -> dict[str, list[list[tuple[str, str, str]]]]:
+    """The data tables of a page: name -> rows (header row dropped) of (column, value, text)."""
+    reader = _TableReader()
+    reader.feed(page)
+    return {name: [row for row in rows if row] for name, rows in reader.tables.items()}
+
+
+@pytest.fixture
+def tables_of() -> Any:
+    """:func:`html_tables`, as a fixture."""
+    return html_tables
+
+
+@pytest.fixture(scope="module")
+def browser() -> Any:
+    """A headless Chromium for the tests of one module."""
+    executable = chromium_executable()
+    with tempfile.TemporaryDirectory(prefix="uuvkit-chromium-") as profile:
+        instance = Browser(executable, Path(profile))
+        try:
+            yield instance
+        finally:
+            instance.close()
