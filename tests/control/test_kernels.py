@@ -128,3 +128,21 @@ def test_pid_channel_closes_the_analytic_loop_of_a_mass_damper():
     np.testing.assert_allclose(z, exact, atol=1e-10)
     # Only the surge gains act on channel 0.
     assert kernels.pid_channel(packed, 0, 2.0, 3.0, 5.0) == 8.0 * 2.0 + 1.0 * 5.0 + 6.0 * 3.0
+
+
+def test_kernels_can_be_called_from_another_compiled_function():
+    from numba import njit
+
+    @njit
+    def one_step(kind, packed, state, ref, integral):
+        error, rate = kernels.tracking_error(state, ref)
+        return kernels.controller_output(kind, packed, error, rate, integral)
+
+    rng = np.random.default_rng(8)
+    state, ref = rng.normal(scale=0.2, size=(2, 12))
+    integral = rng.normal(size=6)
+    for params in (PIDParams.hand_tuned(), T1Params.hand_tuned(), IT2Params.hand_tuned()):
+        error, rate = tracking_error(state, ref)
+        expected = controller_output(params, error, rate, integral)
+        got = one_step(params.kind_code, params.packed(), state, ref, integral)
+        np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-14)

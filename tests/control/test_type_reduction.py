@@ -39,7 +39,9 @@ def karnik_mendel(y, f_lower, f_upper, left):
     raise AssertionError("KM did not converge")
 
 
-firing_value = st.one_of(st.just(0.0), st.floats(0.0, 1.0))
+# Zero or normal-sized firing: a subnormal strength alone (5e-324) has no relative precision,
+# so no ratio of it, brute force included, is meaningful.
+firing_value = st.one_of(st.just(0.0), st.floats(1e-150, 1.0))
 
 
 @st.composite

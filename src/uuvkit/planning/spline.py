@@ -327,5 +327,10 @@ class SplinePath:
         return k
 
     def resample(self, spacing: float) -> FloatArray:
-        """Positions ``(m + 1, 3)`` (m) equally spaced by arc length, at most ``spacing`` apart."""
-        return self.position(self.resample_parameters(spacing))
+        """Positions ``(m + 1, 3)`` (m) equally spaced by arc length, at most ``spacing`` apart.
+
+        The first and last rows are exactly the start and the goal.
+        """
+        points = self.position(self.resample_parameters(spacing))
+        points[0], points[-1] = self.knots[0], self.knots[-1]  # not within rounding: exactly
+        return points

@@ -67,8 +67,8 @@ def obstacle_from_mapping(data: Any, field: str = "obstacle") -> Obstacle:
         raise SceneError(f"unknown obstacle type {shown}; known: {known}", field=f"{field}.type")
     cls = OBSTACLE_TYPES[kind]
     fields = obstacle_fields(cls)
-    required = [name for name, default in fields.items() if default is REQUIRED]
-    optional = ["type"] + [name for name, default in fields.items() if default is not REQUIRED]
+    required = ["type"] + [name for name, default in fields.items() if default is REQUIRED]
+    optional = [name for name, default in fields.items() if default is not REQUIRED]
     _check_keys(table, required, optional, field, f"a {kind}")
     try:
         return cls(**{name: table[name] for name in fields if name in table})

@@ -77,6 +77,12 @@ def skew(vector: FloatArray) -> FloatArray:
     return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
 
 
+def cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """a x b for 3-vectors (np.cross is slow on tiny arrays)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def rigid_body_mass_matrix(params: VehicleParams) -> FloatArray:
     """M_RB, (6, 6), about the origin of {B} with the centre of mass at P_G."""
     S = skew(np.array(params.center_of_mass))
@@ -122,6 +128,9 @@ class VehicleModel:
     inverse_mass_matrix: FloatArray = field(init=False, repr=False)
     configuration_matrix: FloatArray = field(init=False, repr=False)
     allocation: Allocation = field(init=False, repr=False)
+    _linear_damping: FloatArray = field(init=False, repr=False)
+    _quadratic_damping: FloatArray = field(init=False, repr=False)
+    _center_of_mass: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.params, VehicleParams):
@@ -139,6 +148,9 @@ class VehicleModel:
         put(self, "configuration_matrix",
             _readonly(configuration_matrix(self.params.thrusters)))
         put(self, "allocation", make_allocation(self.params.thrusters, "auto"))
+        put(self, "_linear_damping", _readonly(np.array(self.params.linear_damping)))
+        put(self, "_quadratic_damping", _readonly(np.array(self.params.quadratic_damping)))
+        put(self, "_center_of_mass", _readonly(np.array(self.params.center_of_mass)))
 
     @property
     def n_thrusters(self) -> int:
@@ -152,15 +164,14 @@ class VehicleModel:
         nu = np.asarray(nu, dtype=float)
         momentum = self.mass_matrix @ nu
         out = np.empty(6)
-        out[:3] = np.cross(nu[3:], momentum[:3])
-        out[3:] = np.cross(nu[3:], momentum[3:]) + np.cross(nu[:3], momentum[:3])
+        out[:3] = cross(nu[3:], momentum[:3])
+        out[3:] = cross(nu[3:], momentum[3:]) + cross(nu[:3], momentum[:3])
         return out
 
     def damping(self, nu: FloatArray) -> FloatArray:
         """D(nu) nu, (6,), N and N m (eq. 24-25)."""
         nu = np.asarray(nu, dtype=float)
-        p = self.params
-        return (np.array(p.linear_damping) + np.array(p.quadratic_damping) * np.abs(nu)) * nu
+        return (self._linear_damping + self._quadratic_damping * np.abs(nu)) * nu
 
     def restoring(self, state: FloatArray) -> FloatArray:
         """g(eta), (6,): minus the body wrench of weight (at P_G) and buoyancy (at the origin)."""
@@ -170,7 +181,7 @@ class VehicleModel:
         f_buoyancy = self.params.buoyancy * up  # eq. 27
         out = np.empty(6)
         out[:3] = -(f_weight + f_buoyancy)
-        out[3:] = -np.cross(np.array(self.params.center_of_mass), f_weight)
+        out[3:] = -cross(self._center_of_mass, f_weight)
         return out
 
     def body_acceleration(self, state: FloatArray, thrusts: FloatArray) -> FloatArray:

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.frames import euler_rate_matrix, rotation_matrix, to_paper_q
+from uuvkit.vehicle.model import cross
 
 if TYPE_CHECKING:
     from uuvkit.vehicle.model import VehicleModel
@@ -74,7 +75,7 @@ def jacobian_rate_term(state: FloatArray) -> FloatArray:
     cr, sr = math.cos(roll), math.sin(roll)
     cp, sp = math.cos(pitch), math.sin(pitch)
     out = np.empty(6)
-    out[:3] = np.cross(v, omega)  # (R^T)' = -S(omega) R^T
+    out[:3] = cross(v, omega)  # (R^T)' = -S(omega) R^T
     out[3] = -cp * pitch_rate * yaw_rate
     out[4] = -sr * roll_rate * pitch_rate + (cr * cp * roll_rate - sr * sp * pitch_rate) * yaw_rate
     out[5] = -cr * roll_rate * pitch_rate - (sr * cp * roll_rate + cr * sp * pitch_rate) * yaw_rate

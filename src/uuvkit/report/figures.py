@@ -1,0 +1,220 @@
+"""Static figures (matplotlib, imported lazily) in the manner of the paper's Figs. 13-21.
+
+Every function draws one figure, writes it atomically (PNG, or SVG by the file ending) and
+returns the path; nothing here computes results.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uuvkit.io import write_figure
+
+FloatArray = NDArray[np.float64]
+
+_CHANNELS = ("x (m)", "y (m)", "z (m)", "roll (rad)", "pitch (rad)", "yaw (rad)")
+_THRUSTS = ("F_XR", "F_XL", "F_Y", "F_ZR", "F_ZFR", "F_ZFL")
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: Any, path: str | Path, paths: Sequence[str | Path] = ()) -> Path:
+    plt = _pyplot()
+    out = write_figure(fig, path, dpi=120, bbox_inches="tight")
+    for extra in paths:
+        write_figure(fig, extra, bbox_inches="tight")
+    plt.close(fig)
+    return out
+
+
+def _draw_obstacles(ax: Any, scene: Mapping[str, Any]) -> None:
+    """Wireframes of the scene's obstacles, clipped to its bounds."""
+    lo = np.asarray(scene["bounds"]["min"], float)
+    hi = np.asarray(scene["bounds"]["max"], float)
+    for ob in scene.get("obstacles", []):
+        kind = ob["type"]
+        if kind == "sphere":
+            u, v = np.mgrid[0:2 * np.pi:24j, 0:np.pi:12j]
+            c, r = np.asarray(ob["center"], float), float(ob["radius"])
+            ax.plot_wireframe(c[0] + r * np.cos(u) * np.sin(v), c[1] + r * np.sin(u) * np.sin(v),
+                              c[2] + r * np.cos(v), color="grey", alpha=0.4, linewidth=0.5)
+        elif kind in ("cylinder", "disk"):
+            c = np.asarray(ob["center"], float)
+            axis = np.asarray(ob.get("axis", [0, 0, 1]), float)
+            axis = axis / np.linalg.norm(axis)
+            e1 = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
+            e1 /= np.linalg.norm(e1)
+            e2 = np.cross(axis, e1)
+            theta = np.linspace(0, 2 * np.pi, 48)
+            if kind == "cylinder":
+                half = 0.5 * float(ob["length"]) if ob.get("length") else float(np.max(hi - lo))
+                radii, along = [float(ob["radius"])], np.linspace(-half, half, 12)
+            else:
+                half = 0.5 * float(ob["thickness"])
+                radii = [float(ob["radius"])]
+                if ob.get("hole_radius"):
+                    radii.append(float(ob["hole_radius"]))
+                along = np.array([-half, half])
+            for r in radii:
+                for s in along:
+                    ring = (c + s * axis)[:, None] + r * (np.outer(e1, np.cos(theta))
+                                                          + np.outer(e2, np.sin(theta)))
+                    inside = np.all((ring >= lo[:, None] - 1e-9) & (ring <= hi[:, None] + 1e-9),
+                                    axis=0)
+                    ring = np.where(inside, ring, np.nan)
+                    ax.plot(ring[0], ring[1], ring[2], color="grey", alpha=0.5, linewidth=0.7)
+        elif kind == "box":
+            b0, b1 = np.asarray(ob["min"], float), np.asarray(ob["max"], float)
+            for i in range(3):
+                for j in (0, 1):
+                    for k in (0, 1):
+                        p, q = b0.copy(), b0.copy()
+                        others = [a for a in range(3) if a != i]
+                        p[others[0]] = q[others[0]] = (b0, b1)[j][others[0]]
+                        p[others[1]] = q[others[1]] = (b0, b1)[k][others[1]]
+                        q[i] = b1[i]
+                        ax.plot(*zip(p, q, strict=True), color="grey", linewidth=0.7)
+
+
+def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path: str | Path,
+                *, trajectories: Mapping[str, FloatArray] | None = None,
+                title: str = "", extra_paths: Sequence[str | Path] = ()) -> Path:
+    """3-D view of a scene with planned paths and travelled trajectories (like Fig. 15)."""
+    plt = _pyplot()
+    fig = plt.figure(figsize=(7, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    _draw_obstacles(ax, scene)
+    for name, pts in paths.items():
+        pts = np.asarray(pts)
+        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], linewidth=2, label=name)
+    for name, pts in (trajectories or {}).items():
+        pts = np.asarray(pts)
+        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], linestyle="--", linewidth=1, label=name)
+    start, goal = np.asarray(scene["start"]), np.asarray(scene["goal"])
+    ax.scatter(*start, color="green", s=40, label="start")
+    ax.scatter(*goal, color="red", s=40, label="goal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    lo = np.asarray(scene["bounds"]["min"], float)
+    hi = np.asarray(scene["bounds"]["max"], float)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_title(title or str(scene.get("name", "")))
+    ax.legend(loc="upper left", fontsize=7)
+    return _save(fig, path, extra_paths)
+
+
+def convergence_figure(curves: Mapping[str, Mapping[str, FloatArray]], path: str | Path, *,
+                       title: str = "", extra_paths: Sequence[str | Path] = ()) -> Path:
+    """Best-so-far cost per iteration (Fig. 14): ``curves[label] = {"median": .., "best": ..}``."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for i, (label, series) in enumerate(curves.items()):
+        color = f"C{i}"
+        for kind, style in (("best", "-"), ("median", "--")):
+            if kind in series:
+                y = np.asarray(series[kind], float)
+                ax.plot(np.arange(y.size), y, style, color=color, label=f"{label} ({kind})")
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("best cost so far")
+    ax.set_yscale("log")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    return _save(fig, path, extra_paths)
+
+
+def tuning_figure(histories: Mapping[str, FloatArray], path: str | Path, *, title: str = "",
+                  extra_paths: Sequence[str | Path] = ()) -> Path:
+    """J per Nelder-Mead evaluation, best so far (Fig. 13)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    for label, values in histories.items():
+        y = np.minimum.accumulate(np.asarray(values, float))
+        ax.plot(np.arange(1, y.size + 1), y, label=label)
+    ax.set_xlabel("function evaluation")
+    ax.set_ylabel("J (best so far)")
+    ax.set_yscale("log")
+    ax.set_title(title or "Nelder-Mead tuning")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    return _save(fig, path, extra_paths)
+
+
+def signals_figure(t: FloatArray, desired: FloatArray, actual: Mapping[str, FloatArray],
+                   path: str | Path, *, title: str = "",
+                   extra_paths: Sequence[str | Path] = ()) -> Path:
+    """Desired and tracked pose signals, six panels (like Figs. 16, 18, 20)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(3, 2, figsize=(9, 7), sharex=True)
+    for c, ax in enumerate(axes.T.ravel()):
+        ax.plot(t, desired[:, c], "k-", linewidth=1.5, label="desired")
+        for name, states in actual.items():
+            ax.plot(t, states[:, c], linewidth=1, label=name)
+        ax.set_ylabel(_CHANNELS[c])
+        ax.grid(True, alpha=0.3)
+    axes[-1, 0].set_xlabel("t (s)")
+    axes[-1, 1].set_xlabel("t (s)")
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(title)
+    return _save(fig, path, extra_paths)
+
+
+def thrusts_figure(t: FloatArray, thrusts: Mapping[str, FloatArray], path: str | Path, *,
+                   title: str = "", extra_paths: Sequence[str | Path] = ()) -> Path:
+    """The six jet forces of each controller, one panel per controller (like Figs. 17, 19, 21)."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(thrusts), 1, figsize=(8, 2.4 * len(thrusts)), sharex=True,
+                             squeeze=False)
+    for ax, (name, forces) in zip(axes[:, 0], thrusts.items(), strict=True):
+        for i in range(forces.shape[1]):
+            ax.plot(t, forces[:, i], linewidth=0.9, label=_THRUSTS[i] if i < 6 else f"F{i}")
+        ax.set_ylabel(f"{name}\nforce (N)")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].legend(ncol=6, fontsize=7)
+    axes[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(title)
+    return _save(fig, path, extra_paths)
+
+
+def open_loop_figure(run: Any, path: str | Path) -> Path:
+    """Position, attitude and body velocity of an open-loop run."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(3, 1, figsize=(7, 6.5), sharex=True)
+    for ax, cols, names, unit in ((axes[0], range(3), "xyz", "m"),
+                                  (axes[1], range(3, 6), ("roll", "pitch", "yaw"), "rad"),
+                                  (axes[2], range(6, 9), "uvw", "m/s")):
+        for c, name in zip(cols, names, strict=True):
+            ax.plot(run.t, run.states[:, c], label=name)
+        ax.set_ylabel(unit)
+        ax.legend(fontsize=7)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle("open-loop run")
+    return _save(fig, path)
+
+
+def box_figure(groups: Mapping[str, FloatArray], path: str | Path, *, ylabel: str,
+               title: str = "", extra_paths: Sequence[str | Path] = ()) -> Path:
+    """Box plot of one figure per group (robustness studies)."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.boxplot([np.asarray(v, float) for v in groups.values()], labels=list(groups))
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    return _save(fig, path, extra_paths)

@@ -1,0 +1,152 @@
+"""Pages in a real headless Chromium, from file:// with networking off.
+
+A report (tables from CSV files, claims, a matplotlib figure, a 3-D view) and a ``uuvkit view``
+page must load without console errors or network requests, draw a WebGL canvas for each 3-D
+view, and show in their tables exactly the numbers of the files they came from. A page that
+references something on the network must be caught (the check itself is checked).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import matplotlib
+import numpy as np
+import pytest
+
+from uuvkit.cli.main import main
+from uuvkit.report import Report, scene_figure
+from uuvkit.report.tables import format_cell, parse_cell
+
+matplotlib.use("Agg")
+
+SCENE = {
+    "name": "browser-test",
+    "start": [0.5, 0.5, -10.5],
+    "goal": [10.0, 0.5, -10.5],
+    "bounds": {"min": [0.0, -10.0, -20.0], "max": [11.0, 13.0, 0.0]},
+    "obstacles": [
+        {"type": "cylinder", "center": [3.0, 1.0, 0.0], "radius": 1.5},
+        {"type": "disk", "center": [6.0, 3.0, -8.5], "axis": [1.0, 0.0, 0.0],
+         "thickness": 1.0, "radius": 4.0, "hole_radius": 0.5},
+    ],
+}
+
+
+def arc(n: int = 80) -> np.ndarray:
+    t = np.linspace(0.0, 1.0, n)
+    return np.column_stack([0.5 + 9.5 * t, 0.5 - 2.0 * np.sin(np.pi * t), -10.5 + 0.0 * t])
+
+
+def only_local(requests: list[str], page) -> list[str]:
+    """Requests other than the page itself and inline data."""
+    return [u for u in requests if u != page.resolve().as_uri()
+            and not u.startswith(("data:", "blob:", "about:"))]
+
+
+def assert_clean_load(load, page, views: int) -> None:
+    assert load.errors == [], f"console errors: {load.errors}"
+    assert only_local(load.requests, page) == []
+    assert load.status_state == "ready", load.status
+    assert load.status["errors"] == [] and load.status["external"] == []
+    assert load.status["views"] == views
+    assert len(load.status["canvases"]) == views and all(n > 0 for n in load.status["canvases"])
+    # and in the live DOM: plotly's WebGL canvas inside each view's .gl-container
+    assert load.html.count('class="gl-container"') == views
+
+
+def assert_table_matches_csv(rows_on_page, csv_path) -> None:
+    with csv_path.open(newline="") as fh:
+        records = list(csv.reader(fh))
+    header, body = records[0], records[1:]
+    assert len(rows_on_page) == len(body)
+    for cells, record in zip(rows_on_page, body, strict=True):
+        assert [c for c, _, _ in cells] == header
+        for (_, value, text), raw in zip(cells, record, strict=True):
+            expected = parse_cell(raw)
+            assert parse_cell(value) == expected  # the exact value, to the last bit
+            assert text == format_cell(expected)  # and the shown text is its rounding
+
+
+def test_report_page_in_chromium(tmp_path, browser, tables_of):
+    rng = np.random.default_rng(5)
+    runs = tmp_path / "runs.csv"
+    with runs.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["environment", "algorithm", "seed", "cost", "collision_free"])
+        for env in ("env1", "env2"):
+            for algorithm in ("ICA", "PSO"):
+                writer.writerow([env, algorithm, int(rng.integers(1000)),
+                                 repr(float(9.5 + rng.random())), "true"])
+    ours = tmp_path / "table7.csv"
+    ours.write_text("controller,env1,env2\nPID,0.0153,0.49\nIT2FLC,0.0071,0.2101\n")
+    report = Report("Browser test report")
+    report.add_table("runs", runs)
+    report.add_table("Table 7", ours, paper={"PID": {"env1": 0.014, "env2": 0.514},
+                                             "IT2FLC": {"env1": 0.007, "env2": 0.205}},
+                     key="controller")
+    report.add_claim("IT2FLC < PID in J, env 2", 0.2101 < 0.49, {"PID": 0.49, "IT2FLC": 0.2101})
+    report.add_choice("P", "diag(1, 1, 1)", "the paper gives none")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(3, 2))
+    ax.plot([0, 1], [1, 0])
+    report.add_figure(fig, title="Fig. 14")
+    plt.close(fig)
+    report.add_view(scene_figure(SCENE, {"ICA": arc()}, {"PID": arc() + 0.1}), "env 2")
+    report.set_provenance("uuvkit reproduce --quick", {"env2": 11})
+    page = report.write_html(tmp_path / "report.html")
+
+    load = browser.load(page)
+    assert_clean_load(load, page, views=1)
+    tables = tables_of(load.html)
+    assert_table_matches_csv(tables["runs"], runs)
+    table7 = {cells[0][1]: {c: parse_cell(v) for c, v, _ in cells} for cells in tables["Table 7"]}
+    assert table7["PID"]["env1 ours"] == 0.0153 and table7["PID"]["env1 paper"] == 0.014
+    assert table7["IT2FLC"]["env2 ours - paper"] == 0.2101 - 0.205
+
+
+def test_view_page_in_chromium(tmp_path, browser, tables_of):
+    track = {"scene": SCENE, "controller": "IT2FLC", "path_samples": arc().tolist(),
+             "j_index": 0.205, "max_error_m": 0.0712}
+    (tmp_path / "track.json").write_text(json.dumps(track))
+    with (tmp_path / "trajectory.csv").open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["t", "x", "y", "z"])
+        for k, (x, y, z) in enumerate(arc(200) + 0.05):
+            writer.writerow([k * 0.01, x, y, z])
+    assert main(["view", str(tmp_path / "track.json")]) == 0
+    page = tmp_path / "view.html"
+
+    load = browser.load(page)
+    assert_clean_load(load, page, views=1)
+    summary = {cells[0][1]: parse_cell(cells[1][1]) for cells in tables_of(load.html)["Summary"]}
+    assert summary == {"controller": "IT2FLC", "j_index": 0.205, "max_error_m": 0.0712}
+
+
+def test_a_page_that_reaches_out_is_caught(tmp_path, browser):
+    """The check is real: an external script is blocked, reported, and marks the page bad."""
+    report = Report("Leaky page")
+    report.add_table("t", [{"a": 1}])
+    page = tmp_path / "leaky.html"
+    text = report.write_html(page).read_text()
+    page.write_text(text.replace(
+        "</head>", '<script src="https://cdn.plot.ly/plotly-2.35.2.min.js"></script></head>', 1))
+    load = browser.load(page)
+    assert load.status_state == "error"
+    assert any("cdn.plot.ly" in e for e in load.status["errors"])
+    assert any("cdn.plot.ly" in e for e in load.errors)
+
+
+@pytest.mark.parametrize("broken", ["not json", '{"data": [{"type": "mesh3d", "x": "oops"}]}'])
+def test_a_view_that_cannot_draw_is_caught(tmp_path, browser, broken):
+    report = Report("Broken view")
+    report.add_view({"data": [], "layout": {}}, "empty")
+    page = tmp_path / "broken.html"
+    text = report.write_html(page).read_text()
+    page.write_text(text.replace('{"data": [], "layout": {}}', broken, 1))
+    load = browser.load(page)
+    assert load.status_state == "error"
+    assert load.status["canvases"] == [0] or load.status["errors"]
+    assert "could not be drawn" in load.html or load.status["errors"]
