@@ -16,6 +16,7 @@ from uuvkit.control import (
     layout,
     tracking_error,
 )
+from uuvkit.errors import ParameterError
 
 
 def random_params(rng, cls):
@@ -72,6 +73,18 @@ def test_zero_firing_kernels_match_the_plain_answer():
         np.testing.assert_allclose(tau, controller_output(params, error, rate, np.zeros(6)),
                                    atol=1e-14)
         np.testing.assert_allclose(tau, 0.0, atol=1e-14)
+
+
+def test_nan_inputs_reach_the_caller():
+    # The compiled loop detects divergence from NaN commands: a kernel must never mask one.
+    for params in (PIDParams.hand_tuned(), T1Params.hand_tuned(), IT2Params.hand_tuned()):
+        error = np.array([np.nan, 0.1, 0.1, 0.1, 0.1, 0.1])
+        tau = kernels.controller_output(params.kind_code, params.packed(), error, np.zeros(6),
+                                        np.zeros(6))
+        assert np.isnan(tau[0]) and np.all(np.isfinite(tau[1:]))
+        with pytest.raises(ParameterError) as caught:
+            controller_output(params, error, np.zeros(6), np.zeros(6))
+        assert caught.value.field == "error"
 
 
 def test_unknown_kind_is_refused():

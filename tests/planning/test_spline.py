@@ -195,7 +195,7 @@ def test_resample_by_arc_length(spacing):
     chords = np.linalg.norm(np.diff(points, axis=0), axis=1)
     assert chords.max() <= spacing
     # equal arc lengths between consecutive points
-    arcs = np.array([path.arc_length(a, b) for a, b in zip(k[:-1], k[1:])])
+    arcs = np.array([path.arc_length(a, b) for a, b in zip(k[:-1], k[1:], strict=True)])
     np.testing.assert_allclose(arcs, path.length / count, rtol=1e-8)
     with pytest.raises(ParameterError, match="spacing"):
         path.resample(0.0)

@@ -10,6 +10,8 @@ until the page's own self-check (``#uuvkit-status``) has a verdict.
 
 from __future__ import annotations
 
+import base64
+import io
 import json
 import os
 from html.parser import HTMLParser
@@ -22,6 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 #: Most time one page may take to load and draw (s): a page takes 3-8 s, but software WebGL
@@ -65,6 +68,7 @@ class PageLoad:
     exceptions: list[str] = field(default_factory=list)
     log: list[tuple[str, str]] = field(default_factory=list)  # (level, text)
     requests: list[str] = field(default_factory=list)
+    views: list[Any] = field(default_factory=list)  # screenshots of the views, (h, w, 3) RGB
 
     @property
     def errors(self) -> list[str]:
@@ -169,13 +173,17 @@ class Browser:
             if state in ("ready", "error"):
                 break
             time.sleep(0.1)
-        html = self.call("Runtime.evaluate", {
-            "expression": "document.documentElement.outerHTML", "returnByValue": True},
-            session=session)["result"]["value"]
-        status_text = self.call("Runtime.evaluate", {
-            "expression": "(document.getElementById('uuvkit-status') || {}).textContent || '{}'",
-            "returnByValue": True}, session=session)["result"]["value"]
-        load = PageLoad(status_state=state, status=json.loads(status_text), html=html)
+        # the body only: the head holds 5 MB of plotly.js that no test reads
+        html = self._value("document.body.outerHTML", session)
+        status_text = self._value(
+            "(document.getElementById('uuvkit-status') || {}).textContent || '{}'", session)
+        views = [self._screenshot(rect, session) for rect in self._value(
+            "Array.from(document.querySelectorAll('.uuvkit-view')).map(function (el) {"
+            " var r = el.getBoundingClientRect();"
+            " return [r.left + window.scrollX, r.top + window.scrollY, r.width, r.height]; })",
+            session)]
+        load = PageLoad(status_state=state, status=json.loads(status_text), html=html,
+                        views=views)
         for event in self._events:
             if event.get("sessionId") != session:
                 continue
@@ -195,6 +203,23 @@ class Browser:
                 load.requests.append(params.get("request", {}).get("url", ""))
         self.call("Target.closeTarget", {"targetId": target})
         return load
+
+    def _value(self, expression: str, session: str) -> Any:
+        reply = self.call("Runtime.evaluate", {"expression": expression, "returnByValue": True},
+                          session=session)
+        return reply["result"].get("value")
+
+    def _screenshot(self, rect: list[float], session: str) -> Any:
+        """What the page shows in ``rect`` (x, y, width, height in CSS px) as (h, w, 3) 0..255."""
+        import matplotlib.image
+
+        x, y, width, height = rect
+        shot = self.call("Page.captureScreenshot", {
+            "format": "png", "captureBeyondViewport": True,
+            "clip": {"x": x, "y": y, "width": width, "height": height, "scale": 1}},
+            session=session)
+        image = matplotlib.image.imread(io.BytesIO(base64.b64decode(shot["data"])), format="png")
+        return np.rint(np.asarray(image)[..., :3] * 255).astype(int)
 
     def close(self) -> None:
         """Ask Chromium to quit; kill it if it does not."""

@@ -188,3 +188,14 @@ def test_packed_layout():
     empty = preset("env1").packed()
     assert empty.codes.shape == (0,) and empty.params.shape == (0, 9)
     np.testing.assert_array_equal(empty.lower, LOWER)
+
+
+def test_importing_scene_and_planning_is_cheap():
+    import subprocess
+    import sys
+
+    code = ("import sys, uuvkit.scene, uuvkit.planning; uuvkit.scene.preset('env3'); "
+            "print(sorted(m for m in ('numba', 'scipy', 'matplotlib', 'tomli_w') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -94,7 +94,7 @@ def scenes(draw):
             obstacles.append(Cylinder(center, draw(size), axis, draw(st.none() | size)))
         elif kind == "box":
             extent = draw(st.tuples(size, size, size))
-            obstacles.append(Box(center, tuple(c + e for c, e in zip(center, extent))))
+            obstacles.append(Box(center, tuple(c + e for c, e in zip(center, extent, strict=True))))
         else:
             radius = draw(size)
             hole = draw(st.floats(min_value=0, max_value=radius * 0.99))
@@ -219,7 +219,7 @@ def test_malformed_scene_is_refused(tmp_path, case, text, field, problem):
 
 def test_corpus_messages_are_distinct(tmp_path):
     messages = set()
-    for case, text, _, _ in CORPUS:
+    for _case, text, _, _ in CORPUS:
         path = tmp_path / "scene.toml"
         path.write_text(text)
         with pytest.raises(SceneError) as info:

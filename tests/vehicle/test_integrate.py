@@ -111,3 +111,15 @@ def test_bad_run_options_are_refused() -> None:
     with pytest.raises(ParameterError, match="^state0: "):
         simulate_open_loop(model, np.zeros(11), np.zeros(6), duration=1.0)
     assert time_grid(0.3, 0.1).shape == (4,)  # 0.3 / 0.1 is 2.9999999999999996
+
+
+def test_importing_the_vehicle_package_is_cheap() -> None:
+    """numba and scipy load only with the kernels, not with ``import uuvkit.vehicle``."""
+    import subprocess
+    import sys
+
+    code = ("import sys, uuvkit.vehicle; m = uuvkit.vehicle.preset(); "
+            "print('numba' in sys.modules, 'scipy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    assert out == ["False", "False"]

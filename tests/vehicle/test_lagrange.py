@@ -22,6 +22,9 @@ import sympy as sp
 
 from uuvkit.vehicle import Thruster, VehicleModel, VehicleParams, preset_params
 
+#: The symbolic derivation takes a few seconds of CPU.
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("sympy-lagrange")]
+
 N_SAMPLES = 120
 RELATIVE = 1e-9
 

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 from uuvkit.control.params import ControllerParams, IT2Params, PIDParams, T1Params
 from uuvkit.control.type_reduction import center_of_sets
+from uuvkit.errors import ParameterError
 
 FloatArray = NDArray[np.float64]
 
@@ -94,11 +95,17 @@ def controller_output(
     Returns
     -------
     (6,) channel commands, N (surge, sway, heave) and N m (roll, pitch, yaw).
+
+    Raises
+    ------
+    ParameterError
+        An input that is not a finite (6,) vector.
     """
-    error, rate = np.asarray(error, dtype=float), np.asarray(rate, dtype=float)
+    error, rate, integral = (_channel_vector(v, name) for v, name in
+                             ((error, "error"), (rate, "rate"), (integral, "integral")))
     if isinstance(params, PIDParams):
         kp, ki, kd = params.gains().T
-        return kp * error + ki * np.asarray(integral, dtype=float) + kd * rate
+        return kp * error + ki * integral + kd * rate
     inference = t1_inference if isinstance(params, T1Params) else it2_inference
     scalings = (params if isinstance(params, T1Params) else params.type1).scalings()
     o = np.clip(scalings[:, 0] * error, -1.0, 1.0)
@@ -106,3 +113,12 @@ def controller_output(
     fuzzy = np.array([inference(params, float(a), float(b))  # type: ignore[arg-type]
                       for a, b in zip(o, o_rate, strict=True)])
     return scalings[:, 2] * fuzzy
+
+
+def _channel_vector(value: object, name: str) -> FloatArray:
+    a = np.asarray(value, dtype=float)
+    if a.shape != (6,):
+        raise ParameterError(f"must have shape (6,), got {a.shape}", field=name)
+    if not np.all(np.isfinite(a)):
+        raise ParameterError("must be finite", field=name)
+    return a

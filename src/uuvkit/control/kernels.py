@@ -54,8 +54,13 @@ _LEVELS = layout.N_LEVELS
 
 @njit(cache=True)
 def _normalised(value: float, gain: float) -> float:
-    """clip(gain * value, -1, 1): the saturated normalised input (Figure 10)."""
-    return min(1.0, max(-1.0, gain * value))
+    """clip(gain * value, -1, 1): the saturated normalised input (Figure 10); NaN stays NaN."""
+    x = gain * value
+    if x > 1.0:
+        return 1.0
+    if x < -1.0:
+        return -1.0
+    return x
 
 
 @njit(cache=True)
@@ -135,14 +140,21 @@ _WORK = 2 * _N + 2 * _LEVELS
 
 
 @njit(cache=True)
-def _t1(packed: np.ndarray, channel: int, error: float, rate: float, work: np.ndarray) -> float:
-    o = _normalised(error, packed[layout.INPUT_GAINS + channel])
-    o_rate = _normalised(rate, packed[layout.RATE_GAINS + channel])
+def _level_firing_of(packed: np.ndarray, channel: int, error: float, rate: float, widths: int,
+                     work: np.ndarray, firing: np.ndarray) -> float:
+    """Normalise, fuzzify with the MFs at ``packed[widths:]`` and fire the 13 levels (eq. 42)."""
     mu_a, mu_b = work[:_N], work[_N:2 * _N]
+    _memberships(_normalised(error, packed[layout.INPUT_GAINS + channel]), packed, widths, mu_a)
+    _memberships(_normalised(rate, packed[layout.RATE_GAINS + channel]), packed, widths, mu_b)
+    return _level_firing(mu_a, mu_b, firing)
+
+
+@njit(cache=True)
+def _t1(packed: np.ndarray, channel: int, error: float, rate: float, work: np.ndarray) -> float:
     firing = work[2 * _N:2 * _N + _LEVELS]
-    _memberships(o, packed, layout.UPPER_WIDTHS, mu_a)
-    _memberships(o_rate, packed, layout.UPPER_WIDTHS, mu_b)
-    total = _level_firing(mu_a, mu_b, firing)
+    total = _level_firing_of(packed, channel, error, rate, layout.UPPER_WIDTHS, work, firing)
+    if math.isnan(total):  # a NaN input must reach the caller's divergence check
+        return math.nan
     if total > 0.0:
         num = 0.0
         for m in range(_LEVELS):
@@ -155,17 +167,13 @@ def _t1(packed: np.ndarray, channel: int, error: float, rate: float, work: np.nd
 
 @njit(cache=True)
 def _it2(packed: np.ndarray, channel: int, error: float, rate: float, work: np.ndarray) -> float:
-    o = _normalised(error, packed[layout.INPUT_GAINS + channel])
-    o_rate = _normalised(rate, packed[layout.RATE_GAINS + channel])
-    mu_a, mu_b = work[:_N], work[_N:2 * _N]
     upper = work[2 * _N:2 * _N + _LEVELS]
     lower = work[2 * _N + _LEVELS:2 * _N + 2 * _LEVELS]
-    _memberships(o, packed, layout.UPPER_WIDTHS, mu_a)
-    _memberships(o_rate, packed, layout.UPPER_WIDTHS, mu_b)
-    total = _level_firing(mu_a, mu_b, upper)  # eq. 44, upper end
-    _memberships(o, packed, layout.LOWER_WIDTHS, mu_a)
-    _memberships(o_rate, packed, layout.LOWER_WIDTHS, mu_b)
-    _level_firing(mu_a, mu_b, lower)  # eq. 44, lower end
+    # eq. 44: the firing interval of each level, from the upper and from the lower MFs
+    total = _level_firing_of(packed, channel, error, rate, layout.UPPER_WIDTHS, work, upper)
+    _level_firing_of(packed, channel, error, rate, layout.LOWER_WIDTHS, work, lower)
+    if math.isnan(total):  # a NaN input must reach the caller's divergence check
+        return math.nan
     if total > 0.0:
         u_left = _switch_extreme(packed, layout.LEFT_LEVELS, lower, upper, False)
         u_right = _switch_extreme(packed, layout.RIGHT_LEVELS, lower, upper, True)

@@ -40,7 +40,7 @@ FloatArray = NDArray[np.float64]
 #: Collision penalty base of eq. 66.
 COLLISION_PENALTY = 1e10
 #: Candidates sampled per matrix product: keeps the (nop, chunk, 3) samples in cache.
-CHUNK = 512
+CHUNK = 256
 
 
 @dataclass(frozen=True, eq=False)

@@ -2,8 +2,9 @@
 
 Step size: the default ``dt = 0.01`` s. The fastest mode of mUUV-WJ-1 is heave damping with time
 constant (m + m_aFZ) / D_FZ = 0.59 s, so 0.01 s is 1/59 of it: far inside RK4's stability limit
-(about 2.8 time constants) and accurate to about 1e-10 (relative, measured against dt / 16 over
-a 10 s tumbling manoeuvre; the global error falls as dt^4). It is also the 100 Hz sample time of
+(about 2.8 time constants) and accurate to about 1e-9 in every state entry (m, rad, m/s, rad/s;
+measured against dt / 16 over a 10 s tumbling manoeuvre under thrust; the global error falls as
+dt^4). It is also the 100 Hz sample time of
 the closed-loop controllers, so open- and closed-loop runs share one grid.
 
 Thrusts are held constant over each step (zero-order hold), as a controller sampled at dt holds

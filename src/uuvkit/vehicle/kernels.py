@@ -9,6 +9,8 @@ from other ``@njit`` code::
     state = rk4_step(state, thrusts, dt, packed)
 
 Importing this module imports numba; the first call compiles (cached on disk, cache=True).
+Called from Python, each call pays about 10-40 us of argument typing (the PackedModel tuple);
+inside an ``@njit`` loop an RK4 step of mUUV-WJ-1 costs a few microseconds.
 """
 
 from __future__ import annotations

@@ -203,7 +203,7 @@ class VehicleModel:
             (12,) or (k, 12) ``[x, y, z, roll, pitch, yaw, u, v, w, p, q, r]`` (m, rad, m/s,
             rad/s).
         thrusts
-            (n,) or (k, n) thrusts of eq. 31, N; one row is applied to every state.
+            (n,) or (k, n) thrusts of eq. 31, N; a single (n,) row applies to a whole batch.
 
         Returns
         -------

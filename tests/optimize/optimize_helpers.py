@@ -1,11 +1,10 @@
-"""Shared helpers for the optimiser tests."""
+"""Shared helpers for the optimiser tests (imported by name: the tests folder is no package)."""
 
 from __future__ import annotations
 
 import importlib.util
 
 import numpy as np
-import pytest
 
 #: Algorithms always available; cmaes joins when the optional ``cma`` package is installed.
 ALGORITHMS = ["ica", "pso", "abc", "de"]
@@ -31,8 +30,3 @@ class Recorder:
     @property
     def points(self) -> np.ndarray:
         return np.concatenate(self.batches)
-
-
-@pytest.fixture
-def recorder() -> Recorder:
-    return Recorder()
