@@ -14,13 +14,13 @@ import base64
 import io
 import json
 import os
-from html.parser import HTMLParser
 import select
 import shutil
 import subprocess
 import tempfile
 import time
 from dataclasses import dataclass, field
+from html.parser import HTMLParser
 from pathlib import Path
 from typing import Any
 
@@ -281,6 +281,12 @@ def html_tables(page: str) -> dict[str, list[list[tuple[str, str, str]]]]:
 def tables_of() -> Any:
     """:func:`html_tables`, as a fixture."""
     return html_tables
+
+
+@pytest.fixture
+def find_chromium() -> Any:
+    """:func:`chromium_executable`, as a fixture."""
+    return chromium_executable
 
 
 @pytest.fixture(scope="module")

@@ -18,6 +18,7 @@ import pytest
 from uuvkit.cli.main import main
 from uuvkit.report import Report, scene_figure
 from uuvkit.report.tables import format_cell, parse_cell
+from uuvkit.report.view3d import OBSTACLE_COLOR, PALETTE
 
 matplotlib.use("Agg")
 
@@ -45,6 +46,22 @@ def only_local(requests: list[str], page) -> list[str]:
             and not u.startswith(("data:", "blob:", "about:"))]
 
 
+def rgb(hex_colour: str) -> np.ndarray:
+    return np.array([int(hex_colour[k:k + 2], 16) for k in (1, 3, 5)])
+
+
+def pixels_near(image: np.ndarray, hex_colour: str, tolerance: int = 40) -> int:
+    """How many pixels of a screenshot are within ``tolerance`` of a colour (per channel)."""
+    return int((np.abs(image - rgb(hex_colour)).max(axis=2) <= tolerance).sum())
+
+
+def assert_drawn(image: np.ndarray, line_colours: list[str]) -> None:
+    """The WebGL canvas shows the obstacles and each line (not a blank or a grey box)."""
+    assert pixels_near(image, OBSTACLE_COLOR, 60) > 500, "no obstacle surface on screen"
+    for colour in line_colours:
+        assert pixels_near(image, colour) > 60, f"no line of colour {colour} on screen"
+
+
 def assert_clean_load(load, page, views: int) -> None:
     assert load.errors == [], f"console errors: {load.errors}"
     assert only_local(load.requests, page) == []
@@ -69,6 +86,7 @@ def assert_table_matches_csv(rows_on_page, csv_path) -> None:
             assert text == format_cell(expected)  # and the shown text is its rounding
 
 
+@pytest.mark.slow
 def test_report_page_in_chromium(tmp_path, browser, tables_of):
     rng = np.random.default_rng(5)
     runs = tmp_path / "runs.csv"
@@ -100,6 +118,7 @@ def test_report_page_in_chromium(tmp_path, browser, tables_of):
 
     load = browser.load(page)
     assert_clean_load(load, page, views=1)
+    assert_drawn(load.views[0], [PALETTE[0], PALETTE[1]])  # path ICA, trajectory PID
     tables = tables_of(load.html)
     assert_table_matches_csv(tables["runs"], runs)
     table7 = {cells[0][1]: {c: parse_cell(v) for c, v, _ in cells} for cells in tables["Table 7"]}
@@ -107,6 +126,7 @@ def test_report_page_in_chromium(tmp_path, browser, tables_of):
     assert table7["IT2FLC"]["env2 ours - paper"] == 0.2101 - 0.205
 
 
+@pytest.mark.slow
 def test_view_page_in_chromium(tmp_path, browser, tables_of):
     track = {"scene": SCENE, "controller": "IT2FLC", "path_samples": arc().tolist(),
              "j_index": 0.205, "max_error_m": 0.0712}
@@ -121,6 +141,7 @@ def test_view_page_in_chromium(tmp_path, browser, tables_of):
 
     load = browser.load(page)
     assert_clean_load(load, page, views=1)
+    assert_drawn(load.views[0], [PALETTE[0], PALETTE[1]])  # planned path, trajectory
     summary = {cells[0][1]: parse_cell(cells[1][1]) for cells in tables_of(load.html)["Summary"]}
     assert summary == {"controller": "IT2FLC", "j_index": 0.205, "max_error_m": 0.0712}
 
@@ -139,14 +160,39 @@ def test_a_page_that_reaches_out_is_caught(tmp_path, browser):
     assert any("cdn.plot.ly" in e for e in load.errors)
 
 
-@pytest.mark.parametrize("broken", ["not json", '{"data": [{"type": "mesh3d", "x": "oops"}]}'])
-def test_a_view_that_cannot_draw_is_caught(tmp_path, browser, broken):
+def broken_view_page(tmp_path, break_it) -> object:
     report = Report("Broken view")
     report.add_view({"data": [], "layout": {}}, "empty")
     page = tmp_path / "broken.html"
-    text = report.write_html(page).read_text()
-    page.write_text(text.replace('{"data": [], "layout": {}}', broken, 1))
+    page.write_text(break_it(report.write_html(page).read_text()))
+    return page
+
+
+def test_a_view_with_bad_data_is_caught(tmp_path, browser):
+    page = broken_view_page(tmp_path, lambda text: text.replace(
+        '{"data": [], "layout": {}}', "{not json", 1))
     load = browser.load(page)
     assert load.status_state == "error"
-    assert load.status["canvases"] == [0] or load.status["errors"]
-    assert "could not be drawn" in load.html or load.status["errors"]
+    assert any("view view-1" in e for e in load.status["errors"])
+    assert load.status["canvases"] == [0]
+    assert "could not be drawn" in load.html
+    # and the pixel check that passes drawn views fails on this one
+    assert pixels_near(load.views[0], OBSTACLE_COLOR, 60) < 500
+
+
+def test_a_view_without_webgl_library_is_caught(tmp_path, browser):
+    """Without plotly (as if scripts failed), the reader is told and the page is marked bad."""
+    from uuvkit.report.html import plotly_js
+
+    page = broken_view_page(tmp_path, lambda text: text.replace(plotly_js(), "", 1))
+    load = browser.load(page)
+    assert load.status_state == "error"
+    assert any("Plotly is not defined" in e for e in load.status["errors"])
+    assert "could not be drawn" in load.html
+
+
+def test_missing_chromium_fails_with_the_fix(monkeypatch, find_chromium):
+    monkeypatch.setenv("UUVKIT_CHROMIUM", "")
+    monkeypatch.setenv("PATH", "/nonexistent")
+    with pytest.raises(pytest.fail.Exception, match="Run `make test`, which installs it"):
+        find_chromium()

@@ -107,7 +107,8 @@ def test_collides_keeps_the_batch_shape():
     [
         ({"start": (3.0, 1.0, -5.0)}, "start", "inside obstacles[0] (cylinder)"),
         ({"goal": (10.0, 0.5, 2.0)}, "goal", "outside the bounds: goal[2] = 2.0"),
-        ({"bounds_max": (11.0, 13.0, -20.0)}, "bounds.max", "max[2] = -20.0 <= min[2] = -20.0"),
+        ({"bounds_max": (11.0, 13.0, -20.0)}, "bounds.max",
+         "bounds.max[2] = -20.0 <= bounds.min[2] = -20.0"),
         ({"clearance": -0.1}, "clearance", "must be >= 0"),
         ({"name": ""}, "name", "non-empty"),
         ({"obstacles": (Sphere((1, 1, -1), 1), "wall")}, "obstacles[1]", "must be an obstacle"),

@@ -155,7 +155,7 @@ CORPUS = [
     ("bounds-unknown-field", _replace("[bounds]\n", "[bounds]\nmid = [1, 1, 1]\n"),
      "bounds.mid", "unknown field; bounds takes min, max"),
     ("empty-bounds", _replace("max = [11.0, 13.0, 0.0]", "max = [11.0, -10.0, 0.0]"),
-     "bounds.max", "max[1] = -10.0 <= min[1] = -10.0"),
+     "bounds.max", "bounds.max[1] = -10.0 <= bounds.min[1] = -10.0"),
     ("negative-radius", VALID_HEAD + SPHERE + _replace("1.0\n", "-1.0\n", SPHERE),
      "obstacles[1].radius", "must be > 0, got -1.0"),
     ("zero-radius", _replace("radius = 1.0", "radius = 0"), "obstacles[0].radius",

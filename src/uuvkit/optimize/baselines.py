@@ -10,6 +10,7 @@ imported only when :func:`cmaes` runs; scipy is imported only when :func:`de` ru
 from __future__ import annotations
 
 import inspect
+import itertools
 import numbers
 from dataclasses import dataclass
 from typing import Any, Literal
@@ -42,18 +43,20 @@ class CMAESOptions:
     restarts
         Restarts allowed when ``cma``'s own termination criteria stop a descent before the
         budget is spent, each from a new random mean with twice the population (IPOP-CMA-ES,
-        Auger and Hansen 2005). Default 0: one descent, as in ANCHORS.md's peer runs.
+        Auger and Hansen 2005). ``None`` (default) restarts until the budget is spent, so that
+        CMA-ES uses the same number of evaluations as the other algorithms; 0 runs one descent.
     """
 
     population_size: int | None = None
     sigma0: float = 0.3
-    restarts: int = 0
+    restarts: int | None = None
 
     def __post_init__(self) -> None:
         if self.population_size is not None:
             check_int("cmaes", "population_size", self.population_size, minimum=2)
         check_float("cmaes", "sigma0", self.sigma0, low=0.0, high=1.0, low_open=True)
-        check_int("cmaes", "restarts", self.restarts, minimum=0)
+        if self.restarts is not None:
+            check_int("cmaes", "restarts", self.restarts, minimum=0)
 
 
 @dataclass(frozen=True)
@@ -136,13 +139,13 @@ def cmaes(
     first (``history[0]``); one iteration is one generation of ``lambda`` samples. ``cma``
     is seeded with an integer drawn from the same generator (``cma`` then also reseeds
     numpy's legacy global random state, which uuvkit never uses). When one of ``cma``'s own
-    termination criteria fires and no restart is left, the run ends early (the message
-    names the criterion).
+    termination criteria fires, the descent restarts (see :class:`CMAESOptions`); with no
+    restart left the run ends early and the message names the criterion.
 
     Raises
     ------
     ParameterError
-        If ``cma`` is not installed.
+        If ``cma`` is not installed, or for a 1-D problem (which ``cma`` does not support).
     """
     cma = _import_cma()
     opts = options if options is not None else CMAESOptions()
@@ -154,6 +157,11 @@ def cmaes(
         max_evaluations=max_evaluations,
         callback=callback,
     )
+    if task.dim < 2:
+        raise ParameterError(
+            "cmaes needs at least 2 dimensions (the cma package does not support 1-D)",
+            field="bounds",
+        )
     rng = make_rng(seed)
     start = rng.random(task.dim)
     task.evaluate((task.lower + start * task.span)[None, :])
@@ -167,13 +175,15 @@ def cmaes(
     }
     if opts.population_size is not None:
         inopts["popsize"] = opts.population_size
+    descents = itertools.count() if opts.restarts is None else range(opts.restarts + 1)
     message = None
-    for restart in range(opts.restarts + 1):
+    for restart in descents:
         if restart > 0:  # IPOP: a new random mean and twice the population
             start = rng.random(task.dim)
             inopts["seed"] = int(rng.integers(1, 2**31 - 1))
-            inopts["popsize"] = 2 * strategy.popsize
+            inopts["popsize"] = 2 * popsize
         strategy = cma.CMAEvolutionStrategy(start.tolist(), opts.sigma0, inopts)
+        popsize = int(strategy.popsize)
         message = _run_cma(strategy, task)
         if task.done:
             break

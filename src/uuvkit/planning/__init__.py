@@ -19,6 +19,10 @@ _EXPORTS = {
     "sample_matrix": "uuvkit.planning.spline",
     "PaperCost": "uuvkit.planning.cost",
     "COLLISION_PENALTY": "uuvkit.planning.cost",
+    "plan": "uuvkit.planning.planner",
+    "PlanResult": "uuvkit.planning.planner",
+    "certify_curve": "uuvkit.planning.certify",
+    "Certificate": "uuvkit.planning.certify",
 }
 
 __all__ = sorted(_EXPORTS)

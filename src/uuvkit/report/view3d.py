@@ -38,6 +38,9 @@ MAX_POLYLINE_POINTS = 4000
 #: path behind or through them (the env-3 hole).
 OBSTACLE_OPACITY = 0.55
 OBSTACLE_COLOR = "#7f8fa6"
+#: Where the camera starts (plotly's units of the scene box): from the -x, -y, +z side, so that
+#: x grows from left to right and start (small x) sits on the left, as in the paper's figures.
+CAMERA_EYE = (-1.0, -1.6, 0.8)
 #: Colours of paths and trajectories in turn (plotly's default qualitative set).
 PALETTE = (
     "#636efa", "#ef553b", "#00cc96", "#ab63fa", "#ffa15a",
@@ -227,7 +230,7 @@ def scene_figure(
                 x=mesh.vertices[:, 0], y=mesh.vertices[:, 1], z=mesh.vertices[:, 2],
                 i=mesh.triangles[:, 0], j=mesh.triangles[:, 1], k=mesh.triangles[:, 2],
                 color=OBSTACLE_COLOR, opacity=OBSTACLE_OPACITY, flatshading=False,
-                lighting={"ambient": 0.55, "diffuse": 0.7, "specular": 0.15, "roughness": 0.6},
+                lighting={"ambient": 0.8, "diffuse": 0.5, "specular": 0.1, "roughness": 0.7},
                 name="obstacles", legendgroup="obstacles", showlegend=first_obstacle,
                 hovertemplate=f"obstacle {j + 1}: {label}<extra></extra>",
             )
@@ -259,6 +262,7 @@ def scene_figure(
         title={"text": _escape(title if title is not None else spec["name"])},
         scene={
             "aspectmode": "data",
+            "camera": {"eye": dict(zip("xyz", CAMERA_EYE, strict=True))},
             "xaxis": {"title": {"text": "x (m)"}, **axis_style},
             "yaxis": {"title": {"text": "y (m)"}, **axis_style},
             "zaxis": {"title": {"text": "z (m), up"}, **axis_style},

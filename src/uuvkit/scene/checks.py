@@ -71,6 +71,20 @@ def as_vector3(value: Any, field: str) -> Vector3:
     return (x, y, z)
 
 
+def corners(low: Any, high: Any, low_field: str, high_field: str) -> tuple[Vector3, Vector3]:
+    """Two opposite corners of a non-empty axis-aligned box: ``low < high`` in every axis."""
+    lower = as_vector3(low, low_field)
+    upper = as_vector3(high, high_field)
+    for i in range(3):
+        if not lower[i] < upper[i]:
+            raise SceneError(
+                f"must be > {low_field} in every axis, got {high_field}[{i}] = {upper[i]} "
+                f"<= {low_field}[{i}] = {lower[i]}",
+                field=high_field,
+            )
+    return lower, upper
+
+
 def nonzero_vector3(value: Any, field: str) -> Vector3:
     """A 3-vector that is not zero (a direction)."""
     vector = as_vector3(value, field)

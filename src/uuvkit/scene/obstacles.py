@@ -23,7 +23,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.errors import ParameterError, SceneError
-from uuvkit.scene.checks import Vector3, as_vector3, non_negative, nonzero_vector3, positive
+from uuvkit.scene.checks import (
+    Vector3,
+    as_vector3,
+    corners,
+    non_negative,
+    nonzero_vector3,
+    positive,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -183,14 +190,7 @@ class Box(Obstacle):
     kind: ClassVar[str] = "box"
 
     def __post_init__(self) -> None:
-        low = as_vector3(self.min, "min")
-        high = as_vector3(self.max, "max")
-        for i in range(3):
-            if not low[i] < high[i]:
-                raise SceneError(
-                    f"must be > min in every axis, got max[{i}] = {high[i]} <= min[{i}] = {low[i]}",
-                    field="max",
-                )
+        low, high = corners(self.min, self.max, "min", "max")
         object.__setattr__(self, "min", low)
         object.__setattr__(self, "max", high)
 

@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.checks import Vector3, as_name, as_text, as_vector3, non_negative
+from uuvkit.scene.checks import Vector3, as_name, as_text, as_vector3, corners, non_negative
 from uuvkit.scene.obstacles import PARAM_WIDTH, FloatArray, Obstacle, as_points
 
 #: Most obstacles a scene may hold (a guard against runaway files; the kernels loop over all).
@@ -82,15 +82,7 @@ class Scene:
         object.__setattr__(self, "description", as_text(self.description, "description"))
         object.__setattr__(self, "start", as_vector3(self.start, "start"))
         object.__setattr__(self, "goal", as_vector3(self.goal, "goal"))
-        low = as_vector3(self.bounds_min, "bounds.min")
-        high = as_vector3(self.bounds_max, "bounds.max")
-        for i in range(3):
-            if not low[i] < high[i]:
-                raise SceneError(
-                    f"must be > bounds.min in every axis, got max[{i}] = {high[i]} "
-                    f"<= min[{i}] = {low[i]}",
-                    field="bounds.max",
-                )
+        low, high = corners(self.bounds_min, self.bounds_max, "bounds.min", "bounds.max")
         object.__setattr__(self, "bounds_min", low)
         object.__setattr__(self, "bounds_max", high)
         object.__setattr__(self, "clearance", non_negative(self.clearance, "clearance"))

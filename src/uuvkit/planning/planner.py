@@ -111,7 +111,7 @@ def optimizer_options(algorithm: str, population: int | None) -> Any:
     from uuvkit import optimize
 
     classes = {"ica": ("ICAOptions", "countries"), "pso": ("PSOOptions", "particles"),
-               "abc": ("ABCOptions", "food_sources"), "cmaes": ("CMAESOptions", "population"),
+               "abc": ("ABCOptions", "food_sources"), "cmaes": ("CMAESOptions", "population_size"),
                "de": ("DEOptions", "population")}
     if algorithm not in classes:
         raise ParameterError(f"unknown algorithm {algorithm!r}; choose one of "
