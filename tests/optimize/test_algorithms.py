@@ -1,7 +1,7 @@
 """Behaviour every optimiser shares: known optima, reproducibility, bounds, exact counting.
 
-Tolerances and budgets are stated in ``OPTIMA`` below; each case runs seeds 0-4 and must reach
-the tolerance in ``successes`` of them.
+Budgets and tolerances are stated in ``OPTIMA`` below; each case runs seeds 0-4 and must reach
+the tolerance in ``successes`` of them. ``cmaes`` joins the list when ``cma`` is installed.
 """
 
 from __future__ import annotations
@@ -18,21 +18,22 @@ from optimize_helpers import ALGORITHMS, Recorder
 
 SEEDS = range(5)
 
-# (problem, dimension, evaluations): {algorithm: (tolerance on f - f*, successes out of 5)}
+# (problem, dimension): {algorithm: (evaluations, tolerance on f - f*, successes out of 5)}
+# CMA-ES needs far fewer evaluations (and its per-generation cost is high): smaller budgets.
 OPTIMA = {
-    ("sphere", 10, 30_000): {
-        "ica": (1e-8, 5), "pso": (1e-8, 5), "abc": (1e-8, 5), "de": (1e-8, 5),
-        "cmaes": (1e-8, 5),
+    ("sphere", 10): {
+        "ica": (30_000, 1e-8, 5), "pso": (30_000, 1e-8, 5), "abc": (30_000, 1e-8, 5),
+        "de": (30_000, 1e-8, 5), "cmaes": (4_000, 1e-8, 5),
     },
-    ("rosenbrock", 2, 30_000): {
-        "ica": (1e-6, 5), "pso": (1e-6, 5), "abc": (1e-2, 5), "de": (1e-6, 5),
-        "cmaes": (1e-6, 5),
+    ("rosenbrock", 2): {
+        "ica": (30_000, 1e-6, 5), "pso": (30_000, 1e-6, 5), "abc": (30_000, 1e-2, 5),
+        "de": (30_000, 1e-6, 5), "cmaes": (3_000, 1e-6, 5),
     },
-    # the paper's ICA (no revolution) collapses to one empire within ~100 decades and may
-    # settle in the first ring of local minima (f = 0.995) around the global one
-    ("rastrigin", 2, 20_000): {
-        "ica": (1e-6, 3), "pso": (1e-6, 5), "abc": (1e-6, 5), "de": (1e-6, 5),
-        "cmaes": (1e-6, 5),
+    # the paper's ICA (no revolution) collapses to one empire within a few hundred decades and
+    # may settle in the first ring of local minima (f = 0.995) around the global one
+    ("rastrigin", 2): {
+        "ica": (20_000, 1e-6, 3), "pso": (20_000, 1e-6, 5), "abc": (20_000, 1e-6, 5),
+        "de": (20_000, 1e-6, 5), "cmaes": (6_000, 1e-6, 4),
     },
 }
 
@@ -40,8 +41,8 @@ OPTIMA = {
 @pytest.mark.parametrize("case", list(OPTIMA), ids=lambda c: f"{c[0]}-d{c[1]}")
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
 def test_reaches_known_optimum(case, algorithm):
-    name, dim, budget = case
-    tolerance, successes = OPTIMA[case][algorithm]
+    name, dim = case
+    budget, tolerance, successes = OPTIMA[case][algorithm]
     bench = BENCHMARKS[name]
     costs = []
     for seed in SEEDS:

@@ -90,6 +90,8 @@ def test_folder_merges_results_on_the_same_scene(tmp_path):
          "missing"),
         ('{"runs": 25, "table": []}', "samples", "not a path.json"),
         ('[1, 2]', None, "JSON object"),
+        ('{"format": "uuvkit.table6", "samples": []}', "format", "not a result"),
+        ('{"format": "uuvkit.path", "scene": "env1"}', "samples", "missing"),
         ('{"scene": "env1", "path_samples": [[0, 0, 0], [1, 1, 1]]}', "trajectory",
          "trajectory.csv"),
         ('{"scene": "env1", "samples": [[0, 0, 0], [1, 1, 1]], "samples": []}', None,
@@ -144,3 +146,17 @@ def test_cli_writes_page_beside_result_or_to_out(tmp_path, capsys, monkeypatch):
     out = tmp_path / "pages" / "mine.html"
     assert main(["view", str(tmp_path), "--out", str(out), "--open"]) == 0
     assert out.is_file() and opened == [out.resolve().as_uri()]
+
+
+def test_reads_what_the_planner_writes(tmp_path):
+    import uuvkit
+    from uuvkit.io import atomic_write_json
+
+    result = uuvkit.plan("two-cylinders", iterations=3, population=10, seed=2)
+    atomic_write_json(tmp_path / "path.json", result.to_json())
+    view = read_result(tmp_path / "path.json")
+    assert view.name == "two-cylinders"
+    np.testing.assert_allclose(view.paths[result.algorithm], result.samples)
+    np.testing.assert_allclose(view.points[f"{result.algorithm} control points"],
+                               result.control_points)
+    assert ("length", result.length) in view.summary

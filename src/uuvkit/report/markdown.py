@@ -24,7 +24,7 @@ def _text(value: object) -> str:
     return str(value).replace("|", "\\|").replace("\r", " ").replace("\n", " ")
 
 
-def pipe_table(columns: Sequence[str], rows: Iterable[Sequence[Cell | str]]) -> str:
+def pipe_table(columns: Sequence[str], rows: Iterable[Sequence[Cell]]) -> str:
     """A GitHub-flavoured Markdown table; numbers right-aligned by column if all numeric."""
     rows = [list(r) for r in rows]
 
@@ -37,8 +37,7 @@ def pipe_table(columns: Sequence[str], rows: Iterable[Sequence[Cell | str]]) -> 
     align = ["---:" if numeric(k) else "---" for k in range(len(columns))]
     lines = ["| " + " | ".join(_text(c) for c in columns) + " |", "| " + " | ".join(align) + " |"]
     for row in rows:
-        lines.append("| " + " | ".join(
-            _text(format_cell(v) if not isinstance(v, str) else v) for v in row) + " |")
+        lines.append("| " + " | ".join(_text(format_cell(v)) for v in row) + " |")
     return "\n".join(lines)
 
 

@@ -10,6 +10,9 @@ What is read (other fields are ignored; scalar fields are shown in a summary tab
 - a **folder**: every ``*.json`` in it that is one of the above; results on the same scene
   share one view.
 
+A ``format`` field (``uuvkit.path``, ``uuvkit.track``), where present, says which it is;
+otherwise the fields do.
+
 Every problem is an :class:`uuvkit.errors.InvalidInputError` naming the file and the field.
 """
 
@@ -88,9 +91,16 @@ def resolve_scene(value: Any) -> dict[str, Any]:
     )
 
 
+#: ``format`` fields of the results a view reads (files without one are judged by content).
+FORMATS = {"uuvkit.path": "path", "uuvkit.track": "track"}
+
+
 def _kind(data: Any) -> str | None:
+    """``"path"``, ``"track"`` or ``None`` (not a result a view reads)."""
     if not isinstance(data, Mapping):
         return None
+    if isinstance(data.get("format"), str):
+        return FORMATS.get(data["format"])
     if "samples" in data:
         return "path"
     if "path_samples" in data or "trajectory" in data:
@@ -145,6 +155,12 @@ def read_result(path: str | os.PathLike[str]) -> ResultView:
                 raise InvalidInputError(
                     f"must be a JSON object, got {fields.describe(data)}", field=None
                 )
+            if isinstance(data.get("format"), str):
+                raise InvalidInputError(
+                    f"{data['format']!r} is not a result uuvkit view draws (formats: "
+                    f"{', '.join(FORMATS)})",
+                    field="format",
+                )
             raise InvalidInputError(
                 "missing (not a path.json or track.json: it needs 'samples', or "
                 "'path_samples' / 'trajectory')",
@@ -153,6 +169,7 @@ def read_result(path: str | os.PathLike[str]) -> ResultView:
         scene = resolve_scene(fields.require(data, "scene", "scene", InvalidInputError))
         view = ResultView(scene=scene, summary=_summary(data, ""), sources=[str(p)])
         if kind == "path":
+            fields.require(data, "samples", "samples", InvalidInputError)
             label = str(data.get("algorithm", p.stem))
             view.paths[label] = fields.points(data["samples"], "samples", InvalidInputError, 2)
             if data.get("control_points") is not None:
