@@ -6,13 +6,12 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from optimize_helpers import Recorder
 
 from uuvkit.errors import ParameterError
 from uuvkit.optimize import ABCOptions, abc
 from uuvkit.optimize.bee_colony import fitness, greedy_select, neighbour_moves
 from uuvkit.optimize.testfunctions import rastrigin
-
-from optimize_helpers import Recorder
 
 
 def test_fitness_formula():

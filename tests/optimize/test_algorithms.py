@@ -10,11 +10,10 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from optimize_helpers import ALGORITHMS, Recorder
 
 from uuvkit.optimize import ICAOptions, PSOOptions, minimize
 from uuvkit.optimize.testfunctions import BENCHMARKS
-
-from optimize_helpers import ALGORITHMS, Recorder
 
 SEEDS = range(5)
 

@@ -7,12 +7,11 @@ import sys
 
 import numpy as np
 import pytest
+from optimize_helpers import Recorder
 
 from uuvkit.errors import ParameterError
 from uuvkit.optimize import ALGORITHMS, CMAESOptions, DEOptions, ICAOptions, PSOOptions, minimize
 from uuvkit.optimize.testfunctions import sphere
-
-from optimize_helpers import Recorder
 
 BOX = (np.full(3, -1.0), np.full(3, 1.0))
 

@@ -6,19 +6,19 @@ import math
 
 import numpy as np
 import pytest
+from optimize_helpers import Recorder
 
 from uuvkit.errors import ParameterError
 from uuvkit.optimize import ICAOptions, ica
 from uuvkit.optimize.testfunctions import sphere
-
-from optimize_helpers import Recorder
 
 BOX = (np.full(4, -5.0), np.full(4, 5.0))
 
 
 def test_defaults_are_the_documented_ones():
     o = ICAOptions()
-    assert (o.countries, o.imperialists, o.beta, o.gamma, o.zeta) == (100, 10, 2.0, math.pi / 4, 0.1)
+    assert (o.countries, o.imperialists, o.beta, o.zeta) == (100, 10, 2.0, 0.1)
+    assert o.gamma == math.pi / 4
     assert o.revolution_rate == 0.0 and o.competition_probability == 1.0
     assert o.power_margin == 0.0 and o.uniting_threshold == 0.0
 

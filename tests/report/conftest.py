@@ -11,6 +11,7 @@ until the page's own self-check (``#uuvkit-status``) has a verdict.
 from __future__ import annotations
 
 import base64
+import fcntl
 import io
 import json
 import os
@@ -57,6 +58,13 @@ def _network_namespace_works() -> bool:
         return False
 
 
+def _high_fd(fd: int) -> int:
+    """The same file on a descriptor >= 10 (the original is closed)."""
+    high = fcntl.fcntl(fd, fcntl.F_DUPFD, 10)
+    os.close(fd)
+    return high
+
+
 @dataclass
 class PageLoad:
     """What happened while a page loaded."""
@@ -97,19 +105,16 @@ class Browser:
         ]
         prefix = [shutil.which("unshare") or "unshare", "--net"] if _network_namespace_works() \
             else []
-        reader, writer = self._to_browser_r, self._from_browser_w
-
-        def wire_fds() -> None:  # in the child: fd 3 = commands in, fd 4 = replies out
-            # reader < writer (the command pipe is made first), so writer is never fd 3
-            os.dup2(reader, 3)
-            os.dup2(writer, 4)
-
+        # the child's ends, moved to fds >= 10 so that they cannot be 3 or 4 themselves
+        reader, writer = (_high_fd(fd) for fd in (self._to_browser_r, self._from_browser_w))
+        # Chromium wants its pipe on fds 3 (commands in) and 4 (replies out). A shell moves
+        # them there in the child: subprocess's preexec_fn + dup2 fails with EBADF when the
+        # parent already holds fds 3 and 4 (matplotlib keeps font files open, for one).
+        wire = f'exec 3<&{reader} 4>&{writer} {reader}<&- {writer}>&-; exec "$@"'
         self.process = subprocess.Popen(
-            [*prefix, executable, *flags], stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-            # 3 and 4 are open here (the pipes took the lowest free fds, or something else
-            # holds them), and must be kept past the child's closing of other fds
-            preexec_fn=wire_fds, pass_fds=tuple(sorted({reader, writer, 3, 4})),
+            ["/bin/sh", "-c", wire, "sh", *prefix, executable, *flags],
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            pass_fds=(reader, writer),
         )
         os.close(reader)
         os.close(writer)

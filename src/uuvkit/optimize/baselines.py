@@ -101,7 +101,7 @@ class DEOptions:
         if isinstance(self.mutation, numbers.Real):
             check_float("de", "mutation", self.mutation, low=0.0, high=2.0, high_open=True)
         else:
-            pair = tuple(self.mutation)
+            pair = tuple(self.mutation)  # type: ignore[arg-type]
             if len(pair) != 2:
                 raise ParameterError("must be a number or a (low, high) pair", field="de.mutation")
             for value in pair:
@@ -177,6 +177,7 @@ def cmaes(
         inopts["popsize"] = opts.population_size
     descents = itertools.count() if opts.restarts is None else range(opts.restarts + 1)
     message = None
+    popsize = 0
     for restart in descents:
         if restart > 0:  # IPOP: a new random mean and twice the population
             start = rng.random(task.dim)
@@ -205,7 +206,6 @@ def _run_cma(strategy: Any, task: Task) -> str | None:
         if stop and not task.done:
             return "cma stopped: " + ", ".join(f"{k}={v}" for k, v in dict(stop).items())
     return None
-    return task.result(seed, message)
 
 
 def de(

@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from uuvkit.optimize._validate import check_int
 from uuvkit.optimize._arrays import clip_into, group_starts
+from uuvkit.optimize._validate import check_int
 from uuvkit.optimize.result import OptimizeResult
 from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
 

@@ -75,7 +75,7 @@ class Empires:
         return replace(self, positions=new_positions, costs=new_costs)
 
 
-def _round_half_up(values: FloatArray) -> IntArray:
+def _round_half_up(values: NDArray[np.floating]) -> IntArray:
     # MATLAB's round (halves away from zero; values here are >= 0), not numpy's round-half-even
     return np.floor(values + 0.5).astype(np.int64)
 

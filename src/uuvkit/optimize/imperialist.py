@@ -146,7 +146,8 @@ def ica(
     fun
         Vectorised objective: ``(n, d)`` points to ``(n,)`` finite costs.
     bounds
-        ``(lower, upper)``, arrays of shape ``(d,)`` (see :func:`uuvkit.optimize.task.parse_bounds`).
+        ``(lower, upper)``, arrays of shape ``(d,)``
+        (see :func:`uuvkit.optimize.task.parse_bounds`).
     options
         :class:`ICAOptions` (defaults: the paper's operators, 100 countries, 10 empires).
     max_iterations

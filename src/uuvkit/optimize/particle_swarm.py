@@ -23,8 +23,8 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from uuvkit.optimize._validate import check_choice, check_float, check_int
 from uuvkit.optimize._arrays import clip_into
+from uuvkit.optimize._validate import check_choice, check_float, check_int
 from uuvkit.optimize.result import OptimizeResult
 from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
 

@@ -118,23 +118,29 @@ def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path:
     return _save(fig, path, extra_paths)
 
 
-def convergence_figure(curves: Mapping[str, Mapping[str, FloatArray]], path: str | Path, *,
-                       title: str = "", extra_paths: Sequence[str | Path] = ()) -> Path:
-    """Best-so-far cost per iteration (Fig. 14): ``curves[label] = {"median": .., "best": ..}``."""
+def convergence_figure(panels: Mapping[str, Mapping[str, Mapping[str, FloatArray]]],
+                       path: str | Path, *, title: str = "",
+                       extra_paths: Sequence[str | Path] = ()) -> Path:
+    """Best-so-far cost per iteration (Fig. 14), one panel per environment.
+
+    ``panels[env][algorithm] = {"median": (nit + 1,), "best": (nit + 1,)}``.
+    """
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    for i, (label, series) in enumerate(curves.items()):
-        color = f"C{i}"
-        for kind, style in (("best", "-"), ("median", "--")):
-            if kind in series:
-                y = np.asarray(series[kind], float)
-                ax.plot(np.arange(y.size), y, style, color=color, label=f"{label} ({kind})")
-    ax.set_xlabel("iteration")
-    ax.set_ylabel("best cost so far")
-    ax.set_yscale("log")
-    ax.set_title(title)
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.8), squeeze=False)
+    for ax, (panel, curves) in zip(axes[0], panels.items(), strict=True):
+        for i, (label, series) in enumerate(curves.items()):
+            for kind, style in (("best", "-"), ("median", "--")):
+                if kind in series:
+                    y = np.asarray(series[kind], float)
+                    ax.plot(np.arange(y.size), y, style, color=f"C{i}",
+                            label=f"{label} ({kind})")
+        ax.set_xlabel("iteration")
+        ax.set_ylabel("best cost so far")
+        ax.set_yscale("log")
+        ax.set_title(panel)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(title)
     return _save(fig, path, extra_paths)
 
 

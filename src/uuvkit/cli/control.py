@@ -1,0 +1,148 @@
+"""`uuvkit tune` (Table 4, Fig. 13) and `uuvkit track` (Table 7, Figs. 16-21)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from uuvkit.cli.options import out_option, positive_int, seed_option
+from uuvkit.errors import InvalidInputError, ParameterError
+
+CONTROLLERS = ("pid", "t1", "it2")
+
+
+def _controllers(value: str) -> list[str]:
+    names = list(CONTROLLERS) if value == "all" else [v.strip() for v in value.split(",")]
+    for name in names:
+        if name not in CONTROLLERS:
+            raise ParameterError(f"unknown controller {name!r}; choose pid, t1, it2 or all",
+                                 field="--controller")
+    return names
+
+
+@click.command("tune")
+@click.option("--controller", default="it2", show_default=True,
+              help="pid, t1, it2, a comma list, or all.")
+@click.option("--evaluations", type=int, default=1000, show_default=True,
+              help="Nelder-Mead budget (function evaluations).")
+@out_option("results/tune")
+def tune(controller: str, evaluations: int, out: Path) -> None:
+    """Tune controllers with Nelder-Mead on J (eq. 48) from their hand-tuned starts."""
+    from uuvkit.io import atomic_write_json, atomic_write_text
+    from uuvkit.report.figures import tuning_figure
+    from uuvkit.simulation.tuning import TuningSetup, params_document
+    from uuvkit.simulation.tuning import tune as run_tuning
+
+    positive_int("--evaluations", evaluations)
+    names = _controllers(controller)
+    setup = TuningSetup(evaluations=evaluations)
+    histories = {}
+    for name in names:
+        folder = out if len(names) == 1 else out / name
+        click.echo(f"tuning {name} ({evaluations} evaluations) ...")
+        result = run_tuning(name, setup=setup)
+        atomic_write_json(folder / "params.json", params_document(result, setup))
+        rows = "\n".join(f"{i + 1},{j!r}" for i, j in enumerate(result.history))
+        atomic_write_text(folder / "tuning.csv", "evaluation,J\n" + rows + "\n")
+        tuning_figure({name: result.history}, folder / "tuning.png",
+                      title=f"Nelder-Mead tuning of {name}")
+        histories[name] = result.history
+        click.echo(f"  {name}: initial J = {result.initial_J:.6g}, optimal J = {result.J:.6g} "
+                   f"({result.nfev} evaluations, {result.wall_time_s:.1f} s) -> {folder}")
+    if len(names) > 1:
+        tuning_figure(histories, out / "tuning.png", title="Nelder-Mead tuning (Fig. 13)")
+
+
+def load_path_knots(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any, dict[str, Any]]:
+    """A scene (planned with ICA first) or a path.json -> (scene, knots, plan document)."""
+    import numpy as np
+
+    from uuvkit.io import read_json
+    from uuvkit.scene import Scene, resolve_scene
+
+    path = Path(ref)
+    if path.suffix == ".json":
+        doc = read_json(path)
+        if not isinstance(doc, dict) or doc.get("format") != "uuvkit.path":
+            raise InvalidInputError("not a uuvkit path.json (format must be 'uuvkit.path')",
+                                    source=ref, field="format")
+        try:
+            knots = np.asarray(doc["knots"], dtype=float)
+            scene = Scene.from_mapping(doc["scene"])
+        except KeyError as exc:
+            raise InvalidInputError("missing", source=ref, field=str(exc.args[0])) from None
+        except (TypeError, ValueError) as exc:
+            raise InvalidInputError(f"malformed: {exc}", source=ref, field="knots") from None
+        if knots.ndim != 2 or knots.shape[1] != 3 or knots.shape[0] < 2 or not np.all(
+                np.isfinite(knots)):
+            raise InvalidInputError("must be a list of at least two finite [x, y, z]",
+                                    source=ref, field="knots")
+        return scene, knots, doc
+    from uuvkit.planning import plan
+
+    scene = resolve_scene(ref)
+    click.echo(f"planning {scene.name} with ICA (seed {seed}, {iterations} iterations) ...")
+    result = plan(scene, algorithm="ica", iterations=iterations, seed=seed)
+    return scene, result.knots, result.to_json()
+
+
+@click.command("track")
+@click.argument("source", metavar="SCENE|path.json")
+@click.option("--controller", default="all", show_default=True,
+              help="pid, t1, it2, a comma list, or all (figures compare them).")
+@click.option("--params", "params_file", type=click.Path(dir_okay=False, path_type=Path),
+              help="params.json of a tuned controller (default: the shipped tuned ones).")
+@click.option("--iterations", type=int, default=1000, show_default=True,
+              help="ICA iterations when SOURCE is a scene.")
+@click.option("--speed", type=float, default=0.2, show_default=True, help="V_d, m/s.")
+@seed_option()
+@out_option("results/track")
+def track(source: str, controller: str, params_file: Path | None, iterations: int,
+          speed: float, seed: int, out: Path) -> None:
+    """Track a planned path (or plan one first) in closed loop and write the results."""
+    import numpy as np
+
+    from uuvkit.io import atomic_write_json, atomic_write_text
+    from uuvkit.report.figures import path_figure, signals_figure, thrusts_figure
+    from uuvkit.simulation.tracking import track_path
+    from uuvkit.simulation.tuning import load_params, shipped_params
+
+    positive_int("--iterations", iterations)
+    names = _controllers(controller)
+    if params_file is not None and len(names) != 1:
+        raise ParameterError("--params needs exactly one --controller", field="--params")
+    scene, knots, plan_doc = load_path_knots(source, seed=seed, iterations=iterations)
+    runs: dict[str, Any] = {}
+    results = {}
+    for name in names:
+        params = load_params(params_file, name) if params_file else shipped_params(name)
+        res = track_path(knots, params, speed=speed)
+        results[name] = res
+        runs[name] = {"controller": name, **res.summary()}
+        table = np.column_stack([res.t, res.states, res.reference.pose(), res.thrusts,
+                                 res.cost])
+        header = ("t,x,y,z,roll,pitch,yaw,u,v,w,p,q,r,x_d,y_d,z_d,roll_d,pitch_d,yaw_d,"
+                  "F_XR,F_XL,F_Y,F_ZR,F_ZFR,F_ZFL,J")
+        csv_name = "trajectory.csv" if name == names[0] else f"trajectory_{name}.csv"
+        atomic_write_text(out / csv_name, header + "\n" + "\n".join(
+            ",".join(repr(float(v)) for v in row) for row in table) + "\n")
+        click.echo(f"  {name}: J = {res.J:.5g}, RMS error (after 5 s) = "
+                   f"{runs[name]['rms_position_error_m'] * 100:.2f} cm, final error = "
+                   f"{runs[name]['final_position_error_m'] * 100:.2f} cm")
+    first = results[names[0]]
+    document = {"format": "uuvkit.track", "version": 1, "scene": scene.to_mapping(),
+                "path_samples": plan_doc.get("samples"), "knots": np.asarray(knots).tolist(),
+                "speed_m_s": speed, **runs[names[0]], "runs": runs,
+                "trajectory": first.states[:, :3].tolist()}
+    atomic_write_json(out / "track.json", document)
+    signals_figure(first.t, first.reference.pose(), {n: r.states for n, r in results.items()},
+                   out / "signals.png", title=f"{scene.name}: desired and tracked signals")
+    thrusts_figure(first.t, {n: r.thrusts for n, r in results.items()}, out / "thrusts.png",
+                   title=f"{scene.name}: jet forces")
+    samples = np.asarray(plan_doc.get("samples") or first.reference.position)
+    path_figure(scene.to_mapping(), {"planned path": samples}, out / "path3d.png",
+                trajectories={n: r.states[:, :3] for n, r in results.items()})
+    click.echo(f"written: {out}/track.json, trajectory*.csv, signals.png, thrusts.png, "
+               "path3d.png")

@@ -1,0 +1,94 @@
+"""`uuvkit experiment table4|table6|table7`: the paper's experiments through the one runner."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import click
+
+from uuvkit.cli.options import force_option, out_option, positive_int
+
+
+def execution_options(fn: Any) -> Any:
+    """--workers, --scheduler, --seed, --force: where and how the runs execute."""
+    fn = click.option("--workers", type=int, default=None,
+                      help="Local worker processes (default: every core).")(fn)
+    fn = click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                      help="Run on a Dask distributed cluster (needs uuvkit[cluster]).")(fn)
+    fn = click.option("--seed", type=int, default=0, show_default=True,
+                      help="Master seed; every run's seed derives from it.")(fn)
+    return force_option()(fn)
+
+
+def make_execution(workers: int | None, scheduler: str | None, seed: int, force: bool) -> Any:
+    from uuvkit.experiments.paper_runs import Execution
+
+    positive_int("--workers", workers)
+    return Execution(workers=workers, scheduler=scheduler, seed=seed, force=force)
+
+
+@click.group("experiment")
+def experiment() -> None:
+    """Run one of the paper's experiments (parallel, resumable, optionally on Dask)."""
+
+
+@experiment.command("table6")
+@click.option("--runs", type=int, default=25, show_default=True)
+@click.option("--iterations", type=int, default=1000, show_default=True)
+@click.option("--population", type=int, default=None, help="Default 100.")
+@execution_options
+@out_option("results/table6")
+def table6(runs: int, iterations: int, population: int | None, workers: int | None,
+           scheduler: str | None, seed: int, force: bool, out: Path) -> None:
+    """Table 6 / Fig. 14: ICA, PSO and ABC in the three environments."""
+    from uuvkit.experiments.paper_runs import run_table6
+    from uuvkit.experiments.tables import markdown_table
+
+    for name, value in (("--runs", runs), ("--iterations", iterations),
+                        ("--population", population)):
+        positive_int(name, value)
+    done = run_table6(out, runs=runs, iterations=iterations, population=population,
+                      execution=make_execution(workers, scheduler, seed, force))
+    click.echo(markdown_table(done["rows"], digits=4))
+    click.echo(f"written: {out}/table6.csv, table6.md, runs.csv, convergence.png")
+
+
+@experiment.command("table4")
+@click.option("--evaluations", type=int, default=1000, show_default=True)
+@execution_options
+@out_option("results/table4")
+def table4(evaluations: int, workers: int | None, scheduler: str | None, seed: int,
+           force: bool, out: Path) -> None:
+    """Table 4 / Fig. 13: Nelder-Mead tuning of PID, T1FLC and IT2FLC."""
+    from uuvkit.experiments.paper_runs import run_table4
+    from uuvkit.experiments.tables import markdown_table
+
+    positive_int("--evaluations", evaluations)
+    done = run_table4(out, evaluations=evaluations,
+                      execution=make_execution(workers, scheduler, seed, force))
+    click.echo(markdown_table(done["rows"], digits=4))
+    click.echo(f"written: {out}/table4.csv, table4.md, params/*.json, tuning.png")
+
+
+@experiment.command("table7")
+@click.option("--iterations", type=int, default=1000, show_default=True,
+              help="ICA iterations of each environment's path.")
+@execution_options
+@out_option("results/table7")
+def table7(iterations: int, workers: int | None, scheduler: str | None, seed: int,
+           force: bool, out: Path) -> None:
+    """Table 7 / Figs. 15-21: each controller on each environment's ICA path."""
+    from uuvkit.experiments import paper
+    from uuvkit.experiments.paper_runs import run_table7
+    from uuvkit.experiments.tables import markdown_table
+    from uuvkit.planning import plan
+
+    positive_int("--iterations", iterations)
+    knots = {env: plan(env, algorithm="ica", iterations=iterations, seed=seed).knots.tolist()
+             for env in paper.ENVIRONMENTS}
+    done = run_table7(out, knots=knots, controller_params=None,
+                      execution=make_execution(workers, scheduler, seed, force))
+    click.echo(markdown_table(done["rows"], digits=4))
+    click.echo(f"written: {out}/table7.csv, table7.md, fig15_env*.png, signals_env*.png, "
+               "thrusts_env*.png")

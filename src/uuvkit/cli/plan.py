@@ -1,0 +1,63 @@
+"""`uuvkit plan`: a collision-free spline path through a scene."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from uuvkit.cli.options import out_option, positive_int, seed_option
+
+
+@click.command("plan")
+@click.argument("scene_ref", metavar="SCENE")
+@click.option("--algorithm", type=click.Choice(["ica", "pso", "abc", "cmaes", "de"]),
+              default="ica", show_default=True)
+@click.option("--iterations", type=int, default=1000, show_default=True)
+@click.option("--evaluations", type=int, default=None,
+              help="Budget in objective evaluations instead of (or as well as) iterations.")
+@click.option("--population", type=int, default=None,
+              help="Countries / particles / bees (default 100).")
+@click.option("--control-points", type=int, default=5, show_default=True)
+@click.option("--samples", type=int, default=100, show_default=True,
+              help="nop: samples of the paper's cost.")
+@click.option("--mode", type=click.Choice(["paper", "robust"]), default="paper",
+              show_default=True, help="The paper's cost, or uuvkit's certified robust planner.")
+@click.option("--clearance", type=float, default=0.0, show_default=True,
+              help="Safety margin around obstacles, m (robust mode).")
+@seed_option()
+@out_option("results/plan")
+def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | None,
+         population: int | None, control_points: int, samples: int, mode: str,
+         clearance: float, seed: int, out: Path) -> None:
+    """Plan a spline path through SCENE (a preset name or a TOML file)."""
+    import numpy as np
+
+    from uuvkit.cli.progress import iteration_progress
+    from uuvkit.io import atomic_write_json, atomic_write_text
+    from uuvkit.planning import plan as run_plan
+    from uuvkit.report.figures import path_figure
+    from uuvkit.scene import resolve_scene
+
+    for name, value in (("--iterations", iterations), ("--evaluations", evaluations),
+                        ("--population", population), ("--control-points", control_points),
+                        ("--samples", samples)):
+        positive_int(name, value)
+    scene = resolve_scene(scene_ref)
+    with iteration_progress(f"{algorithm} on {scene.name}", iterations) as advance:
+        result = run_plan(scene, algorithm=algorithm, iterations=iterations,
+                          max_evaluations=evaluations, population=population,
+                          control_points=control_points, samples=samples, seed=seed,
+                          mode=mode, clearance=clearance,  # type: ignore[arg-type]
+                          callback=advance)
+    atomic_write_json(out / "path.json", result.to_json())
+    atomic_write_text(out / "path.csv", "x,y,z\n" + "\n".join(
+        ",".join(repr(float(v)) for v in row) for row in result.samples) + "\n")
+    path_figure(result.scene, {f"{algorithm} path": result.samples}, out / "path.png",
+                title=f"{scene.name}: {algorithm}, length {result.length:.3f} m")
+    verdict = "collision-free (certified)" if result.collision_free else "NOT collision-free"
+    click.echo(f"{scene.name}: {algorithm} seed {seed}: cost {result.cost:.6g}, length "
+               f"{result.length:.4f} m, {verdict}, min clearance {result.min_clearance:.4f} m, "
+               f"{result.nfev} evaluations, {result.wall_time_s:.2f} s")
+    click.echo(f"control points: {np.round(result.control_points, 3).tolist()}")
+    click.echo(f"written: {out / 'path.json'}, {out / 'path.csv'}, {out / 'path.png'}")
