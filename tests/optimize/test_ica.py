@@ -53,6 +53,7 @@ def test_one_evaluation_per_colony_and_empires_collapse_to_one():
     # under eq. 72 the weakest imperialist gets no colony and falls in the first decade
     assert per_decade[1] >= 91
     assert (per_decade <= 99).all()
+    assert result.evaluations_per_iteration == pytest.approx(per_decade.mean())
 
 
 def test_without_elimination_of_empty_empires_counts_would_stay_constant():

@@ -11,13 +11,13 @@ until the page's own self-check (``#uuvkit-status``) has a verdict.
 from __future__ import annotations
 
 import base64
-import fcntl
 import io
 import json
 import os
 import select
 import shutil
 import subprocess
+import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -58,11 +58,13 @@ def _network_namespace_works() -> bool:
         return False
 
 
-def _high_fd(fd: int) -> int:
-    """The same file on a descriptor >= 10 (the original is closed)."""
-    high = fcntl.fcntl(fd, fcntl.F_DUPFD, 10)
-    os.close(fd)
-    return high
+_TRAMPOLINE = (
+    "import fcntl, os, sys\n"
+    "r, w = (fcntl.fcntl(int(fd), fcntl.F_DUPFD, 10) for fd in sys.argv[1:3])\n"
+    "os.dup2(r, 3)\n"
+    "os.dup2(w, 4)\n"
+    "os.execvp(sys.argv[3], sys.argv[3:])\n"
+)
 
 
 @dataclass
@@ -105,14 +107,14 @@ class Browser:
         ]
         prefix = [shutil.which("unshare") or "unshare", "--net"] if _network_namespace_works() \
             else []
-        # the child's ends, moved to fds >= 10 so that they cannot be 3 or 4 themselves
-        reader, writer = (_high_fd(fd) for fd in (self._to_browser_r, self._from_browser_w))
-        # Chromium wants its pipe on fds 3 (commands in) and 4 (replies out). A shell moves
-        # them there in the child: subprocess's preexec_fn + dup2 fails with EBADF when the
-        # parent already holds fds 3 and 4 (matplotlib keeps font files open, for one).
-        wire = f'exec 3<&{reader} 4>&{writer} {reader}<&- {writer}>&-; exec "$@"'
+        reader, writer = self._to_browser_r, self._from_browser_w
+        # Chromium wants its pipe on fds 3 (commands in) and 4 (replies out). A small Python
+        # trampoline puts them there and execs it (preexec_fn + dup2 fails with EBADF when the
+        # parent holds fds 3 and 4, as with matplotlib's open font files; dash's redirections
+        # take only one-digit fds). Copies go above 9 first, so no end overwrites the other.
         self.process = subprocess.Popen(
-            ["/bin/sh", "-c", wire, "sh", *prefix, executable, *flags],
+            [sys.executable, "-c", _TRAMPOLINE, str(reader), str(writer), *prefix, executable,
+             *flags],
             stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
             pass_fds=(reader, writer),
         )
