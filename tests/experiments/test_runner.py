@@ -236,6 +236,11 @@ def test_a_folder_in_use_is_refused(tmp_path: Path) -> None:
     assert run(tmp_path, sweep_params(2)).done == 2
 
 
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
 def test_progress_shows_runs_failures_and_eta_on_a_terminal(tmp_path: Path,
                                                              monkeypatch) -> None:
     screen = _Terminal()
