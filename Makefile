@@ -6,7 +6,7 @@ STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/.cache/numba
 export MPLBACKEND := Agg
 
-.PHONY: venv system-deps test demo lint bench clean
+.PHONY: venv system-deps test demo lint bench bench-planning tuned-params clean
 
 venv: $(STAMP)
 
@@ -26,7 +26,13 @@ test: venv system-deps
 	$(BIN)/python -m pytest -n 2 --dist loadgroup
 
 demo: venv
-	$(BIN)/uuvkit demo --out results/demo
+	$(BIN)/uuvkit reproduce --quick --out results/demo
+
+# Regenerate the tuned controller parameters shipped in src/uuvkit/data/tuned (Table 4 setup).
+tuned-params: venv
+	$(BIN)/uuvkit experiment table4 --evaluations 1000 --out results/tuned-params --force
+	mkdir -p src/uuvkit/data/tuned
+	cp results/tuned-params/params/*.json src/uuvkit/data/tuned/
 
 lint: venv
 	$(BIN)/ruff check src tests
@@ -35,6 +41,10 @@ lint: venv
 bench: venv
 	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
 	$(BIN)/python -m benchmarks.run --out results/bench
+
+bench-planning: venv
+	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
+	$(BIN)/python -m benchmarks.bench_planning --out results/bench-planning
 
 clean:
 	rm -rf $(VENV) .cache results build src/*.egg-info

@@ -19,7 +19,6 @@ from uuvkit.errors import UuvkitError
 
 #: subcommand name -> (module, attribute, one-line help shown by ``uuvkit --help``)
 COMMANDS: dict[str, tuple[str, str, str]] = {
-    "demo": ("uuvkit.cli.demo", "demo", "Run the richest end-to-end job and write its results."),
     "scenes": ("uuvkit.cli.scenes", "scenes", "List the preset scenes."),
     "scene": ("uuvkit.cli.scenes", "scene", "Show or check a scene (preset name or TOML file)."),
     "vehicle": ("uuvkit.cli.vehicle", "vehicle", "Show a vehicle or simulate it open loop."),

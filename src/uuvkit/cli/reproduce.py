@@ -1,0 +1,40 @@
+"""`uuvkit reproduce`: the whole paper in one command, with an HTML report."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from pathlib import Path
+
+import click
+
+from uuvkit.cli.experiment import execution_options, make_execution
+from uuvkit.cli.options import out_option, positive_int
+
+
+@click.command("reproduce")
+@click.option("--quick", is_flag=True, help="The same pipeline with fewer runs and evaluations "
+              "(about 2 minutes on 2 cores).")
+@click.option("--runs", type=int, default=None,
+              help="Runs per environment and optimiser (default 25; 5 with --quick).")
+@execution_options
+@out_option("results/reproduce")
+def reproduce(quick: bool, runs: int | None, workers: int | None, scheduler: str | None,
+              seed: int, force: bool, out: Path) -> None:
+    """Tune, plan and track as the paper does, then write report.html and report.md."""
+    from uuvkit.experiments.reproduce import ReproduceSettings
+    from uuvkit.experiments.reproduce import reproduce as run_all
+    from uuvkit.report.paper_report import build_report
+
+    positive_int("--runs", runs)
+    settings = ReproduceSettings.quick_settings(runs) if quick else ReproduceSettings(
+        runs=runs or 25)
+    execution = make_execution(workers, scheduler, seed, force)
+    results = run_all(out, settings, execution, log=lambda m: click.echo(m, err=True))
+    command = "uuvkit " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] \
+        else "uuvkit reproduce"
+    report = build_report(results, out, command=command)
+    counts = report.verdict_counts()
+    click.echo(f"claims: {counts}")
+    click.echo(f"written: {out / 'report.html'}, {out / 'report.md'} "
+               f"({results['wall_time_s']:.0f} s)")

@@ -1,0 +1,68 @@
+"""`uuvkit reproduce`: the paper end to end (Tables 4, 6, 7; Figs. 13-21) into one folder.
+
+Steps, each an experiment of the one runner in its own subfolder (so a rerun reuses them):
+``table4/`` tunes the three controllers; ``table6/`` runs ICA, PSO and ABC in the three
+environments; the best ICA run of each environment is its path (Fig. 15); ``table7/`` tracks
+each path with each tuned controller. The report is built from these folders alone.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from uuvkit.experiments import paper
+from uuvkit.experiments.paper_runs import Execution, run_table4, run_table6, run_table7
+
+
+@dataclass(frozen=True)
+class ReproduceSettings:
+    """Sizes of the reproduction.
+
+    Attributes
+    ----------
+    runs
+        Seeded runs per environment and optimiser (Table 6; the paper's 25).
+    iterations
+        Optimiser iterations per run (the paper's 1000).
+    evaluations
+        Nelder-Mead evaluations per controller (Table 4; the paper's 1000).
+    quick
+        True for the ``--quick`` sizes.
+    """
+
+    runs: int = 25
+    iterations: int = 1000
+    evaluations: int = 1000
+    quick: bool = False
+
+    @classmethod
+    def quick_settings(cls, runs: int | None = None) -> ReproduceSettings:
+        """The ``--quick`` sizes: the same pipeline, small enough for 2 minutes on 2 cores."""
+        return cls(runs=runs or 5, iterations=300, evaluations=150, quick=True)
+
+
+def reproduce(out: Path, settings: ReproduceSettings, execution: Execution,
+              *, log: Any = print) -> dict[str, Any]:
+    """Run every experiment of the paper into ``out`` and return what the report needs."""
+    started = time.perf_counter()
+    timings: dict[str, float] = {}
+
+    def step(name: str, fn: Any, **kwargs: Any) -> Any:
+        log(f"[{name}] ...")
+        t0 = time.perf_counter()
+        result = fn(out / name, execution=execution, **kwargs)
+        timings[name] = time.perf_counter() - t0
+        log(f"[{name}] done in {timings[name]:.1f} s")
+        return result
+
+    table4 = step("table4", run_table4, evaluations=settings.evaluations)
+    table6 = step("table6", run_table6, runs=settings.runs, iterations=settings.iterations,
+                  population=None)
+    knots = {env: paper.best_knots(table6["records"], env) for env in paper.ENVIRONMENTS}
+    table7 = step("table7", run_table7, knots=knots, controller_params=table4["params"])
+    return {"settings": asdict(settings), "execution": asdict(execution),
+            "table4": table4, "table6": table6, "table7": table7, "knots": knots,
+            "timings": timings, "wall_time_s": time.perf_counter() - started}

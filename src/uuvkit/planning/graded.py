@@ -1,0 +1,215 @@
+"""The planning distance field and the graded collision penalty of robust mode (issue 7).
+
+**Field.** Robust mode plans against one 1-Lipschitz signed distance that folds in the safety
+margin and the search box::
+
+    d(p) = min( D_obstacles(p) - clearance,  D_box(p) )            (m; > 0 in free water)
+    D_box(p) = min_axis min(p - bounds_min, bounds_max - p)
+
+``D_obstacles`` is :meth:`uuvkit.scene.Scene.signed_distance` (it already subtracts the scene's
+own ``clearance``), so ``clearance`` here is *added* to the scene's. The margin is kept off the
+box: the bounds are the operating area, a hard limit, not an obstacle to keep away from (a start
+0.5 m from a bound stays feasible at any clearance). Both parts are 1-Lipschitz, so ``d`` is
+too, which is what :func:`uuvkit.planning.certify.certify_curve` needs.
+
+**Graded penalty.** The paper's eq. 66 counts colliding samples: it is flat, so an optimiser
+cannot tell a path that grazes the wall from one buried in it. Robust mode measures *how deep
+and how long* a curve runs inside ``d < margin``::
+
+    P = sum_j  max(0, margin - d(f(o_j))) * (|f(o_j) - f(o_j-1)| + |f(o_j+1) - f(o_j)|) / 2
+
+over the nop samples of eq. 65 (trapezoidal rule of the depth along the arc length: m^2). It is
+exactly zero when no sample is inside the margin, positive otherwise, and grows linearly with
+the depth (linear, not squared, so that its pull does not vanish at the surface).
+:class:`GradedCost` is the population objective ``LP + weight * P`` (LP of eq. 63-64).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from uuvkit.errors import NumericalError, ParameterError
+from uuvkit.planning.cost import CHUNK
+from uuvkit.planning.spline import sample_planes
+from uuvkit.scene.scene import PackedScene, Scene
+
+FloatArray = NDArray[np.float64]
+
+#: Weight of the graded penalty against the length (1/m: P is in m^2, the cost in m). A
+#: shortcut through an obstacle saves at most about twice its depth per unit length, so any
+#: weight above ~2 already makes shortcuts lose; 50 makes them lose clearly.
+PENALTY_WEIGHT = 50.0
+#: Step of the central differences that give the field's gradient, m.
+GRADIENT_STEP = 1e-6
+
+
+def _finite(value: Any, name: str, *, minimum: float = 0.0) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
+        raise ParameterError(f"must be a number, got {value!r}", field=name)
+    number = float(value)
+    if not np.isfinite(number) or number < minimum:
+        raise ParameterError(f"must be a finite number >= {minimum}, got {value!r}", field=name)
+    return number
+
+
+@dataclass(frozen=True, eq=False)
+class PlanningField:
+    """The signed distance robust mode plans against: obstacles grown by ``clearance``, and the box.
+
+    Parameters
+    ----------
+    scene
+        The scene (its own ``clearance`` is already part of its obstacles' distance).
+    clearance
+        Extra safety margin around every obstacle, m (>= 0); not applied to the bounds.
+    """
+
+    scene: Scene
+    clearance: float = 0.0
+    _packed: PackedScene = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.scene, Scene):
+            raise ParameterError(f"must be a Scene, got {type(self.scene).__name__}", field="scene")
+        object.__setattr__(self, "clearance", _finite(self.clearance, "clearance"))
+        object.__setattr__(self, "_packed", self.scene.packed())
+
+    @property
+    def packed(self) -> PackedScene:
+        """The scene packed for the kernels, its clearance raised by :attr:`clearance`."""
+        return self._packed._replace(clearance=self._packed.clearance + self.clearance)
+
+    def __call__(self, points: ArrayLike) -> FloatArray:
+        """d (m) at points ``(..., 3)`` -> ``(...)`` (compiled)."""
+        from uuvkit.planning.graded_kernels import field_rows
+
+        array = np.asarray(points, dtype=np.float64)
+        rows = np.ascontiguousarray(array.reshape(-1, 3))
+        packed = self.packed
+        out = field_rows(rows, packed.codes, packed.params, packed.clearance, packed.lower,
+                         packed.upper)
+        return out.reshape(array.shape[:-1])
+
+    def reference(self, points: ArrayLike) -> FloatArray:
+        """The same field from the numpy geometry of :mod:`uuvkit.scene` (slow; for tests)."""
+        array = np.asarray(points, dtype=np.float64)
+        lower = np.asarray(self.scene.bounds_min)
+        upper = np.asarray(self.scene.bounds_max)
+        box = np.minimum(np.min(array - lower, axis=-1), np.min(upper - array, axis=-1))
+        return np.minimum(self.scene.signed_distance(array) - self.clearance, box)
+
+    def obstacle_distance(self, points: ArrayLike) -> FloatArray:
+        """Distance (m) to the nearest obstacle (scene clearance included, this one not)."""
+        from uuvkit.scene.kernels import signed_distance
+
+        return signed_distance(self._packed, points)
+
+    def value_and_gradient(self, points: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """d ``(m,)`` and its gradient ``(m, 3)`` (central differences) at points ``(m, 3)``."""
+        array = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        step = GRADIENT_STEP
+        shifted = np.concatenate([array[None], array[None] + step * np.eye(3)[:, None],
+                                  array[None] - step * np.eye(3)[:, None]])  # (7, m, 3)
+        values = self(shifted)
+        gradient = (values[1:4] - values[4:7]).T / (2.0 * step)
+        return values[0], gradient
+
+
+@dataclass(frozen=True, eq=False)
+class GradedCost:
+    """Population objective ``X (pop, 3 n) -> (pop,)``: LP (eq. 63-64) + ``weight`` x P.
+
+    Parameters
+    ----------
+    field
+        The planning field (scene, clearance, bounds).
+    n_control_points
+        n control points per candidate (point-major, as :class:`uuvkit.planning.PaperCost`).
+    samples
+        nop samples per path (eq. 65).
+    margin
+        Depth is measured below ``d = margin`` (m, >= 0): the internal margin robust mode keeps
+        so that its optimum, which touches the margin, certifies at 0.
+    weight
+        Penalty weight, 1/m.
+    """
+
+    field: PlanningField
+    n_control_points: int = 5
+    samples: int = 100
+    margin: float = 0.0
+    weight: float = PENALTY_WEIGHT
+
+    def __post_init__(self) -> None:
+        n = self.n_control_points
+        if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+            raise ParameterError(f"must be an integer >= 1, got {n!r}", field="n_control_points")
+        if isinstance(self.samples, bool) or not isinstance(self.samples, int) or self.samples < 2:
+            raise ParameterError(f"must be an integer >= 2, got {self.samples!r}", field="samples")
+        object.__setattr__(self, "margin", _finite(self.margin, "margin"))
+        object.__setattr__(self, "weight", _finite(self.weight, "weight"))
+
+    @property
+    def scene(self) -> Scene:
+        """The field's scene."""
+        return self.field.scene
+
+    @property
+    def bounds(self) -> tuple[FloatArray, FloatArray]:
+        """(lower, upper), each ``(3 n,)``: the scene's box repeated per control point (m)."""
+        n = self.n_control_points
+        return (np.tile(np.asarray(self.scene.bounds_min, dtype=np.float64), n),
+                np.tile(np.asarray(self.scene.bounds_max, dtype=np.float64), n))
+
+    def _population(self, X: ArrayLike) -> FloatArray:
+        array = np.asarray(X, dtype=np.float64)
+        population = array.reshape(1, -1) if array.ndim == 1 else array
+        if population.ndim != 2 or population.shape[1] != 3 * self.n_control_points:
+            raise ParameterError(f"must have shape (pop, {3 * self.n_control_points}), got "
+                                 f"{array.shape}", field="X")
+        if not np.all(np.isfinite(population)):
+            raise NumericalError("candidates must be finite", field="X")
+        return population
+
+    def parts(self, X: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """Sample-polyline length LP (m) and graded penalty P (m^2) of each candidate."""
+        from uuvkit.planning.graded_kernels import length_and_penetration
+
+        population = self._population(X)
+        pop = population.shape[0]
+        points = population.reshape(pop, self.n_control_points, 3)
+        lengths, penalties = np.empty(pop), np.empty(pop)
+        packed = self.field.packed
+        for begin in range(0, pop, CHUNK):
+            end = min(begin + CHUNK, pop)
+            planes = sample_planes(points[begin:end], self.scene.start, self.scene.goal,
+                                   self.samples)
+            lengths[begin:end], penalties[begin:end] = length_and_penetration(
+                planes, packed.codes, packed.params, packed.clearance, packed.lower,
+                packed.upper, self.margin)
+        return lengths, penalties
+
+    def __call__(self, X: ArrayLike) -> Any:
+        """``LP + weight * P`` per candidate: ``(pop, 3 n) -> (pop,)``, or ``(3 n,) -> float``."""
+        lengths, penalties = self.parts(X)
+        cost = lengths + self.weight * penalties
+        return float(cost[0]) if np.ndim(X) == 1 else cost
+
+    def reference_parts(self, X: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """:meth:`parts` candidate by candidate from the numpy field (slow; for tests)."""
+        from uuvkit.planning.spline import path_samples
+
+        population = self._population(X)
+        points = population.reshape(population.shape[0], self.n_control_points, 3)
+        samples = path_samples(points, self.scene.start, self.scene.goal, self.samples)
+        steps = np.linalg.norm(np.diff(samples, axis=1), axis=2)  # (pop, nop - 1)
+        lengths = steps.sum(axis=1)
+        depth = np.maximum(0.0, self.margin - self.field.reference(samples))  # (pop, nop)
+        share = np.zeros_like(depth)
+        share[:, :-1] += 0.5 * steps
+        share[:, 1:] += 0.5 * steps
+        return lengths, np.sum(depth * share, axis=1)
