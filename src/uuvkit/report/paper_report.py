@@ -215,7 +215,9 @@ def build_report(results: Mapping[str, Any], out: Path, *, command: str) -> Any:
                for c, v in paper.PAPER_TABLE4.items()}, key="controller",
         caption="The paper's J and ours are on different scales (P, Q and the reference are "
                 "not in the paper).")
-    report.add_table("Table 6: path cost per environment and optimiser", t6,
+    root = Path(out)
+    report.add_table("Table 6: path cost per environment and optimiser",
+                     root / "table6" / "table6.csv",
                      caption="The extracted paper lost Table 6's numbers; its text gives the "
                              "mean-cost gaps compared in the claims below.")
     j_rows = []
@@ -228,7 +230,7 @@ def build_report(results: Mapping[str, Any], out: Path, *, command: str) -> Any:
     report.add_table("Table 7: J of each controller on each path", j_rows,
                      paper={c: {f"J_env{i + 1}": v[i] for i in range(3)}
                             for c, v in paper.PAPER_TABLE7.items()}, key="controller")
-    report.add_table("Tracking errors and forces", t7)
+    report.add_table("Tracking errors and forces", root / "table7" / "table7.csv")
 
     table4_claims(report, t4)
     table6_claims(report, t6)
@@ -237,7 +239,6 @@ def build_report(results: Mapping[str, Any], out: Path, *, command: str) -> Any:
     table7_claims(report, t7, results["table7"]["records"])
     add_choices(report)
 
-    root = Path(out)
     for name, caption in (("table4/tuning.png", "Fig. 13: Nelder-Mead tuning"),
                           ("table6/convergence.png", "Fig. 14: convergence")):
         if (root / name).exists():

@@ -1,11 +1,26 @@
-"""Closed-loop runs: a controller tracking a reference on the vehicle model (issue 4, 8)."""
+"""Closed-loop runs: a controller tracking a reference on the vehicle model (issue 4, 8).
+
+Disturbances (issue 8), all off by default:
+
+* ocean current: ``simulate(..., current=...)``, a (3,) constant or (N, 3) table of world
+  velocities (m/s) at the control instants, held over each sample
+  (:class:`uuvkit.vehicle.current.CurrentModel` samples one);
+* model error: pass a perturbed ``model`` (:mod:`uuvkit.vehicle.uncertainty`) and the nominal one
+  as ``nominal_model``, from which the thrust allocation is built;
+* sensors: ``measurement_noise`` (N, 6) added to the measured pose (:class:`SensorNoise` draws
+  one) and ``SimulationOptions.measurement_delay`` (whole samples);
+* thrusters: per-jet limits (``Thruster.max_thrust`` of the vehicle, tightened by
+  ``SimulationOptions.thrust_limit``), ``saturation`` mode and ``thrust_lag``.
+
+J (eq. 48) always scores the true state, never the measurement.
+"""
 
 from __future__ import annotations
 
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,9 +53,20 @@ class SimulationOptions:
         RK4 steps per controller sample (the integrator step is T_c / substeps). With T_c = 0.01 s
         one step is enough: halving it changes J by far less than 0.5 % (tested).
     thrust_limit
-        Largest |thrust| of each jet, N (inf: ideal thrusters, the paper's assumption).
+        A cap on |thrust| of every jet, N, for this run (inf: none, the default). The source of
+        truth for a vehicle's jets is ``Thruster.max_thrust`` (vehicle file); the loop applies
+        ``min(max_thrust, thrust_limit)`` to each jet, so this can only tighten it.
+    saturation
+        How an allocated thrust vector beyond the limits is brought within them: ``"scale"``
+        (default) multiplies the whole vector by the largest factor that puts every jet within
+        its limit, so the wrench keeps the direction the controllers asked for; ``"clip"``
+        clips each jet on its own (the wrench direction changes).
     thrust_lag
-        Time constant of a first-order thruster lag, s (0: none).
+        Time constant of a first-order thruster lag, s (0: none); it acts on the saturated
+        commands, exactly discretised: u_k = u_(k-1) + (1 - exp(-T_c / T_lag)) (c_k - u_(k-1)).
+    measurement_delay
+        The controller at sample k sees the measurement of sample k - delay (of sample 0 before
+        that), whole samples >= 0.
     envelope
         The sane envelope (:class:`uuvkit.vehicle.Envelope`): a run whose state leaves it (or
         turns NaN) stops with :class:`~uuvkit.errors.SimulationDiverged`. Closed loops are held
@@ -52,6 +78,8 @@ class SimulationOptions:
     thrust_lag: float = 0.0
     envelope: Envelope = field(default_factory=lambda: Envelope(
         max_speed=20.0, max_rate=50.0, max_distance=1.0e4, max_pitch=1.4))
+    saturation: Literal["scale", "clip"] = "scale"
+    measurement_delay: int = 0
 
     def __post_init__(self) -> None:
         if not isinstance(self.substeps, int) or self.substeps < 1:
@@ -62,6 +90,46 @@ class SimulationOptions:
         if not math.isfinite(self.thrust_lag) or self.thrust_lag < 0:
             raise ParameterError(f"must be a finite number >= 0, got {self.thrust_lag}",
                                  field="thrust_lag")
+        if self.saturation not in ("scale", "clip"):
+            raise ParameterError(f"must be 'scale' or 'clip', got {self.saturation!r}",
+                                 field="saturation")
+        delay = self.measurement_delay
+        if isinstance(delay, bool) or not isinstance(delay, int) or delay < 0:
+            raise ParameterError(f"must be a whole number of samples >= 0, got {delay!r}",
+                                 field="measurement_delay")
+
+
+@dataclass(frozen=True)
+class SensorNoise:
+    """Gaussian white noise on the measured pose, independent per sample and axis.
+
+    The controller's tracking error (eq. 32-36) is computed from the measured pose (true pose
+    plus this noise); the body velocities it uses for the error rates (u, v, w from a DVL, p, q,
+    r from gyros) are taken as exact, but they are rotated with the measured attitude, so the
+    rates see the attitude noise through R. J scores the true state.
+
+    Attributes
+    ----------
+    position
+        Standard deviation on each of x, y, z, m, >= 0.
+    attitude
+        Standard deviation on each of roll, pitch, yaw, rad, >= 0.
+    """
+
+    position: float = 0.0
+    attitude: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("position", "attitude"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float) or not (
+                    math.isfinite(value) and value >= 0.0):
+                raise ParameterError(f"must be a finite number >= 0, got {value!r}", field=name)
+
+    def sample(self, n: int, rng: np.random.Generator) -> FloatArray:
+        """(n, 6) noise rows [x, y, z, roll, pitch, yaw] (m, rad); draws exactly 6 n normals."""
+        scale = np.array([self.position] * 3 + [self.attitude] * 3)
+        return np.asarray(rng.standard_normal((n, 6)) * scale, dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -117,6 +185,31 @@ def _allocation_matrix(model: Any) -> FloatArray:
     return np.column_stack([model.allocate(np.eye(6)[c]) for c in range(6)])
 
 
+def thrust_limits(model: Any, options: SimulationOptions, n_thrusters: int) -> FloatArray:
+    """(n,) limit of each jet, N: ``min(Thruster.max_thrust, options.thrust_limit)``."""
+    params = getattr(model, "params", None)
+    jets = np.array(params.max_thrusts if params is not None else [math.inf] * n_thrusters,
+                    dtype=float)
+    return np.minimum(jets, options.thrust_limit)
+
+
+def _table(values: FloatArray | None, n: int, width: int, name: str, *,
+           row_allowed: bool) -> FloatArray:
+    """An (n, width) contiguous float table from None (zeros), one row, or a full table."""
+    if values is None:
+        return np.zeros((n, width))
+    array = np.asarray(values, dtype=float)
+    if row_allowed and array.shape == (width,):
+        array = np.broadcast_to(array, (n, width))
+    if array.shape != (n, width):
+        shapes = f"({width},) or " if row_allowed else ""
+        raise ParameterError(f"must have shape {shapes}({n}, {width}) (one row per reference "
+                             f"sample), got {array.shape}", field=name)
+    if not np.all(np.isfinite(array)):
+        raise ParameterError("must be finite", field=name)
+    return np.ascontiguousarray(array, dtype=np.float64)
+
+
 def initial_state_for(reference: Reference) -> FloatArray:
     """At rest at the reference's first pose."""
     state = np.zeros(12)
@@ -132,6 +225,9 @@ def simulate(
     initial_state: FloatArray | None = None,
     weights: CostWeights | None = None,
     options: SimulationOptions | None = None,
+    current: FloatArray | None = None,
+    measurement_noise: FloatArray | None = None,
+    nominal_model: Any = None,
 ) -> ClosedLoopResult:
     """Track ``reference`` with ``controller`` on ``model`` (compiled loop).
 
@@ -147,6 +243,16 @@ def simulate(
         (12,) start state; default at rest on the reference's first pose.
     weights, options
         J's weights (eq. 48) and how the loop is run.
+    current
+        World velocity of the water, m/s: (3,) constant or (N, 3) at the reference's instants,
+        row k held from t_k to t_(k+1) (default still water).
+    measurement_noise
+        (N, 6) added to the pose [x, y, z, roll, pitch, yaw] (m, rad) the controller measures
+        at each instant (default none; :class:`SensorNoise` draws one).
+    nominal_model
+        The model the controllers were designed on: the thrust allocation is built from it
+        (default ``model``). ``model`` is the simulated, possibly perturbed, vehicle, whose
+        jets' ``max_thrust`` limit the applied thrusts.
 
     Raises
     ------
@@ -164,9 +270,11 @@ def simulate(
     sample_time = reference.dt
     if sample_time <= 0:
         raise ParameterError("the reference needs at least two samples", field="reference")
-    allocation = np.ascontiguousarray(_allocation_matrix(model))
+    allocation = np.ascontiguousarray(_allocation_matrix(nominal_model or model))
     n_thr = allocation.shape[0]
     n = reference.t.shape[0]
+    current_table = _table(current, n, 3, "current", row_allowed=True)
+    noise_table = _table(measurement_noise, n, 6, "measurement_noise", row_allowed=False)
     states = np.empty((n, 12))
     thrusts = np.zeros((n, n_thr))
     cost = np.zeros(n)
@@ -178,7 +286,8 @@ def simulate(
         state0, reference.stacked(), sample_time, options.substeps, model.packed(),
         controller.kind_code, np.ascontiguousarray(controller.packed(), dtype=float),
         allocation, weights.p_diagonal(), weights.q_diagonal(n_thr),
-        np.full(n_thr, options.thrust_limit), lag, envelope, states, thrusts, cost,
+        thrust_limits(model, options, n_thr), options.saturation == "scale", lag,
+        current_table, noise_table, options.measurement_delay, envelope, states, thrusts, cost,
     )
     wall = time.perf_counter() - start
     if status >= 0:

@@ -2,13 +2,21 @@
 
 One control step k at time t_k = k * T_c::
 
-    error, rate = tracking error of the state against reference row k   (eq. 32-36)
-    integral   += error * T_c                                            (PID only)
-    tau         = controller(error, rate, integral)                      (six channels)
-    command     = A @ tau                                                (eq. 37-38 allocation)
-    thrusts     = saturate(first-order lag(command))                     (ideal by default)
-    J          += (e^T P e + U^T Q U) * T_c,  e = q_d - q                (eq. 48, rectangle rule)
-    state       = RK4 over T_c in `substeps` steps, thrusts held         (zero-order hold)
+    measured    = state at t_(k - delay) (t_0 before), its pose + noise row  (sensors)
+    error, rate = tracking error of `measured` against reference row k       (eq. 32-36)
+    integral   += error * T_c                                                (PID only)
+    tau         = controller(error, rate, integral)                          (six channels)
+    command     = saturate(A @ tau)                                          (eq. 37-38 allocation)
+    thrusts     = first-order lag(command)                                   (ideal by default)
+    J          += (e^T P e + U^T Q U) * T_c,  e = q_d - q (true state)       (eq. 48, rectangle)
+    state       = RK4 over T_c in `substeps` steps, thrusts and current[k] held   (zero-order hold)
+
+Saturation keeps the direction of the allocated thrust vector: when a jet's command exceeds its
+limit, the whole vector is scaled down by the largest factor that brings every jet within its
+limit (``scale_to_limit``; else each jet is clipped on its own). A first-order lag of commands
+within the limits stays within them; a last clip only guards the rounding of the lag update.
+With zero current, zero noise, no delay, infinite limits and no lag every step computes exactly
+the numbers of the ideal loop.
 """
 
 from __future__ import annotations
@@ -19,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from uuvkit.control.kernels import controller_output, tracking_error
-from uuvkit.vehicle.kernels import outside_envelope, rk4_step
+from uuvkit.vehicle.kernels import outside_envelope, rk4_step_in_current
 
 
 @njit(cache=True)
@@ -29,9 +37,28 @@ def _wrap(angle):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
+def saturate(command, limit, scale_to_limit):  # type: ignore[no-untyped-def]
+    """Bring ``command`` (n,) within +-``limit`` (n,) in place: scaled as a whole or clipped."""
+    if scale_to_limit:
+        factor = 1.0
+        for i in range(command.shape[0]):
+            size = abs(command[i])
+            if size > limit[i]:
+                factor = min(factor, limit[i] / size)
+        if factor < 1.0:
+            for i in range(command.shape[0]):
+                command[i] *= factor
+    for i in range(command.shape[0]):  # clipping; after scaling, a guard against rounding
+        if command[i] > limit[i]:
+            command[i] = limit[i]
+        elif command[i] < -limit[i]:
+            command[i] = -limit[i]
+
+
+@njit(cache=True)
 def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, packed_control,
-                allocation, p_diag, q_diag, thrust_limit, lag_factor,
-                envelope, states, thrusts, cost):  # type: ignore[no-untyped-def]
+                allocation, p_diag, q_diag, thrust_limit, scale_to_limit, lag_factor,
+                current, noise, delay, envelope, states, thrusts, cost):  # type: ignore[no-untyped-def]
     """Run the loop over every reference row; write states, thrusts and running J in place.
 
     Parameters
@@ -40,12 +67,16 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     reference : (N, 12) rows [position, attitude, velocity, attitude_rate] (Reference.stacked).
     sample_time : controller sample time T_c, s.
     substeps : RK4 steps per control step.
-    packed_model : vehicle constants (VehicleModel.packed()).
+    packed_model : vehicle constants (VehicleModel.packed()) of the simulated vehicle.
     kind, packed_control : controller family code and its packed parameters.
     allocation : (n_thrusters, 6) matrix from the six channel commands to thrusts.
     p_diag, q_diag : diagonals of P (6,) and Q (n_thrusters,) of eq. 48.
     thrust_limit : (n_thrusters,) largest |thrust| per jet, N (inf: no limit).
+    scale_to_limit : scale the whole thrust vector to the limits (True) or clip each jet.
     lag_factor : 1 - exp(-T_c / T_lag) of a first-order thruster lag (1: no lag).
+    current : (N, 3) world current, m/s, held over sample k.
+    noise : (N, 6) added to the pose [x, y, z, roll, pitch, yaw] measured at sample k, m, rad.
+    delay : measurement delay, whole samples (>= 0).
     envelope : (4,) max speed (m/s), max rate (rad/s), max distance (m), max |pitch| (rad).
     states : (N, 12) out; thrusts : (N, n_thrusters) out; cost : (N,) out, J up to row k.
 
@@ -58,21 +89,29 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     state = state0.copy()
     integral = np.zeros(6)
     applied = np.zeros(n_thr)
+    command = np.zeros(n_thr)
     h = sample_time / substeps
     total = 0.0
     for k in range(n):
         states[k] = state
         if outside_envelope(state, envelope[0], envelope[1], envelope[2], envelope[3]):
             return k
-        error, rate = tracking_error(state, reference[k])
+        seen = k - delay if k >= delay else 0
+        measured = states[seen].copy()
+        for c in range(6):
+            measured[c] += noise[seen, c]
+        error, rate = tracking_error(measured, reference[k])
         for c in range(6):
             integral[c] += error[c] * sample_time
         tau = controller_output(kind, packed_control, error, rate, integral)
         for i in range(n_thr):
-            command = 0.0
+            acc = 0.0
             for c in range(6):
-                command += allocation[i, c] * tau[c]
-            applied[i] += lag_factor * (command - applied[i])
+                acc += allocation[i, c] * tau[c]
+            command[i] = acc
+        saturate(command, thrust_limit, scale_to_limit)
+        for i in range(n_thr):
+            applied[i] += lag_factor * (command[i] - applied[i])
             limit = thrust_limit[i]
             if applied[i] > limit:
                 applied[i] = limit
@@ -91,5 +130,5 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
         total += step_cost * sample_time
         cost[k] = total
         for _ in range(substeps):
-            state = rk4_step(state, applied, h, packed_model)
+            state = rk4_step_in_current(state, applied, current[k], h, packed_model)
     return -1

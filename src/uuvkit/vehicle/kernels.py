@@ -43,9 +43,19 @@ def _cross(a0, a1, a2, b0, b1, b2):  # type: ignore[no-untyped-def]
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
+#: No current: the still-water kernels are the current kernels with v_c = 0 (bit for bit the
+#: same numbers: every current term is then an exact zero).
+_STILL_WATER = np.zeros(3)
+
+
 @njit(cache=True)
-def derivative(state, thrusts, packed):  # type: ignore[no-untyped-def]
-    """d(state)/dt, (12,), for state (12,) and thrusts (n,) in N (see the model docstring)."""
+def derivative_in_current(state, thrusts, current, packed):  # type: ignore[no-untyped-def]
+    """d(state)/dt, (12,), in a world current ``current`` (3,), m/s (see the model docstring).
+
+    Fossen's relative-velocity form, coded through one momentum: with nu_c = [R^T v_c; 0] and
+    p = M nu - M_A nu_c (= M_RB nu + M_A nu_r), C_RB(nu) nu + C_A(nu_r) nu_r equals
+    [w x p1; w x p2 + v x p1 - v_c x (M_A nu_r)_1] (M_A diagonal; current irrotational).
+    """
     out = np.empty(12)
     R = rotation_matrix(state[3], state[4], state[5])
     T = euler_rate_matrix(state[3], state[4])
@@ -55,23 +65,42 @@ def derivative(state, thrusts, packed):  # type: ignore[no-untyped-def]
         out[3 + i] = T[i, 0] * p + T[i, 1] * q + T[i, 2] * r
 
     nu = state[6:12]
+    added = packed.added_mass
+    # the current in body axes, R^T v_c, and the water-relative velocity nu_r = nu - nu_c
+    vc = np.empty(3)
+    for i in range(3):
+        vc[i] = R[0, i] * current[0] + R[1, i] * current[1] + R[2, i] * current[2]
+    nu_r = nu.copy()
+    for i in range(3):
+        nu_r[i] = nu[i] - vc[i]
     force = _matvec(packed.configuration, thrusts)  # B u
 
-    # C(nu) nu from the momentum [p1; p2] = M nu (Kirchhoff: C_RB + C_A)
+    # C_RB(nu) nu + C_A(nu_r) nu_r from the momentum [p1; p2] = M nu - M_A nu_c (Kirchhoff)
     h = _matvec(packed.mass_matrix, nu)
+    for i in range(3):
+        h[i] -= added[i] * vc[i]
     c0, c1, c2 = _cross(p, q, r, h[0], h[1], h[2])
     c3, c4, c5 = _cross(p, q, r, h[3], h[4], h[5])
     d3, d4, d5 = _cross(u, v, w, h[0], h[1], h[2])
+    e3, e4, e5 = _cross(vc[0], vc[1], vc[2], added[0] * nu_r[0], added[1] * nu_r[1],
+                        added[2] * nu_r[2])
     force[0] -= c0
     force[1] -= c1
     force[2] -= c2
-    force[3] -= c3 + d3
-    force[4] -= c4 + d4
-    force[5] -= c5 + d5
+    force[3] -= c3 + d3 - e3
+    force[4] -= c4 + d4 - e4
+    force[5] -= c5 + d5 - e5
 
-    # D(nu) nu (eq. 24-25)
+    # D(nu_r) nu_r (eq. 24-25)
     for i in range(6):
-        force[i] -= (packed.linear_damping[i] + packed.quadratic_damping[i] * abs(nu[i])) * nu[i]
+        force[i] -= ((packed.linear_damping[i] + packed.quadratic_damping[i] * abs(nu_r[i]))
+                     * nu_r[i])
+
+    # M_A nu_c': the body-axes current turns with the vehicle, d/dt R^T v_c = -w x R^T v_c
+    f0, f1, f2 = _cross(p, q, r, vc[0], vc[1], vc[2])
+    force[0] += added[0] * -f0
+    force[1] += added[1] * -f1
+    force[2] += added[2] * -f2
 
     # weight at P_G and buoyancy at the origin, in body axes (eq. 27-28): world z is R[2, :]
     net = packed.buoyancy[0] - packed.weight[0]
@@ -94,13 +123,25 @@ def derivative(state, thrusts, packed):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
+def derivative(state, thrusts, packed):  # type: ignore[no-untyped-def]
+    """d(state)/dt, (12,), for state (12,) and thrusts (n,) in N, in still water."""
+    return derivative_in_current(state, thrusts, _STILL_WATER, packed)
+
+
+@njit(cache=True)
+def rk4_step_in_current(state, thrusts, current, dt, packed):  # type: ignore[no-untyped-def]
+    """One classical RK4 step of length dt (s), thrusts (N) and world current (m/s) held."""
+    k1 = derivative_in_current(state, thrusts, current, packed)
+    k2 = derivative_in_current(state + 0.5 * dt * k1, thrusts, current, packed)
+    k3 = derivative_in_current(state + 0.5 * dt * k2, thrusts, current, packed)
+    k4 = derivative_in_current(state + dt * k3, thrusts, current, packed)
+    return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+@njit(cache=True)
 def rk4_step(state, thrusts, dt, packed):  # type: ignore[no-untyped-def]
     """One classical Runge-Kutta 4 step of length dt (s), thrusts (N) held over the step."""
-    k1 = derivative(state, thrusts, packed)
-    k2 = derivative(state + 0.5 * dt * k1, thrusts, packed)
-    k3 = derivative(state + 0.5 * dt * k2, thrusts, packed)
-    k4 = derivative(state + dt * k3, thrusts, packed)
-    return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return rk4_step_in_current(state, thrusts, _STILL_WATER, dt, packed)
 
 
 @njit(cache=True)
@@ -134,4 +175,5 @@ def integrate(state0, times, thrust_table, packed, out,  # type: ignore[no-untyp
     return -1
 
 
-__all__ = ["PackedModel", "derivative", "integrate", "outside_envelope", "rk4_step"]
+__all__ = ["PackedModel", "derivative", "derivative_in_current", "integrate", "outside_envelope",
+           "rk4_step", "rk4_step_in_current"]

@@ -19,6 +19,20 @@ Equations of motion (the same physics as the paper's Lagrange form, eq. 5-30)::
 * g(eta) = -[f_W + f_B; P_G x f_W]: weight f_W = R^T [0, 0, -m g] at P_G and buoyancy
   f_B = R^T [0, 0, rho g V] at the origin of {B} (eq. 27-28), both in body axes.
 * B: thruster configuration matrix (:mod:`uuvkit.vehicle.allocation`).
+
+Ocean current (Fossen 2011, sec. 10.3). A current of world velocity v_c (m/s, irrotational)
+is nu_c = [R^T v_c; 0] in body axes; the water-relative velocity is nu_r = nu - nu_c. Rigid-body
+terms act on nu, hydrodynamic ones (added mass, its Coriolis, damping) on nu_r::
+
+    M_RB nu' + C_RB(nu) nu + M_A nu_r' + C_A(nu_r) nu_r + D(nu_r) nu_r + g(eta) = B @ thrusts
+
+so ``(M_RB + M_A) nu' = B u - C_RB(nu) nu - C_A(nu_r) nu_r - D(nu_r) nu_r - g(eta) + M_A nu_c'``
+with ``nu_c' = [-omega x R^T v_c + R^T v_c'; 0]``. The current is held constant in the world
+over each integration call (v_c' = 0): a slowly varying current is a table of values held over
+each control sample, and the impulse M_A dv_c of its small jumps between samples is neglected.
+The rotational part -omega x R^T v_c is kept: with it, and P_G = 0, a constant current is exactly
+Galilean (the still-water motion, carried along at v_c; tested). The pressure-gradient
+(Froude-Krylov) force rho V v_c' of an accelerating current is neglected likewise.
 """
 
 from __future__ import annotations
@@ -59,6 +73,9 @@ class PackedModel(NamedTuple):
         (3,) P_G in {B}, m.
     weight, buoyancy
         (1,) arrays: W = m g and B = rho g V, N.
+    added_mass
+        (6,) diagonal of M_A (eq. 21), kg and kg m^2: the part of the mass matrix that acts on
+        the water-relative velocity in a current.
     """
 
     mass_matrix: FloatArray
@@ -69,6 +86,7 @@ class PackedModel(NamedTuple):
     center_of_mass: FloatArray
     weight: FloatArray
     buoyancy: FloatArray
+    added_mass: FloatArray
 
 
 def skew(vector: FloatArray) -> FloatArray:
@@ -81,6 +99,18 @@ def cross(a: FloatArray, b: FloatArray) -> FloatArray:
     """a x b for 3-vectors (np.cross is slow on tiny arrays)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
                      a[0] * b[1] - a[1] * b[0]])
+
+
+def kirchhoff(mass_matrix: FloatArray, nu: FloatArray) -> FloatArray:
+    """C(nu) nu of the kinetic energy 1/2 nu^T M nu, (6,): [w x p1; w x p2 + v x p1], p = M nu.
+
+    Linear in M: ``kirchhoff(M_RB, nu) + kirchhoff(M_A, nu)`` is C_RB + C_A (Fossen's forms).
+    """
+    momentum = mass_matrix @ nu
+    out = np.empty(6)
+    out[:3] = cross(nu[3:], momentum[:3])
+    out[3:] = cross(nu[3:], momentum[3:]) + cross(nu[:3], momentum[:3])
+    return out
 
 
 def rigid_body_mass_matrix(params: VehicleParams) -> FloatArray:
@@ -161,11 +191,14 @@ class VehicleModel:
 
     def coriolis(self, nu: FloatArray) -> FloatArray:
         """C(nu) nu, (6,): rigid-body plus added-mass Coriolis and centripetal terms."""
-        nu = np.asarray(nu, dtype=float)
-        momentum = self.mass_matrix @ nu
-        out = np.empty(6)
-        out[:3] = cross(nu[3:], momentum[:3])
-        out[3:] = cross(nu[3:], momentum[3:]) + cross(nu[:3], momentum[:3])
+        return kirchhoff(self.mass_matrix, np.asarray(nu, dtype=float))
+
+    def current_in_body(self, state: FloatArray, current: FloatArray) -> FloatArray:
+        """nu_c = [R^T v_c; 0], (6,): a world current v_c (3,), m/s, in body axes."""
+        s = np.asarray(state, dtype=float)
+        R = rotation_matrix(s[3], s[4], s[5])
+        out = np.zeros(6)
+        out[:3] = R.T @ np.asarray(current, dtype=float)
         return out
 
     def damping(self, nu: FloatArray) -> FloatArray:
@@ -184,17 +217,33 @@ class VehicleModel:
         out[3:] = -cross(self._center_of_mass, f_weight)
         return out
 
-    def body_acceleration(self, state: FloatArray, thrusts: FloatArray) -> FloatArray:
-        """nu', (6,): M^-1 (B u - C(nu) nu - D(nu) nu - g(eta))."""
+    def body_acceleration(self, state: FloatArray, thrusts: FloatArray,
+                          current: FloatArray | None = None) -> FloatArray:
+        """nu', (6,): M^-1 (B u - C(nu) nu - D(nu) nu - g(eta)), in still water.
+
+        With a world ``current`` v_c (3,), m/s, constant in time: M^-1 (B u - C_RB(nu) nu
+        - C_A(nu_r) nu_r - D(nu_r) nu_r - g(eta) + M_A nu_c'), nu_r = nu - nu_c,
+        nu_c' = [-omega x R^T v_c; 0] (module docstring).
+        """
         s = np.asarray(state, dtype=float)
         nu = s[6:]
-        force = (self.configuration_matrix @ np.asarray(thrusts, dtype=float)
-                 - self.coriolis(nu) - self.damping(nu) - self.restoring(s))
+        thrust_force = self.configuration_matrix @ np.asarray(thrusts, dtype=float)
+        if current is None:
+            force = thrust_force - self.coriolis(nu) - self.damping(nu) - self.restoring(s)
+            return self.inverse_mass_matrix @ force
+        nu_c = self.current_in_body(s, current)
+        nu_r = nu - nu_c
+        nu_c_rate = np.zeros(6)
+        nu_c_rate[:3] = -cross(nu[3:], nu_c[:3])  # d/dt (R^T v_c) for a constant v_c
+        force = (thrust_force - kirchhoff(self.rigid_body_mass_matrix, nu)
+                 - kirchhoff(self.added_mass_matrix, nu_r) - self.damping(nu_r)
+                 - self.restoring(s) + self.added_mass_matrix @ nu_c_rate)
         return self.inverse_mass_matrix @ force
 
     # -- public API -------------------------------------------------------------------------
 
-    def derivative(self, state: FloatArray, thrusts: FloatArray) -> FloatArray:
+    def derivative(self, state: FloatArray, thrusts: FloatArray,
+                   current: FloatArray | None = None) -> FloatArray:
         """d(state)/dt.
 
         Parameters
@@ -204,6 +253,9 @@ class VehicleModel:
             rad/s).
         thrusts
             (n,) or (k, n) thrusts of eq. 31, N; a single (n,) row applies to a whole batch.
+        current
+            (3,) world velocity of the water, m/s (default None: still water); constant in time
+            and space, irrotational (module docstring).
 
         Returns
         -------
@@ -221,14 +273,20 @@ class VehicleModel:
                 f"got {f.shape}", field="thrusts")
         if s.ndim == 2:
             f = np.broadcast_to(f, (s.shape[0], self.n_thrusters))
-            return np.array([self.derivative(si, fi) for si, fi in zip(s, f, strict=True)])
+            return np.array([self.derivative(si, fi, current)
+                             for si, fi in zip(s, f, strict=True)])
         if f.ndim == 2:
             raise InvalidInputError("a batch of thrusts needs a batch of states",
                                     field="thrusts")
+        if current is not None:
+            current = np.asarray(current, dtype=float)
+            if current.shape != (3,) or not np.all(np.isfinite(current)):
+                raise InvalidInputError(f"must be 3 finite numbers (m/s), got {current!r}",
+                                        field="current")
         out = np.empty(12)
         out[:3] = rotation_matrix(s[3], s[4], s[5]) @ s[6:9]  # eq. 2
         out[3:6] = euler_rate_matrix(s[3], s[4]) @ s[9:12]
-        out[6:] = self.body_acceleration(s, f)
+        out[6:] = self.body_acceleration(s, f, current)
         return out
 
     def kinetic_energy(self, state: FloatArray) -> float:
@@ -274,4 +332,5 @@ class VehicleModel:
             center_of_mass=np.array(p.center_of_mass),
             weight=np.array([p.weight]),
             buoyancy=np.array([p.buoyancy]),
+            added_mass=np.array(p.added_mass),
         )

@@ -33,6 +33,11 @@ are ordered [surge, sway, heave, roll, pitch, yaw]: forces (first three, N per m
     name = "XR"                            #   thrust vector (eq. 31)
     position = [0.0, 0.055, 0.0]           # m, point of action in {B}
     direction = [1.0, 0.0, 0.0]            # unit vector in {B}; a positive thrust pushes along it
+    max_thrust = 1.5                       # N, largest |thrust| of this jet (optional, > 0;
+                                           #   default inf: an ideal jet, the paper's assumption)
+
+``max_thrust`` is the only optional key of a thruster table; a vehicle file without it describes
+ideal jets, and :func:`save_vehicle` leaves it out when it is infinite.
 
 Thrusters are water jets: pure forces, no reaction torque (eq. 7-12). Added mass is diagonal
 (the vehicle's symmetries, eq. 21) and acts at the origin of {B}.
@@ -106,11 +111,16 @@ class Thruster:
         (3,) point of action in {B}, m.
     direction
         (3,) unit vector in {B}; a positive thrust (N) pushes the vehicle along it.
+    max_thrust
+        Largest |thrust| the jet can deliver, N, > 0 (``inf``: ideal, the default). The closed
+        loop (:func:`uuvkit.simulation.simulate`) never applies more; this is the vehicle's
+        physical limit, and ``SimulationOptions.thrust_limit`` can only tighten it.
     """
 
     name: str
     position: Vector3
     direction: Vector3
+    max_thrust: float = math.inf
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -124,17 +134,28 @@ class Thruster:
                 field="direction",
             )
         object.__setattr__(self, "direction", direction)
+        limit = self.max_thrust
+        if isinstance(limit, bool) or not isinstance(limit, int | float | np.integer
+                                                     | np.floating):
+            raise VehicleError(f"must be a number, got {type(limit).__name__} {limit!r}",
+                               field="max_thrust")
+        if not float(limit) > 0.0:  # also refuses NaN
+            raise VehicleError(f"must be > 0 N (or inf), got {limit}", field="max_thrust")
+        object.__setattr__(self, "max_thrust", float(limit))
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any]) -> Thruster:
-        """Build from a ``{"name", "position", "direction"}`` mapping (a TOML table)."""
-        values = _check_keys(data, {"name", "position", "direction"}, set())
+        """Build from a ``{"name", "position", "direction"[, "max_thrust"]}`` mapping."""
+        values = _check_keys(data, {"name", "position", "direction"}, {"max_thrust"})
         return cls(**values)
 
     def to_mapping(self) -> dict[str, Any]:
-        """The TOML table of this thruster (plain Python values)."""
-        return {"name": self.name, "position": list(self.position),
-                "direction": list(self.direction)}
+        """The TOML table of this thruster (plain Python values; no ``max_thrust`` if inf)."""
+        out: dict[str, Any] = {"name": self.name, "position": list(self.position),
+                               "direction": list(self.direction)}
+        if math.isfinite(self.max_thrust):
+            out["max_thrust"] = self.max_thrust
+        return out
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -211,6 +232,11 @@ class VehicleParams:
     def buoyancy(self) -> float:
         """B = rho_w g V_w, N (eq. 27)."""
         return self.water_density * self.gravity * self.volume
+
+    @property
+    def max_thrusts(self) -> tuple[float, ...]:
+        """(n,) largest |thrust| of each jet, N, in the order of the thrusts (inf: ideal)."""
+        return tuple(t.max_thrust for t in self.thrusters)
 
     @classmethod
     def from_mapping(cls, data: Mapping[str, Any]) -> VehicleParams:

@@ -1,0 +1,88 @@
+"""ICA / PSO / ABC speed and quality, beside pyswarms on the same cost and budget (issue 3)."""
+
+from __future__ import annotations
+
+import tempfile
+import time
+
+import numpy as np
+
+from benchmarks.harness import Row
+
+
+def _pyswarms(cost, budget: int, seed: int) -> tuple[float, float] | None:
+    try:
+        import pyswarms as ps
+    except ImportError:
+        return None
+    lower, upper = cost.bounds
+    np.random.seed(seed)  # pyswarms draws from numpy's global generator
+    particles = 100
+    opt = ps.single.GlobalBestPSO(n_particles=particles, dimensions=lower.size,
+                                  options={"c1": 2.0, "c2": 2.0, "w": 0.7},
+                                  bounds=(lower, upper))
+    start = time.perf_counter()
+    best, _ = opt.optimize(cost, iters=budget // particles, verbose=False)
+    return float(best), budget / (time.perf_counter() - start)
+
+
+def run() -> list[Row]:
+    from uuvkit.experiments.paper_runs import Execution, run_table6
+    from uuvkit.optimize import minimize
+    from uuvkit.planning import PaperCost
+    from uuvkit.scene import preset
+
+    rows = []
+    cost = PaperCost(preset("two-cylinders"))
+    minimize(cost, cost.bounds, algorithm="ica", max_iterations=5, seed=0)  # compile
+    times = []
+    for seed in range(3):
+        res = minimize(cost, cost.bounds, algorithm="ica", max_iterations=1000, seed=seed)
+        times.append(res.wall_time_s)
+    rows.append(Row("optimizers", "ICA, 1000 iterations, 100 countries, env 2 (best of 3)",
+                    min(times), "s", target="<= 0.5 s", met=min(times) <= 0.5,
+                    higher_is_better=False, note=f"{res.nfev} evaluations"))
+
+    budget = 50_000
+    for env in ("two-cylinders", "holed-wall"):
+        cost = PaperCost(preset(env))
+        ours = [minimize(cost, cost.bounds, algorithm="pso", max_evaluations=budget, seed=s)
+                for s in range(5)]
+        ours_rate = float(np.mean([budget / r.wall_time_s for r in ours]))
+        ours_cost = [r.fun for r in ours]
+        peer = [_pyswarms(cost, budget, s) for s in range(5)]
+        have_peer = all(p is not None for p in peer)
+        rows.append(Row("optimizers", f"PSO evaluations/s, 50k budget, {env}", ours_rate,
+                        "evals/s", peer="pyswarms GlobalBestPSO" if have_peer else
+                        "pyswarms (not installed)",
+                        peer_value=float(np.mean([p[1] for p in peer])) if have_peer else None))
+        rows.append(Row("optimizers", f"PSO mean final cost, 50k budget, {env}",
+                        float(np.mean(ours_cost)), "", peer="pyswarms GlobalBestPSO",
+                        peer_value=float(np.mean([p[0] for p in peer])) if have_peer else None,
+                        higher_is_better=False,
+                        note=f"best {min(ours_cost):.4g}" + (
+                            f" vs {min(p[0] for p in peer):.4g}" if have_peer else "")))
+        for alg in ("ica", "abc"):
+            res = [minimize(cost, cost.bounds, algorithm=alg, max_evaluations=budget, seed=s)
+                   for s in range(5)]
+            rows.append(Row("optimizers", f"{alg.upper()} mean final cost, 50k budget, {env}",
+                            float(np.mean([r.fun for r in res])), "", higher_is_better=False,
+                            note=f"best {min(r.fun for r in res):.4g}"))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        run_table6(__import__("pathlib").Path(tmp) / "full", runs=25, iterations=1000,
+                   population=None, execution=Execution(workers=2, progress=False))
+        full = time.perf_counter() - start
+        rows.append(Row("optimizers", "full Table 6 (3 x 3 x 25 runs x 1000 it.), 2 workers",
+                        full, "s", target="<= 120 s", met=full <= 120, higher_is_better=False))
+        timings = {}
+        for workers in (1, 2):
+            start = time.perf_counter()
+            run_table6(__import__("pathlib").Path(tmp) / f"w{workers}", runs=3, iterations=1000,
+                       population=None, execution=Execution(workers=workers, progress=False))
+            timings[workers] = time.perf_counter() - start
+        rows.append(Row("runner", "Table 6 (3 runs each) speed-up, 2 workers over 1",
+                        timings[1] / timings[2], "x", note=f"1 worker {timings[1]:.1f} s, "
+                        f"2 workers {timings[2]:.1f} s"))
+    return rows

@@ -1,0 +1,105 @@
+"""Compiled (numba) planning field and graded penalty; see :mod:`uuvkit.planning.graded`.
+
+The plain numpy definitions are :meth:`PlanningField.reference` and
+:meth:`GradedCost.reference_parts`; the tests compare both. Importing this module imports numba.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from uuvkit.scene.kernels import obstacle_signed_distance
+
+FloatArray = NDArray[np.float64]
+
+
+@njit(cache=True)
+def _box_distance(x: float, y: float, z: float, lower: FloatArray, upper: FloatArray) -> float:
+    """Signed distance inside the box (m): the smallest gap to a face, negative outside."""
+    low = min(x - lower[0], min(y - lower[1], z - lower[2]))
+    high = min(upper[0] - x, min(upper[1] - y, upper[2] - z))
+    return min(low, high)
+
+
+@njit(cache=True)
+def _field_planes(
+    x: FloatArray,
+    y: FloatArray,
+    z: FloatArray,
+    codes: NDArray[np.int64],
+    params: FloatArray,
+    clearance: float,
+    lower: FloatArray,
+    upper: FloatArray,
+    out: FloatArray,
+) -> None:
+    """``out[i] = min(obstacle distance - clearance, box distance)`` at (x[i], y[i], z[i])."""
+    for i in range(x.shape[0]):
+        out[i] = _box_distance(x[i], y[i], z[i], lower, upper)
+    for q in range(codes.shape[0]):
+        p = params[q]
+        code = codes[q]
+        for i in range(x.shape[0]):
+            d = obstacle_signed_distance(code, p, x[i], y[i], z[i]) - clearance
+            if d < out[i]:
+                out[i] = d
+
+
+@njit(cache=True)
+def field_rows(
+    points: FloatArray,
+    codes: NDArray[np.int64],
+    params: FloatArray,
+    clearance: float,
+    lower: FloatArray,
+    upper: FloatArray,
+) -> FloatArray:
+    """The planning field d at points ``(m, 3)`` -> ``(m,)`` (m)."""
+    xyz = np.ascontiguousarray(points.T)
+    out = np.empty(points.shape[0])
+    _field_planes(xyz[0], xyz[1], xyz[2], codes, params, clearance, lower, upper, out)
+    return out
+
+
+@njit(cache=True)
+def length_and_penetration(
+    vertices: FloatArray,
+    codes: NDArray[np.int64],
+    params: FloatArray,
+    clearance: float,
+    lower: FloatArray,
+    upper: FloatArray,
+    margin: float,
+) -> tuple[FloatArray, FloatArray]:
+    """Length (m) and graded penalty P (m^2) of ``pop`` sampled paths, ``(nop, 3, pop)`` planes.
+
+    P sums ``max(0, margin - d)`` at each vertex times half the lengths of its two edges.
+    """
+    nop, pop = vertices.shape[0], vertices.shape[2]
+    lengths = np.zeros(pop)
+    penalties = np.zeros(pop)
+    depth = np.empty((nop, pop))
+    step = np.zeros((nop + 1, pop))  # step[j] = |v_j - v_{j-1}|, zero before the first/after the last
+    d = np.empty(pop)
+    for j in range(nop):
+        x, y, z = vertices[j, 0], vertices[j, 1], vertices[j, 2]
+        _field_planes(x, y, z, codes, params, clearance, lower, upper, d)
+        for c in range(pop):
+            depth[j, c] = max(0.0, margin - d[c])
+        if j > 0:
+            px, py, pz = vertices[j - 1, 0], vertices[j - 1, 1], vertices[j - 1, 2]
+            for c in range(pop):
+                dx = x[c] - px[c]
+                dy = y[c] - py[c]
+                dz = z[c] - pz[c]
+                s = math.sqrt(dx * dx + dy * dy + dz * dz)
+                step[j, c] = s
+                lengths[c] += s
+    for j in range(nop):
+        for c in range(pop):
+            penalties[c] += depth[j, c] * 0.5 * (step[j, c] + step[j + 1, c])
+    return lengths, penalties

@@ -1,0 +1,313 @@
+"""Robust planning mode (issue 7): near-shortest, certified collision-free, smooth spline paths.
+
+``uuvkit.plan(scene, mode="robust")`` runs, in order:
+
+1. **Topology.** A shortest route on a projected-grid roadmap of free water
+   (:mod:`uuvkit.planning.seeding`), fitted by a spline with n and n + 2 control points. This
+   finds the hole of env 3 that the paper's 0/1 penalty hides from every metaheuristic.
+2. **Global search.** The chosen optimiser (ICA by default) minimises the length plus the graded
+   penalty (:mod:`uuvkit.planning.graded`) over the whole box with a small budget; its best curve
+   is one more candidate (the one that counts when the roadmap misses a gap finer than its grid).
+3. **Polish.** Each candidate is shortened by SLSQP under clearance constraints at an internal
+   margin ``internal_margin`` above the requested one (:mod:`uuvkit.planning.polish`): the
+   optimum touches the margin, so polishing at exactly the certified margin could not certify.
+4. **Certificate.** :func:`uuvkit.planning.certify.certify_curve` proves the whole curve keeps
+   ``d > 0`` in the planning field (obstacles grown by ``clearance``, and the bounds). A candidate
+   that does not certify is polished again with the internal margin doubled (``tighten`` times).
+5. The shortest certified candidate wins; its smoothness is reported in ``PlanResult.extra``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uuvkit.errors import InfeasibleError, ParameterError
+from uuvkit.planning.planner import DENSE_SPACING, PlanResult, optimizer_options, scene_distance
+from uuvkit.planning.seeding import RoadmapOptions
+
+FloatArray = NDArray[np.float64]
+
+#: Cruise speed V_d of the paper (section 5), m/s: the turn rate reported is V_d x curvature.
+CRUISE_SPEED = 0.2
+#: Curve parameters per knot interval at which the curvature is evaluated for the report.
+CURVATURE_SAMPLES_PER_KNOT = 400
+
+
+@dataclass(frozen=True)
+class RobustOptions:
+    """Settings of robust mode (every value is uuvkit's choice; the paper has no such mode).
+
+    Attributes
+    ----------
+    internal_margin
+        Extra clearance (m) the polish keeps above the requested one, so that its optimum, which
+        touches the constraints, certifies. 1 cm costs about 0.01-0.02 m of length in env 2-3.
+    max_curvature
+        Curvature limit of the polish, 1/m (None: none): a turn radius of at least 1 m, a turn
+        rate of at most 0.2 rad/s at V_d = 0.2 m/s. It costs about 0.04 m in env 3 (two corners
+        at the hole's rim); without it the shortest spline has near-cusps there.
+        A candidate that cannot certify with it is polished once more without it.
+    global_evaluations
+        Evaluation budget of the global optimiser when the caller gives none (``max_evaluations``
+        of :func:`uuvkit.plan`): enough for a rough curve, small next to the 1 s target.
+    extra_control_points
+        Also try ``control_points + k`` for each k here (the issue: "try 5, then 7").
+    constraint_samples_per_knot
+        Clearance constraints per knot interval in the polish.
+    polish_iterations
+        SLSQP iterations per polish round.
+    tighten
+        Times a candidate that fails the certificate is polished again, margin doubled.
+    roadmap
+        Resolution of the topology roadmap.
+    """
+
+    internal_margin: float = 0.01
+    max_curvature: float | None = 1.0
+    global_evaluations: int = 3000
+    extra_control_points: tuple[int, ...] = (2,)
+    constraint_samples_per_knot: int = 40
+    polish_iterations: int = 40
+    tighten: int = 3
+    roadmap: RoadmapOptions = field(default_factory=RoadmapOptions)
+
+    def __post_init__(self) -> None:
+        margin = self.internal_margin
+        if not (isinstance(margin, int | float) and math.isfinite(margin) and margin > 0):
+            raise ParameterError(f"must be a finite number > 0, got {margin!r}",
+                                 field="internal_margin")
+        bend = self.max_curvature
+        if bend is not None and not (isinstance(bend, int | float) and math.isfinite(bend)
+                                     and bend > 0):
+            raise ParameterError(f"must be None or a finite number > 0, got {bend!r}",
+                                 field="max_curvature")
+        for name in ("global_evaluations", "constraint_samples_per_knot", "polish_iterations"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                raise ParameterError(f"must be an integer >= 1, got {value!r}", field=name)
+        if isinstance(self.tighten, bool) or not isinstance(self.tighten, int) or self.tighten < 0:
+            raise ParameterError(f"must be an integer >= 0, got {self.tighten!r}", field="tighten")
+        extra = tuple(self.extra_control_points)
+        if any(isinstance(k, bool) or not isinstance(k, int) or k < 1 for k in extra):
+            raise ParameterError(f"must be integers >= 1, got {extra!r}",
+                                 field="extra_control_points")
+        object.__setattr__(self, "extra_control_points", extra)
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One polished, checked curve of robust mode."""
+
+    source: str
+    knots: FloatArray
+    length: float
+    certified: bool
+    lower_bound: float
+    margin: float
+    max_curvature: float | None
+    polish_iterations: int
+
+
+def smoothness(knots: FloatArray, speed: float = CRUISE_SPEED) -> dict[str, float | None]:
+    """Maximum curvature (1/m) of the spline through ``knots`` and the turn rate at ``speed``.
+
+    The curvature ``|f' x f''| / |f'|^3`` is sampled at :data:`CURVATURE_SAMPLES_PER_KNOT`
+    parameters per knot interval (knots included, where f''' jumps but f'' is continuous);
+    a vehicle moving at ``speed`` along the curve turns at ``speed x curvature`` rad/s.
+    """
+    from uuvkit.planning.spline import SplinePath
+
+    path = SplinePath(knots)
+    k = np.linspace(0.0, 1.0, CURVATURE_SAMPLES_PER_KNOT * (knots.shape[0] - 1) + 1)
+    curvature = path.curvature(k)
+    worst = int(np.argmax(curvature))
+    peak = float(curvature[worst])
+    return {
+        "max_curvature": peak,
+        "max_curvature_parameter": float(k[worst]),
+        "min_turn_radius": 1.0 / peak if peak > 0 else None,
+        "cruise_speed": float(speed),
+        "max_turn_rate": float(speed) * peak,
+    }
+
+
+def _check_clearance(clearance: Any) -> float:
+    if isinstance(clearance, bool) or not isinstance(clearance, int | float | np.floating):
+        raise ParameterError(f"must be a number, got {clearance!r}", field="clearance")
+    value = float(clearance)
+    if not math.isfinite(value) or value < 0:
+        raise ParameterError(f"must be a finite number >= 0, got {clearance!r}", field="clearance")
+    return value
+
+
+def _polish_and_certify(field_: Any, source: str, points: FloatArray,
+                        robust: RobustOptions) -> Candidate:
+    """Polish ``points`` (n, 3) and certify; tighten the margin (then drop the curvature limit)
+    until the curve certifies."""
+    from uuvkit.planning.certify import certify_curve
+    from uuvkit.planning.polish import polish
+
+    scene = field_.scene
+    attempts = [(robust.internal_margin * 2.0**i, robust.max_curvature)
+                for i in range(robust.tighten + 1)]
+    if robust.max_curvature is not None:
+        attempts.append((robust.internal_margin, None))
+    iterations = 0
+    candidate: Candidate | None = None
+    for margin, bend in attempts:
+        result = polish(field_, points, margin=margin, max_curvature=bend,
+                        constraint_samples=robust.constraint_samples_per_knot * (len(points) + 1),
+                        max_iterations=robust.polish_iterations)
+        iterations += result.iterations
+        knots = np.vstack([scene.start, result.control_points, scene.goal])
+        certificate = certify_curve(knots, field_, margin=0.0)
+        candidate = Candidate(source, knots, result.length, certificate.clear,
+                              certificate.lower_bound, margin, bend, iterations)
+        if certificate.clear:
+            break
+        points = result.control_points
+    assert candidate is not None
+    return candidate
+
+
+def plan_robust(
+    scene: Any,
+    *,
+    algorithm: str = "ica",
+    iterations: int | None = None,
+    max_evaluations: int | None = None,
+    population: int | None = None,
+    control_points: int = 5,
+    samples: int = 100,
+    seed: int = 0,
+    clearance: float = 0.0,
+    options: Any = None,
+    callback: Callable[[Any], Any] | None = None,
+    robust: RobustOptions | None = None,
+) -> PlanResult:
+    """Plan a near-shortest spline path, certified to keep ``clearance`` from every obstacle.
+
+    Parameters
+    ----------
+    scene
+        A resolved :class:`uuvkit.scene.Scene`.
+    algorithm, options, population, seed, callback
+        The global optimiser of step 2 and its settings (as :func:`uuvkit.plan`).
+    iterations, max_evaluations
+        Its budget; without ``max_evaluations``, ``robust.global_evaluations``.
+    control_points
+        n of eq. 59-61 for the global search; the roadmap seed is also fitted with n + 2 (see
+        ``RobustOptions.extra_control_points``) and the shortest certified curve is kept.
+    samples
+        nop of the graded cost in the global search.
+    clearance
+        Safety margin around every obstacle, m (added to the scene's own); the bounds are kept
+        as they are.
+    robust
+        Settings of this mode (:class:`RobustOptions`).
+
+    Returns
+    -------
+    PlanResult
+        ``mode = "robust"``; ``collision_free`` is the certificate; ``extra`` holds the
+        smoothness report (``max_curvature`` 1/m, ``max_turn_rate`` rad/s at ``cruise_speed``),
+        ``clearance_lower_bound`` (proven lower bound of the distance to obstacles along the
+        curve, m), the candidates tried and the timings.
+    """
+    from uuvkit.optimize import minimize
+    from uuvkit.planning.graded import GradedCost, PlanningField
+    from uuvkit.planning.seeding import fit_control_points, roadmap_route
+    from uuvkit.planning.spline import SplinePath
+
+    began = time.perf_counter()
+    robust = robust if robust is not None else RobustOptions()
+    clearance = _check_clearance(clearance)
+    if isinstance(control_points, bool) or not isinstance(control_points, int) \
+            or control_points < 1:
+        raise ParameterError(f"must be an integer >= 1, got {control_points!r}",
+                             field="control_points")
+    field_ = PlanningField(scene, clearance)
+    for label in ("start", "goal"):
+        value = float(field_(np.asarray(getattr(scene, label), dtype=np.float64)))
+        if value <= 0.0:
+            raise InfeasibleError(f"{label} is {value + clearance:.6g} m from the nearest "
+                                  f"obstacle or bound, within the clearance {clearance} m",
+                                  field=label)
+    timings: dict[str, float] = {}
+
+    tick = time.perf_counter()
+    route = roadmap_route(field_, robust.roadmap)
+    timings["roadmap_s"] = time.perf_counter() - tick
+    seeds: list[tuple[str, FloatArray]] = []
+    if route is not None:
+        for n in (control_points, *(control_points + k for k in robust.extra_control_points)):
+            seeds.append((f"roadmap, {n} control points", fit_control_points(route, n)))
+
+    tick = time.perf_counter()
+    cost = GradedCost(field_, n_control_points=control_points, samples=samples,
+                      margin=robust.internal_margin)
+    budget = max_evaluations if max_evaluations is not None else robust.global_evaluations
+    search = minimize(cost, cost.bounds, algorithm=algorithm,
+                      options=options if options is not None
+                      else optimizer_options(algorithm, population),
+                      max_iterations=iterations, max_evaluations=budget, seed=seed,
+                      callback=callback)
+    timings["global_search_s"] = time.perf_counter() - tick
+    seeds.append((f"{algorithm}, {control_points} control points",
+                  search.x.reshape(control_points, 3)))
+
+    tick = time.perf_counter()
+    candidates = [_polish_and_certify(field_, source, points, robust) for source, points in seeds]
+    timings["polish_and_certify_s"] = time.perf_counter() - tick
+    certified = [c for c in candidates if c.certified]
+    best = min(certified, key=lambda c: c.length) if certified else \
+        max(candidates, key=lambda c: c.lower_bound)
+
+    path = SplinePath(best.knots)
+    dense = path.resample(DENSE_SPACING)
+    report = smoothness(best.knots)
+    wall = time.perf_counter() - began
+    extra: dict[str, Any] = {
+        **report,
+        "clearance": clearance,
+        "certified_margin": clearance,
+        "clearance_lower_bound": (clearance + best.lower_bound) if best.certified else None,
+        "internal_margin": best.margin,
+        "winner": best.source,
+        "control_points_used": int(best.knots.shape[0] - 2),
+        "roadmap_found": route is not None,
+        "roadmap_length": (float(np.sum(np.linalg.norm(np.diff(route, axis=0), axis=1)))
+                           if route is not None else None),
+        "global_search_cost": float(search.fun),
+        "candidates": [{"source": c.source, "length": c.length, "certified": c.certified,
+                        "internal_margin": c.margin, "max_curvature_limit": c.max_curvature,
+                        "polish_iterations": c.polish_iterations}
+                       for c in candidates],
+        "restarts": len(candidates),
+        "timings": {**timings, "total_s": wall},
+    }
+    return PlanResult(
+        scene=scene.to_mapping(),
+        algorithm=algorithm,
+        seed=int(seed),
+        mode="robust",
+        iterations=int(search.nit),
+        nfev=int(search.nfev),
+        cost=float(best.length),
+        length=float(path.length),
+        collision_free=bool(best.certified),
+        min_clearance=float(np.min(scene_distance(scene)(dense))),
+        control_points=best.knots[1:-1],
+        knots=best.knots,
+        samples=dense,
+        history=np.asarray(search.history, dtype=float),
+        wall_time_s=wall,
+        extra=extra,
+    )

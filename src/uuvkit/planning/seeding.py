@@ -1,0 +1,240 @@
+"""Topology seeding for robust mode: a shortest route on a projected-grid roadmap of free water.
+
+A metaheuristic with the paper's 0/1 penalty rarely finds the hole of env 3 (ANCHORS.md). A
+shortest path on a coarse graph of free space finds the right topology directly, for any scene:
+
+1. **Grid.** About ``cells`` cubic cells over the search box; one node per cell, at its centre.
+2. **Projection.** A centre inside an obstacle (or closer than ``offset`` to it) is moved along
+   the field's gradient to the level ``d = 1.5 offset`` (Newton steps ``p += (level - d) grad d``;
+   the primitives' distances are exact, so one step lands on the nearest surface). A cell that
+   straddles a hole or gap narrower than the grid thus still gets a node *in* it: the nearest
+   surface of a point in a wall next to a hole is the hole's wall. Nodes that stay inside are
+   dropped.
+3. **Edges.** Each node is joined to its 26 lattice neighbours when ``edge_samples - 1`` points
+   along the segment are free (a sampled check: the roadmap only chooses the topology; the final
+   curve is certified). Start and goal join the free nodes of the 5 x 5 x 5 cells around them.
+4. **Route.** Dijkstra (``scipy.sparse.csgraph``) from start to goal, then string pulling: from
+   each kept vertex, jump to the farthest later vertex whose segment is free (checked every
+   ``check_spacing``). The result is a nearly taut polyline hugging the obstacles.
+
+:func:`fit_control_points` turns a polyline into the n control points of the spline (eq. 59-61)
+by least squares against the polyline resampled by arc length.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from uuvkit.errors import ParameterError
+from uuvkit.planning.graded import PlanningField
+from uuvkit.planning.spline import spline_matrix
+
+FloatArray = NDArray[np.float64]
+
+#: The 13 lattice offsets of one half of the 26-neighbourhood (the other half are their negatives).
+_OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
+                     if (i, j, k) > (0, 0, 0)], dtype=np.int64)
+
+
+@dataclass(frozen=True)
+class RoadmapOptions:
+    """Resolution and checks of the roadmap.
+
+    Attributes
+    ----------
+    cells
+        Target number of grid cells over the search box (the cell size follows).
+    offset
+        Smallest distance a node keeps from obstacles and bounds, m (after projection they sit at
+        about 1.5 x this).
+    edge_samples
+        Segments are checked at ``edge_samples - 1`` interior points.
+    check_spacing
+        Spacing of the checks of shortcut segments, m.
+    """
+
+    cells: int = 30_000
+    offset: float = 0.04
+    edge_samples: int = 4
+    check_spacing: float = 0.05
+
+    def __post_init__(self) -> None:
+        if isinstance(self.cells, bool) or not isinstance(self.cells, int) or self.cells < 8:
+            raise ParameterError(f"must be an integer >= 8, got {self.cells!r}", field="cells")
+        if isinstance(self.edge_samples, bool) or not isinstance(self.edge_samples, int) \
+                or self.edge_samples < 1:
+            raise ParameterError(f"must be an integer >= 1, got {self.edge_samples!r}",
+                                 field="edge_samples")
+        for name in ("offset", "check_spacing"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and np.isfinite(value) and value > 0):
+                raise ParameterError(f"must be a finite number > 0, got {value!r}", field=name)
+
+
+def _lattice(lower: FloatArray, upper: FloatArray, cells: int) -> tuple[FloatArray, NDArray[Any]]:
+    """Cell centres ``(N, 3)`` (C order over the three axes) and the counts per axis ``(3,)``."""
+    extent = upper - lower
+    size = (float(np.prod(extent)) / cells) ** (1.0 / 3.0)
+    counts = np.maximum(2, np.rint(extent / size).astype(np.int64))
+    axes = [lower[a] + (np.arange(counts[a]) + 0.5) * extent[a] / counts[a] for a in range(3)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    return grid, counts
+
+
+def _project(field: PlanningField, points: FloatArray, level: float, reach: float,
+             steps: int = 3) -> tuple[FloatArray, FloatArray]:
+    """Move points with ``d < level`` (and ``d > -reach``) onto ``d = level``: nodes and their d."""
+    nodes = points.copy()
+    values = field(nodes)
+    for _ in range(steps):
+        need = np.flatnonzero((values < level) & (values > -reach))
+        if need.size == 0:
+            break
+        value, gradient = field.value_and_gradient(nodes[need])
+        norm = np.linalg.norm(gradient, axis=1)
+        ok = norm > 1e-9
+        need, value, gradient, norm = need[ok], value[ok], gradient[ok], norm[ok]
+        nodes[need] += ((level - value) / norm**2)[:, None] * gradient
+        values[need] = field(nodes[need])
+    return nodes, values
+
+
+def _segments_free(field: PlanningField, a: FloatArray, b: FloatArray, samples: int,
+                   threshold: float) -> NDArray[np.bool_]:
+    """True for segments ``a[i] -> b[i]`` whose ``samples - 1`` interior points have d > threshold."""
+    if samples < 2 or a.shape[0] == 0:
+        return np.ones(a.shape[0], dtype=bool)
+    t = np.arange(1, samples) / samples
+    points = a[None] + t[:, None, None] * (b - a)[None]
+    return np.all(field(points) > threshold, axis=0)
+
+
+def _roadmap_edges(field: PlanningField, nodes: FloatArray, values: FloatArray,
+                   free: NDArray[np.bool_], counts: NDArray[Any], samples: int
+                   ) -> tuple[NDArray[Any], NDArray[Any], FloatArray]:
+    """Lattice edges between free nodes whose segment is free: heads, tails, lengths (m)."""
+    index = np.arange(nodes.shape[0]).reshape(tuple(counts))
+    heads, tails = [], []
+    for offset in _OFFSETS:
+        src = tuple(slice(max(0, -o), c - max(0, o)) for o, c in zip(offset, counts, strict=True))
+        dst = tuple(slice(max(0, o), c - max(0, -o)) for o, c in zip(offset, counts, strict=True))
+        a, b = index[src].ravel(), index[dst].ravel()
+        keep = free[a] & free[b]
+        heads.append(a[keep])
+        tails.append(b[keep])
+    a, b = np.concatenate(heads), np.concatenate(tails)
+    # 1-Lipschitz field: the balls of radius d around both ends cover a segment shorter than
+    # d_a + d_b, so such an edge is free without sampling (most edges, away from obstacles)
+    length = np.linalg.norm(nodes[a] - nodes[b], axis=1)
+    doubt = np.flatnonzero(values[a] + values[b] <= length)
+    ok = np.ones(a.size, dtype=bool)
+    ok[doubt] = _segments_free(field, nodes[a[doubt]], nodes[b[doubt]], samples, 0.0)
+    return a[ok], b[ok], length[ok]
+
+
+def _terminal_edges(field: PlanningField, point: FloatArray, nodes: FloatArray,
+                    free: NDArray[np.bool_], lower: FloatArray, upper: FloatArray,
+                    counts: NDArray[Any], spacing: float) -> tuple[NDArray[Any], FloatArray]:
+    """Free nodes of the cells around ``point`` (5 x 5 x 5, widened if none) it can reach."""
+    cell = np.clip(((point - lower) / (upper - lower) * counts).astype(np.int64), 0, counts - 1)
+    for radius in (2, 4, 8):
+        ranges = [np.arange(max(0, cell[a] - radius), min(counts[a], cell[a] + radius + 1))
+                  for a in range(3)]
+        block = np.stack(np.meshgrid(*ranges, indexing="ij"), axis=-1).reshape(-1, 3)
+        near = np.ravel_multi_index(block.T, tuple(counts))
+        near = near[free[near]]
+        if near.size == 0:
+            continue
+        lengths = np.linalg.norm(nodes[near] - point, axis=1)
+        samples = max(2, int(np.ceil(float(np.max(lengths)) / spacing)))
+        ok = _segments_free(field, np.broadcast_to(point, nodes[near].shape), nodes[near],
+                            samples, 0.0)
+        if np.any(ok):
+            return near[ok], lengths[ok]
+    return np.empty(0, dtype=np.int64), np.empty(0)
+
+
+def _string_pull(field: PlanningField, path: FloatArray, spacing: float) -> FloatArray:
+    """Shortcut a polyline: from each kept vertex to the farthest later vertex visible from it."""
+    kept = [0]
+    i = 0
+    last = path.shape[0] - 1
+    while i < last:
+        later = np.arange(i + 1, last + 1)
+        lengths = np.linalg.norm(path[later] - path[i], axis=1)
+        samples = max(2, int(np.ceil(float(np.max(lengths)) / spacing)))
+        ok = _segments_free(field, np.broadcast_to(path[i], path[later].shape), path[later],
+                            samples, 0.0)
+        ok[0] = True  # a roadmap edge (checked at coarser samples): always kept as a fallback
+        i = int(later[np.flatnonzero(ok)[-1]])
+        kept.append(i)
+    return path[kept]
+
+
+def roadmap_route(field: PlanningField, options: RoadmapOptions | None = None
+                  ) -> FloatArray | None:
+    """A nearly taut free polyline ``(m, 3)`` from the scene's start to its goal, or None.
+
+    None when the roadmap does not connect them (gaps finer than the grid, or no way through).
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    options = options if options is not None else RoadmapOptions()
+    scene = field.scene
+    lower = np.asarray(scene.bounds_min, dtype=np.float64)
+    upper = np.asarray(scene.bounds_max, dtype=np.float64)
+    start = np.asarray(scene.start, dtype=np.float64)
+    goal = np.asarray(scene.goal, dtype=np.float64)
+    if _segments_free(field, start[None], goal[None],
+                      max(2, int(np.linalg.norm(goal - start) / options.check_spacing)), 0.0)[0]:
+        return np.vstack([start, goal])
+    grid, counts = _lattice(lower, upper, options.cells)
+    size = float(np.max((upper - lower) / counts))
+    nodes, values = _project(field, grid, 1.5 * options.offset, reach=1.5 * size)
+    free = values > options.offset
+    a, b, length = _roadmap_edges(field, nodes, values, free, counts, options.edge_samples)
+    n = nodes.shape[0]
+    heads, tails, weights = [a], [b], [length]
+    for terminal, point in ((n, start), (n + 1, goal)):
+        near, lengths = _terminal_edges(field, point, nodes, free, lower, upper, counts,
+                                        options.check_spacing)
+        heads.append(np.full(near.size, terminal))
+        tails.append(near)
+        weights.append(lengths)
+    graph = coo_matrix((np.concatenate(weights) + 1e-12,
+                        (np.concatenate(heads), np.concatenate(tails))), shape=(n + 2, n + 2))
+    distances, predecessors = dijkstra(graph.tocsr(), directed=False, indices=n,
+                                       return_predecessors=True)
+    if not np.isfinite(distances[n + 1]):
+        return None
+    order = [n + 1]
+    while order[-1] != n:
+        order.append(int(predecessors[order[-1]]))
+    points = np.vstack([nodes, start, goal])[order[::-1]]
+    return _string_pull(field, points, options.check_spacing)
+
+
+def fit_control_points(polyline: FloatArray, n_control_points: int,
+                       samples_per_knot: int = 16) -> FloatArray:
+    """Control points ``(n, 3)`` whose spline (eq. 59-61) best fits ``polyline (m, 3)``.
+
+    The spline's parameter k is matched to the polyline's normalised arc length; start and goal
+    stay fixed; the inner knots solve the linear least-squares fit at
+    ``samples_per_knot * (n + 1)`` points (the spline is linear in its knots).
+    """
+    steps = np.linalg.norm(np.diff(polyline, axis=0), axis=1)
+    arc = np.concatenate([[0.0], np.cumsum(steps)])
+    if arc[-1] <= 0.0:
+        raise ParameterError("the polyline has zero length", field="polyline")
+    n_knots = n_control_points + 2
+    k = np.linspace(0.0, 1.0, samples_per_knot * (n_knots - 1) + 1)
+    target = np.column_stack([np.interp(k * arc[-1], arc, polyline[:, c]) for c in range(3)])
+    matrix = spline_matrix(n_knots, k)
+    rhs = target - np.outer(matrix[:, 0], polyline[0]) - np.outer(matrix[:, -1], polyline[-1])
+    inner, *_ = np.linalg.lstsq(matrix[:, 1:-1], rhs, rcond=None)
+    return np.asarray(inner, dtype=np.float64)
