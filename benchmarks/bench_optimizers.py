@@ -16,7 +16,7 @@ def _pyswarms(cost, budget: int, seed: int) -> tuple[float, float] | None:
     except ImportError:
         return None
     lower, upper = cost.bounds
-    np.random.seed(seed)  # pyswarms draws from numpy's global generator
+    np.random.seed(seed)  # noqa: NPY002 - pyswarms draws from numpy's global generator
     particles = 100
     opt = ps.single.GlobalBestPSO(n_particles=particles, dimensions=lower.size,
                                   options={"c1": 2.0, "c2": 2.0, "w": 0.7},

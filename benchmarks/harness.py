@@ -41,7 +41,9 @@ class Row:
         """How many times better uuvkit is than the peer (> 1: uuvkit better)."""
         if self.peer_value is None or self.peer_value == 0 or self.value == 0:
             return None
-        return self.value / self.peer_value if self.higher_is_better else self.peer_value / self.value
+        if self.higher_is_better:
+            return self.value / self.peer_value
+        return self.peer_value / self.value
 
     def as_dict(self) -> dict[str, object]:
         out = asdict(self)

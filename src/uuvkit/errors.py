@@ -10,6 +10,13 @@ and exits with code 2. Any other exception is a bug in uuvkit.
 
 from __future__ import annotations
 
+import re
+
+#: Control characters (a newline in a TOML key, say) are shown escaped: the message stays one line.
+_CONTROL = re.compile("[\x00-\x1f\x7f]")
+#: Longest problem text shown (a value echoed back from a huge file is cut, not printed whole).
+MAX_PROBLEM_CHARS = 2000
+
 
 class UuvkitError(Exception):
     """Base of all user-facing uuvkit errors.
@@ -33,8 +40,11 @@ class UuvkitError(Exception):
     @property
     def message(self) -> str:
         """One line: ``source: field: problem`` with the missing parts left out."""
-        parts = [p for p in (self.source, self.field, self.problem) if p]
-        return ": ".join(parts)
+        problem = self.problem
+        if problem and len(problem) > MAX_PROBLEM_CHARS:
+            problem = problem[: MAX_PROBLEM_CHARS - 5] + " ..."
+        parts = [p for p in (self.source, self.field, problem) if p]
+        return _CONTROL.sub(lambda m: repr(m.group())[1:-1], ": ".join(parts))
 
     def __str__(self) -> str:
         return self.message

@@ -176,7 +176,7 @@ def euler_from_rotation(R: FloatArray) -> FloatArray:
 
 
 def to_paper_q(pose: FloatArray) -> FloatArray:
-    """Our pose ``[x, y, z, roll, pitch, yaw, ...]`` -> the paper's ``q = [x, y, z, theta, phi, psi]``.
+    """Our pose ``[x, y, z, roll, pitch, yaw, ...]`` -> the paper's ``q = [x, y, z, th, ph, ps]``.
 
     Only the first six entries are used; theta is yaw, phi pitch and psi roll (eq. 6, 32).
     """
@@ -185,6 +185,6 @@ def to_paper_q(pose: FloatArray) -> FloatArray:
 
 
 def from_paper_q(q: FloatArray) -> FloatArray:
-    """The paper's ``q = [x, y, z, theta(yaw), phi(pitch), psi(roll)]`` -> ``[x, y, z, roll, pitch, yaw]``."""
+    """The paper's ``q = [x, y, z, theta(yaw), phi(pitch), psi(roll)]`` -> our pose order."""
     p = np.asarray(q, dtype=float)
     return np.array([p[0], p[1], p[2], p[5], p[4], p[3]])

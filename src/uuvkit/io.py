@@ -10,6 +10,8 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
+import stat
 import tempfile
 import tomllib
 from collections.abc import Callable
@@ -17,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from uuvkit.errors import InvalidInputError
+
 
 def _current_umask() -> int:
     mask = os.umask(0)
@@ -28,6 +31,13 @@ _UMASK = _current_umask()
 
 #: Largest input file uuvkit reads (bytes); larger ones are refused rather than parsed.
 MAX_INPUT_BYTES = 16 * 1024 * 1024
+#: Largest TOML file (scene, vehicle) uuvkit reads: a 10 000-obstacle scene is about 1 MB, and
+#: a larger file is refused at once instead of after seconds of parsing.
+MAX_TOML_BYTES = 2 * 1024 * 1024
+#: Deepest nesting of lists/tables accepted in an input file (uuvkit's own files use <= 4).
+MAX_NESTING = 64
+_INT_MIN, _INT_MAX = -(2**63), 2**63 - 1
+_SURROGATE = re.compile("[\ud800-\udfff]")
 
 
 def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, fsync: bool = True) -> Path:
@@ -100,24 +110,39 @@ def write_figure(fig: Any, path: str | os.PathLike[str], **savefig_kwargs: Any) 
     return atomic_write_bytes(target, buf.getvalue())
 
 
-def _read_bytes(path: str | os.PathLike[str]) -> bytes:
+def read_bytes(path: str | os.PathLike[str], *, max_bytes: int = MAX_INPUT_BYTES) -> bytes:
+    """The bytes of a regular file of at most ``max_bytes``, or a one-line InvalidInputError.
+
+    Only regular files are read: a FIFO would block forever and ``/dev/zero`` never ends. The
+    size is checked before reading and again while reading (a file may grow in between).
+    """
     p = Path(path)
+    source = str(p)
     try:
-        size = p.stat().st_size
+        info = p.stat()
     except FileNotFoundError:
-        raise InvalidInputError("file not found", source=str(p)) from None
+        raise InvalidInputError("file not found", source=source) from None
     except OSError as exc:
-        raise InvalidInputError(f"cannot read: {exc.strerror}", source=str(p)) from None
-    if p.is_dir():
-        raise InvalidInputError("is a folder, not a file", source=str(p))
-    if size > MAX_INPUT_BYTES:
-        raise InvalidInputError(
-            f"file is {size} bytes, more than the {MAX_INPUT_BYTES} uuvkit reads", source=str(p)
-        )
-    return p.read_bytes()
+        raise InvalidInputError(f"cannot read: {exc.strerror or exc}", source=source) from None
+    if stat.S_ISDIR(info.st_mode):
+        raise InvalidInputError("is a folder, not a file", source=source)
+    if not stat.S_ISREG(info.st_mode):
+        raise InvalidInputError("is not a regular file (a device, pipe or socket)", source=source)
+    too_big = f"more than the {max_bytes} bytes uuvkit reads from such a file"
+    if info.st_size > max_bytes:
+        raise InvalidInputError(f"file is {info.st_size} bytes, {too_big}", source=source)
+    try:
+        with open(p, "rb") as fh:
+            data = fh.read(max_bytes + 1)
+    except OSError as exc:
+        raise InvalidInputError(f"cannot read: {exc.strerror or exc}", source=source) from None
+    if len(data) > max_bytes:
+        raise InvalidInputError(f"file grew to {too_big}", source=source)
+    return data
 
 
-def _decode(data: bytes, source: str) -> str:
+def decode_text(data: bytes, source: str) -> str:
+    """``data`` as UTF-8 text without NUL bytes, or an InvalidInputError naming ``source``."""
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -129,37 +154,123 @@ def _decode(data: bytes, source: str) -> str:
     return text
 
 
-def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """Parse a TOML file safely (data only), with a one-line error for any problem."""
-    source = str(path)
-    text = _decode(_read_bytes(path), source)
+# the names other modules imported before these became public
+_read_bytes = read_bytes
+_decode = decode_text
+
+
+def read_text(path: str | os.PathLike[str], *, max_bytes: int = MAX_INPUT_BYTES) -> str:
+    """A UTF-8 text file of at most ``max_bytes`` (see :func:`read_bytes`, :func:`decode_text`)."""
+    return decode_text(read_bytes(path, max_bytes=max_bytes), str(path))
+
+
+def _field_name(path: tuple[str | int, ...]) -> str | None:
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else part)
+    return out or None
+
+
+def check_data(obj: Any, source: str, *, max_depth: int = MAX_NESTING) -> Any:
+    """Refuse parsed data that downstream code could not handle safely; return ``obj``.
+
+    Checked without recursion (so that no nesting can exhaust the stack): nesting deeper than
+    ``max_depth`` lists/tables, integers outside the 64-bit range (TOML's; larger ones overflow
+    ``float``), and strings holding lone UTF-16 surrogates (JSON's ``"\\ud800"``, which
+    cannot even be printed).
+    """
+    stack: list[tuple[Any, int, tuple[str | int, ...]]] = [(obj, 0, ())]
+    while stack:
+        value, depth, path = stack.pop()
+        if isinstance(value, dict):
+            items: Any = value.items()
+        elif isinstance(value, list):
+            items = enumerate(value)
+        else:
+            if isinstance(value, int) and not isinstance(value, bool) and not (
+                    _INT_MIN <= value <= _INT_MAX):
+                raise InvalidInputError("integer out of the 64-bit range", source=source,
+                                        field=_field_name(path))
+            if isinstance(value, str):
+                _check_string(value, source, path)
+            continue
+        if depth >= max_depth:
+            raise InvalidInputError(f"nested more than {max_depth} levels deep", source=source,
+                                    field=_field_name(path))
+        for key, item in items:
+            if isinstance(key, str):
+                _check_string(key, source, path)
+            stack.append((item, depth + 1, (*path, key)))
+    return obj
+
+
+def _check_string(text: str, source: str, path: tuple[str | int, ...]) -> None:
+    if _SURROGATE.search(text):
+        raise InvalidInputError("holds a lone UTF-16 surrogate (an invalid \\u escape)",
+                                source=source, field=_field_name(path))
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """Parse TOML text safely (data only); any problem is an InvalidInputError naming ``source``.
+    """
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidInputError(f"malformed TOML: {exc}", source=source) from None
+    except RecursionError:
+        raise InvalidInputError(f"malformed TOML: nested more than {MAX_NESTING} levels deep",
+                                source=source) from None
+    except ValueError as exc:  # an integer of more than 4300 digits
+        raise InvalidInputError(f"malformed TOML: {exc}", source=source) from None
+    return check_data(data, source)
+
+
+def read_toml(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """Parse a TOML file safely (data only), with a one-line error for any problem.
+
+    Files over :data:`MAX_TOML_BYTES` are refused unread (scenes and vehicles are small, and
+    ``tomllib`` parses about 1 MB/s).
+    """
+    return parse_toml(read_text(path, max_bytes=MAX_TOML_BYTES), str(path))
 
 
 def _reject_constant(name: str) -> Any:
     raise ValueError(f"{name} is not allowed in uuvkit JSON")
 
 
-def read_json(path: str | os.PathLike[str]) -> Any:
-    """Parse a JSON file safely; NaN/Infinity literals and duplicated keys are refused."""
-    source = str(path)
-    text = _decode(_read_bytes(path), source)
+def _finite_float(literal: str) -> float:
+    value = float(literal)
+    if not math.isfinite(value):
+        raise ValueError(f"number {literal[:40]} is out of the floating-point range")
+    return value
 
-    def no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for key, value in pairs:
-            if key in out:
-                raise ValueError(f"duplicated key {key!r}")
-            out[key] = value
-        return out
 
+def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"duplicated key {key[:80]!r}")
+        out[key] = value
+    return out
+
+
+def parse_json(text: str, source: str) -> Any:
+    """Parse JSON text safely: NaN/Infinity literals, numbers that overflow to infinity,
+    duplicated keys and the problems of :func:`check_data` are refused, naming ``source``."""
     try:
-        return json.loads(text, object_pairs_hook=no_duplicates, parse_constant=_reject_constant)
-    except (json.JSONDecodeError, ValueError, RecursionError) as exc:
+        data = json.loads(text, object_pairs_hook=_no_duplicates,
+                          parse_constant=_reject_constant, parse_float=_finite_float)
+    except RecursionError:
+        raise InvalidInputError(f"malformed JSON: nested more than {MAX_NESTING} levels deep",
+                                source=source) from None
+    except (json.JSONDecodeError, ValueError) as exc:
         raise InvalidInputError(f"malformed JSON: {exc}", source=source) from None
+    return check_data(data, source)
+
+
+def read_json(path: str | os.PathLike[str]) -> Any:
+    """Parse a JSON file safely (see :func:`parse_json`); at most :data:`MAX_INPUT_BYTES`."""
+    return parse_json(read_text(path), str(path))
 
 
 def load_with_source(
@@ -173,3 +284,85 @@ def load_with_source(
         return parse(data)
     except UuvkitError as exc:
         raise exc.with_source(str(path)) from None
+
+
+#: The marker file that says which kind of uuvkit result an output folder holds.
+OUTPUT_MARKER = ".uuvkit-output.json"
+OUTPUT_FORMAT = "uuvkit.output"
+#: The manifest of an experiment runner's folder (:mod:`uuvkit.experiments.folder`).
+_EXPERIMENT_MANIFEST = "experiment.json"
+#: Entries an output folder may hold besides results without being "other files".
+_HOUSEKEEPING = frozenset({OUTPUT_MARKER, ".lock", ".DS_Store"})
+
+
+def _is_temporary(name: str) -> bool:
+    """A temporary file of :func:`atomic_write_bytes` (``.<name>.<random>.tmp``)."""
+    return name.startswith(".") and name.endswith(".tmp")
+
+
+def check_output_dir(out: str | os.PathLike[str], kind: str, *, force: bool = False) -> None:
+    """Refuse an output folder that holds something other than ``kind`` results (read-only).
+
+    Accepted: a folder that does not exist yet, an empty one, or one whose
+    :data:`OUTPUT_MARKER` names ``kind`` (rerunning a command into its own folder). Refused
+    with :class:`~uuvkit.errors.ResultsConflictError`, unless ``force``: a folder marked with
+    another kind, an experiment runner's folder, or a folder of other files. A path that is a
+    file is always refused (:class:`~uuvkit.errors.InvalidInputError`).
+    """
+    from uuvkit.errors import ResultsConflictError
+
+    folder = Path(out)
+    source = str(folder)
+    if not folder.exists():
+        return
+    if not folder.is_dir():
+        raise InvalidInputError("is a file; --out must be a folder", source=source)
+    hint = f"use another --out folder, or --force to write {kind} results into it anyway"
+    marker = folder / OUTPUT_MARKER
+    problem: str | None = None
+    if marker.exists():
+        try:
+            held = read_json(marker)
+        except InvalidInputError as exc:
+            held, problem = None, f"its {OUTPUT_MARKER} is unreadable ({exc.problem})"
+        if problem is None:
+            there = held.get("kind") if isinstance(held, dict) else None
+            if not isinstance(held, dict) or held.get("format") != OUTPUT_FORMAT or not isinstance(
+                    there, str):
+                problem = f"its {OUTPUT_MARKER} is not a uuvkit output marker"
+            elif there != kind:
+                problem = f"holds uuvkit {there} results, not {kind} results"
+    elif (folder / _EXPERIMENT_MANIFEST).exists():
+        problem = f"holds the results of an experiment ({_EXPERIMENT_MANIFEST})"
+    else:
+        others = sorted(e.name for e in folder.iterdir()
+                        if e.name not in _HOUSEKEEPING and not _is_temporary(e.name))
+        if others:
+            shown = ", ".join(others[:3]) + (f" and {len(others) - 3} more" if len(others) > 3
+                                             else "")
+            problem = f"holds other files ({shown}) that uuvkit did not write"
+    if problem is not None and not force:
+        raise ResultsConflictError(f"{problem}; {hint}", source=source)
+
+
+def prepare_output_dir(out: str | os.PathLike[str], kind: str, force: bool = False) -> Path:
+    """Claim ``out`` for ``kind`` results: check it (:func:`check_output_dir`), create it,
+    delete temporaries a killed writer left there, and write the :data:`OUTPUT_MARKER`.
+
+    Call it once the inputs are validated, just before the first result is written, so that a
+    refused input leaves no folder behind.
+
+    Returns
+    -------
+    Path
+        The folder.
+    """
+    check_output_dir(out, kind, force=force)
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    for entry in folder.iterdir():
+        if _is_temporary(entry.name) and entry.is_file():
+            entry.unlink(missing_ok=True)
+    atomic_write_json(folder / OUTPUT_MARKER, {"format": OUTPUT_FORMAT, "version": 1,
+                                                "kind": kind})
+    return folder

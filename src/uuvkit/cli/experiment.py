@@ -92,3 +92,8 @@ def table7(iterations: int, workers: int | None, scheduler: str | None, seed: in
     click.echo(markdown_table(done["rows"], digits=4))
     click.echo(f"written: {out}/table7.csv, table7.md, fig15_env*.png, signals_env*.png, "
                "thrusts_env*.png")
+
+
+from uuvkit.cli.robustness import robustness  # noqa: E402 - registered last (it imports this module)
+
+experiment.add_command(robustness)

@@ -80,6 +80,15 @@ def main(argv: list[str] | None = None) -> Any:
         cli.main(args=args, prog_name="uuvkit", standalone_mode=False)
     except click.exceptions.Exit as exc:
         return _exit(exc.exit_code)
+    except click.exceptions.NoArgsIsHelpError as exc:
+        exc.show()  # a bare `uuvkit` or `uuvkit vehicle`: the help is the answer
+        return _exit(exc.exit_code)
+    except click.UsageError as exc:
+        # one line like every other user error, naming the subcommand and where to read more
+        where = exc.ctx.command_path if exc.ctx is not None else "uuvkit"
+        problem = UuvkitError(exc.format_message().rstrip("."), source=where).message
+        click.echo(f"{problem} (see '{where} --help')", err=True)
+        return _exit(exc.exit_code)
     except click.ClickException as exc:
         exc.show()
         return _exit(exc.exit_code)

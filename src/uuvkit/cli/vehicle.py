@@ -29,7 +29,8 @@ def show(vehicle_ref: str) -> None:
 
 @vehicle.command("simulate")
 @_VEHICLE
-@click.option("--surge", type=float, default=0.0, help="Surge command T_HU[0] of eq. 37 (each x jet gets it).")
+@click.option("--surge", type=float, default=0.0,
+              help="Surge command T_HU[0] of eq. 37 (each x jet gets it).")
 @click.option("--sway", type=float, default=0.0, help="Sway command (N).")
 @click.option("--heave", type=float, default=0.0, help="Heave command (N).")
 @click.option("--roll", "roll_cmd", type=float, default=0.0, help="Roll command (N m).")

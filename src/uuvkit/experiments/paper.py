@@ -62,7 +62,7 @@ def table6_params(*, runs: int, iterations: int, population: int | None = None,
 
 
 def table6_rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
-    """Table 6: best, mean, std, worst, PR, wall time and evaluations per environment x algorithm."""
+    """Table 6: best, mean, std, worst, PR, time and evaluations per environment x algorithm."""
     ok = [r for r in records if r.get("status") == "ok"]
     rows = []
     for env in _ordered({r["params"]["scene"] for r in ok}, ENVIRONMENTS):

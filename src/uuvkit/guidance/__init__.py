@@ -5,8 +5,8 @@
   the signal the controllers are tuned on.
 """
 
+from uuvkit.guidance.path import ArcLengthTable, path_reference
 from uuvkit.guidance.reference import Reference
-from uuvkit.guidance.path import path_reference, ArcLengthTable
 from uuvkit.guidance.tuning import TuningReferenceSpec, tuning_reference
 
 __all__ = [

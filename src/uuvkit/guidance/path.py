@@ -1,11 +1,11 @@
 """Constant-speed reference along a planned curve (eq. 68-70).
 
-The vehicle is to travel the curve f(k), k in [0, 1], at the constant speed V_d. Eq. 68 says
+The vehicle is to travel the curve f(k), k in [0, 1], at constant speed V_d. Eq. 68 says
 ``|f'(k)| dk/dt = V_d``; rather than integrating eq. 70 step by step, we tabulate the arc
 length s(k) once on a fine grid and invert ``s(k(t)) = V_d t``: the result is the same k(t)
 without any drift of an ODE integrator. Desired signals (eq. 69)::
 
-    x_d, y_d, z_d = f(k(t));  yaw_d = atan2(f_y'(k), f_x'(k)) (made continuous);  roll_d = pitch_d = 0
+    x_d, y_d, z_d = f(k(t));  yaw_d = atan2(f_y'(k), f_x'(k)) (continuous);  roll_d = pitch_d = 0
 
 with time derivatives ``v_d = V_d f'/|f'|`` and ``yaw_d' = (f_x' f_y'' - f_y' f_x'') /
 (f_x'^2 + f_y'^2) dk/dt``. After the curve ends the reference holds at the goal, at rest.
@@ -107,7 +107,7 @@ def path_reference(
         raise ParameterError("the path has zero length", field="path")
     travel = table.length / speed
     n = int(np.floor((travel + hold) / sample_time + 1e-9)) + 1
-    t = np.arange(n) * sample_time
+    t = np.arange(n, dtype=float) * sample_time
     moving = speed * t < table.length * (1.0 - 1e-12)  # the final sample is at rest
     k = table.parameter_at(speed * t)
     d1 = curve.derivative(k, 1)

@@ -83,7 +83,7 @@ def tuning_reference(spec: TuningReferenceSpec | None = None) -> Reference:
     spec = spec or TuningReferenceSpec()
     rng = np.random.default_rng(spec.seed)
     n = int(round(spec.duration / spec.sample_time)) + 1
-    t = np.arange(n) * spec.sample_time
+    t = np.arange(n, dtype=float) * spec.sample_time
     values = np.zeros((n, 6))
     rates = np.zeros((n, 6))
     for channel in range(6):

@@ -1,12 +1,13 @@
 """Certified collision check of a cubic-spline path: proof, not sampling.
 
-A path checked at 100 samples can cut an obstacle between them (ANCHORS.md: a path polished to
+A path checked at 100 samples can cut an obstacle between them (ANCHORS.md: one polished to
 11.205 m cut the hole's rim of env 3). This module proves a curve clear, or finds where it is not.
 
 The argument: the signed distance d(p) of a union of exact primitives is 1-Lipschitz, so along a
 curve piece f([k_a, k_b]) whose speed is at most v_max,
 
-    d(f(k)) >= max(d_a - (k - k_a) v_max, d_b - (k_b - k) v_max) >= (d_a + d_b - (k_b - k_a) v_max) / 2.
+    d(f(k)) >= max(d_a - (k - k_a) v_max, d_b - (k_b - k) v_max)
+            >= (d_a + d_b - (k_b - k_a) v_max) / 2.
 
 Each spline piece is a cubic, so its derivative is a quadratic per axis and ``v_max`` over any
 interval is bounded exactly (endpoints and vertex of each quadratic). A piece whose bound exceeds
@@ -56,7 +57,8 @@ class Certificate:
     evaluations: int
 
 
-def _speed_bound(coeffs: FloatArray, breaks: FloatArray, ka: FloatArray, kb: FloatArray) -> FloatArray:
+def _speed_bound(coeffs: FloatArray, breaks: FloatArray, ka: FloatArray,
+                 kb: FloatArray) -> FloatArray:
     """Upper bound of |f'(k)| on each [ka, kb] (inside one polynomial piece each).
 
     ``coeffs`` are scipy PPoly coefficients of the curve, shape (4, pieces, 3), highest first.

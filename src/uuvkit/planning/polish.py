@@ -106,9 +106,12 @@ def polish(
     margin: float,
     constraint_samples: int,
     max_curvature: float | None = None,
+    curvature_samples: int | None = None,
+    bending: float = 0.0,
     max_iterations: int = 40,
     refinements: int = 3,
     dense_samples: int = 2048,
+    band: float = 0.3,
 ) -> PolishResult:
     """Shorten the spline through start, ``control_points (n, 3)`` and goal, keeping d >= margin.
 
@@ -121,17 +124,23 @@ def polish(
     margin
         Clearance kept at the constraint samples, m.
     constraint_samples
-        Number of uniformly spaced parameters in (0, 1) where the constraints are imposed.
+        Uniformly spaced parameters in (0, 1) where the clearance may be imposed; a round
+        imposes it only where the curve is within ``band`` of ``margin`` at the round's start.
     max_curvature
-        Largest curvature allowed at those samples, 1/m (None: no limit).
+        Largest curvature allowed, 1/m (None: no limit), imposed at ``curvature_samples``
+        uniform parameters (default: a quarter of ``constraint_samples``).
+    bending
+        Weight (m) of the elastic energy ``int kappa^2 ds`` added to the length: a small one
+        keeps the curve from near-cusps between the curvature samples.
     max_iterations
         SLSQP iteration limit per round.
     refinements
-        Extra rounds: after each, the curve is checked at ``dense_samples`` parameters and the
-        local minima of d found below ``0.8 margin`` join the clearance parameters (the curve
-        may dip between constraint samples, most at sharp edges such as a hole's rim).
-    dense_samples
-        Parameters of that check.
+        Extra rounds: after each, the curve is checked at ``dense_samples`` parameters; the
+        local minima of d below ``0.8 margin`` join the clearance parameters (the curve may dip
+        between samples, most at sharp edges such as a hole's rim) and the local maxima of the
+        curvature above ``1.05 max_curvature`` the curvature parameters.
+    band
+        Width of the band of nearly active clearance constraints, m.
     """
     from scipy.optimize import minimize
 
@@ -148,74 +157,112 @@ def polish(
 
     params, weights = _quadrature(n_knots)
     speed_inner, speed_ends = affine(params, 1)
+    accel_inner, accel_ends = affine(params, 2)
 
     def length_and_gradient(x: FloatArray) -> tuple[float, FloatArray]:
-        derivative = speed_inner @ x.reshape(n, 3) + speed_ends  # (q, 3)
-        speed = np.linalg.norm(derivative, axis=1)
-        unit = derivative / np.maximum(speed, 1e-12)[:, None]
-        return float(weights @ speed), (speed_inner.T @ (weights[:, None] * unit)).ravel()
+        points = x.reshape(n, 3)
+        derivative = speed_inner @ points + speed_ends  # (q, 3)
+        speed = np.maximum(np.linalg.norm(derivative, axis=1), 1e-12)
+        unit = derivative / speed[:, None]
+        value = float(weights @ speed)
+        grad_first = weights[:, None] * unit
+        if bending == 0.0:
+            return value, (speed_inner.T @ grad_first).ravel()
+        # elastic energy: sum_q w_q kappa_q^2 |f'_q|, gradient by the product rule
+        bend, bend_first, bend_second = curvature_squared(derivative,
+                                                          accel_inner @ points + accel_ends)
+        value += bending * float(weights @ (bend * speed))
+        grad_first = grad_first + bending * weights[:, None] * (
+            bend_first * speed[:, None] + bend[:, None] * unit)
+        grad_second = bending * weights[:, None] * bend_second * speed[:, None]
+        return value, (speed_inner.T @ grad_first + accel_inner.T @ grad_second).ravel()
 
-    uniform = np.linspace(0.0, 1.0, constraint_samples + 2)[1:-1]
-    constraints = []
-    if max_curvature is not None:
-        first_inner, first_ends = affine(uniform, 1)
-        second_inner, second_ends = affine(uniform, 2)
-        limit = float(max_curvature) ** 2
+    def length(x: FloatArray) -> float:
+        derivative = speed_inner @ x.reshape(n, 3) + speed_ends
+        return float(weights @ np.linalg.norm(derivative, axis=1))
 
-        def bend(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def clearance_constraint(k: FloatArray) -> dict[str, Any]:
+        inner, ends = affine(k, 0)
+        cache: dict[str, Any] = {}
+
+        def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+            key = x.tobytes()
+            if cache.get("key") != key:
+                d, gradient = field.value_and_gradient(inner @ x.reshape(n, 3) + ends)
+                jacobian = (inner[:, :, None] * gradient[:, None, :]).reshape(-1, 3 * n)
+                cache.update(key=key, value=d - margin, jacobian=jacobian)
+            return cache["value"], cache["jacobian"]
+
+        return {"type": "ineq", "fun": lambda x: evaluate(x)[0],
+                "jac": lambda x: evaluate(x)[1]}
+
+    def curvature_constraint(k: FloatArray, limit: float) -> dict[str, Any]:
+        first_inner, first_ends = affine(k, 1)
+        second_inner, second_ends = affine(k, 2)
+
+        def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
             points = x.reshape(n, 3)
             value, grad_first, grad_second = curvature_squared(
                 first_inner @ points + first_ends, second_inner @ points + second_ends)
             jacobian = (first_inner[:, :, None] * grad_first[:, None, :]
                         + second_inner[:, :, None] * grad_second[:, None, :])
-            return limit - value, -jacobian.reshape(-1, 3 * n)
+            return limit**2 - value, -jacobian.reshape(-1, 3 * n)
 
-        constraints.append({"type": "ineq", "fun": lambda x: bend(x)[0],
-                            "jac": lambda x: bend(x)[1]})
+        return {"type": "ineq", "fun": lambda x: evaluate(x)[0],
+                "jac": lambda x: evaluate(x)[1]}
 
     lower = np.tile(np.asarray(scene.bounds_min, dtype=np.float64), n)
     upper = np.tile(np.asarray(scene.bounds_max, dtype=np.float64), n)
     box = list(zip(lower, upper, strict=True))
     x = np.clip(np.asarray(control_points, dtype=np.float64).ravel(), lower, upper)
-    k = uniform
+    uniform = np.linspace(0.0, 1.0, constraint_samples + 2)[1:-1]
+    uniform_inner, uniform_ends = affine(uniform, 0)
+    bend_k = np.linspace(0.0, 1.0, (curvature_samples or max(2, constraint_samples // 4)) + 2)
+    bend_k = bend_k[1:-1]
+    extra_k = np.empty(0)
     dense_k = np.linspace(0.0, 1.0, dense_samples + 2)[1:-1]
     dense_inner, dense_ends = affine(dense_k, 0)
+    dense_first, dense_first_ends = affine(dense_k, 1)
+    dense_second, dense_second_ends = affine(dense_k, 2)
+
+    def local_peaks(values: FloatArray, keep: NDArray[np.bool_]) -> FloatArray:
+        """Parameters of the dense samples that are local maxima of ``values`` and kept."""
+        middle = values[1:-1]
+        peak = (middle >= values[:-2]) & (middle >= values[2:]) & keep[1:-1]
+        return dense_k[np.flatnonzero(peak) + 1]
+
     iterations, message = 0, ""
     for _ in range(refinements + 1):
-        inner_values, ends_values = affine(k, 0)
-        cache: dict[str, Any] = {}
-
-        def clearance(x: FloatArray, inner_values: FloatArray = inner_values,
-                      ends_values: FloatArray = ends_values,
-                      cache: dict[str, Any] = cache) -> tuple[FloatArray, FloatArray]:
-            key = x.tobytes()
-            if cache.get("key") != key:
-                points = inner_values @ x.reshape(n, 3) + ends_values
-                d, gradient = field.value_and_gradient(points)
-                jacobian = (inner_values[:, :, None] * gradient[:, None, :]).reshape(-1, 3 * n)
-                cache.update(key=key, d=d - margin, jacobian=jacobian)
-            return cache["d"], cache["jacobian"]
-
-        result = minimize(
-            length_and_gradient, x, jac=True, method="SLSQP", bounds=box,
-            constraints=[{"type": "ineq", "fun": lambda x, c=clearance: c(x)[0],
-                          "jac": lambda x, c=clearance: c(x)[1]}, *constraints],
-            options={"maxiter": max_iterations, "ftol": 1e-9},
-        )
+        near = uniform_inner @ x.reshape(n, 3) + uniform_ends
+        active = uniform[field(near) < margin + band]
+        constraints = []
+        clearance_k = np.unique(np.concatenate([active, extra_k]))
+        if clearance_k.size:
+            constraints.append(clearance_constraint(clearance_k))
+        if max_curvature is not None:
+            constraints.append(curvature_constraint(bend_k, float(max_curvature)))
+        result = minimize(length_and_gradient, x, jac=True, method="SLSQP", bounds=box,
+                          constraints=constraints,
+                          options={"maxiter": max_iterations, "ftol": 1e-9})
         x = np.clip(result.x, lower, upper)
         iterations += int(result.nit)
         message = str(result.message)
-        dense = field(dense_inner @ x.reshape(n, 3) + dense_ends)
-        inner = dense[1:-1]
-        minima = np.flatnonzero((inner <= dense[:-2]) & (inner <= dense[2:])
-                                & (inner < 0.8 * margin)) + 1
-        if minima.size == 0:
+        points = x.reshape(n, 3)
+        dense = field(dense_inner @ points + dense_ends)
+        deep = local_peaks(-dense, dense < 0.8 * margin)
+        sharp = np.empty(0)
+        if max_curvature is not None:
+            bend, _, _ = curvature_squared(dense_first @ points + dense_first_ends,
+                                           dense_second @ points + dense_second_ends)
+            sharp = local_peaks(bend, bend > (1.05 * max_curvature) ** 2)
+        if deep.size == 0 and sharp.size == 0:
             break
-        k = np.unique(np.concatenate([k, dense_k[minima]]))
+        extra_k = np.concatenate([extra_k, deep])
+        bend_k = np.unique(np.concatenate([bend_k, sharp]))
     dense = field(dense_inner @ x.reshape(n, 3) + dense_ends)
     return PolishResult(
         control_points=x.reshape(n, 3),
-        length=length_and_gradient(x)[0],
+        length=length(x),
         feasible=bool(np.min(dense) >= 0.5 * margin),
         iterations=iterations,
         message=message,

@@ -36,6 +36,9 @@ FloatArray = NDArray[np.float64]
 
 #: Cruise speed V_d of the paper (section 5), m/s: the turn rate reported is V_d x curvature.
 CRUISE_SPEED = 0.2
+#: The global optimiser's best curve is polished when its cost is below this many times the
+#: shortest certified roadmap curve (a detour costing 1.5 x is not worth the polish time).
+GLOBAL_CANDIDATE_RATIO = 1.25
 #: Curve parameters per knot interval at which the curvature is evaluated for the report.
 CURVATURE_SAMPLES_PER_KNOT = 400
 
@@ -49,11 +52,15 @@ class RobustOptions:
     internal_margin
         Extra clearance (m) the polish keeps above the requested one, so that its optimum, which
         touches the constraints, certifies. 1 cm costs about 0.01-0.02 m of length in env 2-3.
+    bending
+        Weight (m) of the elastic energy ``int kappa^2 ds`` the polish adds to the length. The
+        shortest spline imitates the corners of the shortest polyline with near-cusps (measured
+        in env 3 with 7 control points: curvature up to 10^5 1/m); 0.01 m keeps the curvature
+        near 1/m there for a few millimetres of length.
     max_curvature
-        Curvature limit of the polish, 1/m (None: none): a turn radius of at least 1 m, a turn
-        rate of at most 0.2 rad/s at V_d = 0.2 m/s. It costs about 0.04 m in env 3 (two corners
-        at the hole's rim); without it the shortest spline has near-cusps there.
-        A candidate that cannot certify with it is polished once more without it.
+        Optional hard curvature limit of the polish, 1/m (None: none; 1.0 means a turn radius
+        of at least 1 m, 0.2 rad/s at V_d). A candidate that cannot certify with it is polished
+        once more without it.
     global_evaluations
         Evaluation budget of the global optimiser when the caller gives none (``max_evaluations``
         of :func:`uuvkit.plan`): enough for a rough curve, small next to the 1 s target.
@@ -70,7 +77,8 @@ class RobustOptions:
     """
 
     internal_margin: float = 0.01
-    max_curvature: float | None = 1.0
+    bending: float = 0.01
+    max_curvature: float | None = None
     global_evaluations: int = 3000
     extra_control_points: tuple[int, ...] = (2,)
     constraint_samples_per_knot: int = 40
@@ -83,6 +91,10 @@ class RobustOptions:
         if not (isinstance(margin, int | float) and math.isfinite(margin) and margin > 0):
             raise ParameterError(f"must be a finite number > 0, got {margin!r}",
                                  field="internal_margin")
+        if not (isinstance(self.bending, int | float) and math.isfinite(self.bending)
+                and self.bending >= 0):
+            raise ParameterError(f"must be a finite number >= 0, got {self.bending!r}",
+                                 field="bending")
         bend = self.max_curvature
         if bend is not None and not (isinstance(bend, int | float) and math.isfinite(bend)
                                      and bend > 0):
@@ -163,6 +175,7 @@ def _polish_and_certify(field_: Any, source: str, points: FloatArray,
     candidate: Candidate | None = None
     for margin, bend in attempts:
         result = polish(field_, points, margin=margin, max_curvature=bend,
+                        bending=robust.bending,
                         constraint_samples=robust.constraint_samples_per_knot * (len(points) + 1),
                         max_iterations=robust.polish_iterations)
         iterations += result.iterations
@@ -260,11 +273,15 @@ def plan_robust(
                       max_iterations=iterations, max_evaluations=budget, seed=seed,
                       callback=callback)
     timings["global_search_s"] = time.perf_counter() - tick
-    seeds.append((f"{algorithm}, {control_points} control points",
-                  search.x.reshape(control_points, 3)))
 
     tick = time.perf_counter()
     candidates = [_polish_and_certify(field_, source, points, robust) for source, points in seeds]
+    shortest = min((c.length for c in candidates if c.certified), default=math.inf)
+    # the global candidate is polished unless its cost (length + penalty) is far off already
+    if search.fun < GLOBAL_CANDIDATE_RATIO * shortest:
+        candidates.append(_polish_and_certify(
+            field_, f"{algorithm}, {control_points} control points",
+            search.x.reshape(control_points, 3), robust))
     timings["polish_and_certify_s"] = time.perf_counter() - tick
     certified = [c for c in candidates if c.certified]
     best = min(certified, key=lambda c: c.length) if certified else \
@@ -287,6 +304,7 @@ def plan_robust(
                            if route is not None else None),
         "global_search_cost": float(search.fun),
         "candidates": [{"source": c.source, "length": c.length, "certified": c.certified,
+                        "lower_bound": c.lower_bound if c.certified else None,
                         "internal_margin": c.margin, "max_curvature_limit": c.max_curvature,
                         "polish_iterations": c.polish_iterations}
                        for c in candidates],

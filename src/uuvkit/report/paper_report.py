@@ -81,7 +81,7 @@ def path_claims(report: Any, table6_rows: Sequence[Mapping[str, Any]],
     if "open-water" not in knots:
         return
     length = SplinePath(np.asarray(knots["open-water"])).length
-    report.add_claim("The env-1 path is almost the straight line from start to goal", 
+    report.add_claim("The env-1 path is almost the straight line from start to goal",
                      length <= 9.5 * (1 + STRAIGHT_TOLERANCE),
                      {"ICA path length (m)": length, "straight line (m)": 9.5},
                      reference="Fig. 15a",

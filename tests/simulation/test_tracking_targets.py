@@ -1,0 +1,30 @@
+"""The shipped tuned controllers meet issue 4's tracking targets on every environment's path."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import uuvkit
+from uuvkit.simulation.tracking import track_path
+from uuvkit.simulation.tuning import shipped_params
+
+
+@pytest.fixture(scope="module")
+def paths():
+    return {env: uuvkit.plan(env, algorithm="ica", iterations=200, seed=3).knots
+            for env in ("open-water", "two-cylinders", "holed-wall")}
+
+
+@pytest.mark.parametrize("controller", ["pid", "t1", "it2"])
+def test_tuned_controllers_track_within_5_cm(paths, controller):
+    params = shipped_params(controller)
+    assert params != type(params).hand_tuned()  # the shipped ones are really tuned
+    for env, knots in paths.items():
+        run = track_path(knots, params)
+        summary = run.summary(settle_time=5.0)
+        assert summary["rms_position_error_m"] <= 0.05, env
+        assert summary["final_position_error_m"] <= 0.05, env
+        goal = np.asarray(knots[-1])
+        assert np.linalg.norm(run.states[-1, :3] - goal) <= 0.05, env
+        assert run.t[-1] == pytest.approx(run.reference.duration)
