@@ -219,7 +219,7 @@ def box_figure(groups: Mapping[str, FloatArray], path: str | Path, *, ylabel: st
     """Box plot of one figure per group (robustness studies)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.boxplot([np.asarray(v, float) for v in groups.values()], labels=list(groups))
+    ax.boxplot([np.asarray(v, float) for v in groups.values()], tick_labels=list(groups))
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
