@@ -38,7 +38,14 @@ lint: venv
 	$(BIN)/ruff check src tests
 	$(BIN)/mypy
 
-bench: venv
+# mealpy pins numpy <= 1.26, so it lives in its own venv and is measured in a subprocess.
+PEERS := .venv-peers
+$(PEERS)/.installed:
+	test -x $(PEERS)/bin/python || $(PYTHON) -m venv $(PEERS)
+	$(PEERS)/bin/python -m pip install --quiet 'mealpy==3.0.3' numba tomli-w
+	touch $(PEERS)/.installed
+
+bench: venv $(PEERS)/.installed
 	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
 	$(BIN)/python -m benchmarks.run --out results/bench
 
@@ -47,4 +54,4 @@ bench-planning: venv
 	$(BIN)/python -m benchmarks.bench_planning --out results/bench-planning
 
 clean:
-	rm -rf $(VENV) .cache results build src/*.egg-info
+	rm -rf $(VENV) $(PEERS) .cache results build src/*.egg-info

@@ -26,6 +26,24 @@ def _pyswarms(cost, budget: int, seed: int) -> tuple[float, float] | None:
     return float(best), budget / (time.perf_counter() - start)
 
 
+def _mealpy() -> dict[str, dict[str, list[float] | int]] | None:
+    """mealpy's ICA and PSO on the same cost, in the peer venv (mealpy pins numpy <= 1.26)."""
+    import json
+    import os
+    import subprocess
+    from pathlib import Path
+
+    python = Path(".venv-peers/bin/python")
+    if not python.exists():
+        return None
+    env = {**os.environ, "PYTHONPATH": "src", "NUMBA_CACHE_DIR": ".cache/numba-peers"}
+    done = subprocess.run([str(python), "-m", "benchmarks.peer_mealpy"], capture_output=True,
+                          text=True, env=env, timeout=1800, check=False)
+    if done.returncode != 0:
+        return None
+    return json.loads(done.stdout)
+
+
 def run() -> list[Row]:
     from uuvkit.experiments.paper_runs import Execution, run_table6
     from uuvkit.optimize import minimize
@@ -44,6 +62,7 @@ def run() -> list[Row]:
                     higher_is_better=False, note=f"{res.nfev} evaluations"))
 
     budget = 50_000
+    mealpy = _mealpy()
     for env in ("two-cylinders", "holed-wall"):
         cost = PaperCost(preset(env))
         ours = [minimize(cost, cost.bounds, algorithm="pso", max_evaluations=budget, seed=s)
@@ -65,9 +84,23 @@ def run() -> list[Row]:
         for alg in ("ica", "abc"):
             res = [minimize(cost, cost.bounds, algorithm=alg, max_evaluations=budget, seed=s)
                    for s in range(5)]
+            mean_cost = float(np.mean([r.fun for r in res]))
+            peer_runs = (mealpy or {}).get(f"{env}/{alg}")
+            peer_mean = (float(np.mean(peer_runs["finals"])) if peer_runs and
+                         peer_runs["finals"] else None)
+            crashes = f", mealpy crashed {peer_runs['crashes']} of 3" if peer_runs else ""
             rows.append(Row("optimizers", f"{alg.upper()} mean final cost, 50k budget, {env}",
-                            float(np.mean([r.fun for r in res])), "", higher_is_better=False,
-                            note=f"best {min(r.fun for r in res):.4g}"))
+                            mean_cost, "", higher_is_better=False,
+                            peer="mealpy OriginalICA" if alg == "ica" and peer_runs else "",
+                            peer_value=peer_mean if alg == "ica" else None,
+                            note=f"best {min(r.fun for r in res):.4g}{crashes}"))
+            if alg == "ica":
+                rate = float(np.mean([budget / r.wall_time_s for r in res]))
+                rows.append(Row("optimizers", f"ICA evaluations/s, 50k budget, {env}", rate,
+                                "evals/s",
+                                peer="mealpy OriginalICA" if peer_runs else "mealpy (missing)",
+                                peer_value=float(np.mean(peer_runs["evals_per_s"]))
+                                if peer_runs and peer_runs["evals_per_s"] else None))
 
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
