@@ -79,8 +79,8 @@ def robustness(controllers: str, runs: int, current: float, current_variation: f
             field, "--" + field.replace("_", "-"))) from None
     execution = make_execution(workers, scheduler, seed, force)
     _, knots, plan_doc = load_path_knots(scene, seed=plan_seed, iterations=iterations)
-    atomic_write_json(out / "path.json", plan_doc)
     done = run_robustness(out, setup=setup, knots=knots, execution=execution)
+    atomic_write_json(out / "path.json", plan_doc)  # after: the runner refuses foreign files
     click.echo(markdown_table(done["rows"], digits=4))
     click.echo(f"written: {out}/robustness.csv, robustness.md, robustness.json, runs.csv, "
                "path.json, robustness_*.png")

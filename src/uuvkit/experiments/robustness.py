@@ -260,25 +260,35 @@ def run_metrics(result: Any) -> dict[str, float]:
     }
 
 
-def simulate_draw(params: Mapping[str, Any]) -> tuple[Any, Disturbance]:
-    """The closed loop of one run (controller, draw, disturbances, knots): (result, draw).
+def _prepare(params: Mapping[str, Any]) -> tuple[RobustnessSetup, Any, Disturbance]:
+    setup = RobustnessSetup.from_mapping(params["setup"])
+    reference = _reference(params["knots"], setup)
+    return setup, reference, draw_disturbance(setup, int(params["draw"]), reference.t)
 
-    Raises :class:`~uuvkit.errors.SimulationDiverged` like :func:`uuvkit.simulation.simulate`.
-    """
+
+def _simulate(controller: str, setup: RobustnessSetup, reference: Any,
+              disturbance: Disturbance) -> Any:
     from uuvkit import vehicle
     from uuvkit.simulation import simulate
     from uuvkit.simulation.tuning import shipped_params
 
-    setup = RobustnessSetup.from_mapping(params["setup"])
-    reference = _reference(params["knots"], setup)
-    disturbance = draw_disturbance(setup, int(params["draw"]), reference.t)
     nominal = vehicle.preset()
     true_model = (nominal if setup.uncertainty == 0.0
                   else vehicle.VehicleModel(disturbance.factors.apply(nominal.params)))
-    result = simulate(true_model, shipped_params(params["controller"]), reference,
-                      options=setup.options(), current=disturbance.current,
-                      measurement_noise=disturbance.noise, nominal_model=nominal)
-    return result, disturbance
+    return simulate(true_model, shipped_params(controller), reference, options=setup.options(),
+                    current=disturbance.current, measurement_noise=disturbance.noise,
+                    nominal_model=nominal)
+
+
+def simulate_draw(params: Mapping[str, Any]) -> tuple[Any, Disturbance]:
+    """The closed loop of one run (controller, draw, disturbances, knots): (result, draw).
+
+    The controller keeps its shipped tuning and the allocation the nominal mUUV-WJ-1; the
+    simulated vehicle carries the draw's model error. Raises
+    :class:`~uuvkit.errors.SimulationDiverged` like :func:`uuvkit.simulation.simulate`.
+    """
+    setup, reference, disturbance = _prepare(params)
+    return _simulate(params["controller"], setup, reference, disturbance), disturbance
 
 
 def robustness_run(params: Mapping[str, Any], seed: int, index: int) -> dict[str, Any]:
@@ -286,15 +296,16 @@ def robustness_run(params: Mapping[str, Any], seed: int, index: int) -> dict[str
     the draw's disturbances derive from the study seed and the draw index)."""
     from uuvkit.errors import SimulationDiverged
 
+    setup, reference, disturbance = _prepare(params)
+    sea = {"heading_rad": disturbance.heading,
+           "mean_current_mps": float(np.mean(np.linalg.norm(disturbance.current, axis=1))),
+           "factors": disturbance.factors.to_mapping()}
     try:
-        result, disturbance = simulate_draw(params)
+        result = _simulate(params["controller"], setup, reference, disturbance)
     except SimulationDiverged as exc:
         return {"diverged": True, "diverged_at_s": getattr(exc, "time", None),
-                "message": str(exc)}
-    speeds = np.linalg.norm(disturbance.current, axis=1)
-    return {"diverged": False, **run_metrics(result),
-            "heading_rad": disturbance.heading, "mean_current_mps": float(np.mean(speeds)),
-            "factors": disturbance.factors.to_mapping(), "wall_time_s": result.wall_time_s}
+                "message": str(exc), **sea}
+    return {"diverged": False, **run_metrics(result), **sea, "wall_time_s": result.wall_time_s}
 
 
 def robustness_params(setup: RobustnessSetup, knots: Any) -> list[dict[str, Any]]:
