@@ -16,7 +16,8 @@ from uuvkit.report.tables import format_cell, parse_cell
 @pytest.fixture(scope="module")
 def reproduction(tmp_path_factory):
     out = tmp_path_factory.mktemp("reproduce")
-    settings = ReproduceSettings(runs=2, iterations=40, evaluations=6, quick=True)
+    settings = ReproduceSettings(runs=2, iterations=40, evaluations=6, robustness_runs=2,
+                                 quick=True)
     results = reproduce(out, settings, Execution(workers=1, progress=False), log=lambda m: None)
     report = build_report(results, out, command="uuvkit reproduce (test sizes)")
     return out, results, report
@@ -29,7 +30,8 @@ def test_every_claim_has_a_verdict_and_every_file_is_there(reproduction):
     assert all(c.verdict in (Verdict.REPRODUCED, Verdict.NOT_REPRODUCED) for c in report.claims)
     for name in ("report.html", "report.md", "table4/table4.csv", "table4/tuning.svg",
                  "table6/table6.csv", "table6/runs.csv", "table6/convergence.png",
-                 "table7/table7.csv", "table7/fig15_env3.svg", "table7/thrusts_env2.png"):
+                 "table7/table7.csv", "table7/fig15_env3.svg", "table7/thrusts_env2.png",
+                 "robustness/robustness.csv"):
         assert (out / name).is_file(), name
     # the paths of Fig. 15 are the best ICA runs of Table 6
     for env, knots in results["knots"].items():
@@ -41,7 +43,8 @@ def test_every_claim_has_a_verdict_and_every_file_is_there(reproduction):
 @pytest.mark.slow
 def test_rerun_reuses_every_finished_run(reproduction):
     out, results, _ = reproduction
-    settings = ReproduceSettings(runs=2, iterations=40, evaluations=6, quick=True)
+    settings = ReproduceSettings(runs=2, iterations=40, evaluations=6, robustness_runs=2,
+                                 quick=True)
     again = reproduce(out, settings, Execution(workers=1, progress=False), log=lambda m: None)
     assert again["table6"]["rows"] == results["table6"]["rows"]
     assert again["table4"]["rows"][0]["optimal_J"] == results["table4"]["rows"][0]["optimal_J"]

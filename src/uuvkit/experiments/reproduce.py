@@ -29,6 +29,9 @@ class ReproduceSettings:
         Optimiser iterations per run (the paper's 1000).
     evaluations
         Nelder-Mead evaluations per controller (Table 4; the paper's 1000).
+    robustness_runs
+        Draws of the Monte-Carlo robustness study (current, model error, sensor noise) on the
+        env-2 path; the paper has none: this tests its claim that the IT2FLC is more robust.
     quick
         True for the ``--quick`` sizes.
     """
@@ -36,12 +39,14 @@ class ReproduceSettings:
     runs: int = 25
     iterations: int = 1000
     evaluations: int = 1000
+    robustness_runs: int = 50
     quick: bool = False
 
     @classmethod
     def quick_settings(cls, runs: int | None = None) -> ReproduceSettings:
         """The ``--quick`` sizes: the same pipeline, small enough for 2 minutes on 2 cores."""
-        return cls(runs=runs or 5, iterations=300, evaluations=150, quick=True)
+        return cls(runs=runs or 5, iterations=300, evaluations=150, robustness_runs=10,
+                   quick=True)
 
 
 def reproduce(out: Path, settings: ReproduceSettings, execution: Execution,
@@ -63,6 +68,14 @@ def reproduce(out: Path, settings: ReproduceSettings, execution: Execution,
                   population=None)
     knots = {env: paper.best_knots(table6["records"], env) for env in paper.ENVIRONMENTS}
     table7 = step("table7", run_table7, knots=knots, controller_params=table4["params"])
+    robustness = None
+    if settings.robustness_runs > 0:
+        from uuvkit.experiments.robustness import RobustnessSetup, run_robustness
+
+        robustness = step("robustness", run_robustness,
+                          setup=RobustnessSetup(runs=settings.robustness_runs),
+                          knots=knots["two-cylinders"])
     return {"settings": asdict(settings), "execution": asdict(execution),
             "table4": table4, "table6": table6, "table7": table7, "knots": knots,
+            "robustness": robustness,
             "timings": timings, "wall_time_s": time.perf_counter() - started}

@@ -238,6 +238,10 @@ def build_report(results: Mapping[str, Any], out: Path, *, command: str) -> Any:
     path_claims(report, t6, results["knots"])
     table7_claims(report, t7, results["table7"]["records"])
     add_choices(report)
+    if results.get("robustness") is not None and (root / "robustness").is_dir():
+        from uuvkit.experiments.robustness import robustness_section
+
+        robustness_section(report, root / "robustness")
 
     for name, caption in (("table4/tuning.png", "Fig. 13: Nelder-Mead tuning"),
                           ("table6/convergence.png", "Fig. 14: convergence")):

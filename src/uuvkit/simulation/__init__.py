@@ -6,10 +6,14 @@
 
 from uuvkit.simulation.closed_loop import (
     ClosedLoopResult,
+    SensorNoise,
     SimulationOptions,
     simulate,
     tracking_cost,
 )
 from uuvkit.simulation.weights import CostWeights
 
-__all__ = ["ClosedLoopResult", "CostWeights", "SimulationOptions", "simulate", "tracking_cost"]
+__all__ = [
+    "ClosedLoopResult", "CostWeights", "SensorNoise", "SimulationOptions", "simulate",
+    "tracking_cost",
+]

@@ -18,6 +18,7 @@ from importlib import resources
 
 from uuvkit.errors import ParameterError
 from uuvkit.vehicle.allocation import Allocation
+from uuvkit.vehicle.current import CurrentModel
 from uuvkit.vehicle.integrate import (
     DEFAULT_DT,
     Envelope,
@@ -27,6 +28,7 @@ from uuvkit.vehicle.integrate import (
 )
 from uuvkit.vehicle.model import PackedModel, VehicleModel
 from uuvkit.vehicle.params import Thruster, VehicleParams, load_vehicle, save_vehicle
+from uuvkit.vehicle.uncertainty import ParameterFactors, perturbed_params
 
 #: Preset name -> TOML file in uuvkit/data.
 _PRESETS = {"mUUV-WJ-1": "mUUV-WJ-1.toml"}
@@ -57,13 +59,16 @@ def preset(name: str = "mUUV-WJ-1") -> VehicleModel:
 __all__ = [
     "DEFAULT_DT",
     "Allocation",
+    "CurrentModel",
     "Envelope",
     "OpenLoopResult",
     "PackedModel",
+    "ParameterFactors",
     "Thruster",
     "VehicleModel",
     "VehicleParams",
     "load_vehicle",
+    "perturbed_params",
     "preset",
     "preset_params",
     "presets",
