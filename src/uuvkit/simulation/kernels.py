@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from uuvkit.control.kernels import controller_output, tracking_error
-from uuvkit.vehicle.kernels import outside_envelope, rk4_step_in_current
+from uuvkit.vehicle.kernels import RK4_WORK_ROWS, outside_envelope, rk4_into
 
 
 @njit(cache=True)
@@ -90,6 +90,9 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     integral = np.zeros(6)
     applied = np.zeros(n_thr)
     command = np.zeros(n_thr)
+    measured = np.empty(12)
+    following = np.empty(12)
+    work = np.empty((RK4_WORK_ROWS, 15))  # reused by every RK4 step: no allocation inside
     h = sample_time / substeps
     total = 0.0
     for k in range(n):
@@ -97,7 +100,7 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
         if outside_envelope(state, envelope[0], envelope[1], envelope[2], envelope[3]):
             return k
         seen = k - delay if k >= delay else 0
-        measured = states[seen].copy()
+        measured[:] = states[seen]
         for c in range(6):
             measured[c] += noise[seen, c]
         error, rate = tracking_error(measured, reference[k])
@@ -130,5 +133,6 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
         total += step_cost * sample_time
         cost[k] = total
         for _ in range(substeps):
-            state = rk4_step_in_current(state, applied, current[k], h, packed_model)
+            rk4_into(state, applied, current[k], h, packed_model, work, following)
+            state, following = following, state
     return -1

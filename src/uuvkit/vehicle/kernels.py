@@ -28,35 +28,21 @@ euler_rate_matrix = njit(cache=True)(_euler_rate_matrix)
 
 
 @njit(cache=True)
-def _matvec(A, x):  # type: ignore[no-untyped-def]
-    out = np.zeros(A.shape[0])
-    for i in range(A.shape[0]):
-        acc = 0.0
-        for j in range(A.shape[1]):
-            acc += A[i, j] * x[j]
-        out[i] = acc
-    return out
-
-
-@njit(cache=True)
 def _cross(a0, a1, a2, b0, b1, b2):  # type: ignore[no-untyped-def]
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-#: No current: the still-water kernels are the current kernels with v_c = 0 (bit for bit the
-#: same numbers: every current term is then an exact zero).
-_STILL_WATER = np.zeros(3)
-
-
 @njit(cache=True)
-def derivative_in_current(state, thrusts, current, packed):  # type: ignore[no-untyped-def]
-    """d(state)/dt, (12,), in a world current ``current`` (3,), m/s (see the model docstring).
+def derivative_into(state, thrusts, current, packed, scratch, out):  # type: ignore[no-untyped-def]
+    """Write d(state)/dt (12,) into ``out`` for a world current ``current`` (3,), m/s.
+
+    ``scratch`` is a work array of at least 15 floats; nothing is allocated but R and T, so
+    the closed loop's inner step stays cheap (see the model docstring for the physics).
 
     Fossen's relative-velocity form, coded through one momentum: with nu_c = [R^T v_c; 0] and
     p = M nu - M_A nu_c (= M_RB nu + M_A nu_r), C_RB(nu) nu + C_A(nu_r) nu_r equals
     [w x p1; w x p2 + v x p1 - v_c x (M_A nu_r)_1] (M_A diagonal; current irrotational).
     """
-    out = np.empty(12)
     R = rotation_matrix(state[3], state[4], state[5])
     T = euler_rate_matrix(state[3], state[4])
     u, v, w, p, q, r = state[6], state[7], state[8], state[9], state[10], state[11]
@@ -64,26 +50,34 @@ def derivative_in_current(state, thrusts, current, packed):  # type: ignore[no-u
         out[i] = R[i, 0] * u + R[i, 1] * v + R[i, 2] * w  # eq. 2
         out[3 + i] = T[i, 0] * p + T[i, 1] * q + T[i, 2] * r
 
-    nu = state[6:12]
     added = packed.added_mass
-    # the current in body axes, R^T v_c, and the water-relative velocity nu_r = nu - nu_c
-    vc = np.empty(3)
+    force = scratch[0:6]
+    h = scratch[6:12]
+    vc = scratch[12:15]
+    # the current in body axes, R^T v_c; the water-relative velocity is nu_r = nu - nu_c
     for i in range(3):
         vc[i] = R[0, i] * current[0] + R[1, i] * current[1] + R[2, i] * current[2]
-    nu_r = nu.copy()
-    for i in range(3):
-        nu_r[i] = nu[i] - vc[i]
-    force = _matvec(packed.configuration, thrusts)  # B u
+    configuration = packed.configuration
+    for i in range(6):  # B u
+        acc = 0.0
+        for j in range(configuration.shape[1]):
+            acc += configuration[i, j] * thrusts[j]
+        force[i] = acc
 
     # C_RB(nu) nu + C_A(nu_r) nu_r from the momentum [p1; p2] = M nu - M_A nu_c (Kirchhoff)
-    h = _matvec(packed.mass_matrix, nu)
+    mass = packed.mass_matrix
+    for i in range(6):
+        acc = 0.0
+        for j in range(6):
+            acc += mass[i, j] * state[6 + j]
+        h[i] = acc
     for i in range(3):
         h[i] -= added[i] * vc[i]
+    ur, vr, wr = u - vc[0], v - vc[1], w - vc[2]
     c0, c1, c2 = _cross(p, q, r, h[0], h[1], h[2])
     c3, c4, c5 = _cross(p, q, r, h[3], h[4], h[5])
     d3, d4, d5 = _cross(u, v, w, h[0], h[1], h[2])
-    e3, e4, e5 = _cross(vc[0], vc[1], vc[2], added[0] * nu_r[0], added[1] * nu_r[1],
-                        added[2] * nu_r[2])
+    e3, e4, e5 = _cross(vc[0], vc[1], vc[2], added[0] * ur, added[1] * vr, added[2] * wr)
     force[0] -= c0
     force[1] -= c1
     force[2] -= c2
@@ -93,8 +87,9 @@ def derivative_in_current(state, thrusts, current, packed):  # type: ignore[no-u
 
     # D(nu_r) nu_r (eq. 24-25)
     for i in range(6):
-        force[i] -= ((packed.linear_damping[i] + packed.quadratic_damping[i] * abs(nu_r[i]))
-                     * nu_r[i])
+        nu_r = state[6 + i] - vc[i] if i < 3 else state[6 + i]
+        force[i] -= ((packed.linear_damping[i] + packed.quadratic_damping[i] * abs(nu_r))
+                     * nu_r)
 
     # M_A nu_c': the body-axes current turns with the vehicle, d/dt R^T v_c = -w x R^T v_c
     f0, f1, f2 = _cross(p, q, r, vc[0], vc[1], vc[2])
@@ -116,10 +111,51 @@ def derivative_in_current(state, thrusts, current, packed):  # type: ignore[no-u
     force[4] += m1
     force[5] += m2
 
-    accel = _matvec(packed.inverse_mass_matrix, force)
+    inverse = packed.inverse_mass_matrix
     for i in range(6):
-        out[6 + i] = accel[i]
+        acc = 0.0
+        for j in range(6):
+            acc += inverse[i, j] * force[j]
+        out[6 + i] = acc
+
+
+#: Size of the work array of :func:`rk4_into`: k1..k4, the stage state, and the scratch.
+RK4_WORK_ROWS = 6
+
+
+@njit(cache=True)
+def rk4_into(state, thrusts, current, dt, packed, work, out):  # type: ignore[no-untyped-def]
+    """One classical RK4 step of length dt (s) into ``out``, thrusts and current held.
+
+    ``work`` is a (RK4_WORK_ROWS, 15) array reused from step to step (no allocation).
+    ``out`` may not be ``state``.
+    """
+    k1, k2, k3, k4, stage, scratch = work[0], work[1], work[2], work[3], work[4], work[5]
+    derivative_into(state, thrusts, current, packed, scratch, k1)
+    for i in range(12):
+        stage[i] = state[i] + 0.5 * dt * k1[i]
+    derivative_into(stage, thrusts, current, packed, scratch, k2)
+    for i in range(12):
+        stage[i] = state[i] + 0.5 * dt * k2[i]
+    derivative_into(stage, thrusts, current, packed, scratch, k3)
+    for i in range(12):
+        stage[i] = state[i] + dt * k3[i]
+    derivative_into(stage, thrusts, current, packed, scratch, k4)
+    for i in range(12):
+        out[i] = state[i] + (dt / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit(cache=True)
+def derivative_in_current(state, thrusts, current, packed):  # type: ignore[no-untyped-def]
+    """d(state)/dt, (12,), in a world current ``current`` (3,), m/s."""
+    out = np.empty(12)
+    derivative_into(state, thrusts, current, packed, np.empty(15), out)
     return out
+
+
+#: No current: the still-water kernels are the current kernels with v_c = 0 (bit for bit the
+#: same numbers: every current term is then an exact zero).
+_STILL_WATER = np.zeros(3)
 
 
 @njit(cache=True)
@@ -131,11 +167,9 @@ def derivative(state, thrusts, packed):  # type: ignore[no-untyped-def]
 @njit(cache=True)
 def rk4_step_in_current(state, thrusts, current, dt, packed):  # type: ignore[no-untyped-def]
     """One classical RK4 step of length dt (s), thrusts (N) and world current (m/s) held."""
-    k1 = derivative_in_current(state, thrusts, current, packed)
-    k2 = derivative_in_current(state + 0.5 * dt * k1, thrusts, current, packed)
-    k3 = derivative_in_current(state + 0.5 * dt * k2, thrusts, current, packed)
-    k4 = derivative_in_current(state + dt * k3, thrusts, current, packed)
-    return state + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    out = np.empty(12)
+    rk4_into(state, thrusts, current, dt, packed, np.empty((RK4_WORK_ROWS, 15)), out)
+    return out
 
 
 @njit(cache=True)
@@ -175,5 +209,6 @@ def integrate(state0, times, thrust_table, packed, out,  # type: ignore[no-untyp
     return -1
 
 
-__all__ = ["PackedModel", "derivative", "derivative_in_current", "integrate", "outside_envelope",
-           "rk4_step", "rk4_step_in_current"]
+__all__ = ["RK4_WORK_ROWS", "PackedModel", "derivative", "derivative_in_current",
+           "derivative_into", "integrate", "outside_envelope", "rk4_into", "rk4_step",
+           "rk4_step_in_current"]
