@@ -47,11 +47,11 @@ $(PEERS)/.installed:
 
 bench: venv $(PEERS)/.installed
 	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
-	$(BIN)/python -m benchmarks.run --out results/bench
+	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m benchmarks.run --out results/bench
 
 bench-planning: venv
-	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
-	$(BIN)/python -m benchmarks.bench_planning --out results/bench-planning
+	$(BIN)/python -m pip install --quiet -e '.[dev,bench,ompl]'
+	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m benchmarks.bench_planning --out results/bench-planning
 
 clean:
 	rm -rf $(VENV) $(PEERS) .cache results build src/*.egg-info

@@ -193,7 +193,8 @@ def _rows(env: str, label: str, figures: dict[str, Any], peer: str = "",
           peer_figures: dict[str, Any] | None = None, *, robust: bool = False,
           note: str = "") -> list[Row]:
     section = f"planning {env}"
-    pv = peer_figures or {}
+    pv = {key: value for key, value in (peer_figures or {}).items()
+          if isinstance(value, float) and np.isfinite(value)}  # an unsolved peer shows blank
     return [
         Row(section, f"{label}: median length", figures["median_length"], "m", peer,
             pv.get("median_length"), target=f"<= {TARGET[env]:.2f} m" if robust else "",
@@ -219,6 +220,14 @@ def run(runs: int = 25, ompl_runs: int = 3, ompl_seconds: float = OMPL_SECONDS,
     """Measure every method on every environment; the rows of the table."""
     have_ompl = ompl_available()
     rows: list[Row] = []
+    # the first plan in a process pays the imports and numba's cache load: measured apart
+    from uuvkit.planning import plan
+
+    cold = time.process_time()
+    plan("env1", mode="robust")
+    rows.append(Row("planning", "robust: first call in a process (imports, numba cache load)",
+                    time.process_time() - cold, "s", higher_is_better=False,
+                    note="not counted in the per-run times"))
     for env in envs:
         figures: dict[str, Any] = {}
         for planner in OMPL_PLANNERS:

@@ -83,7 +83,9 @@ def length_and_penetration(
     lengths = np.zeros(pop)
     penalties = np.zeros(pop)
     depth = np.empty((nop, pop))
-    step = np.zeros((nop + 1, pop))  # step[j] = |v_j - v_{j-1}|, zero before the first/after the last
+    # step[j] = |v_j - v_{j-1}|; rows 0 and nop stay zero (no edge before the first vertex or
+    # after the last)
+    step = np.zeros((nop + 1, pop))
     d = np.empty(pop)
     for j in range(nop):
         x, y, z = vertices[j, 0], vertices[j, 1], vertices[j, 2]

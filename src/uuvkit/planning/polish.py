@@ -22,6 +22,7 @@ little lower, which is why robust mode polishes at an internal margin above the 
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
@@ -36,6 +37,9 @@ FloatArray = NDArray[np.float64]
 #: Gauss-Legendre nodes per quadrature sub-interval, and sub-intervals per knot interval.
 _GAUSS_NODES = 8
 _SUBINTERVALS = 4
+#: Weight (1/m^2) of ``int depth^2 ds`` in the penalty descent that precedes SLSQP from an
+#: infeasible start (depth below twice the margin; ds approximated by the chord / samples).
+PUSH_WEIGHT = 2.5e4
 
 
 @dataclass(frozen=True)
@@ -99,6 +103,86 @@ def curvature_squared(first: FloatArray, second: FloatArray
     return value, grad_first, grad_second
 
 
+@dataclass(frozen=True, eq=False)
+class PathEnergy:
+    """The polish objective of a spline through start, n control points and goal.
+
+    ``J = L + bending * int kappa^2 ds + uniformity * (int |f'|^2 dk - L^2) / L`` (m), all by
+    Gauss-Legendre quadrature in k (8 nodes on 4 sub-intervals of every knot interval), with its
+    exact gradient in the point-major control points ``x (3 n,)``.
+
+    Parameters
+    ----------
+    n_control_points
+        n.
+    start, goal
+        ``(3,)`` end points, m.
+    bending
+        Weight of the elastic energy, m.
+    uniformity
+        Weight of the speed-uniformity term (>= 0 by Cauchy-Schwarz, 0 at constant speed).
+    """
+
+    n_control_points: int
+    start: FloatArray
+    goal: FloatArray
+    bending: float = 0.0
+    uniformity: float = 0.0
+    _weights: FloatArray = dataclasses.field(init=False, repr=False)
+    _first: FloatArray = dataclasses.field(init=False, repr=False)
+    _first_ends: FloatArray = dataclasses.field(init=False, repr=False)
+    _second: FloatArray = dataclasses.field(init=False, repr=False)
+    _second_ends: FloatArray = dataclasses.field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        n_knots = self.n_control_points + 2
+        params, weights = _quadrature(n_knots)
+        first = spline_matrix(n_knots, params, 1)
+        second = spline_matrix(n_knots, params, 2)
+        start = np.asarray(self.start, dtype=np.float64)
+        goal = np.asarray(self.goal, dtype=np.float64)
+        object.__setattr__(self, "_weights", weights)
+        object.__setattr__(self, "_first", first[:, 1:-1])
+        object.__setattr__(self, "_first_ends",
+                           np.outer(first[:, 0], start) + np.outer(first[:, -1], goal))
+        object.__setattr__(self, "_second", second[:, 1:-1])
+        object.__setattr__(self, "_second_ends",
+                           np.outer(second[:, 0], start) + np.outer(second[:, -1], goal))
+
+    def length(self, x: FloatArray) -> float:
+        """Arc length L (m) of the curve of ``x``."""
+        derivative = self._first @ np.reshape(x, (-1, 3)) + self._first_ends
+        return float(self._weights @ np.linalg.norm(derivative, axis=1))
+
+    def value_and_gradient(self, x: FloatArray) -> tuple[float, FloatArray]:
+        """J (m) and dJ/dx ``(3 n,)``."""
+        points = np.reshape(x, (-1, 3))
+        weights = self._weights[:, None]
+        derivative = self._first @ points + self._first_ends  # (q, 3)
+        speed = np.maximum(np.linalg.norm(derivative, axis=1), 1e-12)
+        unit = derivative / speed[:, None]
+        total = float(self._weights @ speed)
+        value = total
+        grad_first = weights * unit  # dL / df'
+        grad_second = np.zeros_like(derivative)
+        if self.uniformity != 0.0:
+            # (E - L^2) / L with E = int |f'|^2 dk: dE/df' = 2 w f', dL/df' = w f' / |f'|
+            energy = float(self._weights @ (speed * speed))
+            value += self.uniformity * (energy / total - total)
+            grad_first = grad_first + self.uniformity * (
+                2.0 * weights * derivative / total - (energy / total**2 + 1.0) * weights * unit)
+        if self.bending != 0.0:
+            # int kappa^2 ds = sum_q w_q kappa_q^2 |f'_q|, by the product rule
+            bend, bend_first, bend_second = curvature_squared(
+                derivative, self._second @ points + self._second_ends)
+            value += self.bending * float(self._weights @ (bend * speed))
+            grad_first = grad_first + self.bending * weights * (
+                bend_first * speed[:, None] + bend[:, None] * unit)
+            grad_second = self.bending * weights * bend_second * speed[:, None]
+        gradient = self._first.T @ grad_first + self._second.T @ grad_second
+        return value, gradient.ravel()
+
+
 def polish(
     field: PlanningField,
     control_points: FloatArray,
@@ -108,6 +192,8 @@ def polish(
     max_curvature: float | None = None,
     curvature_samples: int | None = None,
     bending: float = 0.0,
+    uniformity: float = 0.0,
+    trust_radius: float | None = None,
     max_iterations: int = 40,
     refinements: int = 3,
     dense_samples: int = 2048,
@@ -132,6 +218,13 @@ def polish(
     bending
         Weight (m) of the elastic energy ``int kappa^2 ds`` added to the length: a small one
         keeps the curve from near-cusps between the curvature samples.
+    uniformity
+        Weight (dimensionless) of ``(int |f'|^2 dk - L^2) / L`` (zero exactly when the curve is
+        run at constant speed in k, by Cauchy-Schwarz): keeps the parameter speed from dropping
+        to zero, where the curvature of a spline blows up (for example at the start).
+    trust_radius
+        Control points stay within this distance (m, per axis) of where they started, besides
+        the box (None: the box only). From an infeasible start SLSQP can otherwise jump far.
     max_iterations
         SLSQP iteration limit per round.
     refinements
@@ -155,31 +248,9 @@ def polish(
         matrix = spline_matrix(n_knots, k, order)
         return matrix[:, 1:-1], np.outer(matrix[:, 0], start) + np.outer(matrix[:, -1], goal)
 
-    params, weights = _quadrature(n_knots)
-    speed_inner, speed_ends = affine(params, 1)
-    accel_inner, accel_ends = affine(params, 2)
-
-    def length_and_gradient(x: FloatArray) -> tuple[float, FloatArray]:
-        points = x.reshape(n, 3)
-        derivative = speed_inner @ points + speed_ends  # (q, 3)
-        speed = np.maximum(np.linalg.norm(derivative, axis=1), 1e-12)
-        unit = derivative / speed[:, None]
-        value = float(weights @ speed)
-        grad_first = weights[:, None] * unit
-        if bending == 0.0:
-            return value, (speed_inner.T @ grad_first).ravel()
-        # elastic energy: sum_q w_q kappa_q^2 |f'_q|, gradient by the product rule
-        bend, bend_first, bend_second = curvature_squared(derivative,
-                                                          accel_inner @ points + accel_ends)
-        value += bending * float(weights @ (bend * speed))
-        grad_first = grad_first + bending * weights[:, None] * (
-            bend_first * speed[:, None] + bend[:, None] * unit)
-        grad_second = bending * weights[:, None] * bend_second * speed[:, None]
-        return value, (speed_inner.T @ grad_first + accel_inner.T @ grad_second).ravel()
-
-    def length(x: FloatArray) -> float:
-        derivative = speed_inner @ x.reshape(n, 3) + speed_ends
-        return float(weights @ np.linalg.norm(derivative, axis=1))
+    objective = PathEnergy(n, start, goal, bending=bending, uniformity=uniformity)
+    length_and_gradient = objective.value_and_gradient
+    length = objective.length
 
     def clearance_constraint(k: FloatArray) -> dict[str, Any]:
         inner, ends = affine(k, 0)
@@ -213,8 +284,11 @@ def polish(
 
     lower = np.tile(np.asarray(scene.bounds_min, dtype=np.float64), n)
     upper = np.tile(np.asarray(scene.bounds_max, dtype=np.float64), n)
-    box = list(zip(lower, upper, strict=True))
     x = np.clip(np.asarray(control_points, dtype=np.float64).ravel(), lower, upper)
+    if trust_radius is not None:
+        lower = np.maximum(lower, x - trust_radius)
+        upper = np.minimum(upper, x + trust_radius)
+    box = list(zip(lower, upper, strict=True))
     uniform = np.linspace(0.0, 1.0, constraint_samples + 2)[1:-1]
     uniform_inner, uniform_ends = affine(uniform, 0)
     bend_k = np.linspace(0.0, 1.0, (curvature_samples or max(2, constraint_samples // 4)) + 2)
@@ -232,6 +306,24 @@ def polish(
         return dense_k[np.flatnonzero(peak) + 1]
 
     iterations, message = 0, ""
+    if float(np.min(field(dense_inner @ x.reshape(n, 3) + dense_ends))) < margin:
+        # infeasible start: first a smooth quadratic-penalty descent out of the obstacles
+        # (L-BFGS-B); SLSQP's linearised constraints are inconsistent deep inside thin walls
+        push = PUSH_WEIGHT * float(np.linalg.norm(goal - start)) / uniform.size  # x ds
+
+        def pushed(x: FloatArray) -> tuple[float, FloatArray]:
+            value, gradient = length_and_gradient(x)
+            d, grad_d = field.value_and_gradient(uniform_inner @ x.reshape(n, 3) + uniform_ends)
+            depth = np.maximum(0.0, 2.0 * margin - d)
+            value += push * float(depth @ depth)
+            gradient = gradient - 2.0 * push * (
+                uniform_inner.T @ (depth[:, None] * grad_d)).ravel()
+            return value, gradient
+
+        pre = minimize(pushed, x, jac=True, method="L-BFGS-B", bounds=box,
+                       options={"maxiter": max_iterations})
+        x = np.clip(pre.x, lower, upper)
+        iterations += int(pre.nit)
     for _ in range(refinements + 1):
         near = uniform_inner @ x.reshape(n, 3) + uniform_ends
         active = uniform[field(near) < margin + band]

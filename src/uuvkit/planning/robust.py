@@ -57,6 +57,13 @@ class RobustOptions:
         shortest spline imitates the corners of the shortest polyline with near-cusps (measured
         in env 3 with 7 control points: curvature up to 10^5 1/m); 0.01 m keeps the curvature
         near 1/m there for a few millimetres of length.
+    uniformity
+        Weight of the parameter-speed uniformity term of the polish (see
+        :func:`uuvkit.planning.polish.polish`): without it a 5-point spline can start at almost
+        zero speed, with a curvature of 10^4 1/m over the first millimetre (measured on a
+        tilted holed disk). 0.003 costs under 1 mm of length on the presets.
+    trust_radius
+        Control points move at most this far per axis in a polish, m (None: anywhere in the box).
     max_curvature
         Optional hard curvature limit of the polish, 1/m (None: none; 1.0 means a turn radius
         of at least 1 m, 0.2 rad/s at V_d). A candidate that cannot certify with it is polished
@@ -78,6 +85,8 @@ class RobustOptions:
 
     internal_margin: float = 0.01
     bending: float = 0.01
+    uniformity: float = 0.003
+    trust_radius: float | None = 2.0
     max_curvature: float | None = None
     global_evaluations: int = 3000
     extra_control_points: tuple[int, ...] = (2,)
@@ -91,10 +100,15 @@ class RobustOptions:
         if not (isinstance(margin, int | float) and math.isfinite(margin) and margin > 0):
             raise ParameterError(f"must be a finite number > 0, got {margin!r}",
                                  field="internal_margin")
-        if not (isinstance(self.bending, int | float) and math.isfinite(self.bending)
-                and self.bending >= 0):
-            raise ParameterError(f"must be a finite number >= 0, got {self.bending!r}",
-                                 field="bending")
+        for name in ("bending", "uniformity"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+                raise ParameterError(f"must be a finite number >= 0, got {value!r}", field=name)
+        trust = self.trust_radius
+        if trust is not None and not (isinstance(trust, int | float) and math.isfinite(trust)
+                                      and trust > 0):
+            raise ParameterError(f"must be None or a finite number > 0, got {trust!r}",
+                                 field="trust_radius")
         bend = self.max_curvature
         if bend is not None and not (isinstance(bend, int | float) and math.isfinite(bend)
                                      and bend > 0):
@@ -175,7 +189,8 @@ def _polish_and_certify(field_: Any, source: str, points: FloatArray,
     candidate: Candidate | None = None
     for margin, bend in attempts:
         result = polish(field_, points, margin=margin, max_curvature=bend,
-                        bending=robust.bending,
+                        bending=robust.bending, uniformity=robust.uniformity,
+                        trust_radius=robust.trust_radius,
                         constraint_samples=robust.constraint_samples_per_knot * (len(points) + 1),
                         max_iterations=robust.polish_iterations)
         iterations += result.iterations
@@ -248,11 +263,12 @@ def plan_robust(
                              field="control_points")
     field_ = PlanningField(scene, clearance)
     for label in ("start", "goal"):
-        value = float(field_(np.asarray(getattr(scene, label), dtype=np.float64)))
-        if value <= 0.0:
-            raise InfeasibleError(f"{label} is {value + clearance:.6g} m from the nearest "
-                                  f"obstacle or bound, within the clearance {clearance} m",
-                                  field=label)
+        point = np.asarray(getattr(scene, label), dtype=np.float64)
+        if float(field_(point)) <= 0.0:
+            gap = float(field_.obstacle_distance(point))
+            where = (f"{gap:.6g} m from the nearest obstacle, within the clearance {clearance} m"
+                     if gap <= clearance else "on the bounds")
+            raise InfeasibleError(f"{label} is {where}", field=label)
     timings: dict[str, float] = {}
 
     tick = time.perf_counter()

@@ -105,7 +105,8 @@ def _project(field: PlanningField, points: FloatArray, level: float, reach: floa
 
 def _segments_free(field: PlanningField, a: FloatArray, b: FloatArray, samples: int,
                    threshold: float) -> NDArray[np.bool_]:
-    """True for segments ``a[i] -> b[i]`` whose ``samples - 1`` interior points have d > threshold."""
+    """True for segments ``a[i] -> b[i]`` whose ``samples - 1`` interior points have
+    d > threshold."""
     if samples < 2 or a.shape[0] == 0:
         return np.ones(a.shape[0], dtype=bool)
     t = np.arange(1, samples) / samples
