@@ -50,8 +50,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, fsync: bool
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are shared like any file
     try:
+        os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are shared like any file
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()
@@ -142,9 +142,15 @@ def read_bytes(path: str | os.PathLike[str], *, max_bytes: int = MAX_INPUT_BYTES
 
 
 def decode_text(data: bytes, source: str) -> str:
-    """``data`` as UTF-8 text without NUL bytes, or an InvalidInputError naming ``source``."""
+    """``data`` as UTF-8 text without NUL bytes, or an InvalidInputError naming ``source``.
+
+    A UTF-8 byte-order mark (as some Windows editors write) is dropped; UTF-16 is named.
+    """
+    if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        raise InvalidInputError("not UTF-8 but UTF-16 text (byte-order mark); save it as UTF-8",
+                                source=source)
     try:
-        text = data.decode("utf-8")
+        text = data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InvalidInputError(
             f"not UTF-8 text (byte {exc.start}); is it a binary file?", source=source

@@ -7,8 +7,8 @@ from typing import Any
 
 import click
 
-from uuvkit.cli.options import out_option, positive_int, seed_option
-from uuvkit.errors import InvalidInputError, ParameterError
+from uuvkit.cli.options import force_option, out_option, positive_int, seed_option
+from uuvkit.errors import InvalidInputError, ParameterError, UuvkitError
 
 CONTROLLERS = ("pid", "t1", "it2")
 
@@ -28,9 +28,10 @@ def _controllers(value: str) -> list[str]:
 @click.option("--evaluations", type=int, default=1000, show_default=True,
               help="Nelder-Mead budget (function evaluations).")
 @out_option("results/tune")
-def tune(controller: str, evaluations: int, out: Path) -> None:
+@force_option()
+def tune(controller: str, evaluations: int, out: Path, force: bool) -> None:
     """Tune controllers with Nelder-Mead on J (eq. 48) from their hand-tuned starts."""
-    from uuvkit.io import atomic_write_json, atomic_write_text
+    from uuvkit.io import atomic_write_json, atomic_write_text, prepare_output_dir
     from uuvkit.report.figures import tuning_figure
     from uuvkit.simulation.tuning import TuningSetup, params_document
     from uuvkit.simulation.tuning import tune as run_tuning
@@ -38,6 +39,7 @@ def tune(controller: str, evaluations: int, out: Path) -> None:
     positive_int("--evaluations", evaluations)
     names = _controllers(controller)
     setup = TuningSetup(evaluations=evaluations)
+    prepare_output_dir(out, "tune", force)  # each controller's results are kept as it ends
     histories = {}
     for name in names:
         folder = out if len(names) == 1 else out / name
@@ -69,8 +71,13 @@ def load_path_knots(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any, 
             raise InvalidInputError("not a uuvkit path.json (format must be 'uuvkit.path')",
                                     source=ref, field="format")
         try:
-            knots = np.asarray(doc["knots"], dtype=float)
             scene = Scene.from_mapping(doc["scene"])
+        except UuvkitError as exc:
+            raise exc.with_source(ref).with_prefix("scene") from None
+        except KeyError:
+            raise InvalidInputError("missing", source=ref, field="scene") from None
+        try:
+            knots = np.asarray(doc["knots"], dtype=float)
         except KeyError as exc:
             raise InvalidInputError("missing", source=ref, field=str(exc.args[0])) from None
         except (TypeError, ValueError) as exc:
@@ -99,12 +106,18 @@ def load_path_knots(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any, 
 @click.option("--speed", type=float, default=0.2, show_default=True, help="V_d, m/s.")
 @seed_option()
 @out_option("results/track")
+@force_option()
 def track(source: str, controller: str, params_file: Path | None, iterations: int,
-          speed: float, seed: int, out: Path) -> None:
+          speed: float, seed: int, out: Path, force: bool) -> None:
     """Track a planned path (or plan one first) in closed loop and write the results."""
     import numpy as np
 
-    from uuvkit.io import atomic_write_json, atomic_write_text
+    from uuvkit.io import (
+        atomic_write_json,
+        atomic_write_text,
+        check_output_dir,
+        prepare_output_dir,
+    )
     from uuvkit.report.figures import path_figure, signals_figure, thrusts_figure
     from uuvkit.simulation.tracking import track_path
     from uuvkit.simulation.tuning import load_params, shipped_params
@@ -113,13 +126,15 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     names = _controllers(controller)
     if params_file is not None and len(names) != 1:
         raise ParameterError("--params needs exactly one --controller", field="--params")
+    check_output_dir(out, "track", force=force)
     scene, knots, plan_doc = load_path_knots(source, seed=seed, iterations=iterations)
+    params_of = {name: load_params(params_file, name) if params_file else shipped_params(name)
+                 for name in names}
+    # every controller runs before anything is written: a diverging one leaves no output
+    results = {name: track_path(knots, params_of[name], speed=speed) for name in names}
+    prepare_output_dir(out, "track", force)
     runs: dict[str, Any] = {}
-    results = {}
-    for name in names:
-        params = load_params(params_file, name) if params_file else shipped_params(name)
-        res = track_path(knots, params, speed=speed)
-        results[name] = res
+    for name, res in results.items():
         runs[name] = {"controller": name, **res.summary()}
         table = np.column_stack([res.t, res.states, res.reference.pose(), res.thrusts,
                                  res.cost])

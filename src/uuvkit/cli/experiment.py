@@ -85,10 +85,10 @@ def table7(iterations: int, workers: int | None, scheduler: str | None, seed: in
     from uuvkit.planning import plan
 
     positive_int("--iterations", iterations)
+    execution = make_execution(workers, scheduler, seed, force)  # options checked before planning
     knots = {env: plan(env, algorithm="ica", iterations=iterations, seed=seed).knots.tolist()
              for env in paper.ENVIRONMENTS}
-    done = run_table7(out, knots=knots, controller_params=None,
-                      execution=make_execution(workers, scheduler, seed, force))
+    done = run_table7(out, knots=knots, controller_params=None, execution=execution)
     click.echo(markdown_table(done["rows"], digits=4))
     click.echo(f"written: {out}/table7.csv, table7.md, fig15_env*.png, signals_env*.png, "
                "thrusts_env*.png")

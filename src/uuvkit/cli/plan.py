@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from uuvkit.cli.options import out_option, positive_int, seed_option
+from uuvkit.cli.options import force_option, out_option, positive_int, seed_option
 
 
 @click.command("plan")
@@ -27,14 +27,15 @@ from uuvkit.cli.options import out_option, positive_int, seed_option
               help="Safety margin around obstacles, m (robust mode).")
 @seed_option()
 @out_option("results/plan")
+@force_option()
 def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | None,
          population: int | None, control_points: int, samples: int, mode: str,
-         clearance: float, seed: int, out: Path) -> None:
+         clearance: float, seed: int, out: Path, force: bool) -> None:
     """Plan a spline path through SCENE (a preset name or a TOML file)."""
     import numpy as np
 
     from uuvkit.cli.progress import iteration_progress
-    from uuvkit.io import atomic_write_json, atomic_write_text
+    from uuvkit.io import atomic_write_json, atomic_write_text, check_output_dir, prepare_output_dir
     from uuvkit.planning import plan as run_plan
     from uuvkit.report.figures import path_figure
     from uuvkit.scene import resolve_scene
@@ -44,12 +45,14 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
                         ("--samples", samples)):
         positive_int(name, value)
     scene = resolve_scene(scene_ref)
+    check_output_dir(out, "plan", force=force)
     with iteration_progress(f"{algorithm} on {scene.name}", iterations) as advance:
         result = run_plan(scene, algorithm=algorithm, iterations=iterations,
                           max_evaluations=evaluations, population=population,
                           control_points=control_points, samples=samples, seed=seed,
                           mode=mode, clearance=clearance,  # type: ignore[arg-type]
                           callback=advance)
+    prepare_output_dir(out, "plan", force)
     atomic_write_json(out / "path.json", result.to_json())
     atomic_write_text(out / "path.csv", "x,y,z\n" + "\n".join(
         ",".join(repr(float(v)) for v in row) for row in result.samples) + "\n")

@@ -6,7 +6,11 @@ from pathlib import Path
 
 import click
 
-from uuvkit.cli.options import load_vehicle_model, out_option
+from uuvkit.cli.options import force_option, load_vehicle_model, out_option
+from uuvkit.errors import ParameterError
+
+#: Most RK4 steps `vehicle simulate` takes (duration / dt): the states alone take 96 bytes a step.
+MAX_STEPS = 1_000_000
 
 _VEHICLE = click.option("--vehicle", "vehicle_ref", default="mUUV-WJ-1", show_default=True,
                         help="A vehicle preset name or a vehicle TOML file.")
@@ -39,16 +43,23 @@ def show(vehicle_ref: str) -> None:
 @click.option("--duration", type=float, default=30.0, show_default=True, help="Seconds.")
 @click.option("--dt", type=float, default=0.01, show_default=True, help="RK4 step (s).")
 @out_option("results/vehicle")
+@force_option()
 def simulate(vehicle_ref: str, surge: float, sway: float, heave: float, roll_cmd: float,
-             pitch_cmd: float, yaw_cmd: float, duration: float, dt: float, out: Path) -> None:
+             pitch_cmd: float, yaw_cmd: float, duration: float, dt: float, out: Path,
+             force: bool) -> None:
     """Hold constant channel commands (allocated to the jets) and integrate the 6-DOF model."""
     import numpy as np
 
-    from uuvkit.io import atomic_write_json
+    from uuvkit.io import atomic_write_json, check_output_dir, prepare_output_dir
     from uuvkit.report.figures import open_loop_figure
     from uuvkit.vehicle import simulate_open_loop
 
     model = load_vehicle_model(vehicle_ref)
+    if dt > 0.0 and duration > MAX_STEPS * dt:  # NaN, 0 and < 0: the integrator refuses
+        raise ParameterError(f"--duration / --dt = {duration / dt:.3g} steps, more than the "
+                             f"{MAX_STEPS} uuvkit takes; use a larger --dt or a shorter run",
+                             field="--duration")
+    check_output_dir(out, "vehicle", force=force)
     command = np.array([surge, sway, heave, roll_cmd, pitch_cmd, yaw_cmd])
     thrusts = model.allocate(command)
     state0 = np.zeros(12)
@@ -66,6 +77,7 @@ def simulate(vehicle_ref: str, surge: float, sway: float, heave: float, roll_cmd
         "final_body_velocity_m_s": final[6:9].tolist(),
         "final_body_rate_rad_s": final[9:12].tolist(),
     }
+    prepare_output_dir(out, "vehicle", force)
     atomic_write_json(out / "open_loop.json", summary)
     open_loop_figure(run, out / "open_loop.png")
     click.echo(f"thrusts [F_XR, F_XL, F_Y, F_ZR, F_ZFR, F_ZFL] = {np.round(thrusts, 4)} N")

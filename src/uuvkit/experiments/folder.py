@@ -26,7 +26,7 @@ from uuvkit.experiments.records import (
     sha256_hex,
     utc_now,
 )
-from uuvkit.io import atomic_write_json, read_json
+from uuvkit.io import atomic_write_json, check_output_dir, read_json
 
 MANIFEST = "experiment.json"
 STALE = "stale"
@@ -81,6 +81,8 @@ def check_manifest(out_dir: Path, new: dict[str, Any], *, force: bool) -> dict[s
     """
     path = out_dir / MANIFEST
     if not path.exists():
+        # a new experiment folder: refuse one holding another command's results or other files
+        check_output_dir(out_dir, "experiment", force=force)
         return None
     try:
         old = read_json(path)

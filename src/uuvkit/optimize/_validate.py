@@ -7,13 +7,21 @@ import numbers
 
 from uuvkit.errors import ParameterError
 
+#: Largest population (countries, particles, food sources, ...) an optimiser accepts: the
+#: paper uses 100; 10^8 would need gigabytes before the first evaluation.
+MAX_POPULATION = 100_000
 
-def check_int(owner: str, name: str, value: object, *, minimum: int) -> None:
-    """Require an integer (not a bool) ``>= minimum``."""
+
+def check_int(
+    owner: str, name: str, value: object, *, minimum: int, maximum: int | None = None
+) -> None:
+    """Require an integer (not a bool) ``>= minimum`` (and ``<= maximum`` when given)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise ParameterError(f"must be an integer, got {value!r}", field=f"{owner}.{name}")
     if value < minimum:
         raise ParameterError(f"must be >= {minimum}, got {value}", field=f"{owner}.{name}")
+    if maximum is not None and int(value) > maximum:
+        raise ParameterError(f"must be <= {maximum}, got {value}", field=f"{owner}.{name}")
 
 
 def check_float(

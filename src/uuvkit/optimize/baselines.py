@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.errors import ParameterError
-from uuvkit.optimize._validate import check_choice, check_float, check_int
+from uuvkit.optimize._validate import MAX_POPULATION, check_choice, check_float, check_int
 from uuvkit.optimize.result import OptimizeResult
 from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
 
@@ -53,7 +53,8 @@ class CMAESOptions:
 
     def __post_init__(self) -> None:
         if self.population_size is not None:
-            check_int("cmaes", "population_size", self.population_size, minimum=2)
+            check_int("cmaes", "population_size", self.population_size, minimum=2,
+                      maximum=MAX_POPULATION)
         check_float("cmaes", "sigma0", self.sigma0, low=0.0, high=1.0, low_open=True)
         if self.restarts is not None:
             check_int("cmaes", "restarts", self.restarts, minimum=0)
@@ -87,7 +88,7 @@ class DEOptions:
     recombination: float = 0.7
 
     def __post_init__(self) -> None:
-        check_int("de", "population", self.population, minimum=5)
+        check_int("de", "population", self.population, minimum=5, maximum=MAX_POPULATION)
         check_choice(
             "de",
             "strategy",

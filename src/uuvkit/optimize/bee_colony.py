@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.optimize._arrays import clip_into, group_starts
-from uuvkit.optimize._validate import check_int
+from uuvkit.optimize._validate import MAX_POPULATION, check_int
 from uuvkit.optimize.result import OptimizeResult
 from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
 
@@ -51,7 +51,7 @@ class ABCOptions:
     limit: int | None = None
 
     def __post_init__(self) -> None:
-        check_int("abc", "food_sources", self.food_sources, minimum=2)
+        check_int("abc", "food_sources", self.food_sources, minimum=2, maximum=MAX_POPULATION)
         if self.limit is not None:
             check_int("abc", "limit", self.limit, minimum=1)
 

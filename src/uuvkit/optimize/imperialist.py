@@ -18,7 +18,7 @@ import numpy as np
 
 from uuvkit.errors import ParameterError
 from uuvkit.optimize import empires as ops
-from uuvkit.optimize._validate import check_float, check_int
+from uuvkit.optimize._validate import MAX_POPULATION, check_float, check_int
 from uuvkit.optimize.result import OptimizeResult
 from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
 
@@ -81,7 +81,7 @@ class ICAOptions:
 
     def __post_init__(self) -> None:
         owner = "ica"
-        check_int(owner, "countries", self.countries, minimum=2)
+        check_int(owner, "countries", self.countries, minimum=2, maximum=MAX_POPULATION)
         check_int(owner, "imperialists", self.imperialists, minimum=1)
         if self.imperialists >= self.countries:
             raise ParameterError(

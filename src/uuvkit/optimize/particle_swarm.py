@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.optimize._arrays import clip_into
-from uuvkit.optimize._validate import check_choice, check_float, check_int
+from uuvkit.optimize._validate import MAX_POPULATION, check_choice, check_float, check_int
 from uuvkit.optimize.result import OptimizeResult
 from uuvkit.optimize.task import Callback, Objective, Seed, Task, make_rng
 
@@ -68,7 +68,7 @@ class PSOOptions:
 
     def __post_init__(self) -> None:
         owner = "pso"
-        check_int(owner, "particles", self.particles, minimum=2)
+        check_int(owner, "particles", self.particles, minimum=2, maximum=MAX_POPULATION)
         check_choice(owner, "variant", self.variant, ("inertia", "constriction"))
         check_float(owner, "inertia_start", self.inertia_start, low=0.0, high=1.5)
         check_float(owner, "inertia_end", self.inertia_end, low=0.0, high=1.5)

@@ -23,6 +23,12 @@ Mode = Literal["paper", "robust"]
 ALGORITHMS = ("ica", "pso", "abc", "cmaes", "de")
 #: Largest spacing between the dense samples written with a path, m (issue 3: at most 5 cm).
 DENSE_SPACING = 0.02
+#: Most dense samples written with a path (24 MB): a longer path than 20 km is sampled coarser.
+MAX_DENSE_SAMPLES = 1_000_000
+#: Largest n (control points) and nop (samples) plan() accepts: the paper uses 5 and 100; the
+#: spline's matrices grow as n^2 and nop (n + 2), so absurd values would exhaust memory.
+MAX_CONTROL_POINTS = 100
+MAX_SAMPLES = 10_000
 
 
 @dataclass(frozen=True)
@@ -135,7 +141,7 @@ def check_path(scene: Any, knots: FloatArray, *, margin: float = 0.0) -> dict[st
     from uuvkit.planning.spline import SplinePath
 
     path = SplinePath(knots)
-    samples = path.resample(DENSE_SPACING)
+    samples = path.resample(max(DENSE_SPACING, float(path.length) / MAX_DENSE_SAMPLES))
     clearance = scene_distance(scene)
     distances = clearance(samples)
     certificate = certify_curve(knots, clearance, margin=margin)
@@ -204,6 +210,10 @@ def plan(
     """
     from uuvkit.scene import resolve_scene
 
+    for name, value, limit in (("control_points", control_points, MAX_CONTROL_POINTS),
+                               ("samples", samples, MAX_SAMPLES)):
+        if isinstance(value, int | np.integer) and not isinstance(value, bool) and value > limit:
+            raise ParameterError(f"must be <= {limit}, got {value}", field=name)
     scene = resolve_scene(scene)
     if mode == "robust":
         from uuvkit.planning.robust import plan_robust
