@@ -122,3 +122,10 @@ def test_bad_tuning_spec_is_refused():
         TuningReferenceSpec(duration=0.0)
     with pytest.raises(ParameterError, match="frequency"):
         TuningReferenceSpec(frequency=(0.5, 0.1))
+
+
+def test_an_absurd_sample_count_is_refused_not_allocated():
+    with pytest.raises(ParameterError, match="speed"):
+        path_reference(Line([0, 0, 0], [10, 0, 0]), speed=1e-7)
+    with pytest.raises(ParameterError, match="duration"):
+        tuning_reference(TuningReferenceSpec(duration=1e9))

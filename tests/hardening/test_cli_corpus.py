@@ -205,7 +205,7 @@ OPTION_CASES: dict[str, tuple[list[str], str]] = {
     "simulate negative duration": (["vehicle", "simulate", "--duration", "-1"], "duration"),
     "simulate infinite duration": (["vehicle", "simulate", "--duration", "inf"], "duration"),
     "simulate absurd duration": (["vehicle", "simulate", "--duration", "1e9", "--dt", "1e-6"],
-                                 "--duration"),
+                                 "duration: duration / dt"),
     "simulate zero dt": (["vehicle", "simulate", "--dt", "0"], "dt"),
     "simulate nan thrust": (["vehicle", "simulate", "--surge", "nan"], "thrusts"),
     "simulate diverging thrust": (["vehicle", "simulate", "--surge", "1e300", "--duration", "1"],

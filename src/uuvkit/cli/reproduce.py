@@ -26,10 +26,14 @@ def reproduce(quick: bool, runs: int | None, workers: int | None, scheduler: str
     from uuvkit.experiments.reproduce import reproduce as run_all
     from uuvkit.report.paper_report import build_report
 
+    from uuvkit.io import check_output_dir, prepare_output_dir
+
     positive_int("--runs", runs)
+    check_output_dir(out, "reproduce", force=force)
     settings = ReproduceSettings.quick_settings(runs) if quick else ReproduceSettings(
         runs=runs or 25)
     execution = make_execution(workers, scheduler, seed, force)
+    prepare_output_dir(out, "reproduce", force=force)
     results = run_all(out, settings, execution, log=lambda m: click.echo(m, err=True))
     command = "uuvkit " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:] \
         else "uuvkit reproduce"

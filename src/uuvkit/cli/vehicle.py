@@ -9,9 +9,6 @@ import click
 from uuvkit.cli.options import force_option, load_vehicle_model, out_option
 from uuvkit.errors import ParameterError
 
-#: Most RK4 steps `vehicle simulate` takes (duration / dt): the states alone take 96 bytes a step.
-MAX_STEPS = 1_000_000
-
 _VEHICLE = click.option("--vehicle", "vehicle_ref", default="mUUV-WJ-1", show_default=True,
                         help="A vehicle preset name or a vehicle TOML file.")
 
@@ -53,12 +50,10 @@ def simulate(vehicle_ref: str, surge: float, sway: float, heave: float, roll_cmd
     from uuvkit.io import atomic_write_json, check_output_dir, prepare_output_dir
     from uuvkit.report.figures import open_loop_figure
     from uuvkit.vehicle import simulate_open_loop
+    from uuvkit.vehicle.integrate import time_grid
 
     model = load_vehicle_model(vehicle_ref)
-    if dt > 0.0 and duration > MAX_STEPS * dt:  # NaN, 0 and < 0: the integrator refuses
-        raise ParameterError(f"--duration / --dt = {duration / dt:.3g} steps, more than the "
-                             f"{MAX_STEPS} uuvkit takes; use a larger --dt or a shorter run",
-                             field="--duration")
+    time_grid(duration, dt)  # refuses a bad or absurd --duration / --dt before any work
     check_output_dir(out, "vehicle", force=force)
     command = np.array([surge, sway, heave, roll_cmd, pitch_cmd, yaw_cmd])
     thrusts = model.allocate(command)

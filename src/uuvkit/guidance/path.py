@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.errors import ParameterError
-from uuvkit.guidance.reference import Reference
+from uuvkit.guidance.reference import Reference, check_sample_count
 
 FloatArray = NDArray[np.float64]
 
@@ -106,7 +106,7 @@ def path_reference(
     if table.length <= 0:
         raise ParameterError("the path has zero length", field="path")
     travel = table.length / speed
-    n = int(np.floor((travel + hold) / sample_time + 1e-9)) + 1
+    n = check_sample_count(travel + hold, sample_time, "speed")
     t = np.arange(n, dtype=float) * sample_time
     moving = speed * t < table.length * (1.0 - 1e-12)  # the final sample is at rest
     k = table.parameter_at(speed * t)

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from uuvkit.errors import ParameterError
-from uuvkit.guidance.reference import Reference
+from uuvkit.guidance.reference import Reference, check_sample_count
 
 
 @dataclass(frozen=True)
@@ -82,6 +82,7 @@ def tuning_reference(spec: TuningReferenceSpec | None = None) -> Reference:
     """Draw the tuning reference of ``spec`` (seeded: the same spec gives the same signal)."""
     spec = spec or TuningReferenceSpec()
     rng = np.random.default_rng(spec.seed)
+    check_sample_count(spec.duration, spec.sample_time, "duration")
     n = int(round(spec.duration / spec.sample_time)) + 1
     t = np.arange(n, dtype=float) * spec.sample_time
     values = np.zeros((n, 6))

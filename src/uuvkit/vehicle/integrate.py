@@ -29,6 +29,9 @@ ThrustSchedule = FloatArray | Callable[[float], FloatArray]
 
 #: Default fixed step, s (module docstring).
 DEFAULT_DT = 0.01
+#: Most RK4 steps one run takes (duration / dt): the states alone take 96 bytes a step, so a
+#: larger request is refused with a clear error instead of exhausting memory.
+MAX_STEPS = 2_000_000
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -119,6 +122,10 @@ def time_grid(duration: float, dt: float) -> FloatArray:
     for name, value in (("duration", duration), ("dt", dt)):
         if not (isinstance(value, int | float) and math.isfinite(value) and value > 0.0):
             raise ParameterError(f"must be a finite number > 0 s, got {value!r}", field=name)
+    if duration > MAX_STEPS * dt:
+        raise ParameterError(f"duration / dt = {duration / dt:.3g} steps, more than the "
+                             f"{MAX_STEPS} a run takes; use a larger dt or a shorter run",
+                             field="duration")
     steps = max(1, math.ceil(duration / dt - 1e-9))
     t = np.asarray(np.arange(steps + 1) * float(dt), dtype=np.float64)
     t[-1] = float(duration)

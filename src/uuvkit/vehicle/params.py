@@ -313,10 +313,17 @@ def _inertia(value: Any) -> Matrix3:
     return rows  # type: ignore[return-value]
 
 
+#: Most thrusters a vehicle may have (the configuration matrix is 6 x n, allocation n x 6).
+MAX_THRUSTERS = 64
+
+
 def _thrusters(value: Any) -> tuple[Thruster, ...]:
     if isinstance(value, str | bytes) or not isinstance(value, Sequence) or not value:
         raise VehicleError(f"must be a non-empty list of thrusters, got {value!r}",
                            field="thrusters")
+    if len(value) > MAX_THRUSTERS:
+        raise VehicleError(f"has {len(value)} thrusters, more than the {MAX_THRUSTERS} uuvkit "
+                           "takes", field="thrusters")
     seen: set[str] = set()
     for i, thruster in enumerate(value):
         if not isinstance(thruster, Thruster):
