@@ -24,9 +24,8 @@ def reproduce(quick: bool, runs: int | None, workers: int | None, scheduler: str
     """Tune, plan and track as the paper does, then write report.html and report.md."""
     from uuvkit.experiments.reproduce import ReproduceSettings
     from uuvkit.experiments.reproduce import reproduce as run_all
-    from uuvkit.report.paper_report import build_report
-
     from uuvkit.io import check_output_dir, prepare_output_dir
+    from uuvkit.report.paper_report import build_report
 
     positive_int("--runs", runs)
     check_output_dir(out, "reproduce", force=force)

@@ -7,7 +7,6 @@ from pathlib import Path
 import click
 
 from uuvkit.cli.options import force_option, load_vehicle_model, out_option
-from uuvkit.errors import ParameterError
 
 _VEHICLE = click.option("--vehicle", "vehicle_ref", default="mUUV-WJ-1", show_default=True,
                         help="A vehicle preset name or a vehicle TOML file.")
