@@ -156,6 +156,16 @@ def mark_collisions(
             for i in range(n):
                 g1, g2, g3 = box_gaps(x[i], y[i], z[i], c0, c1, c2, c3, c4, c5)
                 hit[i] |= gaps_within(g1, g2, g3, clearance)
+        elif clearance == 0.0:
+            # strictly inside, without the square root: radial^2 against the radii squared
+            inner2, outer2 = c6 * c6, c7 * c7
+            for i in range(n):
+                dx, dy, dz = x[i] - c0, y[i] - c1, z[i] - c2
+                axial = dx * c3 + dy * c4 + dz * c5
+                rx, ry, rz = dx - axial * c3, dy - axial * c4, dz - axial * c5
+                radial2 = rx * rx + ry * ry + rz * rz
+                hit[i] |= ((radial2 < outer2) & ((c6 <= 0.0) | (radial2 > inner2))
+                           & (abs(axial) < c8))
         else:
             for i in range(n):
                 g1, g2, g3 = axisymmetric_gaps(
