@@ -3,29 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import click
 
-from uuvkit.cli.options import force_option, out_option, positive_int
-
-
-def execution_options(fn: Any) -> Any:
-    """--workers, --scheduler, --seed, --force: where and how the runs execute."""
-    fn = click.option("--workers", type=int, default=None,
-                      help="Local worker processes (default: every core).")(fn)
-    fn = click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                      help="Run on a Dask distributed cluster (needs uuvkit[cluster]).")(fn)
-    fn = click.option("--seed", type=int, default=0, show_default=True,
-                      help="Master seed; every run's seed derives from it.")(fn)
-    return force_option()(fn)
-
-
-def make_execution(workers: int | None, scheduler: str | None, seed: int, force: bool) -> Any:
-    from uuvkit.experiments.paper_runs import Execution
-
-    positive_int("--workers", workers)
-    return Execution(workers=workers, scheduler=scheduler, seed=seed, force=force)
+from uuvkit.cli.options import execution_options, make_execution, out_option, positive_int
+from uuvkit.cli.robustness import robustness
 
 
 @click.group("experiment")
@@ -41,7 +23,7 @@ def experiment() -> None:
 @out_option("results/table6")
 def table6(runs: int, iterations: int, population: int | None, workers: int | None,
            scheduler: str | None, seed: int, force: bool, out: Path) -> None:
-    """Table 6 / Fig. 14: ICA, PSO and ABC in the three environments."""
+    """ICA, PSO and ABC in the three environments (Table 6 and Fig 14)."""
     from uuvkit.experiments.paper_runs import run_table6
     from uuvkit.experiments.tables import markdown_table
 
@@ -60,7 +42,7 @@ def table6(runs: int, iterations: int, population: int | None, workers: int | No
 @out_option("results/table4")
 def table4(evaluations: int, workers: int | None, scheduler: str | None, seed: int,
            force: bool, out: Path) -> None:
-    """Table 4 / Fig. 13: Nelder-Mead tuning of PID, T1FLC and IT2FLC."""
+    """Nelder-Mead tuning of PID, T1FLC and IT2FLC (Table 4 and Fig 13)."""
     from uuvkit.experiments.paper_runs import run_table4
     from uuvkit.experiments.tables import markdown_table
 
@@ -78,7 +60,7 @@ def table4(evaluations: int, workers: int | None, scheduler: str | None, seed: i
 @out_option("results/table7")
 def table7(iterations: int, workers: int | None, scheduler: str | None, seed: int,
            force: bool, out: Path) -> None:
-    """Table 7 / Figs. 15-21: each controller on each environment's ICA path."""
+    """Each controller on each environment's ICA path (Table 7 and Figs 15-21)."""
     from uuvkit.experiments import paper
     from uuvkit.experiments.paper_runs import run_table7
     from uuvkit.experiments.tables import markdown_table
@@ -93,7 +75,5 @@ def table7(iterations: int, workers: int | None, scheduler: str | None, seed: in
     click.echo(f"written: {out}/table7.csv, table7.md, fig15_env*.png, signals_env*.png, "
                "thrusts_env*.png")
 
-
-from uuvkit.cli.robustness import robustness  # noqa: E402 - registered last (it imports this module)
 
 experiment.add_command(robustness)

@@ -43,3 +43,21 @@ def load_vehicle_model(ref: str) -> Any:
 def positive_int(name: str, value: int | None) -> None:
     if value is not None and value < 1:
         raise ParameterError(f"must be >= 1, got {value}", field=name)
+
+
+def execution_options(fn: Any) -> Any:
+    """--workers, --scheduler, --seed, --force: where and how the runs execute."""
+    fn = click.option("--workers", type=int, default=None,
+                      help="Local worker processes (default: every core).")(fn)
+    fn = click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                      help="Run on a Dask distributed cluster (needs uuvkit[cluster]).")(fn)
+    fn = click.option("--seed", type=int, default=0, show_default=True,
+                      help="Master seed; every run's seed derives from it.")(fn)
+    return force_option()(fn)
+
+
+def make_execution(workers: int | None, scheduler: str | None, seed: int, force: bool) -> Any:
+    from uuvkit.experiments.paper_runs import Execution
+
+    positive_int("--workers", workers)
+    return Execution(workers=workers, scheduler=scheduler, seed=seed, force=force)

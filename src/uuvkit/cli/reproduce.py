@@ -8,8 +8,7 @@ from pathlib import Path
 
 import click
 
-from uuvkit.cli.experiment import execution_options, make_execution
-from uuvkit.cli.options import out_option, positive_int
+from uuvkit.cli.options import execution_options, make_execution, out_option, positive_int
 
 
 @click.command("reproduce")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import click
 
-from uuvkit.cli.options import out_option, positive_int
+from uuvkit.cli.options import execution_options, out_option, positive_int
 from uuvkit.errors import ParameterError
 
 #: RobustnessSetup fields whose option is not named after them.
@@ -48,6 +48,7 @@ _OPTION_OF_FIELD = {"position_noise": "--noise"}
               help="ICA iterations when planning the scene's path.")
 @click.option("--plan-seed", type=int, default=0, show_default=True,
               help="Seed of the one ICA run that plans the path.")
+@execution_options
 @out_option("results/robustness")
 def robustness(controllers: str, runs: int, current: float, current_variation: float,
                current_time_constant: float, uncertainty: float, noise: float,
@@ -57,7 +58,7 @@ def robustness(controllers: str, runs: int, current: float, current_variation: f
                seed: int, force: bool, out: Path) -> None:
     """Each controller on the same random draws of current, model error and sensor noise."""
     from uuvkit.cli.control import load_path_knots
-    from uuvkit.cli.experiment import make_execution
+    from uuvkit.cli.options import make_execution
     from uuvkit.errors import UuvkitError
     from uuvkit.experiments.robustness import RobustnessSetup, run_robustness
     from uuvkit.experiments.tables import markdown_table
@@ -85,10 +86,3 @@ def robustness(controllers: str, runs: int, current: float, current_variation: f
     click.echo(f"written: {out}/robustness.csv, robustness.md, robustness.json, runs.csv, "
                "path.json, robustness_*.png")
 
-
-# --workers, --scheduler, --seed, --force, shared with the other experiments. Applied after the
-# command exists because `uuvkit.cli.experiment` imports this module to register it: whichever of
-# the two is imported first, the other finds what it needs.
-from uuvkit.cli.experiment import execution_options  # noqa: E402
-
-robustness = execution_options(robustness)
