@@ -37,6 +37,6 @@ def reproduce(quick: bool, runs: int | None, workers: int | None, scheduler: str
         else "uuvkit reproduce"
     report = build_report(results, out, command=command)
     counts = report.verdict_counts()
-    click.echo(f"claims: {counts}")
+    click.echo("claims: " + ", ".join(f"{n} {getattr(v, 'value', v)}" for v, n in counts.items()))
     click.echo(f"written: {out / 'report.html'}, {out / 'report.md'} "
                f"({results['wall_time_s']:.0f} s)")
