@@ -20,7 +20,6 @@ values assume it is a force in N (surge, sway, heave) or a moment in N m (roll, 
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from typing import Any, ClassVar, TypeVar
@@ -41,6 +40,7 @@ from uuvkit.control.reparam import (
     positive_from_free,
 )
 from uuvkit.errors import ParameterError, UuvkitError
+from uuvkit.validation import finite_real
 
 FloatArray = NDArray[np.float64]
 
@@ -50,12 +50,7 @@ CHANNELS: tuple[str, ...] = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 def _number(value: Any, name: str) -> float:
     """``value`` as a finite float, or a ParameterError naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise ParameterError(f"must be a number, got {type(value).__name__} {value!r}", field=name)
-    out = float(value)
-    if not math.isfinite(out):
-        raise ParameterError(f"must be finite, got {out}", field=name)
-    return out
+    return finite_real(value, name, ParameterError)
 
 
 def _positive(value: Any, name: str) -> float:

@@ -7,32 +7,21 @@ so a caller only adds the file name (:meth:`uuvkit.errors.UuvkitError.with_sourc
 
 from __future__ import annotations
 
-import math
-import numbers
 from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from uuvkit import validation
 from uuvkit.errors import InvalidInputError
 
 FloatArray = NDArray[np.float64]
 
 
 def describe(value: Any) -> str:
-    """Short description of a value of the wrong type, for an error message."""
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return f"boolean {str(value).lower()}"
-    if isinstance(value, str):
-        return f"string {value[:40]!r}"
-    if isinstance(value, Mapping):
-        return "an object"
-    if isinstance(value, list | tuple):
-        return f"a list of {len(value)}"
-    return type(value).__name__
+    """Short description of a value of the wrong type, for an error message (JSON words)."""
+    return validation.describe(value, mapping="an object")
 
 
 def require(
@@ -49,14 +38,8 @@ def require(
 def number(value: Any, field: str, error: type[InvalidInputError], minimum: float | None = None,
            strict: bool = False) -> float:
     """A finite real number (not a boolean), optionally ``>= minimum`` (``> minimum`` if strict)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise error(f"must be a number, got {describe(value)}", field=field)
-    x = float(value)
-    if not math.isfinite(x):
-        raise error(f"must be finite, got {x}", field=field)
-    if minimum is not None and (x <= minimum if strict else x < minimum):
-        raise error(f"must be {'>' if strict else '>='} {minimum:g}, got {x:g}", field=field)
-    return x
+    x = validation.finite_real(value, field, error, mapping="an object")
+    return x if minimum is None else validation.at_least(x, minimum, field, error, strict=strict)
 
 
 def points(

@@ -8,12 +8,12 @@ obstacle can say ``radius: must be > 0, got -1.0`` and the scene loader can put
 from __future__ import annotations
 
 import math
-import numbers
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
+from uuvkit import validation
 from uuvkit.errors import SceneError
 
 Vector3 = tuple[float, float, float]
@@ -21,25 +21,12 @@ Vector3 = tuple[float, float, float]
 
 def describe(value: Any) -> str:
     """Short description of a value of the wrong type, for an error message."""
-    if isinstance(value, str):
-        return f"string {value!r}"
-    if isinstance(value, bool):
-        return f"boolean {str(value).lower()}"
-    if isinstance(value, dict):
-        return "a table"
-    if isinstance(value, list | tuple):
-        return f"a list of {len(value)}"
-    return type(value).__name__
+    return validation.describe(value)
 
 
 def as_float(value: Any, field: str) -> float:
     """A finite real number (int or float, not bool) as ``float``."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise SceneError(f"must be a number, got {describe(value)}", field=field)
-    number = float(value)
-    if not math.isfinite(number):
-        raise SceneError(f"must be finite, got {number}", field=field)
-    return number
+    return validation.finite_real(value, field, SceneError)
 
 
 def positive(value: Any, field: str) -> float:

@@ -55,6 +55,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import UuvkitError, VehicleError
+from uuvkit.validation import finite_real
 
 Vector3 = tuple[float, float, float]
 Vector6 = tuple[float, float, float, float, float, float]
@@ -68,12 +69,7 @@ SYMMETRY_TOLERANCE = 1e-12
 
 def _number(value: Any, name: str) -> float:
     """``value`` as a finite float, or a VehicleError naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise VehicleError(f"must be a number, got {type(value).__name__} {value!r}", field=name)
-    out = float(value)
-    if not math.isfinite(out):
-        raise VehicleError(f"must be finite, got {out}", field=name)
-    return out
+    return finite_real(value, name, VehicleError)
 
 
 def _vector(value: Any, length: int, name: str) -> tuple[float, ...]:
