@@ -187,7 +187,7 @@ OPTION_CASES: dict[str, tuple[list[str], str]] = {
     "plan absurd samples": (["plan", "env1", "--samples", "100000000"],
                             "samples: must be <= 10000"),
     "plan absurd control points": (["plan", "env1", "--control-points", "100000"],
-                                   "control_points: must be <= 100"),
+                                   "--control-points: must be <= 100"),
     "plan one sample": (["plan", "env1", "--samples", "1"], "samples"),
     "plan negative seed": (["plan", "env1", "--seed", "-1", "--iterations", "1"], "seed"),
     "plan too few evaluations": (["plan", "env1", "--evaluations", "3"], "evaluations"),

@@ -32,7 +32,7 @@ def test_bad_inputs_through_a_real_process(tmp_path):
                                           "a binary file?",
         ("plan", "nan.toml", "--out", "o"): "uuvkit: nan.toml: obstacles[0].radius: must be "
                                             "finite, got nan",
-        ("vehicle", "simulate", "--duration", "-1", "--out", "o"): "uuvkit: duration: must be "
+        ("vehicle", "simulate", "--duration", "-1", "--out", "o"): "uuvkit: --duration: must be "
                                                                     "a finite number > 0 s, "
                                                                     "got -1.0",
     }

@@ -104,6 +104,7 @@ def main(argv: list[str] | None = None) -> Any:
             return _exit(130)
         if debug:
             traceback.print_exc()
+        _name_option(exc, args)
         click.echo(f"uuvkit: {exc.message}", err=True)
         return _exit(2)
     except Exception as exc:  # noqa: BLE001 - anything else is a bug, said as one
@@ -116,6 +117,28 @@ def main(argv: list[str] | None = None) -> Any:
         )
         return _exit(1)
     return _exit(0)
+
+
+def _name_option(exc: UuvkitError, args: list[str]) -> None:
+    """Say ``--speed`` rather than ``speed`` when the field is an option of the command run.
+
+    The API names its own parameters; on the command line the user typed the option.
+    """
+    if exc.source is not None or not exc.field or "." in exc.field or exc.field.startswith("-"):
+        return
+    command: click.Command | None = cli
+    ctx = click.Context(cli)
+    for word in args:
+        if not isinstance(command, click.Group) or word.startswith("-"):
+            break
+        command = command.get_command(ctx, word)
+    if command is None:
+        return
+    for param in command.params:
+        if isinstance(param, click.Option) and param.name == exc.field:
+            exc.field = max(param.opts, key=len)
+            exc.args = (exc.message,)
+            return
 
 
 def _exit(code: int | None) -> int:
