@@ -129,3 +129,42 @@ def test_an_absurd_sample_count_is_refused_not_allocated():
         path_reference(Line([0, 0, 0], [10, 0, 0]), speed=1e-7)
     with pytest.raises(ParameterError, match="duration"):
         tuning_reference(TuningReferenceSpec(duration=1e9))
+
+
+class Steep:
+    """Out, straight down, then out the other way: f'(k) is vertical in the middle third."""
+
+    def __init__(self):
+        from scipy.interpolate import CubicSpline
+
+        knots = np.array([[0, 0, 0], [1.0, 0.2, 0], [1.0, 0.2, -0.5], [1.0, 0.2, -1.5],
+                          [1.0, 0.2, -2.0], [0.0, 1.0, -2.0]])
+        self.spline = CubicSpline(np.linspace(0, 1, 6), knots, axis=0)
+
+    def position(self, k):
+        return self.spline(k)
+
+    def derivative(self, k, order=1):
+        return self.spline(k, order)
+
+
+def test_yaw_holds_through_a_vertical_stretch_instead_of_spinning():
+    from uuvkit.guidance.path import VERTICAL_SINE
+
+    curve = Steep()
+    ref = path_reference(curve, speed=0.2, sample_time=0.01, hold=0.0)
+    d1 = ref.velocity[:-1]
+    norm = np.linalg.norm(d1, axis=1)
+    steep = np.hypot(d1[:, 0], d1[:, 1]) < VERTICAL_SINE * norm
+    assert steep.sum() > 100  # the test curve really has a vertical stretch
+    yaw = ref.attitude[:-1, 2]
+    # within each vertical stretch the heading is held constant
+    edges = np.flatnonzero(np.diff(steep.astype(int))) + 1
+    for run in np.split(np.arange(steep.size), edges):
+        if steep[run[0]]:
+            assert np.ptp(yaw[run]) == 0.0
+    np.testing.assert_array_equal(ref.attitude_rate[:-1, 2][steep], 0.0)
+    # elsewhere yaw is the horizontal tangent's direction, as eq. 69 defines it
+    ok = ~steep
+    np.testing.assert_allclose(np.cos(yaw[ok]), d1[ok, 0] / np.hypot(d1[ok, 0], d1[ok, 1]),
+                               atol=1e-9)

@@ -28,6 +28,9 @@ FloatArray = NDArray[np.float64]
 DEFAULT_SPEED = 0.2
 #: Default controller sample time, s (100 Hz).
 DEFAULT_SAMPLE_TIME = 0.01
+#: Below this sine of the angle between the tangent and the vertical, yaw_d holds its last
+#: value (eq. 69's atan2 is undefined on a vertical tangent and ill-conditioned near one).
+VERTICAL_SINE = 0.05
 #: Grid points of the arc-length table; trapezoid error ~ (1/n)^2, about 1e-10 relative.
 _TABLE_POINTS = 100_001
 
@@ -71,6 +74,18 @@ class ArcLengthTable:
     def parameter_at(self, s: FloatArray) -> FloatArray:
         """k at arc lengths ``s`` (m), clipped to [0, length]."""
         return np.interp(np.clip(s, 0.0, self.length), self.s, self.k)
+
+
+def _held(values: FloatArray, valid: NDArray[np.bool_]) -> FloatArray:
+    """``values`` with each invalid entry replaced by the last valid one before it (the first
+    valid one for a leading run); unchanged where every entry is invalid."""
+    if not np.any(valid) or np.all(valid):
+        return values
+    index = np.where(valid, np.arange(values.size), 0)
+    np.maximum.accumulate(index, out=index)
+    first = int(np.argmax(valid))
+    index[: first] = first
+    return values[index]
 
 
 def path_reference(
@@ -117,10 +132,14 @@ def path_reference(
 
     position = curve.position(k)  # eq. 69
     velocity = d1 * dk_dt[:, None]
-    yaw = np.unwrap(np.arctan2(d1[:, 1], d1[:, 0]))  # eq. 69, made continuous
     horizontal = d1[:, 0] ** 2 + d1[:, 1] ** 2
+    # eq. 69 is undefined where the curve is (nearly) vertical: hold the last heading there
+    # instead of asking for the huge yaw rates atan2 gives near its singularity
+    heading = horizontal >= (VERTICAL_SINE * norm) ** 2
+    yaw = _held(np.arctan2(d1[:, 1], d1[:, 0]), heading)  # eq. 69
+    yaw = np.unwrap(yaw)  # made continuous
     yaw_rate = np.where(
-        horizontal > 1e-18,
+        heading,
         (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.maximum(horizontal, 1e-300) * dk_dt,
         0.0,
     )
