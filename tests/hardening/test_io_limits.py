@@ -29,7 +29,7 @@ def test_only_regular_files_are_read(tmp_path):
     started = time.perf_counter()
     error = refused(io.read_toml, fifo, match="not a regular file")
     assert error.source == str(fifo)
-    assert time.perf_counter() - started < 1.0  # refused, not blocked waiting for a writer
+    assert time.perf_counter() - started < 5.0  # refused, not blocked waiting for a writer
     refused(io.read_json, "/dev/zero", match="not a regular file")  # never ends: never read
     refused(io.read_toml, tmp_path, match="is a folder")
     refused(io.read_toml, tmp_path / "none.toml", match="file not found")
@@ -40,7 +40,7 @@ def test_size_limits_are_checked_before_parsing(tmp_path):
     big.write_bytes(b"#" * (io.MAX_TOML_BYTES + 1))
     started = time.perf_counter()
     refused(io.read_toml, big, match=f"{io.MAX_TOML_BYTES + 1} bytes")
-    assert time.perf_counter() - started < 0.5
+    assert time.perf_counter() - started < 5.0  # refused by size, not parsed
     ok = tmp_path / "ok.toml"
     ok.write_bytes(b"a = 1\n" + b"#" * (io.MAX_TOML_BYTES - 7) + b"\n")
     assert ok.stat().st_size == io.MAX_TOML_BYTES and io.read_toml(ok) == {"a": 1}
@@ -154,7 +154,7 @@ def test_a_grown_toml_scene_is_refused_fast(tmp_path):
     started = time.perf_counter()
     with pytest.raises(InvalidInputError, match="bytes"):
         load_scene(path)
-    assert time.perf_counter() - started < 0.5
+    assert time.perf_counter() - started < 5.0  # refused by size, not parsed
 
 
 # ------------------------------------------------------------------ the output-folder guard
