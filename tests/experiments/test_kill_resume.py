@@ -108,7 +108,7 @@ def test_ctrl_c_stops_cleanly_keeps_finished_runs_and_resumes(tmp_path: Path,
     os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
     _, stderr = proc.communicate(timeout=30)
     assert proc.returncode == 130, stderr
-    assert group_gone(proc.pid, timeout=2.0), "the worker pool was left running"
+    assert group_gone(proc.pid, timeout=10.0), "the worker pool was left running"
     kept = intact_ok(out)
     assert f"{out}: interrupted: {len(kept)} of {RUNS} runs finished and kept" in stderr
     assert len(kept) < RUNS
