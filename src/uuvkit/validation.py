@@ -11,6 +11,9 @@ import numbers
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from uuvkit.errors import InvalidInputError
 
 
@@ -49,3 +52,14 @@ def at_least(value: float, minimum: float, field: str | None,
     if value <= minimum if strict else value < minimum:
         raise error(f"must be {'>' if strict else '>='} {minimum:g}, got {value:g}", field=field)
     return value
+
+
+def finite_vector(value: Any, length: int, field: str | None,
+                  error: type[InvalidInputError] = InvalidInputError) -> NDArray[np.float64]:
+    """``value`` as a float array of shape ``(length,)`` with every entry finite."""
+    array = np.asarray(value, dtype=float)
+    if array.shape != (length,):
+        raise error(f"must have shape ({length},), got {array.shape}", field=field)
+    if not np.all(np.isfinite(array)):
+        raise error("must be finite", field=field)
+    return array

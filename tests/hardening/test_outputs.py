@@ -58,7 +58,7 @@ def test_no_module_writes_a_file_except_through_uuvkit_io():
 
 def test_inputs_are_data_no_pickle_eval_or_user_imports():
     banned_modules = {"pickle", "marshal", "shelve", "dill", "cloudpickle", "yaml"}
-    lazy_loaders = {"__init__.py", "planning/__init__.py", "experiments/__init__.py",
+    lazy_loaders = {"__init__.py", "_lazy.py",  # lazy exports from fixed tables
                     "cli/main.py"}
     found = []
     for path in sorted(SOURCE.rglob("*.py")):

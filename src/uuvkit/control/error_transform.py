@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from uuvkit.errors import ParameterError
 from uuvkit.frames import axis_angle_from_rotation, rotation_matrix
+from uuvkit.validation import finite_vector
 
 FloatArray = NDArray[np.float64]
 
@@ -56,18 +57,9 @@ def tracking_error(state: object, reference: object) -> tuple[FloatArray, FloatA
     error, rate
         (6,) ``[o_T, o_R]`` (m, rad) and (6,) their time derivatives (m/s, rad/s).
     """
-    s = _vector12(state, "state")
-    d = _vector12(reference, "reference")
+    s = finite_vector(state, 12, "state", ParameterError)
+    d = finite_vector(reference, 12, "reference", ParameterError)
     return tracking_error_core(s, d)
-
-
-def _vector12(value: object, name: str) -> FloatArray:
-    a = np.asarray(value, dtype=float)
-    if a.shape != (12,):
-        raise ParameterError(f"must have shape (12,), got {a.shape}", field=name)
-    if not np.all(np.isfinite(a)):
-        raise ParameterError("must be finite", field=name)
-    return a
 
 
 def tracking_error_core(state: FloatArray, reference: FloatArray) -> tuple[FloatArray, FloatArray]:

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from uuvkit.control.params import ControllerParams, IT2Params, PIDParams, T1Params
 from uuvkit.control.type_reduction import center_of_sets
 from uuvkit.errors import ParameterError
+from uuvkit.validation import finite_vector
 
 FloatArray = NDArray[np.float64]
 
@@ -101,7 +102,7 @@ def controller_output(
     ParameterError
         An input that is not a finite (6,) vector.
     """
-    error, rate, integral = (_channel_vector(v, name) for v, name in
+    error, rate, integral = (finite_vector(v, 6, name, ParameterError) for v, name in
                              ((error, "error"), (rate, "rate"), (integral, "integral")))
     if isinstance(params, PIDParams):
         kp, ki, kd = params.gains().T
@@ -113,12 +114,3 @@ def controller_output(
     fuzzy = np.array([inference(params, float(a), float(b))  # type: ignore[arg-type]
                       for a, b in zip(o, o_rate, strict=True)])
     return scalings[:, 2] * fuzzy
-
-
-def _channel_vector(value: object, name: str) -> FloatArray:
-    a = np.asarray(value, dtype=float)
-    if a.shape != (6,):
-        raise ParameterError(f"must have shape (6,), got {a.shape}", field=name)
-    if not np.all(np.isfinite(a)):
-        raise ParameterError("must be finite", field=name)
-    return a

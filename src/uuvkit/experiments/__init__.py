@@ -7,8 +7,7 @@ Importing this package is cheap; each name loads its module on first use::
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from uuvkit._lazy import lazy_exports
 
 _EXPORTS = {
     "run_experiment": "uuvkit.experiments.runner",
@@ -27,11 +26,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name: str) -> Any:
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(_EXPORTS[name]), name)
-    raise AttributeError(f"module 'uuvkit.experiments' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
+__getattr__, __dir__ = lazy_exports("uuvkit.experiments", _EXPORTS, globals())

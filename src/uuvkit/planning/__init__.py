@@ -7,8 +7,7 @@ Names load on first use, so ``import uuvkit.planning`` stays cheap::
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from uuvkit._lazy import lazy_exports
 
 #: Public name -> module that defines it (loaded on first access).
 _EXPORTS = {
@@ -28,11 +27,4 @@ _EXPORTS = {
 __all__ = sorted(_EXPORTS)
 
 
-def __getattr__(name: str) -> Any:
-    if name in _EXPORTS:
-        return getattr(importlib.import_module(_EXPORTS[name]), name)
-    raise AttributeError(f"module 'uuvkit.planning' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
+__getattr__, __dir__ = lazy_exports("uuvkit.planning", _EXPORTS, globals())
