@@ -189,7 +189,7 @@ def test_compiled_mark_matches_distance():
     for clearance in (0.0, 0.3):
         hit = np.zeros(p.shape[0], dtype=bool)
         xyz = np.ascontiguousarray(p.T)
-        mesh_mark(xyz[0], xyz[1], xyz[2], *c[:11], clearance, hit)
+        mesh_mark(xyz[0], xyz[1], xyz[2], *c[:-1], clearance, hit)
         assert np.array_equal(hit, field(p) < clearance)
 
 

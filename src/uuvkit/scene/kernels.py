@@ -295,7 +295,7 @@ def solids_min(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z:
 
     for solid in solids:
         kernel: Any = terrain_min if solid.kind == "terrain" else mesh_min
-        kernel(x, y, z, *solid[:11], clearance, out)
+        kernel(x, y, z, *solid[:-1], clearance, out)
 
 
 def solids_mark(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z: FloatArray,
@@ -307,7 +307,7 @@ def solids_mark(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z
 
     for solid in sorted(solids, key=lambda s: s.kind != "terrain"):
         kernel: Any = terrain_mark if solid.kind == "terrain" else mesh_mark
-        kernel(x, y, z, *solid[:11], clearance, hit)
+        kernel(x, y, z, *solid[:-1], clearance, hit)
 
 
 def field_distance(field: CompiledField, points: ArrayLike) -> FloatArray:
@@ -340,12 +340,14 @@ def planes_field(field: CompiledField, vertices: FloatArray) -> FloatArray:
 def planes_hits(field: CompiledField, vertices: FloatArray) -> NDArray[np.bool_]:
     """OF (eq. 62) at the vertices of ``(nop, 3, pop)`` planes -> ``(nop, pop)`` booleans."""
     nop, _, pop = vertices.shape
-    xyz = np.ascontiguousarray(vertices.transpose(1, 0, 2)).reshape(3, nop * pop)
+    # path by path (the samples of one path are neighbours in space): the look-ups of the
+    # solids' grids then hit the cache, where sample-major order jumps between paths
+    xyz = np.ascontiguousarray(vertices.transpose(1, 2, 0)).reshape(3, pop * nop)
     hit = np.empty(nop * pop, dtype=np.bool_)
     mark_collisions(xyz[0], xyz[1], xyz[2], field.codes, field.params, field.clearance,
                     field.lower, field.upper, hit)
     solids_mark(field.solids, field.clearance, xyz[0], xyz[1], xyz[2], hit)
-    return hit.reshape(nop, pop)
+    return hit.reshape(pop, nop).T
 
 
 @njit(cache=True)

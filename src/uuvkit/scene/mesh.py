@@ -33,8 +33,14 @@ IntArray = NDArray[np.int64]
 
 #: Most triangles in one scene's meshes (memory: about 250 bytes per triangle once prepared).
 MAX_TRIANGLES = 2_000_000
-#: Voxels of the inside/outside grid of a mesh (float64: 8 MB at most).
+#: Voxels of the distance-bound grid of a mesh (two float64 each: 16 MB at most).
 VOXELS = 1_000_000
+#: Upper bound of sd in a voxel wholly inside (the smallest float above 0: every point of it is
+#: strictly inside, so it is hit at any clearance >= 0).
+INSIDE = 5e-324
+#: Voxels within this many voxel edges of the surface get the exact distance of their centre
+#: (:func:`voxel_bounds`); farther ones a distance-transform bound.
+BAND_VOXELS = 3.0
 #: A triangle whose area is below this fraction of its longest edge squared is degenerate.
 DEGENERATE_RATIO = 1e-12
 
@@ -54,8 +60,11 @@ class CompiledMesh(NamedTuple):
         ``(N,)`` int64 node links (``left < 0``: a leaf of triangles ``start .. start + sizes``).
     origin, size, voxels
         A voxel grid over the root box (corner ``origin`` (3,), edge ``size`` m) holding for
-        each voxel a lower bound (m) of the distance from its points to the surface when it is
-        outside, ``-inf`` when inside, NaN near the surface (:func:`voxel_bounds`).
+        each voxel ``(nx, ny, nz, 2)`` a lower and an upper bound (m) of the signed distance
+        over its points (:func:`voxel_bounds`).
+    bricks
+        ``(bx, by, bz)`` the smallest lower bound over each brick of
+        :data:`~uuvkit.scene.mesh_kernels.BRICK` ^ 3 voxels (``+inf`` past the grid's edge).
     """
 
     tri: FloatArray
@@ -69,6 +78,7 @@ class CompiledMesh(NamedTuple):
     origin: FloatArray
     size: float
     voxels: FloatArray
+    bricks: FloatArray
     kind: str = "mesh"
 
 
@@ -206,7 +216,7 @@ def pseudonormals(vertices: FloatArray, triangles: IntArray) -> FloatArray:
 
 
 def compile_mesh(mesh: Mesh) -> CompiledMesh:
-    """The BVH and pseudonormals of a closed mesh (:class:`CompiledMesh`)."""
+    """The BVH, pseudonormals and voxel bounds of a closed mesh (:class:`CompiledMesh`)."""
     from uuvkit.scene.mesh_kernels import LEAF_SIZE, build_bvh
 
     corners = mesh.corners
@@ -215,32 +225,54 @@ def compile_mesh(mesh: Mesh) -> CompiledMesh:
         np.ascontiguousarray(corners.min(axis=1)), np.ascontiguousarray(corners.max(axis=1)),
         LEAF_SIZE)
     tri = np.ascontiguousarray(corners[order])
-    origin, size, voxels = voxel_bounds(tri, lo[0], hi[0])
-    return CompiledMesh(tri=tri, normals=np.ascontiguousarray(normals[order]), lo=lo, hi=hi,
-                        left=left, right=right, start=start, sizes=count, origin=origin,
-                        size=size, voxels=voxels)
+    normals = np.ascontiguousarray(normals[order])
+    origin, size, voxels = voxel_bounds(tri, normals, (lo, hi, left, right, start, count))
+    return CompiledMesh(tri=tri, normals=normals, lo=lo, hi=hi, left=left, right=right,
+                        start=start, sizes=count, origin=origin, size=size, voxels=voxels,
+                        bricks=brick_bounds(voxels[..., 0]))
 
 
-def voxel_bounds(tri: FloatArray, lower: FloatArray, upper: FloatArray,
-                 budget: int = VOXELS) -> tuple[FloatArray, float, FloatArray]:
-    """Inside/outside voxels over the box ``[lower, upper]`` padded by two voxels.
+def brick_bounds(low: FloatArray) -> FloatArray:
+    """The smallest of ``low (nx, ny, nz)`` over each brick of ``BRICK^3`` voxels."""
+    from uuvkit.scene.mesh_kernels import BRICK
 
-    Voxels touched by a triangle's box are *near* (NaN). The others fall into face-connected
+    shape = tuple(-(-n // BRICK) * BRICK for n in low.shape)
+    padded = np.full(shape, math.inf)
+    padded[:low.shape[0], :low.shape[1], :low.shape[2]] = low
+    bx, by, bz = (n // BRICK for n in shape)
+    return np.ascontiguousarray(
+        padded.reshape(bx, BRICK, by, BRICK, bz, BRICK).min(axis=(1, 3, 5)))
+
+
+def voxel_bounds(tri: FloatArray, normals: FloatArray, bvh: tuple[Any, ...],
+                 budget: int = VOXELS, band: float = BAND_VOXELS
+                 ) -> tuple[FloatArray, float, FloatArray]:
+    """Bounds of the signed distance over each voxel of the BVH's root box padded by two voxels.
+
+    Returns ``origin (3,)``, the edge ``size`` (m) and ``voxels (nx, ny, nz, 2)``: a lower and
+    an upper bound (m) of sd over every point of each voxel.
+
+    Voxels touched by a triangle's box are *near*. The others fall into face-connected
     components that the surface cannot cross (it lies in near voxels only), so a component
-    touching the padded border is outside and any other is inside (``-inf``). An outside
-    voxel holds ``(e - sqrt 3) h`` (m, clipped at 0), with e the distance in voxels from its
-    centre to the nearest near voxel's centre and h the edge: a lower bound of the distance
-    from any of its points to any surface point (each lies within ``h sqrt(3) / 2`` of its
-    voxel's centre).
+    touching the padded border is outside and any other is inside. Near voxels and those
+    within ``band`` voxels of one (by the distance transform) get the exact signed distance
+    d of their centre through the BVH and hold ``(d - r, d + r)``, r the half diagonal (sd is
+    1-Lipschitz); inside ones keep an upper bound below 0. Farther outside voxels hold
+    ``((e - sqrt 3) h, +inf)``, with e the distance in voxels from the centre to the nearest near
+    voxel's centre and h the edge (each surface point lies within ``h sqrt(3) / 2`` of its voxel's
+    centre); farther inside ones hold ``(-inf, -INSIDE)`` (certainly strictly inside, no distance
+    known).
     """
     from scipy import ndimage
 
-    from uuvkit.scene.mesh_kernels import touch_voxels
+    from uuvkit.scene.mesh_kernels import centre_bounds, touch_voxels
 
+    lo, hi = bvh[0], bvh[1]
+    lower, upper = lo[0], hi[0]
     extent = np.maximum(upper - lower, 1e-9)
     size = float(np.cbrt(np.prod(extent + 1e-9) / budget))
     size = max(size, float(np.max(extent)) / 400.0)
-    origin = lower - 2.0 * size
+    origin = (lower - 2.0 * size).astype(np.float64)
     shape = tuple(int(v) for v in np.ceil((upper - origin) / size).astype(np.int64) + 2)
     near = np.zeros(shape, dtype=bool)
     touch_voxels(tri, origin, size, near)
@@ -250,9 +282,15 @@ def voxel_bounds(tri: FloatArray, lower: FloatArray, upper: FloatArray,
                                        labels[:, :, 0].ravel(), labels[:, :, -1].ravel()]))
     outside = np.isin(labels, border[border > 0])
     gap = ndimage.distance_transform_edt(~near)
-    voxels = np.where(outside, np.maximum(gap - math.sqrt(3.0), 0.0) * size, -math.inf)
-    voxels[near] = math.nan
-    return origin.astype(np.float64), size, np.ascontiguousarray(voxels, dtype=np.float64)
+    voxels = np.empty(shape + (2,))
+    voxels[..., 0] = np.where(outside, np.maximum(gap - math.sqrt(3.0), 0.0) * size, -math.inf)
+    voxels[..., 1] = np.where(outside, math.inf, -INSIDE)
+    cells = np.argwhere(gap <= band)
+    inside = ~outside[cells[:, 0], cells[:, 1], cells[:, 2]] & ~near[cells[:, 0], cells[:, 1],
+                                                                      cells[:, 2]]
+    exact: Any = centre_bounds  # a numba dispatcher: mypy cannot see its signature
+    exact(tri, normals, *bvh, origin, size, np.ascontiguousarray(cells), inside, voxels)
+    return origin, size, voxels
 
 
 def mesh_distance(compiled: CompiledMesh, points: ArrayLike) -> FloatArray:
@@ -262,7 +300,7 @@ def mesh_distance(compiled: CompiledMesh, points: ArrayLike) -> FloatArray:
     array = as_points(points)
     xyz = np.ascontiguousarray(array.reshape(-1, 3).T)
     out = np.full(xyz.shape[1], math.inf)
-    mesh_min(xyz[0], xyz[1], xyz[2], *compiled[:11], 0.0, out)
+    mesh_min(xyz[0], xyz[1], xyz[2], *compiled[:-1], 0.0, out)
     return out.reshape(array.shape[:-1])
 
 

@@ -34,6 +34,8 @@ IntArray = NDArray[np.int64]
 
 #: Most triangles in a BVH leaf.
 LEAF_SIZE = 4
+#: Voxels per edge of a brick, the coarse level of the voxel bounds (:func:`query_bound`).
+BRICK = 4
 #: Depth of the traversal stack (a median-split tree of 2^60 triangles stays below it).
 STACK = 128
 
@@ -237,41 +239,111 @@ def signed_distance_point(
 
 
 @njit(cache=True)
-def voxel_of(x: float, y: float, z: float, origin: FloatArray, size: float,
-             voxels: FloatArray) -> tuple[int, int, int, bool]:
-    """Voxel (i, j, k) holding (x, y, z), and whether it lies in the voxel grid."""
-    i = int(math.floor((x - origin[0]) / size))
-    j = int(math.floor((y - origin[1]) / size))
-    k = int(math.floor((z - origin[2]) / size))
-    inside = (0 <= i < voxels.shape[0]) and (0 <= j < voxels.shape[1]) \
-        and (0 <= k < voxels.shape[2])
-    return i, j, k, inside
+def cell_of(x: float, origin: float, size: float, n: int) -> int:
+    """Index of the cell of edge ``size`` from ``origin`` holding x, or -1 past ``n`` cells."""
+    i = int(math.floor((x - origin) / size))
+    return i if 0 <= i < n else -1
+
+
+@njit(cache=True)
+def voxel_rows(
+    x: FloatArray, y: FloatArray, z: FloatArray, threshold: FloatArray, lo: FloatArray,
+    hi: FloatArray, origin: FloatArray, size: float, voxels: FloatArray, bricks: FloatArray,
+    low: FloatArray, high: FloatArray, radius: FloatArray,
+) -> None:
+    """What the voxels know of sd at each point: ``low[k] <= sd <= high[k]``, and the radius
+    within which the nearest triangle certainly lies (``inf`` when unknown).
+
+    Outside the voxel grid (so outside the mesh's root box) the lower bound is the distance to
+    the root box and nothing else is known. Inside, the brick of ``BRICK^3`` voxels is read
+    first: when its smallest lower bound is at least ``threshold[k]`` that is all (the caller
+    skips the point, and the big voxel array is not touched). Else the bounds are the voxel's
+    ``voxels[i, j, k, 0:2]``, and when both are finite ``|sd| <= max(-low, high)``.
+
+    One loop over all points reading the arrays itself: a compiled helper taking arrays, called
+    per point, pays reference counting at each call (measured: 40x this loop).
+    """
+    ox, oy, oz = origin[0], origin[1], origin[2]
+    nx, ny, nz = voxels.shape[0], voxels.shape[1], voxels.shape[2]
+    x0, y0, z0, x1, y1, z1 = lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]
+    for k in range(x.shape[0]):
+        i = cell_of(x[k], ox, size, nx)
+        j = cell_of(y[k], oy, size, ny)
+        m = cell_of(z[k], oz, size, nz)
+        high[k] = math.inf
+        radius[k] = math.inf
+        if i < 0 or j < 0 or m < 0:
+            dx = max(max(x0 - x[k], x[k] - x1), 0.0)
+            dy = max(max(y0 - y[k], y[k] - y1), 0.0)
+            dz = max(max(z0 - z[k], z[k] - z1), 0.0)
+            low[k] = math.sqrt(dx * dx + dy * dy + dz * dz)
+            continue
+        coarse = bricks[i // BRICK, j // BRICK, m // BRICK]
+        if coarse >= threshold[k]:
+            low[k] = coarse
+            continue
+        a = voxels[i, j, m, 0]
+        b = voxels[i, j, m, 1]
+        low[k] = a
+        high[k] = b
+        if math.isfinite(a) and math.isfinite(b):
+            radius[k] = max(-a, b)
+
+
+@njit(cache=True)
+def signed_within(
+    x: float, y: float, z: float, bound: float, tri: FloatArray, normals: FloatArray,
+    lo: FloatArray, hi: FloatArray, left: IntArray, right: IntArray, start: IntArray,
+    count: IntArray,
+) -> tuple[float, bool]:
+    """Exact signed distance (m) from (x, y, z) when a triangle is nearer than ``bound``:
+    (sd, True); else (inf, False)."""
+    d2, i, feature, qx, qy, qz = nearest(x, y, z, bound * bound, tri, lo, hi, left, right,
+                                         start, count)
+    if i < 0:
+        return math.inf, False
+    nx, ny, nz = feature_normal(normals, i, feature)
+    side = (x - qx) * nx + (y - qy) * ny + (z - qz) * nz
+    distance = math.sqrt(d2)
+    return (-distance if side < 0.0 else distance), True
 
 
 @njit(cache=True)
 def mesh_min(
     x: FloatArray, y: FloatArray, z: FloatArray, tri: FloatArray, normals: FloatArray,
     lo: FloatArray, hi: FloatArray, left: IntArray, right: IntArray, start: IntArray,
-    count: IntArray, origin: FloatArray, size: float, voxels: FloatArray, clearance: float,
-    out: FloatArray,
+    count: IntArray, origin: FloatArray, size: float, voxels: FloatArray, bricks: FloatArray,
+    clearance: float, out: FloatArray,
 ) -> None:
     """``out[i] = min(out[i], sd(p_i) - clearance)``.
 
-    ``voxels`` (see :func:`uuvkit.scene.mesh.voxel_bounds`) holds, per voxel of edge ``size``
-    from ``origin``, a lower bound of the distance from any point of it to the surface when
-    the voxel is outside (>= 0), or -1 when it is inside (NaN: near the surface, no bound).
-    A point outside the root box, or in an outside voxel, whose bound cannot lower ``out[i]``
-    is skipped without a query: far from the mesh no node is visited.
+    ``voxels (nx, ny, nz, 2)`` (see :func:`uuvkit.scene.mesh.voxel_bounds`) holds, per voxel
+    of edge ``size`` from ``origin``, a lower and an upper bound of sd over the voxel. A point
+    whose lower bound cannot lower ``out[i]`` is skipped without a query; the others search
+    the BVH only within the radius that can matter: ``max(-low, high)`` (the nearest triangle
+    is certainly that close), or ``out[i] + clearance`` where sd is known to be positive (a
+    triangle farther than that cannot lower ``out[i]``).
     """
-    for k in range(x.shape[0]):
-        limit = out[k] + clearance
-        if limit > 0.0 and box_distance2(x[k], y[k], z[k], lo, hi, 0) >= limit * limit:
-            continue  # outside the root box (so outside the mesh) and farther than out[k]
-        i, j, m, inside = voxel_of(x[k], y[k], z[k], origin, size, voxels)
-        if inside and voxels[i, j, m] >= limit:
+    n = x.shape[0]
+    limit = out + clearance
+    low, high, radius = np.empty(n), np.empty(n), np.empty(n)
+    voxel_rows(x, y, z, limit, lo, hi, origin, size, voxels, bricks, low, high, radius)
+    for k in range(n):
+        if low[k] >= limit[k]:
             continue
-        d = signed_distance_point(x[k], y[k], z[k], tri, normals, lo, hi, left, right, start,
-                                  count) - clearance
+        bound = radius[k]
+        if low[k] >= 0.0:  # outside: sd >= 0, only triangles nearer than the limit can matter
+            if limit[k] <= 0.0:
+                continue
+            bound = min(bound, limit[k])
+        sd, found = signed_within(x[k], y[k], z[k], bound, tri, normals, lo, hi, left, right,
+                                  start, count)
+        if not found:
+            if low[k] >= 0.0:
+                continue  # no triangle nearer than the limit: sd >= limit
+            sd = signed_distance_point(x[k], y[k], z[k], tri, normals, lo, hi, left, right,
+                                       start, count)
+        d = sd - clearance
         if d < out[k]:
             out[k] = d
 
@@ -280,30 +352,55 @@ def mesh_min(
 def mesh_mark(
     x: FloatArray, y: FloatArray, z: FloatArray, tri: FloatArray, normals: FloatArray,
     lo: FloatArray, hi: FloatArray, left: IntArray, right: IntArray, start: IntArray,
-    count: IntArray, origin: FloatArray, size: float, voxels: FloatArray, clearance: float,
-    hit: NDArray[np.bool_],
+    count: IntArray, origin: FloatArray, size: float, voxels: FloatArray, bricks: FloatArray,
+    clearance: float, hit: NDArray[np.bool_],
 ) -> None:
-    """``hit[i] |= sd(p_i) < clearance`` (points already hit are skipped); the voxels decide
-    most points without a query (inside: hit; outside farther than clearance: not)."""
-    c2 = clearance * clearance
-    for k in range(x.shape[0]):
-        if hit[k]:
+    """``hit[i] |= sd(p_i) < clearance`` (points already hit are skipped). The voxels decide
+    every point whose voxel lies wholly on one side of ``sd = clearance``; the exact test
+    (nearest triangle and its pseudonormal) runs only in the voxels that the level set
+    crosses, searching within the radius the voxel bounds."""
+    n = x.shape[0]
+    threshold = np.empty(n)
+    for k in range(n):
+        threshold[k] = -math.inf if hit[k] else clearance  # a hit point is settled at once
+    low, high, radius = np.empty(n), np.empty(n), np.empty(n)
+    voxel_rows(x, y, z, threshold, lo, hi, origin, size, voxels, bricks, low, high, radius)
+    for k in range(n):
+        if hit[k] or low[k] >= clearance:
             continue
-        if box_distance2(x[k], y[k], z[k], lo, hi, 0) >= c2 and not (
-                lo[0, 0] <= x[k] <= hi[0, 0] and lo[0, 1] <= y[k] <= hi[0, 1]
-                and lo[0, 2] <= z[k] <= hi[0, 2]):
+        if high[k] < clearance:
+            hit[k] = True
             continue
-        i, j, m, inside = voxel_of(x[k], y[k], z[k], origin, size, voxels)
-        if inside:
-            bound = voxels[i, j, m]
-            if bound < 0.0:
-                hit[k] = True
+        bound = radius[k]
+        if low[k] >= 0.0:  # outside: hit exactly when a triangle is nearer than the clearance
+            bound = min(bound, clearance)
+        sd, found = signed_within(x[k], y[k], z[k], bound, tri, normals, lo, hi, left, right,
+                                  start, count)
+        if not found:
+            if low[k] >= 0.0:
                 continue
-            if bound >= clearance:
-                continue
-        d = signed_distance_point(x[k], y[k], z[k], tri, normals, lo, hi, left, right, start,
-                                  count)
-        hit[k] = d < clearance
+            sd = signed_distance_point(x[k], y[k], z[k], tri, normals, lo, hi, left, right,
+                                       start, count)
+        hit[k] = sd < clearance
+
+
+@njit(cache=True)
+def centre_bounds(tri: FloatArray, normals: FloatArray, lo: FloatArray, hi: FloatArray,
+                  left: IntArray, right: IntArray, start: IntArray, count: IntArray,
+                  origin: FloatArray, size: float, cells: IntArray, inside: NDArray[np.bool_],
+                  voxels: FloatArray) -> None:
+    """Set ``voxels[c] = (sd(centre) - r, sd(centre) + r)`` for the voxels ``cells (m, 3)``,
+    r the half diagonal (sd is 1-Lipschitz); voxels of an inside component keep an upper bound
+    below 0 (their points are all strictly inside)."""
+    r = 0.5 * math.sqrt(3.0) * size * (1.0 + 1e-9) + 1e-12
+    below = -5e-324  # mesh.INSIDE: strictly inside
+    for c in range(cells.shape[0]):
+        i, j, m = cells[c, 0], cells[c, 1], cells[c, 2]
+        d = signed_distance_point(origin[0] + (i + 0.5) * size, origin[1] + (j + 0.5) * size,
+                                  origin[2] + (m + 0.5) * size, tri, normals, lo, hi, left,
+                                  right, start, count)
+        voxels[i, j, m, 0] = d - r
+        voxels[i, j, m, 1] = min(d + r, below) if inside[c] else d + r
 
 
 @njit(cache=True)

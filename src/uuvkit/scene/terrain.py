@@ -39,13 +39,24 @@ from uuvkit.scene.obstacles import as_points
 MAX_GRID_NODES = 25_000_000
 #: Smallest reach R of the terrain field, m (see the module docstring); also >= 10 cells.
 MIN_REACH = 25.0
+#: Most blocks per axis of the elevation-range lattice (:func:`block_ranges`).
+MAX_BLOCKS = 256
+#: Widening of each block's elevation range, m: far above the rounding of a bilinear value
+#: (a few ulps of the elevations), so that a point below or above the range is so for the
+#: computed value too.
+BLOCK_TOLERANCE = 1e-9
 #: Relative margin on the slope bound of a lat/lon grid (the ENU -> lat/lon Jacobian, taken at
 #: the corners of the region, varies by less than 1e-6 relative over 100 km).
 JACOBIAN_MARGIN = 1e-4
 
 
 class CompiledTerrain(NamedTuple):
-    """A terrain field as arguments of :func:`uuvkit.scene.terrain_kernels.terrain_min`."""
+    """A terrain field as arguments of :func:`uuvkit.scene.terrain_kernels.terrain_min`.
+
+    ``top`` is the grid's highest elevation (m); ``blocks (nby, nbx, 2)`` the elevation range
+    (m, widened by :data:`BLOCK_TOLERANCE`) over each square block of edge ``bsize`` (m) of
+    a lattice in local (x, y) from ``(bx0, by0)`` (:func:`block_ranges`).
+    """
 
     u0: float
     du: float
@@ -58,6 +69,10 @@ class CompiledTerrain(NamedTuple):
     inv_scale: float
     reach: float
     top: float
+    bx0: float
+    by0: float
+    bsize: float
+    blocks: FloatArray
     kind: str = "terrain"
 
 
@@ -181,6 +196,55 @@ def slope_bound(grid: TerrainGrid, frame: LocalFrame | None, lower: FloatArray,
     return float(np.max(slope))
 
 
+def block_ranges(grid: TerrainGrid, frame: LocalFrame | None, lower: FloatArray,
+                 upper: FloatArray) -> tuple[float, float, float, FloatArray]:
+    """Elevation ranges over a lattice of square blocks in local (x, y) covering the bounds.
+
+    Returns the lattice's corner ``(bx0, by0)`` and edge ``bsize`` (m) and ``blocks (nby,
+    nbx, 2)``: the lowest and highest node elevation (m) of every grid cell that the block's
+    image in grid coordinates touches, widened by :data:`BLOCK_TOLERANCE`. The bilinear value
+    in a cell lies between its four nodes, so ``low <= h <= high`` over the block. For a lat/lon
+    grid the image of a block is taken as the box of its corners' images padded by one cell and
+    by ``b^2 / 1e5`` m: the ENU -> lat/lon map bends a block edge of b m by about b^2 / (8 R),
+    R ~ 6.4e6 m the Earth's radius (1.8 mm for b = 300 m; the pad is 60 times that).
+    Off the lattice the kernels fall back to the grid's highest elevation.
+    """
+    extent = np.maximum(upper[:2] - lower[:2], 1e-9)
+    cell = min(TerrainField.spacing(grid, frame))
+    bsize = max(float(np.max(extent)) / MAX_BLOCKS, cell)
+    nb = np.ceil(extent / bsize).astype(np.int64) + 2  # one block of margin each side
+    bx0, by0 = float(lower[0] - bsize), float(lower[1] - bsize)
+    xs = bx0 + bsize * np.arange(nb[0] + 1)
+    ys = by0 + bsize * np.arange(nb[1] + 1)
+    gx, gy = np.meshgrid(xs, ys)  # (nby + 1, nbx + 1) corners
+    if grid.geographic:
+        assert frame is not None
+        lat, lon, _ = frame.to_geodetic(gx, gy, 0.0)
+        uu, vv = lon, lat
+        bend = bsize**2 / 1e5  # m; see above
+        _, _, jac = _region(grid, frame, lower, upper, bsize)
+        pad_u = grid.du + float(np.max(jac[0])) * bend
+        pad_v = grid.dv + float(np.max(jac[1])) * bend
+    else:
+        uu, vv = gx, gy
+        pad_u, pad_v = grid.du, grid.dv
+    corners_u = np.stack([uu[:-1, :-1], uu[:-1, 1:], uu[1:, :-1], uu[1:, 1:]])
+    corners_v = np.stack([vv[:-1, :-1], vv[:-1, 1:], vv[1:, :-1], vv[1:, 1:]])
+    nv, nu = grid.elevation.shape
+    i0 = np.clip(np.floor((corners_u.min(axis=0) - pad_u - grid.u[0]) / grid.du), 0, nu - 1)
+    i1 = np.clip(np.ceil((corners_u.max(axis=0) + pad_u - grid.u[0]) / grid.du), 0, nu - 1)
+    j0 = np.clip(np.floor((corners_v.min(axis=0) - pad_v - grid.v[0]) / grid.dv), 0, nv - 1)
+    j1 = np.clip(np.ceil((corners_v.max(axis=0) + pad_v - grid.v[0]) / grid.dv), 0, nv - 1)
+    from uuvkit.scene.terrain_kernels import node_ranges
+
+    blocks = node_ranges(grid.elevation, j0.astype(np.int64), j1.astype(np.int64),
+                         i0.astype(np.int64), i1.astype(np.int64))
+    finite = np.isfinite(blocks)
+    blocks[..., 0] = np.where(finite[..., 0], blocks[..., 0] - BLOCK_TOLERANCE, -math.inf)
+    blocks[..., 1] = np.where(finite[..., 1], blocks[..., 1] + BLOCK_TOLERANCE, math.inf)
+    return bx0, by0, bsize, np.ascontiguousarray(blocks)
+
+
 def check_covers(grid: TerrainGrid, frame: LocalFrame | None, lower: FloatArray,
                  upper: FloatArray) -> None:
     """Refuse a grid that does not cover the bounds (x, y) or has NaN cells inside them."""
@@ -249,12 +313,14 @@ class TerrainField:
         rotation = frame.rotation() if frame is not None else np.eye(3)
         ecef0 = frame.ecef_origin() if frame is not None else np.zeros(3)
         finite = self.grid.elevation[np.isfinite(self.grid.elevation)]
+        bx0, by0, bsize, blocks = block_ranges(self.grid, frame, lower, upper)
         object.__setattr__(self, "_compiled", CompiledTerrain(
             u0=float(self.grid.u[0]), du=self.grid.du, v0=float(self.grid.v[0]),
             dv=self.grid.dv, elevation=self.grid.elevation, geographic=self.grid.geographic,
             rotation=np.ascontiguousarray(rotation), ecef0=ecef0,
             inv_scale=1.0 / math.sqrt(1.0 + slope * slope), reach=float(reach),
-            top=float(finite.max()) if finite.size else 0.0))
+            top=float(finite.max()) if finite.size else 0.0, bx0=bx0, by0=by0, bsize=bsize,
+            blocks=blocks))
 
     @property
     def slope(self) -> float:
@@ -263,17 +329,22 @@ class TerrainField:
 
     def resolution(self) -> tuple[float, float]:
         """Node spacing (m) along x and y (for lat/lon: at the origin)."""
-        if not self.grid.geographic:
-            return self.grid.du, self.grid.dv
-        assert self.frame is not None
-        lat = math.radians(self.frame.latitude)
+        return TerrainField.spacing(self.grid, self.frame)
+
+    @staticmethod
+    def spacing(grid: TerrainGrid, frame: LocalFrame | None) -> tuple[float, float]:
+        """Node spacing (m) of ``grid`` along x and y (for lat/lon: at the frame's origin)."""
+        if not grid.geographic:
+            return grid.du, grid.dv
+        assert frame is not None
+        lat = math.radians(frame.latitude)
         from uuvkit.scene.geodesy import WGS84_A, WGS84_E2
 
         w = math.sqrt(1.0 - WGS84_E2 * math.sin(lat) ** 2)
         meridian = WGS84_A * (1.0 - WGS84_E2) / w**3
         normal = WGS84_A / w
-        return (math.radians(self.grid.du) * normal * math.cos(lat),
-                math.radians(self.grid.dv) * meridian)
+        return (math.radians(grid.du) * normal * math.cos(lat),
+                math.radians(grid.dv) * meridian)
 
     @property
     def guarantee(self) -> Guarantee:
@@ -301,7 +372,7 @@ class TerrainField:
         array = as_points(points)
         xyz = np.ascontiguousarray(array.reshape(-1, 3).T)
         out = np.full(xyz.shape[1], math.inf)
-        terrain_min(xyz[0], xyz[1], xyz[2], *self._compiled[:11], 0.0, out)
+        terrain_min(xyz[0], xyz[1], xyz[2], *self._compiled[:-1], 0.0, out)
         return out.reshape(array.shape[:-1])
 
     def compiled(self) -> CompiledTerrain:

@@ -13,17 +13,18 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from uuvkit.arrays import FloatArray
+from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.scene.geodesy import ITERATIONS, WGS84_A, WGS84_E2
 
 
 @njit(cache=True)
-def local_to_geodetic(x: float, y: float, rotation: FloatArray, ecef0: FloatArray
-                      ) -> tuple[float, float]:
-    """Longitude, latitude (degrees) of the local point (x, y, 0) (ENU of WGS 84)."""
-    ex = ecef0[0] + x * rotation[0, 0] + y * rotation[1, 0]
-    ey = ecef0[1] + x * rotation[0, 1] + y * rotation[1, 1]
-    ez = ecef0[2] + x * rotation[0, 2] + y * rotation[1, 2]
+def geodetic_of(x: float, y: float, r00: float, r01: float, r02: float, r10: float,
+                r11: float, r12: float, e0: float, e1: float, e2: float) -> tuple[float, float]:
+    """Longitude, latitude (degrees) of the local point (x, y, 0) (ENU of WGS 84): the first
+    two rows of the ENU -> ECEF rotation and the ECEF origin as scalars."""
+    ex = e0 + x * r00 + y * r10
+    ey = e1 + x * r01 + y * r11
+    ez = e2 + x * r02 + y * r12
     p = math.hypot(ex, ey)
     lon = math.atan2(ey, ex)
     lat = math.atan2(ez, p * (1.0 - WGS84_E2))
@@ -36,62 +37,162 @@ def local_to_geodetic(x: float, y: float, rotation: FloatArray, ecef0: FloatArra
 
 
 @njit(cache=True)
+def local_to_geodetic(x: float, y: float, rotation: FloatArray, ecef0: FloatArray
+                      ) -> tuple[float, float]:
+    """Longitude, latitude (degrees) of the local point (x, y, 0) (ENU of WGS 84)."""
+    return geodetic_of(x, y, rotation[0, 0], rotation[0, 1], rotation[0, 2], rotation[1, 0],
+                       rotation[1, 1], rotation[1, 2], ecef0[0], ecef0[1], ecef0[2])
+
+
+@njit(cache=True)
+def grid_position(u: float, u0: float, du: float, n: int) -> tuple[int, float]:
+    """Cell index and fraction of coordinate u on n nodes from u0 spaced du, clamped to the
+    grid's edge (the bilinear interpolation's lower node and weight)."""
+    f = min(max((u - u0) / du, 0.0), n - 1.0)
+    i = min(int(f), n - 2)
+    return i, f - i
+
+
+@njit(cache=True)
 def bilinear(u: float, v: float, u0: float, du: float, v0: float, dv: float,
              elevation: FloatArray) -> float:
     """Bilinear value of ``elevation (nv, nu)`` (row j at v0 + j dv, column i at u0 + i du) at
     (u, v); clamped to the grid's edge outside it."""
     nv, nu = elevation.shape
-    fu = min(max((u - u0) / du, 0.0), nu - 1.0)
-    fv = min(max((v - v0) / dv, 0.0), nv - 1.0)
-    i = min(int(fu), nu - 2)
-    j = min(int(fv), nv - 2)
-    s = fu - i
-    t = fv - j
-    e00, e01 = elevation[j, i], elevation[j, i + 1]
-    e10, e11 = elevation[j + 1, i], elevation[j + 1, i + 1]
+    i, s = grid_position(u, u0, du, nu)
+    j, t = grid_position(v, v0, dv, nv)
+    return blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
+                 elevation[j + 1, i + 1])
+
+
+@njit(cache=True)
+def blend(s: float, t: float, e00: float, e01: float, e10: float, e11: float) -> float:
+    """The bilinear blend of the four nodes of a cell at fractions (s, t)."""
     return (1.0 - t) * ((1.0 - s) * e00 + s * e01) + t * ((1.0 - s) * e10 + s * e11)
 
 
 @njit(cache=True)
-def terrain_value(x: float, y: float, z: float, u0: float, du: float, v0: float, dv: float,
-                  elevation: FloatArray, geographic: bool, rotation: FloatArray,
-                  ecef0: FloatArray, inv_scale: float, reach: float) -> float:
-    """``min((z - h(x, y)) / sqrt(1 + L^2), reach)`` (m), ``inv_scale = 1 / sqrt(1 + L^2)``."""
-    if geographic:
-        u, v = local_to_geodetic(x, y, rotation, ecef0)
-    else:
-        u, v = x, y
-    return min((z - bilinear(u, v, u0, du, v0, dv, elevation)) * inv_scale, reach)
+def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.bool_],
+                 u0: float, du: float, v0: float, dv: float, elevation: FloatArray,
+                 geographic: bool, rotation: FloatArray, ecef0: FloatArray, inv_scale: float,
+                 reach: float, value: FloatArray) -> None:
+    """``value[k] = min((z - h(x, y)) / sqrt(1 + L^2), reach)`` (m) where ``need[k]``
+    (``inv_scale = 1 / sqrt(1 + L^2)``). One loop that reads the arrays itself: a compiled
+    helper taking arrays, called per point, pays reference counting at each call."""
+    nv, nu = elevation.shape
+    r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
+    r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
+    e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    for k in range(x.shape[0]):
+        if not need[k]:
+            continue
+        if geographic:
+            u, v = geodetic_of(x[k], y[k], r00, r01, r02, r10, r11, r12, e0, e1, e2)
+        else:
+            u, v = x[k], y[k]
+        i, s = grid_position(u, u0, du, nu)
+        j, t = grid_position(v, v0, dv, nv)
+        h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
+                  elevation[j + 1, i + 1])
+        value[k] = min((z[k] - h) * inv_scale, reach)
+
+
+@njit(cache=True)
+def block_range(x: float, y: float, bx0: float, by0: float, bsize: float,
+                blocks: FloatArray) -> tuple[float, float]:
+    """``(low, high)`` with ``low <= h <= high`` over the block of (x, y) (the computed
+    bilinear value included), or ``(-inf, inf)`` off the block lattice."""
+    i = int(math.floor((x - bx0) / bsize))
+    j = int(math.floor((y - by0) / bsize))
+    if 0 <= j < blocks.shape[0] and 0 <= i < blocks.shape[1]:
+        return blocks[j, i, 0], blocks[j, i, 1]
+    return -math.inf, math.inf
 
 
 @njit(cache=True)
 def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: float, v0: float,
                 dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
-                ecef0: FloatArray, inv_scale: float, reach: float, top: float,
-                clearance: float, out: FloatArray) -> None:
+                ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
+                by0: float, bsize: float, blocks: FloatArray, clearance: float,
+                out: FloatArray) -> None:
     """``out[i] = min(out[i], terrain value - clearance)``; a point whose value cannot be below
-    ``out[i]`` (``(z - top) / sqrt(1 + L^2)`` already above it, ``top`` the highest elevation)
-    is skipped without a look-up."""
-    for k in range(x.shape[0]):
+    ``out[i]`` (``(z - high) / sqrt(1 + L^2)`` already above it, ``high`` the highest elevation
+    of its block, or of the grid) is skipped without a look-up."""
+    n = x.shape[0]
+    need = np.zeros(n, dtype=np.bool_)
+    nby, nbx = blocks.shape[0], blocks.shape[1]
+    for k in range(n):
         limit = out[k] + clearance
-        if (z[k] - top) * inv_scale >= limit and reach >= limit:
+        if reach < limit:
+            need[k] = True
             continue
-        d = terrain_value(x[k], y[k], z[k], u0, du, v0, dv, elevation, geographic,
-                          rotation, ecef0, inv_scale, reach) - clearance
-        if d < out[k]:
-            out[k] = d
+        high = top
+        i = int(math.floor((x[k] - bx0) / bsize))
+        j = int(math.floor((y[k] - by0) / bsize))
+        if 0 <= j < nby and 0 <= i < nbx:
+            high = blocks[j, i, 1]
+        need[k] = (z[k] - high) * inv_scale < limit
+    value = np.empty(n)
+    terrain_rows(x, y, z, need, u0, du, v0, dv, elevation, geographic, rotation, ecef0,
+                 inv_scale, reach, value)
+    for k in range(n):
+        if need[k]:
+            d = value[k] - clearance
+            if d < out[k]:
+                out[k] = d
 
 
 @njit(cache=True)
 def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: float, v0: float,
                  dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
-                 ecef0: FloatArray, inv_scale: float, reach: float, top: float,
-                 clearance: float, hit: NDArray[np.bool_]) -> None:
-    """``hit[i] |= terrain value < clearance`` (points above ``top`` plus the margin, or
-    already hit, are skipped)."""
-    above = top + clearance / inv_scale
-    for k in range(x.shape[0]):
-        if hit[k] or z[k] >= above:
+                 ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
+                 by0: float, bsize: float, blocks: FloatArray, clearance: float,
+                 hit: NDArray[np.bool_]) -> None:
+    """``hit[i] |= terrain value < clearance``. Points already hit, or above their block's
+    highest elevation plus the margin, are skipped; points below the block's lowest elevation
+    are hit (the value is negative there); only the rest are looked up."""
+    n = x.shape[0]
+    need = np.zeros(n, dtype=np.bool_)
+    above = clearance / inv_scale
+    nby, nbx = blocks.shape[0], blocks.shape[1]
+    for k in range(n):
+        if hit[k] or z[k] >= top + above:
             continue
-        hit[k] = terrain_value(x[k], y[k], z[k], u0, du, v0, dv, elevation, geographic,
-                               rotation, ecef0, inv_scale, reach) < clearance
+        i = int(math.floor((x[k] - bx0) / bsize))
+        j = int(math.floor((y[k] - by0) / bsize))
+        if 0 <= j < nby and 0 <= i < nbx:
+            if z[k] < blocks[j, i, 0]:
+                hit[k] = True
+                continue
+            if (z[k] - blocks[j, i, 1]) * inv_scale >= clearance and reach >= clearance:
+                continue
+        need[k] = True
+    value = np.empty(n)
+    terrain_rows(x, y, z, need, u0, du, v0, dv, elevation, geographic, rotation, ecef0,
+                 inv_scale, reach, value)
+    for k in range(n):
+        if need[k]:
+            hit[k] = value[k] < clearance
+
+
+@njit(cache=True)
+def node_ranges(elevation: FloatArray, j0: IntArray, j1: IntArray, i0: IntArray,
+                i1: IntArray) -> FloatArray:
+    """``(low, high)`` of ``elevation[j0:j1 + 1, i0:i1 + 1]`` for each block ``(nby, nbx)``
+    of the index ranges (NaN nodes make the range unbounded)."""
+    nby, nbx = j0.shape
+    out = np.empty((nby, nbx, 2))
+    for b in range(nby):
+        for a in range(nbx):
+            low, high = math.inf, -math.inf
+            for j in range(j0[b, a], j1[b, a] + 1):
+                for i in range(i0[b, a], i1[b, a] + 1):
+                    e = elevation[j, i]
+                    if math.isnan(e):
+                        low, high = -math.inf, math.inf
+                    else:
+                        low = min(low, e)
+                        high = max(high, e)
+            out[b, a, 0] = low
+            out[b, a, 1] = high
+    return out
