@@ -106,27 +106,43 @@ def build_bvh(
 
 
 @njit(cache=True)
+def gap2(x: float, y: float, z: float, x0: float, y0: float, z0: float, x1: float, y1: float,
+         z1: float) -> float:
+    """Squared distance (m^2) from (x, y, z) to the box ``[x0, x1] x [y0, y1] x [z0, z1]``
+    (0 inside)."""
+    dx = max(max(x0 - x, x - x1), 0.0)
+    dy = max(max(y0 - y, y - y1), 0.0)
+    dz = max(max(z0 - z, z - z1), 0.0)
+    return dx * dx + dy * dy + dz * dz
+
+
+@njit(cache=True)
 def box_distance2(x: float, y: float, z: float, lo: FloatArray, hi: FloatArray,
                   node: int) -> float:
     """Squared distance (m^2) from (x, y, z) to box ``node`` (0 inside)."""
-    dx = max(max(lo[node, 0] - x, x - hi[node, 0]), 0.0)
-    dy = max(max(lo[node, 1] - y, y - hi[node, 1]), 0.0)
-    dz = max(max(lo[node, 2] - z, z - hi[node, 2]), 0.0)
-    return dx * dx + dy * dy + dz * dz
+    return gap2(x, y, z, lo[node, 0], lo[node, 1], lo[node, 2], hi[node, 0], hi[node, 1],
+                hi[node, 2])
 
 
 @njit(cache=True)
 def closest_on_triangle(
     px: float, py: float, pz: float, tri: FloatArray, i: int
 ) -> tuple[float, float, float, int]:
-    """Closest point of triangle ``tri[i] (3, 3)`` to p and its feature.
+    """Closest point of triangle ``tri[i] (3, 3)`` to p and its feature (:func:`closest_point`)."""
+    return closest_point(px, py, pz, tri[i, 0, 0], tri[i, 0, 1], tri[i, 0, 2], tri[i, 1, 0],
+                         tri[i, 1, 1], tri[i, 1, 2], tri[i, 2, 0], tri[i, 2, 1], tri[i, 2, 2])
+
+
+@njit(cache=True)
+def closest_point(
+    px: float, py: float, pz: float, ax: float, ay: float, az: float, bx: float, by: float,
+    bz: float, cx: float, cy: float, cz: float,
+) -> tuple[float, float, float, int]:
+    """Closest point of the triangle abc to p and its feature.
 
     Feature codes: 0 face, 1 / 2 / 3 vertex a / b / c, 4 / 5 / 6 edge ab / bc / ca
     (Ericson's regions, in the same order of tests).
     """
-    ax, ay, az = tri[i, 0, 0], tri[i, 0, 1], tri[i, 0, 2]
-    bx, by, bz = tri[i, 1, 0], tri[i, 1, 1], tri[i, 1, 2]
-    cx, cy, cz = tri[i, 2, 0], tri[i, 2, 1], tri[i, 2, 2]
     abx, aby, abz = bx - ax, by - ay, bz - az
     acx, acy, acz = cx - ax, cy - ay, cz - az
     apx, apy, apz = px - ax, py - ay, pz - az
@@ -170,7 +186,9 @@ def nearest(
     """Nearest triangle to (x, y, z) closer than ``sqrt(bound2)``: squared distance, triangle,
     feature and closest point (triangle -1 when none is that close).
 
-    The stack keeps each pushed node's box distance, so every box is measured once.
+    The stack keeps each pushed node's box distance, so every box is measured once. The loop
+    reads the arrays itself and calls only helpers of scalars: a compiled call that takes
+    arrays pays reference counting each time (measured: 4x the whole query).
     """
     best2 = bound2
     best_i, best_f = -1, 0
@@ -178,7 +196,7 @@ def nearest(
     stack = np.empty(STACK, dtype=np.int64)
     gaps = np.empty(STACK)
     top = 0
-    root = box_distance2(x, y, z, lo, hi, 0)
+    root = gap2(x, y, z, lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2])
     if root < best2:
         stack[0] = 0
         gaps[0] = root
@@ -191,15 +209,17 @@ def nearest(
         a = left[node]
         if a < 0:
             for i in range(start[node], start[node] + count[node]):
-                qx, qy, qz, feature = closest_on_triangle(x, y, z, tri, i)
+                qx, qy, qz, feature = closest_point(
+                    x, y, z, tri[i, 0, 0], tri[i, 0, 1], tri[i, 0, 2], tri[i, 1, 0],
+                    tri[i, 1, 1], tri[i, 1, 2], tri[i, 2, 0], tri[i, 2, 1], tri[i, 2, 2])
                 d2 = (x - qx) ** 2 + (y - qy) ** 2 + (z - qz) ** 2
                 if d2 < best2:
                     best2, best_i, best_f = d2, i, feature
                     bx, by, bz = qx, qy, qz
             continue
         b = right[node]
-        da = box_distance2(x, y, z, lo, hi, a)
-        db = box_distance2(x, y, z, lo, hi, b)
+        da = gap2(x, y, z, lo[a, 0], lo[a, 1], lo[a, 2], hi[a, 0], hi[a, 1], hi[a, 2])
+        db = gap2(x, y, z, lo[b, 0], lo[b, 1], lo[b, 2], hi[b, 0], hi[b, 1], hi[b, 2])
         if da > db:
             a, b = b, a
             da, db = db, da
@@ -216,10 +236,23 @@ def nearest(
 
 
 @njit(cache=True)
-def feature_normal(normals: FloatArray, i: int, feature: int) -> tuple[float, float, float]:
-    """Pseudonormal of feature ``feature`` of triangle i; ``normals (T, 7, 3)`` in the order
-    face, vertices a b c, edges ab bc ca."""
-    return normals[i, feature, 0], normals[i, feature, 1], normals[i, feature, 2]
+def signed_within(
+    x: float, y: float, z: float, bound: float, tri: FloatArray, normals: FloatArray,
+    lo: FloatArray, hi: FloatArray, left: IntArray, right: IntArray, start: IntArray,
+    count: IntArray,
+) -> tuple[float, bool]:
+    """Exact signed distance (m) from (x, y, z) when a triangle is nearer than ``bound``:
+    (sd, True); else (inf, False). The sign is that of ``(p - c) . n`` with c the closest
+    point and n the pseudonormal of its feature (``normals (T, 7, 3)`` in the order face,
+    vertices a b c, edges ab bc ca)."""
+    d2, i, feature, qx, qy, qz = nearest(x, y, z, bound * bound, tri, lo, hi, left, right,
+                                         start, count)
+    if i < 0:
+        return math.inf, False
+    side = ((x - qx) * normals[i, feature, 0] + (y - qy) * normals[i, feature, 1]
+            + (z - qz) * normals[i, feature, 2])
+    distance = math.sqrt(d2)
+    return (-distance if side < 0.0 else distance), True
 
 
 @njit(cache=True)
@@ -228,14 +261,8 @@ def signed_distance_point(
     hi: FloatArray, left: IntArray, right: IntArray, start: IntArray, count: IntArray,
 ) -> float:
     """Exact signed distance (m) from (x, y, z) to the closed mesh: negative inside."""
-    d2, i, feature, qx, qy, qz = nearest(x, y, z, math.inf, tri, lo, hi, left, right, start,
-                                         count)
-    if i < 0:
-        return math.inf
-    nx, ny, nz = feature_normal(normals, i, feature)
-    side = (x - qx) * nx + (y - qy) * ny + (z - qz) * nz
-    distance = math.sqrt(d2)
-    return -distance if side < 0.0 else distance
+    return signed_within(x, y, z, math.inf, tri, normals, lo, hi, left, right, start,
+                         count)[0]
 
 
 @njit(cache=True)
@@ -288,24 +315,6 @@ def voxel_rows(
         high[k] = b
         if math.isfinite(a) and math.isfinite(b):
             radius[k] = max(-a, b)
-
-
-@njit(cache=True)
-def signed_within(
-    x: float, y: float, z: float, bound: float, tri: FloatArray, normals: FloatArray,
-    lo: FloatArray, hi: FloatArray, left: IntArray, right: IntArray, start: IntArray,
-    count: IntArray,
-) -> tuple[float, bool]:
-    """Exact signed distance (m) from (x, y, z) when a triangle is nearer than ``bound``:
-    (sd, True); else (inf, False)."""
-    d2, i, feature, qx, qy, qz = nearest(x, y, z, bound * bound, tri, lo, hi, left, right,
-                                         start, count)
-    if i < 0:
-        return math.inf, False
-    nx, ny, nz = feature_normal(normals, i, feature)
-    side = (x - qx) * nx + (y - qy) * ny + (z - qz) * nz
-    distance = math.sqrt(d2)
-    return (-distance if side < 0.0 else distance), True
 
 
 @njit(cache=True)
