@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike, NDArray
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 from uuvkit.scene.obstacles import PARAM_WIDTH, Obstacle, as_points
+from uuvkit.scene.primitive_index import INDEX_MIN, compile_primitives, split_indexable
 
 GuaranteeKind = Literal["exact", "lower_bound", "estimate"]
 
@@ -123,8 +124,11 @@ class CompiledField(NamedTuple):
         Whether the box is part of the field (for the collision test OF of eq. 62 the box is
         always a limit).
     solids
-        The compiled forms of further solids (``CompiledTerrain``, ``CompiledMesh``: each has a
-        ``kind``), whose values minus ``clearance`` enter the minimum too. Each kind has its own
+        The compiled forms of further solids (``CompiledTerrain``, ``CompiledMesh``, and
+        ``CompiledPrimitives`` when a scene has :data:`~uuvkit.scene.primitive_index.INDEX_MIN`
+        primitives or more: those with a finite extent are then indexed there instead of
+        ``codes``/``params``; each has a ``kind``), whose values minus ``clearance`` enter the
+        minimum too. Each kind has its own
         kernel, called once per batch of points (:func:`uuvkit.scene.kernels.solids_min`), so
         a scene of primitives alone runs the primitive kernels unchanged.
     """
@@ -206,11 +210,20 @@ class SceneField:
         if math.isnan(self.clearance) or self.clearance < 0.0:
             raise ParameterError(f"must be >= 0, got {self.clearance}", field="clearance")
         codes, params = _pack(self.obstacles)
+        solids = tuple(solid.compiled() for solid in self.solids)
+        if codes.size >= INDEX_MIN:
+            # many primitives: those of finite extent go into a BVH (a solid of kind
+            # "primitives"), the rest (infinite cylinders) stay in the loop
+            finite, low, high = split_indexable(codes, params)
+            if np.count_nonzero(finite) >= INDEX_MIN:
+                solids = (compile_primitives(codes[finite], params[finite], low[finite],
+                                             high[finite]), *solids)
+                codes, params = codes[~finite], params[~finite]
         object.__setattr__(self, "_compiled", CompiledField(
             codes=codes, params=params, clearance=float(self.clearance),
             lower=np.asarray(self.lower, dtype=np.float64),
             upper=np.asarray(self.upper, dtype=np.float64), box=bool(self.box),
-            solids=tuple(solid.compiled() for solid in self.solids)))
+            solids=solids))
 
     @property
     def guarantee(self) -> Guarantee:

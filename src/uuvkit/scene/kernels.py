@@ -28,81 +28,17 @@ from uuvkit.arrays import FloatArray
 if TYPE_CHECKING:  # the field module calls these kernels, so they only name its types
     from uuvkit.scene.field import CompiledField
     from uuvkit.scene.scene import Scene
+from uuvkit.scene.gaps import (
+    axisymmetric_gaps,
+    box_gaps,
+    gaps_signed_distance,
+    gaps_within,
+    sphere_gaps,
+)
 from uuvkit.scene.obstacles import BOX_CODE, SPHERE_CODE, as_points
 
-# Every primitive is written once, as its "gaps": signed distances to the slabs whose
-# intersection it is (at most three; unused ones are -inf). The signed distance and the
-# collision test are then two readings of the same gaps:
-#     sd = |max(g, 0)| + min(max(g), 0)                         (exact for such intersections)
-#     sd < c  <=>  max(g) < 0  or  |max(g, 0)|^2 < c^2            (c >= 0; one sqrt fewer)
-
-
-@njit(cache=True)
-def sphere_gaps(
-    x: float, y: float, z: float, cx: float, cy: float, cz: float, r: float
-) -> tuple[float, float, float]:
-    """Gaps of a ball of centre (cx, cy, cz) and radius r: (|p - c| - r, -inf, -inf)."""
-    dx = x - cx
-    dy = y - cy
-    dz = z - cz
-    return math.sqrt(dx * dx + dy * dy + dz * dz) - r, -math.inf, -math.inf
-
-
-@njit(cache=True)
-def box_gaps(
-    x: float, y: float, z: float, cx: float, cy: float, cz: float, hx: float, hy: float, hz: float
-) -> tuple[float, float, float]:
-    """Gaps of an axis-aligned box of centre (cx, cy, cz) and half sizes (hx, hy, hz)."""
-    return abs(x - cx) - hx, abs(y - cy) - hy, abs(z - cz) - hz
-
-
-@njit(cache=True)
-def axisymmetric_gaps(
-    x: float,
-    y: float,
-    z: float,
-    cx: float,
-    cy: float,
-    cz: float,
-    ux: float,
-    uy: float,
-    uz: float,
-    inner: float,
-    outer: float,
-    half: float,
-) -> tuple[float, float, float]:
-    """Gaps of ``inner <= radial <= outer, |axial| <= half`` about the line through (cx, cy, cz)
-    along the unit vector (ux, uy, uz): (radial gap, axial gap, -inf). inner = 0: no hole (the
-    axis is inside); half = inf: infinite. In the meridian half-plane this is a rectangle."""
-    dx = x - cx
-    dy = y - cy
-    dz = z - cz
-    axial = dx * ux + dy * uy + dz * uz
-    rx = dx - axial * ux
-    ry = dy - axial * uy
-    rz = dz - axial * uz
-    radial = math.sqrt(rx * rx + ry * ry + rz * rz)
-    radial_gap = max(inner - radial, radial - outer) if inner > 0.0 else radial - outer
-    return radial_gap, abs(axial) - half, -math.inf
-
-
-@njit(cache=True)
-def gaps_signed_distance(g1: float, g2: float, g3: float) -> float:
-    """Signed distance (m) from the gaps: outside part plus inside part."""
-    o1 = max(g1, 0.0)
-    o2 = max(g2, 0.0)
-    o3 = max(g3, 0.0)
-    return math.sqrt(o1 * o1 + o2 * o2 + o3 * o3) + min(max(g1, max(g2, g3)), 0.0)
-
-
-@njit(cache=True)
-def gaps_within(g1: float, g2: float, g3: float, clearance: float) -> bool:
-    """``gaps_signed_distance(g) < clearance`` for clearance >= 0, without its square root."""
-    o1 = max(g1, 0.0)
-    o2 = max(g2, 0.0)
-    o3 = max(g3, 0.0)
-    inside = max(g1, max(g2, g3)) < 0.0
-    return inside | (o1 * o1 + o2 * o2 + o3 * o3 < clearance * clearance)
+# Every primitive is written once, as its "gaps" (:mod:`uuvkit.scene.gaps`); the signed
+# distance and the collision test are two readings of the same gaps.
 
 
 @njit(cache=True)
@@ -286,28 +222,40 @@ def polyline_length_and_collisions(
     return lengths, counts
 
 
+def _solid_kernels(kind: str) -> tuple[Any, Any]:
+    """The (min, mark) kernels of a compiled solid's kind."""
+    if kind == "terrain":
+        from uuvkit.scene.terrain_kernels import terrain_mark, terrain_min
+
+        return terrain_min, terrain_mark
+    if kind == "primitives":
+        from uuvkit.scene.primitive_kernels import primitives_mark, primitives_min
+
+        return primitives_min, primitives_mark
+    from uuvkit.scene.mesh_kernels import mesh_mark, mesh_min
+
+    return mesh_min, mesh_mark
+
+
+#: Order in which :func:`solids_mark` tests the kinds: cheapest first (points hit are skipped).
+_MARK_ORDER = {"terrain": 0, "primitives": 1, "mesh": 2}
+
+
 def solids_min(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z: FloatArray,
                out: FloatArray) -> None:
-    """``out = min(out, solid value - clearance)`` for each compiled solid (terrain, mesh):
-    one kernel call per solid for the whole batch of points (contiguous rows x, y, z)."""
-    from uuvkit.scene.mesh_kernels import mesh_min
-    from uuvkit.scene.terrain_kernels import terrain_min
-
+    """``out = min(out, solid value - clearance)`` for each compiled solid (terrain, mesh,
+    indexed primitives): one kernel call per solid for the whole batch of points (contiguous
+    rows x, y, z)."""
     for solid in solids:
-        kernel: Any = terrain_min if solid.kind == "terrain" else mesh_min
-        kernel(x, y, z, *solid[:-1], clearance, out)
+        _solid_kernels(solid.kind)[0](x, y, z, *solid[:-1], clearance, out)
 
 
 def solids_mark(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z: FloatArray,
                 hit: NDArray[np.bool_]) -> None:
     """``hit |= solid value < clearance`` for each compiled solid (points already hit are
     skipped: the cheap tests run first)."""
-    from uuvkit.scene.mesh_kernels import mesh_mark
-    from uuvkit.scene.terrain_kernels import terrain_mark
-
-    for solid in sorted(solids, key=lambda s: s.kind != "terrain"):
-        kernel: Any = terrain_mark if solid.kind == "terrain" else mesh_mark
-        kernel(x, y, z, *solid[:-1], clearance, hit)
+    for solid in sorted(solids, key=lambda s: _MARK_ORDER.get(s.kind, 3)):
+        _solid_kernels(solid.kind)[1](x, y, z, *solid[:-1], clearance, hit)
 
 
 def field_distance(field: CompiledField, points: ArrayLike) -> FloatArray:
