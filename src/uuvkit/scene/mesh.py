@@ -38,9 +38,11 @@ VOXELS = 1_000_000
 #: Upper bound of sd in a voxel wholly inside (the smallest float above 0: every point of it is
 #: strictly inside, so it is hit at any clearance >= 0).
 INSIDE = 5e-324
-#: Voxels within this many voxel edges of the surface get the exact distance of their centre
-#: (:func:`voxel_bounds`); farther ones a distance-transform bound.
-BAND_VOXELS = 3.0
+#: Outside voxels within this many voxel edges of a near one get the exact distance of their
+#: centre (:func:`voxel_bounds`); farther ones a distance-transform bound, ``(e - sqrt 3) h``,
+#: which from 2 voxels on already exceeds 0.27 h (measured: 3 costs 40 % more preparation for
+#: no faster paper cost at the bench's 0.5 m clearance and 0.6 m voxels).
+BAND_VOXELS = 2.0
 #: A triangle whose area is below this fraction of its longest edge squared is degenerate.
 DEGENERATE_RATIO = 1e-12
 
@@ -254,14 +256,14 @@ def voxel_bounds(tri: FloatArray, normals: FloatArray, bvh: tuple[Any, ...],
 
     Voxels touched by a triangle's box are *near*. The others fall into face-connected
     components that the surface cannot cross (it lies in near voxels only), so a component
-    touching the padded border is outside and any other is inside. Near voxels and those
-    within ``band`` voxels of one (by the distance transform) get the exact signed distance
-    d of their centre through the BVH and hold ``(d - r, d + r)``, r the half diagonal (sd is
-    1-Lipschitz); inside ones keep an upper bound below 0. Farther outside voxels hold
+    touching the padded border is outside and any other is inside. Near voxels and outside
+    ones within ``band`` voxels of one (by the distance transform) get the exact signed
+    distance d of their centre through the BVH and hold ``(d - r, d + r)``, r the half
+    diagonal (sd is 1-Lipschitz). Farther outside voxels hold
     ``((e - sqrt 3) h, +inf)``, with e the distance in voxels from the centre to the nearest near
     voxel's centre and h the edge (each surface point lies within ``h sqrt(3) / 2`` of its voxel's
-    centre); farther inside ones hold ``(-inf, -INSIDE)`` (certainly strictly inside, no distance
-    known).
+    centre); inside voxels that are not near hold ``(-inf, -INSIDE)`` (certainly strictly
+    inside, hit at any clearance; no distance known).
     """
     from scipy import ndimage
 
@@ -285,11 +287,10 @@ def voxel_bounds(tri: FloatArray, normals: FloatArray, bvh: tuple[Any, ...],
     voxels = np.empty(shape + (2,))
     voxels[..., 0] = np.where(outside, np.maximum(gap - math.sqrt(3.0), 0.0) * size, -math.inf)
     voxels[..., 1] = np.where(outside, math.inf, -INSIDE)
-    cells = np.argwhere(gap <= band)
-    inside = ~outside[cells[:, 0], cells[:, 1], cells[:, 2]] & ~near[cells[:, 0], cells[:, 1],
-                                                                      cells[:, 2]]
+    # inside voxels are hit at any clearance already: the exact centres only where it pays
+    cells = np.argwhere(near | (outside & (gap <= band)))
     exact: Any = centre_bounds  # a numba dispatcher: mypy cannot see its signature
-    exact(tri, normals, *bvh, origin, size, np.ascontiguousarray(cells), inside, voxels)
+    exact(tri, normals, *bvh, origin, size, np.ascontiguousarray(cells), voxels)
     return origin, size, voxels
 
 

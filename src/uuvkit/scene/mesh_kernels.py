@@ -396,20 +396,26 @@ def mesh_mark(
 @njit(cache=True)
 def centre_bounds(tri: FloatArray, normals: FloatArray, lo: FloatArray, hi: FloatArray,
                   left: IntArray, right: IntArray, start: IntArray, count: IntArray,
-                  origin: FloatArray, size: float, cells: IntArray, inside: NDArray[np.bool_],
-                  voxels: FloatArray) -> None:
+                  origin: FloatArray, size: float, cells: IntArray, voxels: FloatArray) -> None:
     """Set ``voxels[c] = (sd(centre) - r, sd(centre) + r)`` for the voxels ``cells (m, 3)``,
-    r the half diagonal (sd is 1-Lipschitz); voxels of an inside component keep an upper bound
-    below 0 (their points are all strictly inside)."""
+    r the half diagonal (sd is 1-Lipschitz). Each query searches only within the previous
+    centre's distance plus their separation (the nearest triangle is that close), so runs of
+    neighbouring cells prune most of the tree at once."""
     r = 0.5 * math.sqrt(3.0) * size * (1.0 + 1e-9) + 1e-12
-    below = -5e-324  # mesh.INSIDE: strictly inside
+    px = py = pz = 0.0
+    previous = math.inf
     for c in range(cells.shape[0]):
-        i, j, m = cells[c, 0], cells[c, 1], cells[c, 2]
-        d = signed_distance_point(origin[0] + (i + 0.5) * size, origin[1] + (j + 0.5) * size,
-                                  origin[2] + (m + 0.5) * size, tri, normals, lo, hi, left,
-                                  right, start, count)
-        voxels[i, j, m, 0] = d - r
-        voxels[i, j, m, 1] = min(d + r, below) if inside[c] else d + r
+        x = origin[0] + (cells[c, 0] + 0.5) * size
+        y = origin[1] + (cells[c, 1] + 0.5) * size
+        z = origin[2] + (cells[c, 2] + 0.5) * size
+        reach = previous + math.sqrt((x - px) ** 2 + (y - py) ** 2 + (z - pz) ** 2)
+        d, found = signed_within(x, y, z, reach * (1.0 + 1e-9) + 1e-12, tri, normals, lo, hi,
+                                 left, right, start, count)
+        if not found:
+            d = signed_distance_point(x, y, z, tri, normals, lo, hi, left, right, start, count)
+        voxels[cells[c, 0], cells[c, 1], cells[c, 2], 0] = d - r
+        voxels[cells[c, 0], cells[c, 1], cells[c, 2], 1] = d + r
+        px, py, pz, previous = x, y, z, abs(d)
 
 
 @njit(cache=True)
