@@ -87,3 +87,27 @@ def test_roadmap_options_are_validated():
         RoadmapOptions(cells=2)
     with pytest.raises(ParameterError, match="offset"):
         RoadmapOptions(offset=0.0)
+
+
+@pytest.mark.parametrize("name", ["env2", "env3"])
+@pytest.mark.parametrize("rounds", [1, 64])
+def test_segment_check_jumps_but_decides_as_every_sample(name, rounds, monkeypatch):
+    """The Lipschitz jumps of the segment check skip only samples proven free: the decisions
+    equal those of evaluating every sample, on segments that graze, cross and miss (also when
+    the rounds run out after one and the rest are evaluated at once)."""
+    from uuvkit.planning import seeding
+    from uuvkit.planning.seeding import _segments_free
+
+    monkeypatch.setattr(seeding, "SKIP_ROUNDS", rounds)
+    field = PlanningField(preset(name), 0.05)
+    rng = np.random.default_rng(7)
+    lower, upper = np.asarray(field.scene.bounds_min), np.asarray(field.scene.bounds_max)
+    a = rng.uniform(lower, upper, (400, 3))
+    b = rng.uniform(lower, upper, (400, 3))
+    b[:100] = a[:100] + rng.normal(0.0, 0.3, (100, 3))  # short ones too
+    for samples in (2, 40, 2000):
+        t = np.arange(1, samples) / samples
+        every = np.all(field(a[None] + t[:, None, None] * (b - a)[None]) > 0.0, axis=0)
+        assert np.array_equal(_segments_free(field, a, b, samples, 0.0), every)
+        if samples == 2000:
+            assert 0.1 < np.mean(every) < 0.9

@@ -84,6 +84,11 @@ class RoadmapOptions:
                 raise ParameterError(f"must be a finite number > 0, got {value!r}", field=name)
 
 
+#: Rounds of Lipschitz jumps of :func:`_segments_free` before the samples still unproven are
+#: evaluated all at once (each round is one batched evaluation).
+SKIP_ROUNDS = 64
+
+
 def _lattice(lower: FloatArray, upper: FloatArray, cells: int) -> tuple[FloatArray, NDArray[Any]]:
     """Cell centres ``(N, 3)`` (C order over the three axes) and the counts per axis ``(3,)``."""
     extent = upper - lower
@@ -115,12 +120,51 @@ def _project(field: PlanningField, points: FloatArray, level: float, reach: floa
 def _segments_free(field: PlanningField, a: FloatArray, b: FloatArray, samples: int,
                    threshold: float) -> NDArray[np.bool_]:
     """True for segments ``a[i] -> b[i]`` whose ``samples - 1`` interior points have
-    d > threshold."""
+    d > threshold.
+
+    Exactly that test, with fewer evaluations: a sample with value d proves every sample
+    closer than ``(d - threshold) / L`` to it (L the field's Lipschitz constant) above the
+    threshold too, so the walk along each segment jumps over them (for :data:`SKIP_ROUNDS`
+    rounds, all segments at once; the samples still unproven then are evaluated together).
+    Far from obstacles a 300 m segment at 5 cm spacing costs a few evaluations, not 6,000.
+    """
     if samples < 2 or a.shape[0] == 0:
         return np.ones(a.shape[0], dtype=bool)
+    lipschitz = field.guarantee.lipschitz
+    free = np.ones(a.shape[0], dtype=bool)
+    active = np.arange(a.shape[0])
+    if np.isfinite(lipschitz):
+        chord = b - a
+        step = lipschitz * np.linalg.norm(chord, axis=1) / samples  # L x sample spacing
+        index = np.ones(a.shape[0], dtype=np.int64)  # the next sample not yet proven
+        for _ in range(SKIP_ROUNDS):
+            if active.size == 0:
+                return free
+            t = index[active] / samples
+            d = field(a[active] + t[:, None] * chord[active])
+            good = d > threshold
+            free[active[~good]] = False
+            active, d = active[good], d[good]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                reach = (d - threshold) / step[active] * (1.0 - 1e-9)  # proven: j - k < reach
+            jump = np.where(np.isfinite(reach), np.maximum(1.0, np.ceil(reach)), samples)
+            index[active] = np.minimum(index[active] + jump.astype(np.int64), samples)
+            active = active[index[active] < samples]
+        if active.size == 0:
+            return free
+        # the samples not yet proven, of every segment still open, in one evaluation
+        left = samples - index[active]
+        owner = np.repeat(active, left)
+        k = np.arange(owner.size) - np.repeat(np.cumsum(left) - left, left) \
+            + np.repeat(index[active], left)
+        d = field(a[owner] + (k / samples)[:, None] * chord[owner])
+        bad = np.unique(owner[~(d > threshold)])
+        free[bad] = False
+        return free
     t = np.arange(1, samples) / samples
-    points = a[None] + t[:, None, None] * (b - a)[None]
-    return np.all(field(points) > threshold, axis=0)
+    points = a[active][None] + t[:, None, None] * (b[active] - a[active])[None]
+    free[active] = np.all(field(points) > threshold, axis=0)
+    return free
 
 
 def _roadmap_edges(field: PlanningField, nodes: FloatArray, values: FloatArray,
