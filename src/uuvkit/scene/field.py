@@ -279,10 +279,11 @@ def value_and_gradient(field: DistanceField, points: ArrayLike,
     """The field ``(m,)`` and its gradient ``(m, 3)`` (central differences, one batched
     evaluation of 7 m points) at points ``(m, 3)``."""
     array = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-    shifted = np.concatenate([array[None], array[None] + step * np.eye(3)[:, None],
-                              array[None] - step * np.eye(3)[:, None]])  # (7, m, 3)
-    values = evaluate(field, shifted)
-    return values[0], (values[1:4] - values[4:7]).T / (2.0 * step)
+    # point by point (m, 7, 3): the 7 points of one stencil are neighbours in the batch, which
+    # the mesh kernel uses to bound its search; each value is the same in any order
+    offsets = np.concatenate([np.zeros((1, 3)), step * np.eye(3), -step * np.eye(3)])
+    values = evaluate(field, array[:, None, :] + offsets[None])  # (m, 7)
+    return values[:, 0], (values[:, 1:4] - values[:, 4:7]) / (2.0 * step)
 
 
 def require_certifiable(distance: object, field_name: str = "distance") -> Guarantee:

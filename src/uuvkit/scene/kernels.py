@@ -277,12 +277,12 @@ def field_distance(field: CompiledField, points: ArrayLike) -> FloatArray:
 def planes_field(field: CompiledField, vertices: FloatArray) -> FloatArray:
     """The field at the vertices of ``(nop, 3, pop)`` planes -> ``(nop, pop)``, m."""
     nop, _, pop = vertices.shape
-    xyz = np.ascontiguousarray(vertices.transpose(1, 0, 2)).reshape(3, nop * pop)
+    xyz = np.ascontiguousarray(vertices.transpose(1, 2, 0)).reshape(3, pop * nop)  # by path
     out = np.empty(nop * pop)
     field_planes(xyz[0], xyz[1], xyz[2], field.codes, field.params, field.clearance,
                  field.lower, field.upper, field.box, out)
     solids_min(field.solids, field.clearance, xyz[0], xyz[1], xyz[2], out)
-    return out.reshape(nop, pop)
+    return np.ascontiguousarray(out.reshape(pop, nop).T)
 
 
 def planes_hits(field: CompiledField, vertices: FloatArray) -> NDArray[np.bool_]:

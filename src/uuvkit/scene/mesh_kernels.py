@@ -329,18 +329,26 @@ def mesh_min(
     ``voxels (nx, ny, nz, 2)`` (see :func:`uuvkit.scene.mesh.voxel_bounds`) holds, per voxel
     of edge ``size`` from ``origin``, a lower and an upper bound of sd over the voxel. A point
     whose lower bound cannot lower ``out[i]`` is skipped without a query; the others search
-    the BVH only within the radius that can matter: ``max(-low, high)`` (the nearest triangle
-    is certainly that close), or ``out[i] + clearance`` where sd is known to be positive (a
-    triangle farther than that cannot lower ``out[i]``).
+    the BVH only within the radius that can matter: ``max(-low, high)`` or the last queried
+    point's ``|sd|`` plus its distance (the nearest triangle is certainly that close: batches
+    of neighbouring points, such as the central differences of a gradient, prune most of the
+    tree at once), or ``out[i] + clearance`` where sd is known to be positive (a triangle
+    farther than that cannot lower ``out[i]``).
     """
     n = x.shape[0]
     limit = out + clearance
     low, high, radius = np.empty(n), np.empty(n), np.empty(n)
     voxel_rows(x, y, z, limit, lo, hi, origin, size, voxels, bricks, low, high, radius)
+    last = -1  # the last point queried: |sd| <= its |sd| + the distance between them
+    last_abs = math.inf
     for k in range(n):
         if low[k] >= limit[k]:
             continue
         bound = radius[k]
+        if last >= 0:
+            step = math.sqrt((x[k] - x[last]) ** 2 + (y[k] - y[last]) ** 2
+                             + (z[k] - z[last]) ** 2)
+            bound = min(bound, (last_abs + step) * (1.0 + 1e-9) + 1e-12)
         if low[k] >= 0.0:  # outside: sd >= 0, only triangles nearer than the limit can matter
             if limit[k] <= 0.0:
                 continue
@@ -352,6 +360,7 @@ def mesh_min(
                 continue  # no triangle nearer than the limit: sd >= limit
             sd = signed_distance_point(x[k], y[k], z[k], tri, normals, lo, hi, left, right,
                                        start, count)
+        last, last_abs = k, abs(sd)
         d = sd - clearance
         if d < out[k]:
             out[k] = d
