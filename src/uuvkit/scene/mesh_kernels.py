@@ -273,48 +273,45 @@ def cell_of(x: float, origin: float, size: float, n: int) -> int:
 
 
 @njit(cache=True)
-def voxel_rows(
-    x: FloatArray, y: FloatArray, z: FloatArray, threshold: FloatArray, lo: FloatArray,
-    hi: FloatArray, origin: FloatArray, size: float, voxels: FloatArray, bricks: FloatArray,
-    low: FloatArray, high: FloatArray, radius: FloatArray,
-) -> None:
-    """What the voxels know of sd at each point: ``low[k] <= sd <= high[k]``, and the radius
-    within which the nearest triangle certainly lies (``inf`` when unknown).
-
-    Outside the voxel grid (so outside the mesh's root box) the lower bound is the distance to
-    the root box and nothing else is known. Inside, the brick of ``BRICK^3`` voxels is read
-    first: when its smallest lower bound is at least ``threshold[k]`` that is all (the caller
-    skips the point, and the big voxel array is not touched). Else the bounds are the voxel's
-    ``voxels[i, j, k, 0:2]``, and when both are finite ``|sd| <= max(-low, high)``.
-
-    One loop over all points reading the arrays itself: a compiled helper taking arrays, called
-    per point, pays reference counting at each call (measured: 40x this loop).
-    """
-    ox, oy, oz = origin[0], origin[1], origin[2]
-    nx, ny, nz = voxels.shape[0], voxels.shape[1], voxels.shape[2]
-    x0, y0, z0, x1, y1, z1 = lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]
-    for k in range(x.shape[0]):
-        i = cell_of(x[k], ox, size, nx)
-        j = cell_of(y[k], oy, size, ny)
-        m = cell_of(z[k], oz, size, nz)
-        high[k] = math.inf
-        radius[k] = math.inf
-        if i < 0 or j < 0 or m < 0:
-            dx = max(max(x0 - x[k], x[k] - x1), 0.0)
-            dy = max(max(y0 - y[k], y[k] - y1), 0.0)
-            dz = max(max(z0 - z[k], z[k] - z1), 0.0)
-            low[k] = math.sqrt(dx * dx + dy * dy + dz * dz)
+def any_within(
+    x: float, y: float, z: float, bound: float, tri: FloatArray, lo: FloatArray,
+    hi: FloatArray, left: IntArray, right: IntArray, start: IntArray, count: IntArray,
+) -> bool:
+    """Whether some triangle is nearer than ``bound`` to (x, y, z) (``sqrt(d2) < bound``, as
+    the distance is compared elsewhere): the descent of :func:`nearest` that stops at the
+    first such triangle."""
+    bound2 = bound * bound * (1.0 + 1e-12)  # candidates; each is confirmed by its sqrt
+    stack = np.empty(STACK, dtype=np.int64)
+    top = 0
+    if gap2(x, y, z, lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]) < bound2:
+        stack[0] = 0
+        top = 1
+    while top > 0:
+        top -= 1
+        node = stack[top]
+        a = left[node]
+        if a < 0:
+            for i in range(start[node], start[node] + count[node]):
+                qx, qy, qz, _ = closest_point(
+                    x, y, z, tri[i, 0, 0], tri[i, 0, 1], tri[i, 0, 2], tri[i, 1, 0],
+                    tri[i, 1, 1], tri[i, 1, 2], tri[i, 2, 0], tri[i, 2, 1], tri[i, 2, 2])
+                d2 = (x - qx) ** 2 + (y - qy) ** 2 + (z - qz) ** 2
+                if d2 < bound2 and math.sqrt(d2) < bound:
+                    return True
             continue
-        coarse = bricks[i // BRICK, j // BRICK, m // BRICK]
-        if coarse >= threshold[k]:
-            low[k] = coarse
-            continue
-        a = voxels[i, j, m, 0]
-        b = voxels[i, j, m, 1]
-        low[k] = a
-        high[k] = b
-        if math.isfinite(a) and math.isfinite(b):
-            radius[k] = max(-a, b)
+        b = right[node]
+        da = gap2(x, y, z, lo[a, 0], lo[a, 1], lo[a, 2], hi[a, 0], hi[a, 1], hi[a, 2])
+        db = gap2(x, y, z, lo[b, 0], lo[b, 1], lo[b, 2], hi[b, 0], hi[b, 1], hi[b, 2])
+        if da > db:
+            a, b = b, a
+            da, db = db, da
+        if db < bound2:
+            stack[top] = b
+            top += 1
+        if da < bound2:
+            stack[top] = a
+            top += 1
+    return False
 
 
 @njit(cache=True)
@@ -327,36 +324,53 @@ def mesh_min(
     """``out[i] = min(out[i], sd(p_i) - clearance)``.
 
     ``voxels (nx, ny, nz, 2)`` (see :func:`uuvkit.scene.mesh.voxel_bounds`) holds, per voxel
-    of edge ``size`` from ``origin``, a lower and an upper bound of sd over the voxel. A point
-    whose lower bound cannot lower ``out[i]`` is skipped without a query; the others search
-    the BVH only within the radius that can matter: ``max(-low, high)`` or the last queried
-    point's ``|sd|`` plus its distance (the nearest triangle is certainly that close: batches
-    of neighbouring points, such as the central differences of a gradient, prune most of the
-    tree at once), or ``out[i] + clearance`` where sd is known to be positive (a triangle
-    farther than that cannot lower ``out[i]``).
+    of edge ``size`` from ``origin``, a lower and an upper bound of sd over the voxel, and
+    ``bricks`` the smallest lower bound over each brick of ``BRICK^3`` voxels (read first:
+    most points stop there, without touching the big array). Outside the voxel grid (so
+    outside the mesh's root box) the lower bound is the distance to the root box. A point whose
+    lower bound cannot lower ``out[i]`` is skipped without a query; the others search the BVH
+    only within the radius that can matter: ``max(-low, high)`` or the last queried point's
+    ``|sd|`` plus its distance (the nearest triangle is certainly that close: batches of
+    neighbouring points, such as the central differences of a gradient, prune most of the tree
+    at once), or ``out[i] + clearance`` where sd is known to be positive (a triangle farther
+    than that cannot lower ``out[i]``).
+
+    The loop reads the arrays itself: a compiled helper taking arrays, called per point, pays
+    reference counting at each call (measured: 40x the voxel look-up).
     """
-    n = x.shape[0]
-    limit = out + clearance
-    low, high, radius = np.empty(n), np.empty(n), np.empty(n)
-    voxel_rows(x, y, z, limit, lo, hi, origin, size, voxels, bricks, low, high, radius)
+    ox, oy, oz = origin[0], origin[1], origin[2]
+    nx, ny, nz = voxels.shape[0], voxels.shape[1], voxels.shape[2]
+    x0, y0, z0, x1, y1, z1 = lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]
     last = -1  # the last point queried: |sd| <= its |sd| + the distance between them
     last_abs = math.inf
-    for k in range(n):
-        if low[k] >= limit[k]:
+    for k in range(x.shape[0]):
+        limit = out[k] + clearance
+        i = cell_of(x[k], ox, size, nx)
+        j = cell_of(y[k], oy, size, ny)
+        m = cell_of(z[k], oz, size, nz)
+        bound = math.inf
+        if i < 0 or j < 0 or m < 0:
+            low = math.sqrt(gap2(x[k], y[k], z[k], x0, y0, z0, x1, y1, z1))
+        else:
+            low = bricks[i // BRICK, j // BRICK, m // BRICK]
+            if low < limit:
+                low, high = voxels[i, j, m, 0], voxels[i, j, m, 1]
+                if math.isfinite(low) and math.isfinite(high):
+                    bound = max(-low, high)
+        if low >= limit:
             continue
-        bound = radius[k]
         if last >= 0:
             step = math.sqrt((x[k] - x[last]) ** 2 + (y[k] - y[last]) ** 2
                              + (z[k] - z[last]) ** 2)
             bound = min(bound, (last_abs + step) * (1.0 + 1e-9) + 1e-12)
-        if low[k] >= 0.0:  # outside: sd >= 0, only triangles nearer than the limit can matter
-            if limit[k] <= 0.0:
+        if low >= 0.0:  # outside: sd >= 0, only triangles nearer than the limit can matter
+            if limit <= 0.0:
                 continue
-            bound = min(bound, limit[k])
+            bound = min(bound, limit)
         sd, found = signed_within(x[k], y[k], z[k], bound, tri, normals, lo, hi, left, right,
                                   start, count)
         if not found:
-            if low[k] >= 0.0:
+            if low >= 0.0:
                 continue  # no triangle nearer than the limit: sd >= limit
             sd = signed_distance_point(x[k], y[k], z[k], tri, normals, lo, hi, left, right,
                                        start, count)
@@ -373,30 +387,42 @@ def mesh_mark(
     count: IntArray, origin: FloatArray, size: float, voxels: FloatArray, bricks: FloatArray,
     clearance: float, hit: NDArray[np.bool_],
 ) -> None:
-    """``hit[i] |= sd(p_i) < clearance`` (points already hit are skipped). The voxels decide
-    every point whose voxel lies wholly on one side of ``sd = clearance``; the exact test
-    (nearest triangle and its pseudonormal) runs only in the voxels that the level set
-    crosses, searching within the radius the voxel bounds."""
-    n = x.shape[0]
-    threshold = np.empty(n)
-    for k in range(n):
-        threshold[k] = -math.inf if hit[k] else clearance  # a hit point is settled at once
-    low, high, radius = np.empty(n), np.empty(n), np.empty(n)
-    voxel_rows(x, y, z, threshold, lo, hi, origin, size, voxels, bricks, low, high, radius)
-    for k in range(n):
-        if hit[k] or low[k] >= clearance:
+    """``hit[i] |= sd(p_i) < clearance`` (points already hit are skipped). The bricks and
+    voxels (as in :func:`mesh_min`) decide every point whose voxel lies wholly on one side of
+    ``sd = clearance``. The exact test runs only in the voxels that the level set crosses:
+    where sd is known to be positive, whether any triangle is nearer than the clearance
+    (:func:`any_within`, which stops at the first); elsewhere the nearest triangle within the
+    radius the voxel bounds and its pseudonormal."""
+    ox, oy, oz = origin[0], origin[1], origin[2]
+    nx, ny, nz = voxels.shape[0], voxels.shape[1], voxels.shape[2]
+    x0, y0, z0, x1, y1, z1 = lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]
+    for k in range(x.shape[0]):
+        if hit[k]:
             continue
-        if high[k] < clearance:
+        i = cell_of(x[k], ox, size, nx)
+        j = cell_of(y[k], oy, size, ny)
+        m = cell_of(z[k], oz, size, nz)
+        high = bound = math.inf
+        if i < 0 or j < 0 or m < 0:
+            low = math.sqrt(gap2(x[k], y[k], z[k], x0, y0, z0, x1, y1, z1))
+        else:
+            low = bricks[i // BRICK, j // BRICK, m // BRICK]
+            if low < clearance:
+                low, high = voxels[i, j, m, 0], voxels[i, j, m, 1]
+                if math.isfinite(low) and math.isfinite(high):
+                    bound = max(-low, high)
+        if low >= clearance:
+            continue
+        if high < clearance:
             hit[k] = True
             continue
-        bound = radius[k]
-        if low[k] >= 0.0:  # outside: hit exactly when a triangle is nearer than the clearance
-            bound = min(bound, clearance)
+        if low >= 0.0:  # outside: hit exactly when a triangle is nearer than the clearance
+            hit[k] = any_within(x[k], y[k], z[k], clearance, tri, lo, hi, left, right, start,
+                                count)
+            continue
         sd, found = signed_within(x[k], y[k], z[k], bound, tri, normals, lo, hi, left, right,
                                   start, count)
         if not found:
-            if low[k] >= 0.0:
-                continue
             sd = signed_distance_point(x[k], y[k], z[k], tri, normals, lo, hi, left, right,
                                        start, count)
         hit[k] = sd < clearance

@@ -54,21 +54,25 @@ def grid_position(u: float, u0: float, du: float, n: int) -> tuple[int, float]:
 
 
 @njit(cache=True)
-def bilinear(u: float, v: float, u0: float, du: float, v0: float, dv: float,
-             elevation: FloatArray) -> float:
-    """Bilinear value of ``elevation (nv, nu)`` (row j at v0 + j dv, column i at u0 + i du) at
-    (u, v); clamped to the grid's edge outside it."""
-    nv, nu = elevation.shape
-    i, s = grid_position(u, u0, du, nu)
-    j, t = grid_position(v, v0, dv, nv)
-    return blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
-                 elevation[j + 1, i + 1])
+def blend(s: float, t: float, e00: float, e01: float, e10: float, e11: float) -> float:
+    """The bilinear blend of the four nodes of a cell at fractions (s, t) (rows e0., e1.)."""
+    return (1.0 - t) * ((1.0 - s) * e00 + s * e01) + t * ((1.0 - s) * e10 + s * e11)
 
 
 @njit(cache=True)
-def blend(s: float, t: float, e00: float, e01: float, e10: float, e11: float) -> float:
-    """The bilinear blend of the four nodes of a cell at fractions (s, t)."""
-    return (1.0 - t) * ((1.0 - s) * e00 + s * e01) + t * ((1.0 - s) * e10 + s * e11)
+def cell_weights(x: float, y: float, geographic: bool, r00: float, r01: float, r02: float,
+                 r10: float, r11: float, r12: float, e0: float, e1: float, e2: float,
+                 u0: float, du: float, nu: int, v0: float, dv: float, nv: int
+                 ) -> tuple[int, int, float, float]:
+    """Grid cell (column i, row j) and bilinear fractions (s, t) of the local point (x, y):
+    through the geodetic conversion for a lat/lon grid (scalars only, see :func:`terrain_rows`)."""
+    if geographic:
+        u, v = geodetic_of(x, y, r00, r01, r02, r10, r11, r12, e0, e1, e2)
+    else:
+        u, v = x, y
+    i, s = grid_position(u, u0, du, nu)
+    j, t = grid_position(v, v0, dv, nv)
+    return i, j, s, t
 
 
 @njit(cache=True)
@@ -77,8 +81,10 @@ def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.b
                  geographic: bool, rotation: FloatArray, ecef0: FloatArray, inv_scale: float,
                  reach: float, value: FloatArray) -> None:
     """``value[k] = min((z - h(x, y)) / sqrt(1 + L^2), reach)`` (m) where ``need[k]``
-    (``inv_scale = 1 / sqrt(1 + L^2)``). One loop that reads the arrays itself: a compiled
-    helper taking arrays, called per point, pays reference counting at each call."""
+    (``inv_scale = 1 / sqrt(1 + L^2)``): the exact value, which the kernels below compute
+    where their blocks do not decide. The loops read the arrays themselves and call helpers
+    of scalars only: a compiled helper taking arrays, called per point, pays reference
+    counting at each call."""
     nv, nu = elevation.shape
     r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
     r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
@@ -86,27 +92,11 @@ def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.b
     for k in range(x.shape[0]):
         if not need[k]:
             continue
-        if geographic:
-            u, v = geodetic_of(x[k], y[k], r00, r01, r02, r10, r11, r12, e0, e1, e2)
-        else:
-            u, v = x[k], y[k]
-        i, s = grid_position(u, u0, du, nu)
-        j, t = grid_position(v, v0, dv, nv)
+        i, j, s, t = cell_weights(x[k], y[k], geographic, r00, r01, r02, r10, r11, r12, e0,
+                                  e1, e2, u0, du, nu, v0, dv, nv)
         h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
                   elevation[j + 1, i + 1])
         value[k] = min((z[k] - h) * inv_scale, reach)
-
-
-@njit(cache=True)
-def block_range(x: float, y: float, bx0: float, by0: float, bsize: float,
-                blocks: FloatArray) -> tuple[float, float]:
-    """``(low, high)`` with ``low <= h <= high`` over the block of (x, y) (the computed
-    bilinear value included), or ``(-inf, inf)`` off the block lattice."""
-    i = int(math.floor((x - bx0) / bsize))
-    j = int(math.floor((y - by0) / bsize))
-    if 0 <= j < blocks.shape[0] and 0 <= i < blocks.shape[1]:
-        return blocks[j, i, 0], blocks[j, i, 1]
-    return -math.inf, math.inf
 
 
 @njit(cache=True)
@@ -118,28 +108,28 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
     """``out[i] = min(out[i], terrain value - clearance)``; a point whose value cannot be below
     ``out[i]`` (``(z - high) / sqrt(1 + L^2)`` already above it, ``high`` the highest elevation
     of its block, or of the grid) is skipped without a look-up."""
-    n = x.shape[0]
-    need = np.zeros(n, dtype=np.bool_)
+    nv, nu = elevation.shape
+    r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
+    r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
+    e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
     nby, nbx = blocks.shape[0], blocks.shape[1]
-    for k in range(n):
+    for k in range(x.shape[0]):
         limit = out[k] + clearance
-        if reach < limit:
-            need[k] = True
-            continue
-        high = top
-        i = int(math.floor((x[k] - bx0) / bsize))
-        j = int(math.floor((y[k] - by0) / bsize))
-        if 0 <= j < nby and 0 <= i < nbx:
-            high = blocks[j, i, 1]
-        need[k] = (z[k] - high) * inv_scale < limit
-    value = np.empty(n)
-    terrain_rows(x, y, z, need, u0, du, v0, dv, elevation, geographic, rotation, ecef0,
-                 inv_scale, reach, value)
-    for k in range(n):
-        if need[k]:
-            d = value[k] - clearance
-            if d < out[k]:
-                out[k] = d
+        if reach >= limit:
+            high = top
+            bi = int(math.floor((x[k] - bx0) / bsize))
+            bj = int(math.floor((y[k] - by0) / bsize))
+            if 0 <= bj < nby and 0 <= bi < nbx:
+                high = blocks[bj, bi, 1]
+            if (z[k] - high) * inv_scale >= limit:
+                continue
+        i, j, s, t = cell_weights(x[k], y[k], geographic, r00, r01, r02, r10, r11, r12, e0,
+                                  e1, e2, u0, du, nu, v0, dv, nv)
+        h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
+                  elevation[j + 1, i + 1])
+        d = min((z[k] - h) * inv_scale, reach) - clearance
+        if d < out[k]:
+            out[k] = d
 
 
 @njit(cache=True)
@@ -151,28 +141,28 @@ def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: flo
     """``hit[i] |= terrain value < clearance``. Points already hit, or above their block's
     highest elevation plus the margin, are skipped; points below the block's lowest elevation
     are hit (the value is negative there); only the rest are looked up."""
-    n = x.shape[0]
-    need = np.zeros(n, dtype=np.bool_)
-    above = clearance / inv_scale
+    nv, nu = elevation.shape
+    r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
+    r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
+    e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    above = top + clearance / inv_scale
     nby, nbx = blocks.shape[0], blocks.shape[1]
-    for k in range(n):
-        if hit[k] or z[k] >= top + above:
+    for k in range(x.shape[0]):
+        if hit[k] or z[k] >= above:
             continue
-        i = int(math.floor((x[k] - bx0) / bsize))
-        j = int(math.floor((y[k] - by0) / bsize))
-        if 0 <= j < nby and 0 <= i < nbx:
-            if z[k] < blocks[j, i, 0]:
+        bi = int(math.floor((x[k] - bx0) / bsize))
+        bj = int(math.floor((y[k] - by0) / bsize))
+        if 0 <= bj < nby and 0 <= bi < nbx:
+            if z[k] < blocks[bj, bi, 0]:
                 hit[k] = True
                 continue
-            if (z[k] - blocks[j, i, 1]) * inv_scale >= clearance and reach >= clearance:
+            if (z[k] - blocks[bj, bi, 1]) * inv_scale >= clearance and reach >= clearance:
                 continue
-        need[k] = True
-    value = np.empty(n)
-    terrain_rows(x, y, z, need, u0, du, v0, dv, elevation, geographic, rotation, ecef0,
-                 inv_scale, reach, value)
-    for k in range(n):
-        if need[k]:
-            hit[k] = value[k] < clearance
+        i, j, s, t = cell_weights(x[k], y[k], geographic, r00, r01, r02, r10, r11, r12, e0,
+                                  e1, e2, u0, du, nu, v0, dv, nv)
+        h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
+                  elevation[j + 1, i + 1])
+        hit[k] = min((z[k] - h) * inv_scale, reach) < clearance
 
 
 @njit(cache=True)
