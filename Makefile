@@ -30,11 +30,14 @@ demo: venv
 
 # Regenerate the tuned controller parameters shipped in src/uuvkit/data/tuned/<vehicle>/ for
 # every preset vehicle (Table 4 setup; deterministic: the same files every time).
-VEHICLES := mUUV-WJ-1 BlueROV2-Heavy BlueROV2
+# VEHICLE:C pairs, C the PID's derivative weight (docs/controllers.md: the paper's vehicle keeps
+# the derivative on the measurement, the BlueROV2s track with the setpoint-weighted one).
+VEHICLES := mUUV-WJ-1:0 BlueROV2-Heavy:1 BlueROV2:1
 tuned-params: venv
-	for v in $(VEHICLES); do \
+	for vc in $(VEHICLES); do \
+	  v=$${vc%%:*}; w=$${vc##*:}; \
 	  $(BIN)/uuvkit tune --vehicle $$v --controller all --evaluations 1000 \
-	    --out results/tuned-params/$$v --force || exit 1; \
+	    --pid-derivative-weight $$w --out results/tuned-params/$$v --force || exit 1; \
 	  mkdir -p src/uuvkit/data/tuned/$$v; \
 	  for c in pid t1 it2; do \
 	    cp results/tuned-params/$$v/$$c/params.json src/uuvkit/data/tuned/$$v/$$c.json; \

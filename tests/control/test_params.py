@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -160,6 +161,10 @@ def test_packed_layouts():
         assert packed[layout.PID_KI + c] == gains.ki
         assert packed[layout.PID_KD + c] == gains.kd
         assert packed[layout.PID_TF + c] == pytest.approx(gains.kd / (10.0 * gains.kp))
+    assert packed[layout.PID_C] == 0.0
+    weighted = dataclasses.replace(pid, derivative_weight=0.25)
+    assert weighted.packed()[layout.PID_C] == 0.25
+    np.testing.assert_array_equal(weighted.packed()[:layout.PID_C], packed[:layout.PID_C])
     it2 = IT2Params.hand_tuned()
     packed = it2.packed()
     t1 = it2.type1
@@ -205,6 +210,10 @@ def _t1(**changes):
         (lambda: IT2Params(type1=T1Params.hand_tuned(), bg=1.0, alpha=0.1), "bg"),
         (lambda: IT2Params(type1=T1Params.hand_tuned(), bg=2.0, alpha=-0.1), "alpha"),
         (lambda: PIDGains(kp=1.0, ki=-1.0, kd=1.0), "ki"),
+        (lambda: dataclasses.replace(PIDParams.hand_tuned(), derivative_weight=1.5),
+         "derivative_weight"),
+        (lambda: PIDParams.from_mapping(PIDParams.hand_tuned().to_mapping()
+                                        | {"derivative_weight": "one"}), "derivative_weight"),
         (lambda: FuzzyScaling(input_gain=1.0, rate_gain=1.0, output_gain=0.0), "output_gain"),
         (lambda: _t1(surge=PIDGains(kp=1.0, ki=1.0, kd=1.0)), "surge"),
         (lambda: T1Params.from_vector(np.zeros(28)), "T1Params vector"),
@@ -215,6 +224,19 @@ def test_invalid_parameters_name_the_field(build, field):
     with pytest.raises(ParameterError) as caught:
         build()
     assert caught.value.field == field
+
+
+def test_pid_derivative_weight_is_kept_by_json_and_by_the_tuner_vector():
+    pid = dataclasses.replace(PIDParams.hand_tuned(), derivative_weight=1.0)
+    data = pid.to_mapping()
+    assert data["derivative_weight"] == 1.0
+    assert PIDParams.from_mapping(data) == pid
+    del data["derivative_weight"]  # files written before the setting existed
+    assert PIDParams.from_mapping(data).derivative_weight == 0.0
+    moved = pid.with_vector(pid.to_vector() + 0.1)
+    assert moved.derivative_weight == 1.0
+    assert moved.surge.kp == pytest.approx(pid.surge.kp * np.exp(0.1))
+    assert PIDParams.from_vector(pid.to_vector()).derivative_weight == 0.0
 
 
 def test_mapping_errors_name_the_nested_field():

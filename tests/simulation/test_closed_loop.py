@@ -77,6 +77,46 @@ def test_pid_heave_matches_the_exact_sampled_data_solution():
     assert run.states[-1, 2] > 0.5 * z_target  # the step response is under way
 
 
+
+@pytest.mark.parametrize("weight", [0.0, 0.5, 1.0])
+def test_pid_derivative_weight_matches_the_sampled_data_solution_of_a_ramp(weight):
+    """Heave follows z_d = v t. Derivative d = c v - w (setpoint weighting, filtered): the same
+    exact sampled-data recursion as above, and the steady lag of PD on M s^2 + D s is the
+    closed form (D + (1 - c) kd) v / kp."""
+    model = neutral_linear_vehicle()
+    p = model.params
+    gains = dict(kp=3.0, ki=1e-9, kd=2.0)
+    tiny = control.PIDGains(kp=1e-9, ki=1e-9, kd=1e-9)
+    pid = control.PIDParams(surge=tiny, sway=tiny, heave=control.PIDGains(**gains), roll=tiny,
+                            pitch=tiny, yaw=tiny, derivative_weight=weight)
+    dt, v, duration = 0.01, 0.02, 40.0
+    n = int(round(duration / dt)) + 1
+    t = np.arange(n) * dt
+    position, velocity, zeros = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
+    position[:, 2], velocity[:, 2] = v * t, v
+    ref = Reference(t=t, position=position, attitude=zeros, velocity=velocity,
+                    attitude_rate=zeros)
+    run = simulate(model, pid, ref, initial_state=np.zeros(12))
+
+    M, D = p.mass + p.added_mass[2], p.linear_damping[2]
+    A = np.array([[0.0, 1.0], [0.0, -D / M]])
+    aug = expm(np.block([[A, np.array([[0.0], [1.0 / M]])], [np.zeros((1, 3))]]) * dt)
+    Phi, Gamma = aug[:2, :2], aug[:2, 2]
+    smoothing = 1.0 - np.exp(-dt / (gains["kd"] / (10.0 * gains["kp"])))
+    s, integral, derivative, expected = np.zeros(2), 0.0, 0.0, []
+    for k in range(n):
+        expected.append(s[0])
+        e = position[k, 2] - s[0]
+        integral += e * dt
+        raw = weight * v - s[1]
+        derivative = raw if k == 0 else derivative + smoothing * (raw - derivative)
+        s = Phi @ s + Gamma * (gains["kp"] * e + gains["ki"] * integral
+                               + gains["kd"] * derivative)
+    np.testing.assert_allclose(run.states[:, 2], expected, atol=1e-7)
+    lag = position[-1, 2] - run.states[-1, 2]
+    assert lag == pytest.approx((D + (1.0 - weight) * gains["kd"]) * v / gains["kp"], rel=1e-3)
+
+
 class PlainDerivative:
     """The PID's rate input, written out: the error rate with the reference held still, through
     a first-order filter of time constant kd / (10 kp); the fuzzy controllers use the error

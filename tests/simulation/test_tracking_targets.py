@@ -44,13 +44,9 @@ def robust_paths():
 @pytest.mark.parametrize("name", ["mUUV-WJ-1", "BlueROV2-Heavy", "BlueROV2"])
 @pytest.mark.parametrize("controller", ["pid", "t1", "it2"])
 def test_every_preset_tracks_the_robust_paths_at_its_cruise_speed(robust_paths, name,
-                                                                    controller, request):
+                                                                    controller):
     from uuvkit import vehicle
 
-    if (name, controller) == ("BlueROV2", "pid"):
-        # measured 4.75, 4.81 and 5.05 cm RMS: the PID's along-track lag while BlueROV2 flies
-        # 0.5 rad nose-up (no pitch authority) misses 5 cm on holed-wall by 0.5 mm
-        request.applymarker(pytest.mark.xfail(strict=True, reason="5.05 cm on holed-wall"))
     model = vehicle.preset(name)
     params = shipped_params(controller, name)
     assert params != type(params).hand_tuned(model)  # tuned on this vehicle

@@ -37,11 +37,19 @@ def _controllers(value: str) -> list[str]:
               help="pid, t1, it2, a comma list, or all.")
 @click.option("--evaluations", type=int, default=1000, show_default=True,
               help="Nelder-Mead budget (function evaluations).")
+@click.option("--pid-derivative-weight", "derivative_weight", type=float, default=0.0,
+              show_default=True,
+              help="PID only: weight c of the reference's rate in the derivative, 0..1 "
+                   "(0: on the measurement; 1: on the error). Fixed, not tuned.")
 @vehicle_option()
 @out_option("results/tune")
 @force_option()
-def tune(controller: str, evaluations: int, vehicle_ref: str, out: Path, force: bool) -> None:
+def tune(controller: str, evaluations: int, derivative_weight: float, vehicle_ref: str,
+         out: Path, force: bool) -> None:
     """Tune controllers with Nelder-Mead on J (eq. 48) from their hand-tuned starts."""
+    from dataclasses import replace
+
+    from uuvkit.control import PIDParams
     from uuvkit.io import atomic_write_json, atomic_write_text, prepare_output_dir
     from uuvkit.report.figures import tuning_figure
     from uuvkit.simulation.tuning import TuningSetup, params_document
@@ -50,6 +58,10 @@ def tune(controller: str, evaluations: int, vehicle_ref: str, out: Path, force: 
     positive_int("--evaluations", evaluations)
     names = _controllers(controller)
     model = load_vehicle_model(vehicle_ref)
+    try:
+        pid_start = replace(PIDParams.hand_tuned(model), derivative_weight=derivative_weight)
+    except ParameterError as error:
+        raise ParameterError(error.problem, field="--pid-derivative-weight") from None
     setup = TuningSetup(evaluations=evaluations)
     prepare_output_dir(out, "tune", force)  # each controller's results are kept as it ends
     note = off_channels_note(model)
@@ -59,7 +71,8 @@ def tune(controller: str, evaluations: int, vehicle_ref: str, out: Path, force: 
     for name in names:
         folder = out if len(names) == 1 else out / name
         click.echo(f"tuning {name} on {model.params.name} ({evaluations} evaluations) ...")
-        result = run_tuning(name, setup=setup, model=model)
+        result = run_tuning(name, setup=setup, model=model,
+                            start=pid_start if name == "pid" else None)
         atomic_write_json(folder / "params.json", params_document(result, setup))
         rows = "\n".join(f"{i + 1},{j!r}" for i, j in enumerate(result.history))
         atomic_write_text(folder / "tuning.csv", "evaluation,J\n" + rows + "\n")

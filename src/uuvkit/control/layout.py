@@ -4,10 +4,11 @@ A controller is handed to a compiled loop as an integer ``kind`` and one flat fl
 ``packed`` (``params.kind_code`` and ``params.packed()``). The offsets below are the whole
 contract; they are plain ints so numba freezes them as compile-time constants.
 
-PID (``KIND_PID``, length ``PID_SIZE`` = 24), channel c in 0..5 (surge ... yaw)::
+PID (``KIND_PID``, length ``PID_SIZE`` = 25), channel c in 0..5 (surge ... yaw)::
 
     packed[PID_KP + c], packed[PID_KI + c], packed[PID_KD + c]
     packed[PID_TF + c]     time constant of the derivative's first-order filter, s
+    packed[PID_C]          weight c of the reference's rate in the derivative, 0..1
 
 Fuzzy, type-1 and interval type-2 alike (``KIND_T1``, ``KIND_IT2``, length ``FUZZY_SIZE`` = 65).
 The seven membership functions are ordered i = -3..3; the 13 consequent levels m = -6..6 are
@@ -38,7 +39,8 @@ PID_KP = 0
 PID_KI = PID_KP + N_CHANNELS
 PID_KD = PID_KI + N_CHANNELS
 PID_TF = PID_KD + N_CHANNELS
-PID_SIZE = PID_TF + N_CHANNELS
+PID_C = PID_TF + N_CHANNELS
+PID_SIZE = PID_C + 1
 
 CENTRES = 0
 UPPER_WIDTHS = CENTRES + N_MEMBERSHIPS

@@ -23,7 +23,7 @@ it is within the thrusters' limits.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from typing import TYPE_CHECKING, Any, ClassVar, Protocol, TypeVar, runtime_checkable
 
 import numpy as np
@@ -202,15 +202,24 @@ def _channel_array(obj: object) -> FloatArray:
 
 @dataclass(frozen=True, kw_only=True)
 class PIDParams:
-    """Six parallel PID channels (18 numbers): tau_c = kp e_c + ki int(e_c) dt - kd y_c'.
+    """Six parallel PID channels (18 numbers): tau_c = kp e_c + ki int(e_c) dt + kd d_c.
 
-    The derivative acts on the measurement, not the error (no derivative kick when the
-    reference jumps or turns): y_c' is the rate of channel c's error with the reference held
-    still (``-nu - omega x o_T`` and ``-J_l^-1(o_R) omega``, eq. 33-35), low-pass filtered with
-    the standard time constant T_f = T_d / N, T_d = kd / kp, N = :attr:`DERIVATIVE_FILTER_N`
-    (Astrom & Murray, *Feedback Systems*, sec. 10.5), by the closed loop.
+    The derivative is the two-degree-of-freedom form of Astrom & Murray (*Feedback Systems*,
+    sec. 10.5, setpoint weighting): d_c = c r_c' - y_c', low-pass filtered with the standard
+    time constant T_f = T_d / N, T_d = kd / kp, N = :attr:`DERIVATIVE_FILTER_N`, by the closed
+    loop. -y_c' is the rate of channel c's error with the reference held still (``-nu - omega x
+    o_T`` and ``-J_l^-1(o_R) omega``, eq. 33-35) and c r_c' the reference's share of the error
+    rate (the planned velocity, analytic and smooth):
 
-    Vector form (18 reals): ``log`` of (kp, ki, kd) for surge, sway, heave, roll, pitch, yaw.
+    - ``derivative_weight`` c = 0 (the default): the derivative acts on the measurement only, no
+      derivative kick when the reference starts, jumps or turns; tracking a reference moving
+      at speed v it lags by about (D + kd) v / kp.
+    - c = 1: the derivative acts on the whole error rate (the velocity error of trajectory
+      tracking); the lag falls to about D v / kp, at the price of a kick of kd v when the
+      reference starts moving. The shipped BlueROV2 PID uses it (docs/controllers.md).
+
+    Vector form (18 reals): ``log`` of (kp, ki, kd) for surge, sway, heave, roll, pitch, yaw;
+    c is a fixed setting, not tuned (:meth:`with_vector` keeps it).
     """
 
     surge: PIDGains
@@ -219,6 +228,7 @@ class PIDParams:
     roll: PIDGains
     pitch: PIDGains
     yaw: PIDGains
+    derivative_weight: float = 0.0
 
     kind: ClassVar[str] = "pid"
     kind_code: ClassVar[int] = layout.KIND_PID
@@ -228,6 +238,9 @@ class PIDParams:
 
     def __post_init__(self) -> None:
         _check_channels(self, PIDGains)
+        weight = validation.real(self.derivative_weight, "derivative_weight", ParameterError,
+                                 low=0.0, high=1.0)
+        object.__setattr__(self, "derivative_weight", weight)
 
     @classmethod
     def hand_tuned(cls, model: VehicleModel | None = None) -> PIDParams:
@@ -250,8 +263,15 @@ class PIDParams:
         kp = mass * omega**2
         kd = np.maximum(2.0 * mass * omega - damping, 0.1 * mass * omega)
         ki = kp * omega / 10.0
-        return cls(**{channel: PIDGains(kp=float(kp[c]), ki=float(ki[c]), kd=float(kd[c]))
-                      for c, channel in enumerate(CHANNELS)})
+        return cls._of({channel: PIDGains(kp=float(kp[c]), ki=float(ki[c]), kd=float(kd[c]))
+                        for c, channel in enumerate(CHANNELS)})
+
+    @classmethod
+    def _of(cls, gains: Mapping[str, PIDGains], derivative_weight: Any = 0.0) -> PIDParams:
+        """The parameters of the six channels' gains (keyed by :data:`CHANNELS`)."""
+        return cls(surge=gains["surge"], sway=gains["sway"], heave=gains["heave"],
+                   roll=gains["roll"], pitch=gains["pitch"], yaw=gains["yaw"],
+                   derivative_weight=derivative_weight)
 
     def gains(self) -> FloatArray:
         """(6, 3) array of [kp, ki, kd] per channel."""
@@ -265,22 +285,34 @@ class PIDParams:
     def from_vector(cls, vector: object) -> PIDParams:
         """Parameters of any (18,) real vector (inverse of :meth:`to_vector`)."""
         x = free_vector(vector, cls.size, cls.__name__)
-        return cls(**_channels_from_free(PIDGains, x))
+        return cls._of(_channels_from_free(PIDGains, x))
+
+    def with_vector(self, vector: object) -> PIDParams:
+        """These parameters with the free reals of ``vector`` (the fixed settings kept)."""
+        return replace(type(self).from_vector(vector), derivative_weight=self.derivative_weight)
 
     def to_mapping(self) -> dict[str, Any]:
-        """Named values: ``{"surge": {"kp": ..., "ki": ..., "kd": ...}, ...}``."""
-        return {channel: getattr(self, channel).to_mapping() for channel in CHANNELS}
+        """Named values: ``{"surge": {"kp": ..., "ki": ..., "kd": ...}, ...,
+        "derivative_weight": c}``."""
+        return {**{channel: getattr(self, channel).to_mapping() for channel in CHANNELS},
+                "derivative_weight": self.derivative_weight}
 
     @classmethod
     def from_mapping(cls, data: Any) -> PIDParams:
-        """Inverse of :meth:`to_mapping`; every key required, no other accepted."""
-        return cls(**_channels_from_mapping(PIDGains, _check_keys(data, CHANNELS)))
+        """Inverse of :meth:`to_mapping`; every channel required (``derivative_weight``
+        optional, default 0), no other key accepted."""
+        data = validation.check_keys(data, CHANNELS, ("derivative_weight",),
+                                     error=ParameterError, what="the parameters")
+        weight = data.pop("derivative_weight", 0.0)
+        return cls._of(_channels_from_mapping(PIDGains, data), weight)
 
     def packed(self) -> FloatArray:
-        """(PID_SIZE,) array for the kernels: kp of the six channels, then ki, kd and T_f (s)."""
+        """(PID_SIZE,) array for the kernels: kp of the six channels, then ki, kd, T_f (s)
+        and c."""
         gains = self.gains()
         filter_time = gains[:, 2] / (self.DERIVATIVE_FILTER_N * gains[:, 0])
-        return np.ascontiguousarray(np.concatenate([gains.T.reshape(-1), filter_time]))
+        return np.ascontiguousarray(np.concatenate([gains.T.reshape(-1), filter_time,
+                                                    [self.derivative_weight]]))
 
     def derivative_filter_time(self) -> FloatArray:
         """(6,) T_f = kd / (N kp) of each channel, s."""
@@ -419,6 +451,10 @@ class T1Params:
         x = free_vector(vector, cls.size, cls.__name__)
         return cls._from_free(x)
 
+    def with_vector(self, vector: object) -> T1Params:
+        """The parameters of ``vector`` (no fixed settings: :meth:`from_vector`)."""
+        return type(self).from_vector(vector)
+
     @classmethod
     def _from_free(cls, x: FloatArray) -> T1Params:
         values: dict[str, Any] = {
@@ -532,6 +568,10 @@ class IT2Params:
         return cls(type1=T1Params._from_free(x[:29]), bg=above_one_from_free(float(x[29])),
                    alpha=non_negative_from_free(float(x[30])))
 
+    def with_vector(self, vector: object) -> IT2Params:
+        """The parameters of ``vector`` (no fixed settings: :meth:`from_vector`)."""
+        return type(self).from_vector(vector)
+
     def to_mapping(self) -> dict[str, Any]:
         """Named values: ``{"type1": {...}, "bg": ..., "alpha": ...}``."""
         return {"type1": self.type1.to_mapping(), "bg": self.bg, "alpha": self.alpha}
@@ -573,6 +613,10 @@ class ControllerParams(Protocol):
 
     def to_vector(self) -> FloatArray:
         """The free reals Nelder-Mead moves."""
+        ...
+
+    def with_vector(self, vector: object) -> ControllerParams:
+        """These parameters with the free reals of ``vector``, fixed settings kept."""
         ...
 
 #: The parameter class of each controller name (``"pid"``, ``"t1"``, ``"it2"``).

@@ -5,7 +5,7 @@ One control step k at time t_k = k * T_c::
     measured    = state at t_(k - delay) (t_0 before), its pose + noise row  (sensors)
     error, rate = tracking error of `measured` against reference row k       (eq. 32-36)
     integral   += error * T_c                                                (PID only)
-    PID: rate   = low-pass(rate of `measured` against row k held still)     (derivative on y)
+    PID: rate   = low-pass(c rate + (1 - c) rate against row k held still) (c = 0: on y)
     tau         = controller(error, rate, integral), N and N m               (six channels)
     command     = allocator(tau): sat(A @ tau), tau in N and N m             (eq. 37-38 allocation)
     thrusts     = first-order lag(command)                                   (ideal by default)
@@ -77,6 +77,7 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     filtered = np.zeros(6)  # the PID's filtered derivative of the measurement
     filter_factor = np.ones(6)
     still = np.zeros(12)
+    weight = packed_control[layout.PID_C] if pid else 0.0
     if pid:
         for c in range(6):
             tf = packed_control[layout.PID_TF + c]
@@ -103,6 +104,8 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
             still[:6] = reference[k, :6]
             _, measured_rate = tracking_error(measured, still)
             for c in range(6):
+                # c r' - y' (setpoint weighting): measured_rate is -y', rate is r' - y'
+                measured_rate[c] += weight * (rate[c] - measured_rate[c])
                 if k == 0:
                     filtered[c] = measured_rate[c]
                 else:

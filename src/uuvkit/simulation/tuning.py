@@ -245,7 +245,7 @@ def tune(
         if len(history) >= setup.evaluations:  # the budget is the paper's: never exceed it
             return DIVERGED_COST
         vector = expand(vector)
-        j = tracking_cost(model, cls.from_vector(vector), reference, weights=weights,
+        j = tracking_cost(model, initial.with_vector(vector), reference, weights=weights,
                           options=setup.options, diverged_cost=DIVERGED_COST)
         j = j if np.isfinite(j) else DIVERGED_COST
         history.append(j)
@@ -263,7 +263,7 @@ def tune(
                  options={"initial_simplex": simplex, "maxfev": setup.evaluations,
                           "xatol": 0.0, "fatol": 0.0, "adaptive": False})
     return TuningResult(controller=controller, initial=initial,
-                        params=cls.from_vector(best["x"]), initial_J=initial_j,
+                        params=initial.with_vector(best["x"]), initial_J=initial_j,
                         J=float(best["J"]), history=np.asarray(history, dtype=float),
                         nfev=len(history), wall_time_s=time.perf_counter() - began,
                         vehicle=model.params.name, weights=weights)
