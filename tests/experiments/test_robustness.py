@@ -182,6 +182,9 @@ def test_the_cli_study_resumes_and_feeds_the_report(tmp_path: Path, capsys) -> N
     expected = (rows["it2"]["J_median"] < rows["pid"]["J_median"]
                 and rows["it2"]["in_corridor_fraction"] >= rows["pid"]["in_corridor_fraction"])
     assert report.claims[0].verdict == Verdict.of(expected)
+    vehicle_choice = next(c for c in report.choices if c.name == "robustness vehicle")
+    assert vehicle_choice.value == "mUUV-WJ-1" and summary["channels_off"] == []
+    assert "every channel on" in vehicle_choice.why
 
     capsys.readouterr()
     assert main([*args, "--uncertainty", "1.5"]) == 2

@@ -64,7 +64,9 @@ def test_a_bad_vehicle_or_run_figure_names_the_field(tmp_path) -> None:
              ({"runs": {"pid": {**doc["runs"]["pid"], "saturated_fraction": 1.5}}},
               "runs.pid.saturated_fraction"),
              ({"runs": {"pid": {**doc["runs"]["pid"], "max_abs_thrust_N": "3"}}},
-              "runs.pid.max_abs_thrust_N")]
+              "runs.pid.max_abs_thrust_N"),
+             ({"channels_off": ["tilt"]}, "channels_off"),
+             ({"channels_off": "pitch"}, "channels_off")]
     for change, field in cases:
         with pytest.raises(InvalidInputError) as info:
             TrackResult.from_json({**doc, **change}, source="t.json")
@@ -72,3 +74,20 @@ def test_a_bad_vehicle_or_run_figure_names_the_field(tmp_path) -> None:
     # a track.json written before the vehicle was recorded still reads, without one
     old = {k: v for k, v in doc.items() if k != "vehicle"}
     assert TrackResult.from_json(old).vehicle is None
+
+
+def test_track_json_says_which_channels_were_off(tmp_path) -> None:
+    """BlueROV2 has no pitch authority (rank-5 B): track.json records its pitch channel off,
+    mUUV-WJ-1's file records none."""
+    out = tmp_path / "track"
+    assert main(["track", "open-water", "--iterations", "3", "--controller", "pid",
+                 "--vehicle", "BlueROV2", "--out", str(out), "--no-figures"]) == 0
+    doc = read_json(out / "track.json")
+    assert doc["channels_off"] == ["pitch"]
+    assert TrackResult.from_json(doc).channels_off == ("pitch",)
+    runs = {"pid": track_path(KNOTS, shipped_params("pid"), hold=1.0)}
+    doc = TrackResult.from_runs(scene=scene_to_mapping(preset("open-water")), knots=KNOTS,
+                                speed=0.2, results=runs).to_json()
+    assert doc["channels_off"] == []
+    older = {k: v for k, v in doc.items() if k != "channels_off"}  # written before the field
+    assert TrackResult.from_json(older).channels_off == ()

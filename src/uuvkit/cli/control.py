@@ -155,7 +155,7 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     tracked = TrackResult.from_runs(
         scene=scene_to_mapping(scene), knots=planned.knots, speed=speed, results=results,
         path_samples=planned.samples if planned.samples.size else None,
-        vehicle=model.params.name)
+        vehicle=model.params.name, channels_off=model.authority.off_axes)
     note = off_channels_note(model)
     click.echo(f"{model.params.name} at {speed:g} m/s" + (f"; {note}" if note else ""))
     prepare_output_dir(out, "track", force)

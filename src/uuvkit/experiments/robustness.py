@@ -409,6 +409,7 @@ def run_robustness(out: Path, *, setup: RobustnessSetup, knots: Any,
     atomic_write_json(out / "robustness.json", {
         "format": "uuvkit.robustness", "version": 1, "setup": setup.to_mapping(),
         "knots": np.asarray(knots, dtype=float).tolist(), "rows": rows,
+        "channels_off": list(_nominal(setup).authority.off_axes),
         "description": describe(setup)})
     return {"rows": rows, "records": records, "failed": result.failed,
             "setup": setup.to_mapping()}

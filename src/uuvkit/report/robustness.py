@@ -79,6 +79,10 @@ def robustness_section(report: Report, out_dir: str | Path) -> Report:
         evidence, reference="sec. 1 and 6",
         note=f"lowest median J and largest fraction of runs within {setup.corridor:g} m over "
              f"{setup.runs} paired draws of current, model error and sensor noise")
+    off = summary.get("channels_off") or []
+    report.add_choice("robustness vehicle", setup.vehicle,
+                      "channels off (no thrust authority): " + ", ".join(off) if off
+                      else "every channel on (thrust authority in all six directions)")
     report.add_choice("robustness current", f"{setup.current:g} m/s, random heading",
                       "the paper tests still water only; half the 0.2 m/s cruise speed")
     report.add_choice("robustness model error", f"+-{100 * setup.uncertainty:g} %",

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from uuvkit.arrays import FloatArray
+from uuvkit.control.params import CHANNELS
 from uuvkit.errors import InvalidInputError
 from uuvkit.frames import STATE_NAMES, THRUST_NAMES
 
@@ -76,6 +77,10 @@ class TrackResult:
     vehicle
         Name of the vehicle that tracked it (``VehicleParams.name``); None when read from a
         track.json written before it was recorded.
+    channels_off
+        The controller channels that were off because the vehicle has no thrust authority in
+        their direction (``("pitch",)`` for BlueROV2; :attr:`Authority.off_axes
+        <uuvkit.vehicle.allocation.Authority.off_axes>`).
     """
 
     scene: dict[str, Any]
@@ -85,11 +90,13 @@ class TrackResult:
     trajectory: FloatArray
     path_samples: FloatArray | None = field(default=None)
     vehicle: str | None = None
+    channels_off: tuple[str, ...] = ()
 
     @classmethod
     def from_runs(cls, *, scene: Mapping[str, Any], knots: Any, speed: float,
                   results: Mapping[str, ClosedLoopResult],
-                  path_samples: Any = None, vehicle: str | None = None) -> TrackResult:
+                  path_samples: Any = None, vehicle: str | None = None,
+                  channels_off: tuple[str, ...] = ()) -> TrackResult:
         """Collect closed-loop ``results`` (controller -> run; the first is the headline).
 
         ``vehicle`` names the vehicle they ran on (None: the default preset's name, the model
@@ -106,7 +113,7 @@ class TrackResult:
                                     field="vehicle")
         first = next(iter(results.values()))
         return cls(
-            vehicle=vehicle,
+            vehicle=vehicle, channels_off=_channels(channels_off, "channels_off"),
             scene=dict(scene), knots=np.asarray(knots, dtype=float), speed=float(speed),
             runs={name: {"controller": name, **res.summary()} for name, res in results.items()},
             trajectory=np.asarray(first.states[:, :3], dtype=float),
@@ -123,7 +130,8 @@ class TrackResult:
         """The ``track.json`` document: the headline run's figures at the top, every run's
         under ``runs``."""
         return {
-            "format": TRACK_FORMAT, "version": 1, "vehicle": self.vehicle, "scene": self.scene,
+            "format": TRACK_FORMAT, "version": 1, "vehicle": self.vehicle,
+            "channels_off": list(self.channels_off), "scene": self.scene,
             "path_samples": None if self.path_samples is None else self.path_samples.tolist(),
             "knots": self.knots.tolist(), "speed_m_s": self.speed,
             **self.runs[self.controller], "runs": self.runs,
@@ -184,9 +192,22 @@ class TrackResult:
                 raise bad(f"must be a list of at least {minimum} finite [x, y, z]", name)
             return array
 
-        return cls(vehicle=vehicle,
+        try:
+            channels_off = _channels(data.get("channels_off", ()), "channels_off")
+        except InvalidInputError as error:
+            raise error.with_source(source) if source else error from None
+        return cls(vehicle=vehicle, channels_off=channels_off,
                    scene=dict(data["scene"]), knots=points("knots", 2), speed=float(speed),
                    runs={k: dict(v) for k, v in runs.items()},
                    trajectory=points("trajectory", 1),
                    path_samples=None if data.get("path_samples") is None
                    else points("path_samples", 1))
+
+
+def _channels(value: Any, name: str) -> tuple[str, ...]:
+    """``value`` as a tuple of distinct control channel names (surge ... yaw)."""
+    if isinstance(value, str) or not isinstance(value, list | tuple) or not all(
+            isinstance(v, str) and v in CHANNELS for v in value) or len(set(value)) != len(value):
+        raise InvalidInputError(f"must be a list of distinct channels of {', '.join(CHANNELS)}, "
+                                f"got {value!r}", field=name)
+    return tuple(value)
