@@ -143,12 +143,42 @@ def test_hand_tuned_pid_places_a_double_pole_on_every_axis_of_any_vehicle():
         gains = PIDParams.hand_tuned(model).gains()
         mass = np.diag(model.mass_matrix)
         damping = np.array(params.linear_damping)
+        limits = model.axis_limits()
+        reach = np.minimum(-limits[:, 0], limits[:, 1])
         for c in range(6):
-            omega = 1.5 if c < 3 else 2.0
+            # the documented pole, lowered when the 3 N jets can't give kp at 0.3 m / 0.15 rad
+            omega = min(1.5 if c < 3 else 2.0, np.sqrt(reach[c] / (mass[c] * (0.3 if c < 3
+                                                                              else 0.15))))
             kp, _, kd = gains[c]
             # M s^2 + (D + kd) s + kp: the derivative on the measurement adds to the damping
             roots = np.roots([mass[c], damping[c] + kd, kp])
             np.testing.assert_allclose(roots, [-omega, -omega], rtol=1e-6)
+
+
+def test_hand_tuned_poles_are_lowered_to_what_weak_thrusters_can_give():
+    """kp = M w^2 asks for at most the axis's thrust range at FULL_THRUST_ERROR: with 0.2 N jets
+    (mUUV-WJ-1's layout, so surge reaches 2 x 0.2 N both ways, alone) the surge pole drops
+    from 1.5 rad/s to sqrt(0.4 / (M 0.3)); the 3 N presets keep every documented pole."""
+    from uuvkit import vehicle
+    from uuvkit.control.params import FULL_THRUST_ERROR
+
+    base = vehicle.preset_params()
+    weak = dataclasses.replace(base, thrusters=tuple(
+        dataclasses.replace(t, max_forward_thrust=0.2, max_reverse_thrust=0.2)
+        for t in base.thrusters))
+    model = vehicle.VehicleModel(weak)
+    reach = np.minimum(-model.axis_limits()[:, 0], model.axis_limits()[:, 1])
+    assert reach[0] == pytest.approx(0.4)  # XR + XL, each 0.2 N, give surge alone
+    gains = PIDParams.hand_tuned(model).gains()
+    mass = np.diag(model.mass_matrix)
+    assert gains[0, 0] * FULL_THRUST_ERROR[0] == pytest.approx(0.4)
+    assert gains[0, 0] == pytest.approx(mass[0] * 0.4 / (mass[0] * 0.3))
+    assert np.all(gains[:, 0] * np.asarray(FULL_THRUST_ERROR) <= reach * (1 + 1e-12))
+    for name in ("mUUV-WJ-1", "BlueROV2-Heavy", "BlueROV2"):
+        m = vehicle.preset(name)
+        omega = np.array([1.5] * 3 + [2.0] * 3)
+        np.testing.assert_allclose(PIDParams.hand_tuned(m).gains()[:, 0],
+                                   np.diag(m.mass_matrix) * omega**2, rtol=1e-12)
 
 
 def test_packed_layouts():

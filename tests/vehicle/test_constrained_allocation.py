@@ -202,3 +202,31 @@ def test_the_closed_loop_runs_the_vehicles_own_allocator() -> None:
     p = vehicle.preset_params("BlueROV2")
     scaled = vehicle.VehicleModel(dataclasses.replace(p, allocator="scale"))
     assert scaled.allocator().compiled().kind == 0
+
+
+def test_axis_limits_are_the_closed_forms_of_the_thruster_layouts() -> None:
+    """Each axis alone: mUUV-WJ-1's two 3 N surge jets give +-6 N and its one sway jet +-3 N;
+    BlueROV2-Heavy's four vertical T200s all push up, 4 x 51.48 N up and 4 x 40.21 N down, and
+    its 45-degree horizontals give cos 45 (2 x 51.48 + 2 x 40.21) N of surge either way;
+    BlueROV2's pitch is off; ideal thrusters leave every axis unbounded."""
+    import dataclasses
+
+    from uuvkit import vehicle
+
+    forward, reverse = 5.25 * 9.80665, 4.1 * 9.80665  # T200 at 16 V, kgf -> N
+    small = vehicle.preset("mUUV-WJ-1").axis_limits()
+    np.testing.assert_allclose(small[0], [-6.0, 6.0], rtol=1e-9)
+    np.testing.assert_allclose(small[1], [-3.0, 3.0], rtol=1e-9)
+    heavy = vehicle.preset("BlueROV2-Heavy").axis_limits()
+    np.testing.assert_allclose(heavy[2], [-4 * reverse, 4 * forward], rtol=1e-3)
+    surge = np.sqrt(0.5) * (2 * forward + 2 * reverse)
+    np.testing.assert_allclose(heavy[0], [-surge, surge], rtol=1e-3)
+    light = vehicle.preset("BlueROV2")
+    assert light.axis_limits()[4].tolist() == [0.0, 0.0] and not light.authority.controllable[4]
+    assert np.all(light.axis_limits()[[0, 1, 2, 3, 5]] != 0.0)
+    base = vehicle.preset_params()
+    ideal = dataclasses.replace(base, thrusters=tuple(
+        dataclasses.replace(t, max_forward_thrust=np.inf, max_reverse_thrust=np.inf)
+        for t in base.thrusters))
+    limits = vehicle.VehicleModel(ideal).axis_limits()
+    assert np.all(limits[:, 0] == -np.inf) and np.all(limits[:, 1] == np.inf)

@@ -54,18 +54,40 @@ CHANNELS: tuple[str, ...] = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 POLE_TRANSLATION = 1.5
 #: Natural frequency of the hand-tuned rotation channels, rad/s.
 POLE_ROTATION = 2.0
+#: Error (m, m, m, rad, rad, rad) at which a hand-tuned kp may ask for an axis's whole thrust
+#: range: the amplitudes of the tuning reference (guidance.TuningReferenceSpec's defaults).
+FULL_THRUST_ERROR = (0.3, 0.3, 0.3, 0.15, 0.15, 0.15)
 #: Slope of the hand-tuned type-1 surface at the origin, du/do = du/do' (its rule base, below).
 T1_ORIGIN_SLOPE = 0.3076
 
 
-def _axis_mass_and_damping(model: VehicleModel | None) -> tuple[FloatArray, FloatArray]:
-    """(6,) diagonal of M_RB + M_A (kg, kg m^2) and (6,) linear damping of the vehicle."""
+def _axis_mass_and_damping(model: VehicleModel | None) -> tuple[FloatArray, FloatArray,
+                                                                 FloatArray]:
+    """(6,) diagonal of M_RB + M_A (kg, kg m^2), (6,) linear damping of the vehicle and (6,)
+    the largest |tau| each axis reaches both ways within the thrust limits (0: axis off)."""
     if model is None:
         from uuvkit.vehicle import preset
 
         model = preset()
+    limits = model.axis_limits()
     return (np.diag(model.mass_matrix).copy(),
-            np.array(model.params.linear_damping, dtype=np.float64))
+            np.array(model.params.linear_damping, dtype=np.float64),
+            np.minimum(-limits[:, 0], limits[:, 1]))
+
+
+def hand_tuned_poles(mass: FloatArray, reach: FloatArray) -> FloatArray:
+    """(6,) natural frequency of each axis's hand-tuned loop, rad/s.
+
+    :data:`POLE_TRANSLATION` or :data:`POLE_ROTATION`, lowered where the thrusters are weak so
+    that kp = M w^2 asks for at most the axis's thrust range ``reach`` (N, N m) at the error
+    :data:`FULL_THRUST_ERROR`: w = min(w_0, sqrt(reach / (M e))). An axis that is off
+    (reach 0) keeps w_0: its channel has no effect. No preset is limited (docs/controllers.md).
+    """
+    omega = np.array([POLE_TRANSLATION] * 3 + [POLE_ROTATION] * 3)
+    error = np.asarray(FULL_THRUST_ERROR)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        limited = np.sqrt(reach / (mass * error))
+    return np.where(reach > 0.0, np.minimum(omega, limited), omega)
 
 
 def _number(value: Any, name: str) -> float:
@@ -258,8 +280,8 @@ class PIDParams:
         model
             The vehicle (default: the mUUV-WJ-1 preset).
         """
-        mass, damping = _axis_mass_and_damping(model)
-        omega = np.array([POLE_TRANSLATION] * 3 + [POLE_ROTATION] * 3)
+        mass, damping, reach = _axis_mass_and_damping(model)
+        omega = hand_tuned_poles(mass, reach)
         kp = mass * omega**2
         kd = np.maximum(2.0 * mass * omega - damping, 0.1 * mass * omega)
         ki = kp * omega / 10.0

@@ -268,6 +268,41 @@ def authority(thrusters: Sequence[Thruster]) -> Authority:
     return Authority(rank=rank, controllable=controllable, null_directions=nulls)
 
 
+def axis_limits(thrusters: Sequence[Thruster], lower: ArrayLike, upper: ArrayLike,
+                controllable: Sequence[bool]) -> FloatArray:
+    """The range of each axis of tau on its own, within the thrusters' limits.
+
+    For axis a, the extremes of tau_a = (B f)_a over the thrusts ``lower <= f <= upper`` that
+    give zero on every other controllable axis (the axes that are off are free: no allocator
+    controls them): two linear programmes (scipy's HiGHS).
+
+    Returns
+    -------
+    (6, 2) array of [most negative, most positive] per axis, N (surge, sway, heave) or N m
+    (roll, pitch, yaw); ``-inf``/``inf`` where the limits do not bound it, (0, 0) on an axis
+    that is off.
+    """
+    from scipy.optimize import linprog
+
+    B = configuration_matrix(thrusters)
+    bounds = [(None if np.isinf(lo) else float(lo), None if np.isinf(hi) else float(hi))
+              for lo, hi in zip(np.asarray(lower, float), np.asarray(upper, float), strict=True)]
+    out = np.zeros((6, 2))
+    for axis in range(6):
+        if not controllable[axis]:
+            continue
+        others = [r for r in range(6) if r != axis and controllable[r]]
+        for j, sign in enumerate((-1.0, 1.0)):
+            res = linprog(-sign * B[axis], A_eq=B[others] if others else None,
+                          b_eq=np.zeros(len(others)) if others else None, bounds=bounds,
+                          method="highs")
+            if res.status == 3:  # unbounded: no finite limit on this side
+                out[axis, j] = sign * np.inf
+            else:
+                out[axis, j] = float(B[axis] @ res.x)
+    return out
+
+
 # -- allocators: tau -> thrusts within the thrusters' limits --------------------------------
 
 Saturation = Literal["auto", "scale", "clip", "constrained"]

@@ -34,6 +34,12 @@ def authority_report(model: Any) -> str:
     lines.append(f"# Thrust limits (N), allocator {model.params.allocator!r}:")
     for thruster, low, high in zip(model.params.thrusters, lower, upper, strict=True):
         lines.append(f"#   {thruster.name:<6} [{_limit_text(low)}, {_limit_text(high)}]")
+    lines.append("# Each axis alone within those limits (the others held at zero):")
+    units = ("N", "N", "N", "N m", "N m", "N m")
+    for i, ((low, high), unit) in enumerate(zip(model.axis_limits(), units, strict=True)):
+        reach = (f"[{_limit_text(low)}, {_limit_text(high)}] {unit}"
+                 if model.authority.controllable[i] else "off")
+        lines.append(f"#   {AXES[i]:<6} {reach}")
     return "\n".join(lines) + "\n"
 
 

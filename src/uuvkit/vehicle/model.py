@@ -55,6 +55,7 @@ from uuvkit.vehicle.allocation import (
     SaturatingAllocator,
     Saturation,
     authority,
+    axis_limits,
     configuration_matrix,
     constrained_allocator,
     make_allocation,
@@ -334,6 +335,13 @@ class VehicleModel:
         (``[-max_reverse_thrust, max_forward_thrust]``)."""
         return (np.array(self.params.thrust_lower, dtype=np.float64),
                 np.array(self.params.thrust_upper, dtype=np.float64))
+
+    def axis_limits(self) -> FloatArray:
+        """(6, 2) [most negative, most positive] of each axis of tau alone within the thrust
+        limits, N or N m; (0, 0) on an axis that is off
+        (:func:`uuvkit.vehicle.allocation.axis_limits`)."""
+        return axis_limits(self.params.thrusters, *self.thrust_bounds(),
+                           self.authority.controllable)
 
     def thrust_time_constants(self) -> FloatArray:
         """(n,) first-order time constant of each thruster, s (0: instantaneous)."""
