@@ -21,13 +21,16 @@ and how long* a curve runs inside ``d < margin``::
 over the nop samples of eq. 65 (trapezoidal rule of the depth along the arc length: m^2). It is
 exactly zero when no sample is inside the margin, positive otherwise, and grows linearly with
 the depth (linear, not squared, so that its pull does not vanish at the surface).
-:class:`GradedCost` is the population objective ``LP + weight * P`` (LP of eq. 63-64).
+:class:`GradedCost` is the population objective ``LP + weight * P`` (LP of eq. 63-64); with a
+:class:`~uuvkit.planning.travel.TravelModel` (the time objective, issue 16) LP is replaced by the
+still-water-equivalent length ``V x T`` of the same samples (m), with its own graded penalty
+where the current exceeds what the vehicle can stem.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -39,6 +42,9 @@ from uuvkit.planning.cost import CHUNK
 from uuvkit.planning.spline import sample_planes
 from uuvkit.scene.field import Guarantee, SceneField, value_and_gradient
 from uuvkit.scene.scene import PackedScene, Scene
+
+if TYPE_CHECKING:
+    from uuvkit.planning.travel import TravelModel
 
 #: Weight of the graded penalty against the length (1/m: P is in m^2, the cost in m). A
 #: shortcut through an obstacle saves at most about twice its depth per unit length, so any
@@ -123,6 +129,9 @@ class GradedCost:
         so that its optimum, which touches the margin, certifies at 0.
     weight
         Penalty weight, 1/m.
+    travel
+        None: the objective's first part is the length LP. A travel model: it is ``V x T``
+        of the same samples, m (:meth:`uuvkit.planning.travel.Chords.cost`).
     """
 
     field: PlanningField
@@ -130,6 +139,7 @@ class GradedCost:
     samples: int = 100
     margin: float = 0.0
     weight: float = PENALTY_WEIGHT
+    travel: TravelModel | None = None
 
     def __post_init__(self) -> None:
         validation.integer(self.n_control_points, "n_control_points", ParameterError, low=1)
@@ -160,7 +170,8 @@ class GradedCost:
         return population
 
     def parts(self, X: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """Sample-polyline length LP (m) and graded penalty P (m^2) of each candidate."""
+        """Sample-polyline length LP (m; with ``travel``: ``V x T``, m) and graded penalty P
+        (m^2) of each candidate."""
         from uuvkit.planning.graded_kernels import length_and_penetration, penetration_given
         from uuvkit.scene.kernels import planes_field
 
@@ -173,13 +184,17 @@ class GradedCost:
             end = min(begin + CHUNK, pop)
             planes = sample_planes(points[begin:end], self.scene.start, self.scene.goal,
                                    self.samples)
+            travel = (self.travel.chords(planes.transpose(2, 0, 1)).cost()
+                      if self.travel is not None else None)
             if packed.solids:  # seabed, meshes: the field of the whole chunk first
                 lengths[begin:end], penalties[begin:end] = penetration_given(
                     planes, planes_field(packed, planes), self.margin)
-                continue
-            lengths[begin:end], penalties[begin:end] = length_and_penetration(
-                planes, packed.codes, packed.params, packed.clearance, packed.lower,
-                packed.upper, self.margin)
+            else:
+                lengths[begin:end], penalties[begin:end] = length_and_penetration(
+                    planes, packed.codes, packed.params, packed.clearance, packed.lower,
+                    packed.upper, self.margin)
+            if travel is not None:
+                lengths[begin:end] = travel
         return lengths, penalties
 
     def __call__(self, X: ArrayLike) -> Any:

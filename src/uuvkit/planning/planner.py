@@ -14,13 +14,16 @@ from typing import Any, Literal
 
 import numpy as np
 
+from uuvkit import validation
 from uuvkit.errors import ParameterError
 from uuvkit.optimize import ALGORITHMS as REGISTRY
 from uuvkit.optimize import AlgorithmOptions, Budget, lookup
 from uuvkit.planning.result import PlanResult, check_path
+from uuvkit.planning.travel import start_seconds, with_travel
 from uuvkit.scene import Scene, scene_to_mapping
 
 Mode = Literal["paper", "robust"]
+Objective = Literal["length", "time"]
 ALGORITHMS = tuple(REGISTRY)  # the names of uuvkit.optimize.ALGORITHMS
 #: Largest n (control points) and nop (samples) plan() accepts: the paper uses 5 and 100; the
 #: spline's matrices grow as n^2 and nop (n + 2), so absurd values would exhaust memory.
@@ -41,6 +44,10 @@ def plan(
     clearance: float = 0.0,
     options: AlgorithmOptions | None = None,
     callback: Callable[[Any], Any] | None = None,
+    objective: Objective = "length",
+    speed: float | None = None,
+    start_time: float | str = 0.0,
+    vehicle: Any = None,
 ) -> PlanResult:
     """Plan a path from the scene's start to its goal.
 
@@ -71,6 +78,19 @@ def plan(
         Algorithm options object (overrides ``population``).
     callback
         Called with the optimiser's progress after each iteration.
+    objective
+        ``length`` (the shortest path) or ``time`` (the fastest through the scene's current at
+        ``speed`` through the water; robust mode only, issue 16). Without a current the fastest
+        path is the shortest and its time is length / ``speed`` (the result's message says so).
+    speed
+        V, the vehicle's speed through the water, m/s (> 0): needed by ``time``; with
+        ``length`` the path's travel time at V is reported too.
+    start_time
+        When the vehicle leaves the start in a time-varying field: seconds since the field's
+        first time, or an ISO 8601 date and time (``"2026-03-01T06:00"``). Steady fields ignore it.
+    vehicle
+        Whose surge damping gives the energy (a preset name, a vehicle TOML file or a model;
+        default the package's default vehicle, mUUV-WJ-1).
     """
     from uuvkit.optimize.task import as_budget
     from uuvkit.scene import resolve_scene
@@ -80,14 +100,31 @@ def plan(
         if isinstance(value, int | np.integer) and not isinstance(value, bool) and value > limit:
             raise ParameterError(f"must be <= {limit}, got {value}", field=name)
     scene = resolve_scene(scene)
+    validation.choice(objective, ("length", "time"), "objective", ParameterError)
+    if mode not in ("paper", "robust"):
+        raise ParameterError(f"unknown mode {mode!r}; choose paper or robust", field="mode")
+    if objective == "time" and mode != "robust":
+        raise ParameterError("the time objective needs mode 'robust' (paper mode minimises the "
+                             "paper's length cost, eq. 63-67, only)", field="objective")
+    if objective == "time" and speed is None:
+        raise ParameterError("the time objective needs the speed through the water, m/s",
+                             field="speed")
+    travel = None
+    if speed is not None:
+        from uuvkit.planning.travel import TravelModel
+
+        value = validation.real(speed, "speed", ParameterError, low=0.0, low_open=True)
+        current = getattr(scene, "current", None)
+        travel = TravelModel(speed=value, current=current,
+                             start_time=start_seconds(current, start_time))
     if mode == "robust":
         from uuvkit.planning.robust import plan_robust
 
-        return plan_robust(scene, algorithm=algorithm, budget=budget, population=population,
-                           control_points=control_points, samples=samples, seed=seed,
-                           clearance=clearance, options=options, callback=callback)
-    if mode != "paper":
-        raise ParameterError(f"unknown mode {mode!r}; choose paper or robust", field="mode")
+        result = plan_robust(scene, algorithm=algorithm, budget=budget, population=population,
+                             control_points=control_points, samples=samples, seed=seed,
+                             clearance=clearance, options=options, callback=callback,
+                             travel=travel, objective=objective)
+        return result if travel is None else with_travel(result, travel, objective, vehicle)
     from uuvkit.optimize import minimize
     from uuvkit.planning.cost import PaperCost
 
@@ -99,7 +136,7 @@ def plan(
                       budget=budget, seed=seed, callback=callback)
     knots = cost.knots(result.x)
     checked = check_path(scene, knots, margin=0.0)
-    return PlanResult(
+    planned = PlanResult(
         scene=scene_to_mapping(scene),
         algorithm=algorithm,
         seed=int(seed),
@@ -119,3 +156,4 @@ def plan(
         message=result.message,
         empires_history=result.empires_history,
     )
+    return planned if travel is None else with_travel(planned, travel, objective, vehicle)

@@ -16,6 +16,12 @@ cheap gradients:
   it the shortest spline imitates the corners of the shortest polyline by slowing its parameter
   speed to almost zero there: a near-cusp of curvature in the thousands of 1/m.
 
+- **Travel time** (the time objective, issue 16): with a
+  :class:`~uuvkit.planning.travel.TravelModel` the length is replaced by ``V x T`` of the curve
+  sampled at ``TIME_SAMPLES_PER_KNOT`` uniform parameters per knot interval (the optimiser's
+  slowness on the chords), its gradient by central differences, all 6 n + 1 curves evaluated
+  as one population (the field's gradient is not needed).
+
 At the optimum the curve touches ``d = margin`` at some samples; between samples it may dip a
 little lower, which is why robust mode polishes at an internal margin above the one it certifies.
 """
@@ -23,8 +29,9 @@ little lower, which is why robust mode polishes at an internal margin above the 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -33,12 +40,19 @@ from uuvkit.arrays import FloatArray
 from uuvkit.planning.graded import PlanningField
 from uuvkit.planning.spline import spline_matrix
 
+if TYPE_CHECKING:
+    from uuvkit.planning.travel import TravelModel
+
 #: Gauss-Legendre nodes per quadrature sub-interval, and sub-intervals per knot interval.
 _GAUSS_NODES = 8
 _SUBINTERVALS = 4
 #: Weight (1/m^2) of ``int depth^2 ds`` in the penalty descent that precedes SLSQP from an
 #: infeasible start (depth below twice the margin; ds approximated by the chord / samples).
 PUSH_WEIGHT = 2.5e4
+#: Chords per knot interval of the travel-time objective of the polish.
+TIME_SAMPLES_PER_KNOT = 48
+#: Step of its central differences, m.
+TIME_STEP = 1e-5
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -106,7 +120,7 @@ def curvature_squared(first: FloatArray, second: FloatArray
 class PathEnergy:
     """The polish objective of a spline through start, n control points and goal.
 
-    ``J = L + bending * int kappa^2 ds + uniformity * (int |f'|^2 dk - L^2) / L`` (m), all by
+    ``J = a L + bending * int kappa^2 ds + uniformity * (int |f'|^2 dk - L^2) / L`` (m), all by
     Gauss-Legendre quadrature in k (8 nodes on 4 sub-intervals of every knot interval), with its
     exact gradient in the point-major control points ``x (3 n,)``.
 
@@ -120,6 +134,8 @@ class PathEnergy:
         Weight of the elastic energy, m.
     uniformity
         Weight of the speed-uniformity term (>= 0 by Cauchy-Schwarz, 0 at constant speed).
+    length_weight
+        a (1: the length; 0 when the travel time replaces it).
     """
 
     n_control_points: int
@@ -127,6 +143,7 @@ class PathEnergy:
     goal: FloatArray
     bending: float = 0.0
     uniformity: float = 0.0
+    length_weight: float = 1.0
     _weights: FloatArray = dataclasses.field(init=False, repr=False)
     _first: FloatArray = dataclasses.field(init=False, repr=False)
     _first_ends: FloatArray = dataclasses.field(init=False, repr=False)
@@ -161,8 +178,8 @@ class PathEnergy:
         speed = np.maximum(np.linalg.norm(derivative, axis=1), 1e-12)
         unit = derivative / speed[:, None]
         total = float(self._weights @ speed)
-        value = total
-        grad_first = weights * unit  # dL / df'
+        value = self.length_weight * total
+        grad_first = self.length_weight * weights * unit  # dL / df'
         grad_second = np.zeros_like(derivative)
         if self.uniformity != 0.0:
             # (E - L^2) / L with E = int |f'|^2 dk: dE/df' = 2 w f', dL/df' = w f' / |f'|
@@ -197,6 +214,7 @@ def polish(
     refinements: int = 3,
     dense_samples: int = 2048,
     band: float = 0.3,
+    travel: TravelModel | None = None,
 ) -> PolishResult:
     """Shorten the spline through start, ``control_points (n, 3)`` and goal, keeping d >= margin.
 
@@ -233,6 +251,8 @@ def polish(
         curvature above ``1.05 max_curvature`` the curvature parameters.
     band
         Width of the band of nearly active clearance constraints, m.
+    travel
+        None: shorten the curve. A travel model: minimise ``V x T`` instead (module docstring).
     """
     from scipy.optimize import minimize
 
@@ -247,9 +267,28 @@ def polish(
         matrix = spline_matrix(n_knots, k, order)
         return matrix[:, 1:-1], np.outer(matrix[:, 0], start) + np.outer(matrix[:, -1], goal)
 
-    objective = PathEnergy(n, start, goal, bending=bending, uniformity=uniformity)
-    length_and_gradient = objective.value_and_gradient
+    objective = PathEnergy(n, start, goal, bending=bending, uniformity=uniformity,
+                           length_weight=1.0 if travel is None else 0.0)
+    length_and_gradient: Callable[[FloatArray], tuple[float, FloatArray]] = \
+        objective.value_and_gradient
     length = objective.length
+    if travel is not None:
+        time_inner, time_ends = affine(np.linspace(0.0, 1.0, TIME_SAMPLES_PER_KNOT
+                                                   * (n_knots - 1) + 1), 0)
+        steps = np.vstack([np.zeros(3 * n), TIME_STEP * np.eye(3 * n),
+                           -TIME_STEP * np.eye(3 * n)])
+        shaping = objective.value_and_gradient
+
+        def timed(x: FloatArray) -> tuple[float, FloatArray]:
+            """V x T (m) + bending and uniformity, and the gradient."""
+            curves = (x[None] + steps).reshape(-1, n, 3)
+            polylines = np.einsum("qi,pij->pqj", time_inner, curves) + time_ends
+            cost = travel.chords(polylines).cost()
+            value, gradient = shaping(x)
+            change = (cost[1:1 + 3 * n] - cost[1 + 3 * n:]) / (2.0 * TIME_STEP)
+            return value + float(cost[0]), gradient + change
+
+        length_and_gradient = timed
 
     def clearance_constraint(k: FloatArray) -> dict[str, Any]:
         inner, ends = affine(k, 0)

@@ -61,6 +61,19 @@ class PlanResult:
         The optimiser's (:class:`uuvkit.optimize.OptimizeResult`); ``success`` is derived.
     empires_history
         ICA: number of empires after each decade (the optimiser's), else None.
+    objective
+        ``"length"`` or ``"time"`` (issue 16): what the path minimises.
+    speed_through_water_m_s
+        V, the vehicle's speed through the water the travel figures assume, m/s (None: no
+        speed was given).
+    travel_time_s
+        Travel time of the path at that speed in the scene's current, s (None: no speed, or the
+        current beats the vehicle somewhere on the path).
+    energy_J
+        Drag energy of that travel, J (:func:`uuvkit.planning.travel.energy`).
+    shortest_path_travel_time_s
+        Travel time of the shortest path (the length objective's) in the same field, s, for
+        comparison (None when not planned or infeasible).
 
     ``fun``, ``nit`` and ``x`` are the optimiser result's names for ``cost``, ``iterations``
     and the flattened ``control_points``.
@@ -85,6 +98,11 @@ class PlanResult:
     status: int = 0
     message: str = ""
     empires_history: NDArray[np.int64] | None = None
+    objective: str = "length"
+    speed_through_water_m_s: float | None = None
+    travel_time_s: float | None = None
+    energy_J: float | None = None  # noqa: N815 - the unit's symbol
+    shortest_path_travel_time_s: float | None = None
 
     @property
     def fun(self) -> float:
@@ -128,6 +146,11 @@ class PlanResult:
             "samples": self.samples.tolist(),
             "history": self.history.tolist(),
             "wall_time_s": self.wall_time_s,
+            "objective": self.objective,
+            "speed_through_water_m_s": self.speed_through_water_m_s,
+            "travel_time_s": self.travel_time_s,
+            "energy_J": self.energy_J,
+            "shortest_path_travel_time_s": self.shortest_path_travel_time_s,
             **self.extra,
         }
 
@@ -211,6 +234,12 @@ class PlanResult:
                                        dtype=float)
         except (TypeError, ValueError) as exc:
             raise bad(f"must be a list of numbers ({exc})", "history") from None
+        def optional(name: str) -> float | None:
+            return None if data.get(name) is None else number(name, math.nan)
+
+        objective = text("objective", "length")
+        if objective not in ("length", "time"):
+            raise bad(f"must be 'length' or 'time', got {objective!r}", "objective")
         collision_free = data.get("collision_free", False)
         if not isinstance(collision_free, bool):
             raise bad(f"must be true or false, got {collision_free!r}", "collision_free")
@@ -232,6 +261,11 @@ class PlanResult:
             history=history_array,
             wall_time_s=number("wall_time_s", math.nan),
             extra={k: v for k, v in data.items() if k not in known},
+            objective=objective,
+            speed_through_water_m_s=optional("speed_through_water_m_s"),
+            travel_time_s=optional("travel_time_s"),
+            energy_J=optional("energy_J"),
+            shortest_path_travel_time_s=optional("shortest_path_travel_time_s"),
         )
 
     def path(self) -> SplinePath:

@@ -15,6 +15,13 @@
    ``d > 0`` in the planning field (obstacles grown by ``clearance``, and the bounds). A candidate
    that does not certify is polished again with the internal margin doubled (``tighten`` times).
 5. The shortest certified candidate wins; its smoothness is reported in ``PlanResult.extra``.
+
+**The time objective** (``objective="time"``, issue 16): the vehicle moves at ``speed`` through
+the water in the scene's current (:mod:`uuvkit.planning.travel`). The roadmap is also searched
+for the route of least time, the global search minimises ``V x T`` plus the same collision
+penalty, and the candidates are polished on ``V x T`` (the length-polished ones as well: the
+shortest path is reported for comparison, with its travel time in the same field). The fastest
+certified, feasible candidate wins; the certificate is the same.
 """
 
 from __future__ import annotations
@@ -33,6 +40,7 @@ from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.optimize import AlgorithmOptions, Budget, lookup
 from uuvkit.planning.result import DENSE_SPACING, PlanResult
 from uuvkit.planning.seeding import RoadmapOptions
+from uuvkit.planning.travel import TravelModel
 from uuvkit.scene import Scene, scene_to_mapping
 
 #: Cruise speed V_d of the paper (section 5), m/s: the turn rate reported is V_d x curvature.
@@ -140,6 +148,8 @@ class Candidate:
     margin: float
     max_curvature: float | None
     polish_iterations: int
+    travel_time: float = math.inf
+    objective: str = "length"
 
 
 def smoothness(knots: FloatArray, speed: float = CRUISE_SPEED) -> dict[str, float | None]:
@@ -169,10 +179,22 @@ def _check_clearance(clearance: Any) -> float:
     return validation.real(clearance, "clearance", ParameterError, low=0.0)
 
 
+def _travel_time(travel: TravelModel | None, knots: FloatArray) -> float:
+    """True travel time (s, inf where infeasible) of the spline through ``knots``."""
+    from uuvkit.planning.spline import SplinePath
+
+    if travel is None:
+        return math.inf
+    dense = SplinePath(knots).resample(DENSE_SPACING)
+    return float(travel.chords(dense).travel_time()[0])
+
+
 def _polish_and_certify(field_: Any, source: str, points: FloatArray,
-                        robust: RobustOptions) -> Candidate:
-    """Polish ``points`` (n, 3) and certify; tighten the margin (then drop the curvature limit)
-    until the curve certifies."""
+                        robust: RobustOptions, travel: TravelModel | None = None,
+                        timed: TravelModel | None = None) -> Candidate:
+    """Polish ``points`` (n, 3) (on ``V x T`` with ``travel``, else on the length) and certify;
+    tighten the margin (then drop the curvature limit) until the curve certifies. ``timed``
+    (or ``travel``): the model its travel time is reported in."""
     from uuvkit.planning.certify import certify_curve
     from uuvkit.planning.polish import polish
 
@@ -188,17 +210,38 @@ def _polish_and_certify(field_: Any, source: str, points: FloatArray,
                         bending=robust.bending, uniformity=robust.uniformity,
                         trust_radius=robust.trust_radius,
                         constraint_samples=robust.constraint_samples_per_knot * (len(points) + 1),
-                        max_iterations=robust.polish_iterations)
+                        max_iterations=robust.polish_iterations, travel=travel)
         iterations += result.iterations
         knots = np.vstack([scene.start, result.control_points, scene.goal])
         certificate = certify_curve(knots, field_, margin=0.0)
         candidate = Candidate(source, knots, result.length, certificate.clear,
-                              certificate.lower_bound, margin, bend, iterations)
+                              certificate.lower_bound, margin, bend, iterations,
+                              _travel_time(travel or timed, knots),
+                              "length" if travel is None else "time")
         if certificate.clear:
             break
         points = result.control_points
     assert candidate is not None
     return candidate
+
+
+def _infeasible_message(travel: TravelModel, scene: Scene, best: Candidate) -> str:
+    """One line: where the current beats the vehicle (in the box, and along the best path)."""
+    from uuvkit.planning.spline import SplinePath
+    from uuvkit.planning.travel import travel_report
+
+    lower = np.asarray(scene.bounds_min, dtype=np.float64)
+    upper = np.asarray(scene.bounds_max, dtype=np.float64)
+    axes = [np.linspace(lower[a], upper[a], 16) for a in range(3)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    speeds = np.linalg.norm(travel._velocity(grid, travel.start_time), axis=1)
+    share = float(np.mean(speeds >= travel.speed))
+    report = travel_report(travel, SplinePath(best.knots).resample(DENSE_SPACING))
+    x, y, z = (float(v) for v in report.worst_point)
+    return (f"no feasible path at V = {travel.speed:g} m/s: the current exceeds it in "
+            f"{share:.0%} of the box (up to {float(np.max(speeds)):.3g} m/s) and along "
+            f"{report.infeasible_length_m:.3g} m of the best path found, by up to "
+            f"{report.worst_excess_m_s:.3g} m/s near ({x:.1f}, {y:.1f}, {z:.1f}) m")
 
 
 def plan_robust(
@@ -214,8 +257,10 @@ def plan_robust(
     options: AlgorithmOptions | None = None,
     callback: Callable[[Any], Any] | None = None,
     robust: RobustOptions | None = None,
+    travel: TravelModel | None = None,
+    objective: str = "length",
 ) -> PlanResult:
-    """Plan a near-shortest spline path, certified to keep ``clearance`` from every obstacle.
+    """Plan a near-shortest (or near-fastest) spline path, certified to keep ``clearance``.
 
     Parameters
     ----------
@@ -236,6 +281,13 @@ def plan_robust(
         as they are.
     robust
         Settings of this mode (:class:`RobustOptions`).
+    travel
+        The vehicle's speed through the water and the current
+        (:class:`uuvkit.planning.travel.TravelModel`): with ``objective="time"`` the path of
+        least travel time is planned; with ``"length"`` the shortest path's travel time is
+        reported. None: no travel figures (``objective`` must be ``"length"``).
+    objective
+        ``"length"`` or ``"time"``.
 
     Returns
     -------
@@ -243,7 +295,14 @@ def plan_robust(
         ``mode = "robust"``; ``collision_free`` is the certificate; ``extra`` holds the
         smoothness report (``max_curvature`` 1/m, ``max_turn_rate`` rad/s at ``cruise_speed``),
         ``clearance_lower_bound`` (proven lower bound of the distance to obstacles along the
-        curve, m), the candidates tried and the timings.
+        curve, m), the candidates tried and the timings. With ``objective="time"`` ``cost`` is
+        the travel time (s).
+
+    Raises
+    ------
+    InfeasibleError
+        With the time objective, when no candidate can be held against the current
+        (field ``speed``: "no feasible path at V = ...").
     """
     from uuvkit.optimize import minimize
     from uuvkit.planning.graded import GradedCost, PlanningField
@@ -254,6 +313,11 @@ def plan_robust(
     robust = robust if robust is not None else RobustOptions()
     clearance = _check_clearance(clearance)
     validation.integer(control_points, "control_points", ParameterError, low=1)
+    validation.choice(objective, ("length", "time"), "objective", ParameterError)
+    if objective == "time" and travel is None:
+        raise ParameterError("the time objective needs the speed through the water",
+                             field="speed")
+    timed = travel if objective == "time" else None
     field_ = PlanningField(scene, clearance)
     for label in ("start", "goal"):
         point = np.asarray(getattr(scene, label), dtype=np.float64)
@@ -265,17 +329,23 @@ def plan_robust(
     timings: dict[str, float] = {}
 
     tick = time.perf_counter()
-    roadmap = roadmap_search(field_, robust.roadmap)
+    roadmap = roadmap_search(field_, robust.roadmap, timed)
     route = roadmap.route
     timings["roadmap_s"] = time.perf_counter() - tick
+    counts = (control_points, *(control_points + k for k in robust.extra_control_points))
     seeds: list[tuple[str, FloatArray]] = []
     if route is not None:
-        for n in (control_points, *(control_points + k for k in robust.extra_control_points)):
+        for n in counts:
             seeds.append((f"roadmap, {n} control points", fit_control_points(route, n)))
+    fast_seeds: list[tuple[str, FloatArray]] = []
+    if roadmap.fastest is not None:
+        for n in counts:
+            fast_seeds.append((f"fastest roadmap route, {n} control points",
+                               fit_control_points(roadmap.fastest, n)))
 
     tick = time.perf_counter()
     cost = GradedCost(field_, n_control_points=control_points, samples=samples,
-                      margin=robust.internal_margin)
+                      margin=robust.internal_margin, travel=timed)
     given = budget if budget is not None else Budget()
     budget = Budget(max_iterations=given.max_iterations,
                     max_evaluations=given.max_evaluations or robust.global_evaluations)
@@ -286,21 +356,48 @@ def plan_robust(
     timings["global_search_s"] = time.perf_counter() - tick
 
     tick = time.perf_counter()
-    candidates = [_polish_and_certify(field_, source, points, robust) for source, points in seeds]
-    shortest = min((c.length for c in candidates if c.certified), default=math.inf)
+    candidates = [_polish_and_certify(field_, source, points, robust, timed=travel)
+                  for source, points in seeds]
+    shortest_candidate = min((c for c in candidates if c.certified), key=lambda c: c.length,
+                             default=None)
+    if timed is None:
+        shortest = shortest_candidate.length if shortest_candidate is not None else math.inf
+
+        def score(c: Candidate) -> float:
+            return c.length
+    else:
+        # every length-polished curve is polished again on time, and so are the fastest routes
+        candidates += [_polish_and_certify(field_, f"{c.source}, then polished for time",
+                                           c.knots[1:-1], robust, timed)
+                       for c in list(candidates)]
+        candidates += [_polish_and_certify(field_, source, points, robust, timed)
+                       for source, points in fast_seeds]
+        shortest = min((timed.speed * c.travel_time for c in candidates if c.certified),
+                       default=math.inf)
+
+        def score(c: Candidate) -> float:
+            return c.travel_time if c.objective == "time" else math.inf
     # the global candidate is polished unless its cost (length + penalty) is far off already
     if search.fun < GLOBAL_CANDIDATE_RATIO * shortest:
         candidates.append(_polish_and_certify(
             field_, f"{algorithm}, {control_points} control points",
-            search.x.reshape(control_points, 3), robust))
+            search.x.reshape(control_points, 3), robust, timed, travel))
     timings["polish_and_certify_s"] = time.perf_counter() - tick
     certified = [c for c in candidates if c.certified]
-    best = min(certified, key=lambda c: c.length) if certified else \
+    if timed is not None:
+        timely = [c for c in certified if c.objective == "time" and math.isfinite(c.travel_time)]
+        if not timely and candidates:
+            best = min((c for c in candidates if c.objective == "time"),
+                       key=lambda c: c.lower_bound if not c.certified else 0.0,
+                       default=candidates[0])
+            raise InfeasibleError(_infeasible_message(timed, scene, best), field="speed")
+        certified = timely
+    best = min(certified, key=score) if certified else \
         max(candidates, key=lambda c: c.lower_bound)
 
     path = SplinePath(best.knots)
     dense = path.resample(DENSE_SPACING)
-    report = smoothness(best.knots)
+    report = smoothness(best.knots, travel.speed if travel is not None else CRUISE_SPEED)
     wall = time.perf_counter() - began
     extra: dict[str, Any] = {
         **report,
@@ -317,7 +414,9 @@ def plan_robust(
         "roadmap_length": (float(np.sum(np.linalg.norm(np.diff(route, axis=0), axis=1)))
                            if route is not None else None),
         "global_search_cost": float(search.fun),
-        "candidates": [{"source": c.source, "length": c.length, "certified": c.certified,
+        "candidates": [{"source": c.source, "objective": c.objective, "length": c.length,
+                        "travel_time_s": c.travel_time if math.isfinite(c.travel_time) else None,
+                        "certified": c.certified,
                         "lower_bound": c.lower_bound if c.certified else None,
                         "internal_margin": c.margin, "max_curvature_limit": c.max_curvature,
                         "polish_iterations": c.polish_iterations}
@@ -325,6 +424,13 @@ def plan_robust(
         "restarts": len(candidates),
         "timings": {**timings, "total_s": wall},
     }
+    if travel is not None and shortest_candidate is not None:
+        extra["shortest_path"] = {
+            "length_m": float(SplinePath(shortest_candidate.knots).length),
+            "travel_time_s": (shortest_candidate.travel_time
+                              if math.isfinite(shortest_candidate.travel_time) else None),
+            "knots": shortest_candidate.knots.tolist(),
+        }
     return PlanResult(
         scene=scene_to_mapping(scene),
         algorithm=algorithm,
@@ -332,7 +438,7 @@ def plan_robust(
         mode="robust",
         iterations=int(search.nit),
         nfev=int(search.nfev),
-        cost=float(best.length),
+        cost=float(best.travel_time if timed is not None else best.length),
         length=float(path.length),
         collision_free=bool(best.certified),
         min_clearance=float(np.min(scene.field()(dense))),

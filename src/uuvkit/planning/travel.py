@@ -251,3 +251,69 @@ def drag_power(params: Any, speed: float) -> float:
 def energy(params: Any, speed: float, travel_time: float) -> float:
     """Drag energy (J) of ``travel_time`` s at ``speed`` through the water (inf stays inf)."""
     return drag_power(params, speed) * travel_time if math.isfinite(travel_time) else math.inf
+
+
+def start_seconds(current: Any, start_time: float | str) -> float:
+    """``start_time`` as seconds since the current's first time.
+
+    A number is taken as seconds already; a string as an ISO 8601 date and time, converted with
+    the field's first time (``time_origin``, a numpy datetime64). A steady field, or none,
+    takes any time (a string then has no meaning and is refused).
+    """
+    if not isinstance(start_time, str):
+        return validation.real(start_time, "start_time", ParameterError)
+    origin = getattr(current, "time_origin", None) if current is not None else None
+    if origin is None:
+        raise ParameterError(f"{start_time!r} is a date, but the scene's current has no time "
+                             "axis; give seconds", field="start_time")
+    try:
+        moment = np.datetime64(start_time, "ns")
+    except ValueError:
+        raise ParameterError(f"not an ISO 8601 date and time: {start_time!r}",
+                             field="start_time") from None
+    return float((moment - np.datetime64(origin, "ns")) / np.timedelta64(1, "s"))
+
+
+def with_travel(result: Any, travel: TravelModel, objective: str, vehicle: Any = None) -> Any:
+    """``result`` (a :class:`~uuvkit.planning.result.PlanResult`) with its travel figures.
+
+    Sets ``objective``, ``speed_through_water_m_s``, ``travel_time_s``, ``energy_J`` and
+    ``shortest_path_travel_time_s`` (robust mode records the shortest path in
+    ``extra["shortest_path"]``), and adds to ``extra`` the ground-speed profile along the path
+    (``ground_speed_profile``: arc length, m, and V_g, m/s, which the tracking reference
+    follows), the drag power and the vehicle. The message says when there is no current.
+    """
+    import dataclasses
+
+    from uuvkit.vehicle import resolve_vehicle
+
+    model = resolve_vehicle(vehicle)
+    samples = result.samples if result.samples.size else result.path().resample(0.02)
+    report = travel_report(travel, samples)
+    time_s = report.travel_time_s if report.feasible else None
+    shortest = result.extra.get("shortest_path") or {}
+    shortest_time = shortest.get("travel_time_s") if shortest else (
+        time_s if objective == "length" else None)
+    power = drag_power(model.params, travel.speed)
+    extra = dict(result.extra)
+    extra.update({
+        "ground_speed_profile": {"arc_length_m": report.arc_length.tolist(),
+                                 "ground_speed_m_s": report.ground_speed.tolist()},
+        "start_time_s": travel.start_time,
+        "drag_power_W": power,
+        "vehicle": model.params.name,
+        "feasible_in_current": report.feasible,
+    })
+    if not report.feasible:
+        extra["infeasible_length_m"] = report.infeasible_length_m
+    if shortest_time is not None and time_s is not None and shortest_time > 0:
+        extra["time_saved_fraction"] = 1.0 - time_s / shortest_time
+    message = result.message
+    if travel.current is None:
+        message = (f"{message}; the scene has no current: travel time = length / V"
+                   if message else "the scene has no current: travel time = length / V")
+    return dataclasses.replace(
+        result, objective=objective, speed_through_water_m_s=travel.speed,
+        travel_time_s=time_s, energy_J=None if time_s is None else power * time_s,
+        shortest_path_travel_time_s=shortest_time, extra=extra, message=message,
+        cost=result.cost if objective == "length" or time_s is None else time_s)
