@@ -47,6 +47,11 @@ def _one_line(exc: BaseException) -> str:
     return text[:300] or type(exc).__name__
 
 
+#: The file checks and the one-line wording, shared with :mod:`uuvkit.scene.current_readers`.
+check_file = _check_file
+one_line = _one_line
+
+
 def _ascending(u: np.ndarray, v: np.ndarray, values: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Axes in increasing order (rows of ``values`` follow v, columns follow u)."""
@@ -86,14 +91,18 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
                          field=field) from None
 
 
-def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+def open_netcdf(path: Path) -> Any:
+    """The file as an ``xarray.Dataset`` (netCDF4, else h5netcdf); use it as a context."""
     import xarray as xr
 
     try:
-        data = xr.open_dataset(path, engine="netcdf4")
+        return xr.open_dataset(path, engine="netcdf4")
     except Exception:  # noqa: BLE001 - no netCDF4 library: HDF5-based files through h5netcdf
-        data = xr.open_dataset(path, engine="h5netcdf")
-    with data:
+        return xr.open_dataset(path, engine="h5netcdf")
+
+
+def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+    with open_netcdf(path) as data:
         names = [n for n, a in data.data_vars.items() if a.ndim == 2]
         if variable is None:
             if len(names) != 1:

@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.checks import Vector3, as_name, as_text, as_vector3, corners, non_negative
+from uuvkit.scene.current import CurrentField, check_current_covers
 from uuvkit.scene.field import CompiledField, SceneField
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.obstacles import Obstacle, as_points
@@ -58,6 +59,9 @@ class Scene:
         The seabed (``[terrain]``), or None; its grid must cover the bounds.
     meshes
         Mesh obstacles (``[[obstacles]]`` of ``type = "mesh"``).
+    current
+        The water's velocity (``[current]``), or None (still water); a grid must cover the
+        bounds.
     """
 
     name: str
@@ -71,6 +75,7 @@ class Scene:
     origin: LocalFrame | None = None
     terrain: Terrain | None = None
     meshes: tuple[MeshObstacle, ...] = ()
+    current: CurrentField | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "name", as_name(self.name, "name"))
@@ -97,6 +102,10 @@ class Scene:
             if not isinstance(mesh, MeshObstacle):
                 raise SceneError("must be a MeshObstacle", field=f"meshes[{j}]")
         object.__setattr__(self, "meshes", meshes)
+        if self.current is not None:
+            if not isinstance(self.current, CurrentField):
+                raise SceneError("must be a CurrentField", field="current")
+            check_current_covers(self.current, self.bounds_min, self.bounds_max)
         for label in ("start", "goal"):
             self._check_free(label, getattr(self, label))
 

@@ -19,13 +19,14 @@ from uuvkit import validation
 from uuvkit.errors import SceneError
 from uuvkit.io import atomic_write_text, load_with_source
 from uuvkit.scene.checks import describe
+from uuvkit.scene.current import CurrentField
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.obstacles import OBSTACLE_TYPES, REQUIRED, Obstacle, obstacle_fields
 from uuvkit.scene.scene import MAX_OBSTACLES, Scene
 from uuvkit.scene.solids import MeshObstacle, Terrain
 
 _SCENE_REQUIRED = ("name", "start", "goal", "bounds")
-_SCENE_OPTIONAL = ("description", "clearance", "obstacles", "origin", "terrain")
+_SCENE_OPTIONAL = ("description", "clearance", "obstacles", "origin", "terrain", "current")
 _BOUNDS_FIELDS = ("min", "max")
 _MESH_REQUIRED = ("type", "file")
 _MESH_OPTIONAL = ("translate", "rotate_deg", "scale")
@@ -144,6 +145,8 @@ def scene_from_mapping(data: Mapping[str, Any], base: str | os.PathLike[str] | N
         if terrain.data.geographic and origin is None:
             raise SceneError("a lat/lon grid needs an [origin] table (latitude, longitude)",
                              field="terrain.file")
+    current = current_from_mapping(table["current"], folder, origin) if "current" in table \
+        else None
     return Scene(
         name=table["name"],
         description=table.get("description", ""),
@@ -156,7 +159,23 @@ def scene_from_mapping(data: Mapping[str, Any], base: str | os.PathLike[str] | N
         origin=origin,
         terrain=terrain,
         meshes=tuple(meshes),
+        current=current,
     )
+
+
+def current_from_mapping(data: Any, base: Path | None, origin: LocalFrame | None
+                         ) -> CurrentField:
+    """The ``[current]`` table: ``velocity = [x, y, z]`` (m/s) or ``file = "..."``."""
+    raw = _table(data, "current")
+    _check_keys(raw, (), ("velocity", "file"), "current", "[current]")
+    if ("velocity" in raw) == ("file" in raw):
+        raise SceneError("give exactly one of velocity = [x, y, z] (m/s) or file = \"...\"",
+                         field="current")
+    if "velocity" in raw:
+        return CurrentField.constant(raw["velocity"])
+    from uuvkit.scene.current_readers import read_current
+
+    return read_current(_resolve(raw["file"], base, "current.file"), frame=origin)
 
 
 def _written_path(path: str, base: Path | None) -> str:
@@ -189,6 +208,8 @@ def scene_to_mapping(scene: Scene, base: str | os.PathLike[str] | None = None
         out["terrain"] = {"file": _written_path(scene.terrain.file, folder)}
         if scene.terrain.variable is not None:
             out["terrain"]["variable"] = scene.terrain.variable
+    if scene.current is not None:
+        out["current"] = current_to_mapping(scene.current, folder)
     obstacles = [obstacle_to_mapping(o) for o in scene.obstacles]
     for mesh in scene.meshes:
         entry: dict[str, Any] = {"type": "mesh", "file": _written_path(mesh.file, folder)}
@@ -202,6 +223,16 @@ def scene_to_mapping(scene: Scene, base: str | os.PathLike[str] | None = None
     if obstacles:
         out["obstacles"] = obstacles
     return out
+
+
+def current_to_mapping(current: CurrentField, base: Path | None) -> dict[str, Any]:
+    """The ``[current]`` table of a field (a constant's velocity, or its file)."""
+    if current.file is not None:
+        return {"file": _written_path(current.file, base)}
+    if not current.is_constant:
+        raise SceneError("a gridded current without a file cannot be written to a scene file",
+                         field="current")
+    return {"velocity": [float(c) for c in current.values[0, 0, 0, 0]]}
 
 
 #: A multi-line array of number literals as tomli_w writes it (strings never match: tomli_w

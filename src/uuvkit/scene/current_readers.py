@@ -1,0 +1,214 @@
+"""Reading current fields from CF NetCDF files as CMEMS and HYCOM publish them.
+
+The velocity components are found by name (``uo``, ``vo``, optional ``wo``; HYCOM's
+``water_u`` / ``water_v`` / ``water_w``) or else by CF ``standard_name``
+(``eastward_sea_water_velocity``, ``northward_sea_water_velocity``,
+``upward_sea_water_velocity``). Their dimensions are, in any order:
+
+* ``time`` (optional): decoded by xarray to dates; the field's times are seconds since the
+  first one, which becomes :attr:`~uuvkit.scene.current.CurrentField.time_origin`;
+* ``depth`` (optional, also ``deptht``, ``lev``): metres, positive down (``positive = "up"``
+  files are turned over);
+* ``latitude, longitude`` (``lat, lon``), degrees, which need the scene's ``[origin]``; or
+  ``y, x`` in local metres.
+
+Missing time or depth axes mean steady or depth-uniform. Values marked by ``_FillValue`` /
+``missing_value`` (decoded to NaN by xarray) or NaN are land. Units must be m/s (``m s-1``,
+``m/s``, ...) or cm/s (scaled). Every problem raises one :class:`~uuvkit.errors.SceneError`
+line naming the file and the variable; xarray (netCDF4 or h5netcdf) is imported on first use.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uuvkit.errors import SceneError
+from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField
+from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.readers import check_file, one_line, open_netcdf
+
+#: Names of each component (first match wins), then its CF standard name.
+COMPONENTS = {
+    "uo": (("uo", "water_u", "u"), "eastward_sea_water_velocity"),
+    "vo": (("vo", "water_v", "v"), "northward_sea_water_velocity"),
+    "wo": (("wo", "water_w", "w"), "upward_sea_water_velocity"),
+}
+#: Dimension names of each axis (lower case).
+AXIS_NAMES = {
+    "time": ("time", "t", "time_counter"),
+    "depth": ("depth", "deptht", "depthu", "depthv", "lev"),
+    "latitude": ("latitude", "lat"),
+    "longitude": ("longitude", "lon"),
+    "y": ("y",),
+    "x": ("x",),
+}
+#: Velocity units accepted, and their factor to m/s.
+VELOCITY_UNITS = {"m s-1": 1.0, "m/s": 1.0, "m s**-1": 1.0, "m.s-1": 1.0, "m s^-1": 1.0,
+                  "meter second-1": 1.0, "meters/second": 1.0, "metre/second": 1.0,
+                  "meters per second": 1.0, "cm s-1": 0.01, "cm/s": 0.01, "cm.s-1": 0.01}
+#: Length units accepted for depth and x/y, and their factor to m.
+LENGTH_UNITS = {"m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres": 1.0,
+                "km": 1000.0}
+
+
+def _find(data: Any, key: str, path: Path) -> Any:
+    names, standard = COMPONENTS[key]
+    for name in names:
+        if name in data.data_vars:
+            return data[name]
+    for array in data.data_vars.values():
+        if array.attrs.get("standard_name") == standard:
+            return array
+    return None
+
+
+def _axis_of(dim: str) -> str | None:
+    lower = dim.lower()
+    return next((axis for axis, names in AXIS_NAMES.items() if lower in names), None)
+
+
+def _length_scale(array: Any, what: str) -> float:
+    units = str(array.attrs.get("units", "m")).strip().lower()
+    if units not in LENGTH_UNITS:
+        raise SceneError(f"{what} has units {units!r}; expected metres (m)",
+                         field="current.file")
+    return LENGTH_UNITS[units]
+
+
+def _seconds(values: Any, coordinate: Any) -> tuple[np.ndarray, np.datetime64 | None]:
+    if np.issubdtype(values.dtype, np.datetime64):
+        start = values[0]
+        return (values - start) / np.timedelta64(1, "s"), np.datetime64(start, "s")
+    if np.issubdtype(values.dtype, np.number):
+        units = str(coordinate.attrs.get("units", "s")).strip().lower()
+        if units not in ("s", "second", "seconds"):
+            raise SceneError(f"time has units {units!r} that are not dates; expected "
+                             "'<unit> since <date>' or seconds", field="current.file")
+        array = np.asarray(values, dtype=np.float64)
+        return array - array[0], None
+    raise SceneError(f"cannot read the time axis (type {values.dtype}); use a standard "
+                     "calendar", field="current.file")
+
+
+def read_current(path: str | os.PathLike[str], *, frame: LocalFrame | None = None,
+                 field: str = "current.file") -> CurrentField:
+    """Read a current field (module docstring); a lat/lon grid needs ``frame``."""
+    path = Path(path)
+    check_file(path, field)
+    try:
+        with open_netcdf(path) as data:
+            return _read(data, path, frame)
+    except SceneError as exc:
+        if exc.field in (path.name, None, "current"):
+            exc.field = field
+            exc.args = (exc.message,)
+        raise
+    except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
+        raise SceneError(f"cannot read {path.name!r} as NetCDF: {one_line(exc)}",
+                         field=field) from None
+
+
+def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
+    name = path.name
+    found = {key: _find(data, key, path) for key in COMPONENTS}
+    for key in ("uo", "vo"):
+        if found[key] is None:
+            names, standard = COMPONENTS[key]
+            listed = ", ".join(map(str, data.data_vars)) or "none"
+            raise SceneError(f"{name} has no {key} (nor {'/'.join(names[1:])}, nor a "
+                             f"variable of standard_name {standard}); variables: {listed}",
+                             field="current.file")
+    east = found["uo"]
+    dims = [str(d) for d in east.dims]
+    axes: dict[str, str] = {}
+    for dim in dims:
+        axis = _axis_of(dim)
+        if axis is None:
+            if east.sizes[dim] == 1:
+                continue
+            raise SceneError(f"{east.name} in {name} has dimension {dim!r}, which is none of "
+                             "time, depth, latitude/longitude, y/x", field="current.file")
+        if axis in axes:
+            raise SceneError(f"{east.name} in {name} has two {axis} dimensions",
+                             field="current.file")
+        axes[axis] = dim
+    geographic = "latitude" in axes or "longitude" in axes
+    horizontal = ("latitude", "longitude") if geographic else ("y", "x")
+    for axis in horizontal:
+        if axis not in axes:
+            raise SceneError(f"{east.name} in {name} has dimensions {dims}; need "
+                             f"(time?, depth?, latitude, longitude) or (time?, depth?, y, x)",
+                             field="current.file")
+    if geographic and frame is None:
+        raise SceneError(f"{name} is on a lat/lon grid, which needs an [origin] table "
+                         "(latitude, longitude)", field="current.file")
+    order = [axes[a] for a in ("time", "depth", *horizontal) if a in axes]
+    nodes = int(np.prod([east.sizes[d] for d in dims]))
+    if nodes > MAX_CURRENT_NODES:
+        raise SceneError(f"{east.name} in {name} has {nodes} nodes, over the limit of "
+                         f"{MAX_CURRENT_NODES}: cut the file to the scene's region",
+                         field="current.file")
+    components: dict[str, np.ndarray | None] = {}
+    for key, array in found.items():
+        if array is None:
+            components[key] = None
+            continue
+        if sorted(map(str, array.dims)) != sorted(dims):
+            raise SceneError(f"{array.name} in {name} has dimensions {list(map(str, array.dims))},"
+                             f" {east.name} has {dims}", field="current.file")
+        units = str(array.attrs.get("units", "m s-1")).strip().lower()
+        if units not in VELOCITY_UNITS:
+            raise SceneError(f"{array.name} in {name} has units {units!r}; expected m s-1 "
+                             "(or cm s-1)", field="current.file")
+        squeezed = array.transpose(*order, *[d for d in dims if d not in order])
+        values = np.asarray(squeezed.values, dtype=np.float64) * VELOCITY_UNITS[units]
+        values = values.reshape(values.shape[:len(order)])
+        if "time" not in axes:  # absent axes: one node
+            values = values[None]
+        if "depth" not in axes:
+            values = values[:, None]
+        components[key] = values
+    coords: dict[str, np.ndarray] = {}
+    time_origin = None
+    for axis in ("time", "depth", *horizontal):
+        if axis not in axes:
+            coords[axis] = np.zeros(1)
+            continue
+        dim = axes[axis]
+        if dim not in data.coords and dim not in data.variables:
+            raise SceneError(f"dimension {dim!r} of {east.name} in {name} has no coordinate "
+                             "variable", field="current.file")
+        coordinate = data[dim]
+        raw = coordinate.values
+        if axis == "time":
+            values, time_origin = _seconds(raw, coordinate)
+        else:
+            values = np.asarray(raw, dtype=np.float64)
+            if axis in ("depth", "y", "x"):
+                values = values * _length_scale(coordinate, dim)
+            if axis == "depth" and str(coordinate.attrs.get("positive", "down")).lower() == "up":
+                values = -values
+        coords[axis] = values
+    # axes in increasing order (latitude is often stored north to south)
+    for position, axis in enumerate(("time", "depth", *horizontal)):
+        values = coords[axis]
+        if values.size > 1 and values[1] < values[0]:
+            coords[axis] = values[::-1]
+            for key, comp in components.items():
+                if comp is not None:
+                    components[key] = np.flip(comp, axis=position)
+    if np.any(coords["depth"] < 0.0):
+        raise SceneError(f"depth in {name} has negative values ({coords['depth'].min():.6g} m):"
+                         " depth is positive down (say positive = \"up\" for heights)",
+                         field="current.file")
+    east_values, north_values = components["uo"], components["vo"]
+    assert east_values is not None and north_values is not None
+    return CurrentField.from_grid(
+        east=east_values, north=north_values, up=components["wo"],
+        time=coords["time"], depth=coords["depth"], v=coords[horizontal[0]],
+        u=coords[horizontal[1]], geographic=geographic, frame=frame if geographic else None,
+        time_origin=time_origin, file=str(path))

@@ -1,0 +1,141 @@
+"""Current fields: constant and gridded, numpy vs compiled vs scipy, files in both layouts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from tests.scene.current_helpers import write_current_netcdf
+from tests.scene.seabed_helpers import box_scene_toml
+
+from uuvkit.scene import load_scene, save_scene
+from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current_readers import read_current
+from uuvkit.scene.geodesy import LocalFrame
+
+
+def _random_grid(rng: np.random.Generator, shape=(3, 4, 5, 6)) -> CurrentField:
+    return CurrentField.from_grid(
+        east=rng.normal(size=shape), north=rng.normal(size=shape),
+        up=0.1 * rng.normal(size=shape), time=[0.0, 10.0, 30.0][:shape[0]],
+        depth=[0.5, 1.5, 3.0, 7.0][:shape[1]], v=np.arange(shape[2]) * 10.0 - 20.0,
+        u=np.arange(shape[3]) * 20.0 - 50.0)
+
+
+def _reference(field: CurrentField, points: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """scipy's RegularGridInterpolator on the clamped grid coordinates (independent code)."""
+    from scipy.interpolate import RegularGridInterpolator
+
+    depth, v, u = field.grid_coordinates(points)
+    axes = (field.time, field.depth, field.v, field.u)
+    columns = [np.clip(c, a[0], a[-1]) for c, a in zip((t, depth, v, u), axes, strict=True)]
+    return RegularGridInterpolator(axes, field.values)(np.stack(columns, axis=-1))
+
+
+def test_constant_field_is_uniform_and_packs_one_node():
+    field = CurrentField.constant([0.3, -0.1, 0.02])
+    points = np.random.default_rng(0).uniform(-1e3, 1e3, size=(50, 3))
+    expected = np.tile([0.3, -0.1, 0.02], (50, 1))
+    assert np.array_equal(field.velocity(points, 123.0), expected)
+    assert np.array_equal(field.compiled_velocity(points, 123.0), expected)
+    pack = field.packed()
+    assert pack.values.shape == (1, 1, 1, 1, 3) and field.steady
+    assert field.max_speed == pytest.approx(np.linalg.norm([0.3, -0.1, 0.02]))
+
+
+def test_grid_interpolation_matches_scipy_and_the_kernel():
+    rng = np.random.default_rng(1)
+    field = _random_grid(rng)
+    # inside the grid and beyond every edge (clamped)
+    points = rng.uniform([-70.0, -30.0, -9.0], [70.0, 40.0, 1.0], size=(2000, 3))
+    t = rng.uniform(-5.0, 40.0, size=2000)
+    numpy_value = field.velocity(points, t)
+    np.testing.assert_allclose(numpy_value, _reference(field, points, t), atol=1e-12)
+    np.testing.assert_allclose(field.compiled_velocity(points, t), numpy_value, atol=1e-12)
+    assert field.max_speed == pytest.approx(np.max(np.linalg.norm(field.values, axis=-1)))
+
+
+def test_trilinear_reproduces_a_linear_field_and_linear_time():
+    # c = (a . (x, y, depth) + b t) is reproduced exactly by (quadri)linear interpolation
+    x = np.array([0.0, 30.0, 100.0])
+    y = np.array([-50.0, 0.0, 50.0, 80.0])
+    depth = np.array([0.0, 2.0, 10.0, 25.0])  # uneven levels
+    times = np.array([0.0, 600.0, 3600.0])
+    T, D, Y, X = np.meshgrid(times, depth, y, x, indexing="ij")
+    east = 0.001 * X - 0.002 * Y + 0.01 * D + 1e-4 * T
+    north = 0.05 + 0.0 * X
+    field = CurrentField.from_grid(east=east, north=north, time=times, depth=depth, v=y, u=x)
+    rng = np.random.default_rng(2)
+    p = rng.uniform([0, -50, -25], [100, 80, 0], size=(500, 3))
+    t = rng.uniform(0, 3600, size=500)
+    expected = 0.001 * p[:, 0] - 0.002 * p[:, 1] + 0.01 * (-p[:, 2]) + 1e-4 * t
+    np.testing.assert_allclose(field.compiled_velocity(p, t)[:, 0], expected, atol=1e-12)
+    np.testing.assert_allclose(field.velocity(p, t)[:, 1], 0.05, atol=1e-15)
+    assert not field.steady and field.duration == 3600.0
+
+
+def test_scene_with_a_constant_current_round_trips(tmp_path):
+    path = box_scene_toml(tmp_path, extra="[current]\nvelocity = [0.2, -0.1, 0.0]\n")
+    scene = load_scene(path)
+    assert scene.current == CurrentField.constant([0.2, -0.1, 0.0])
+    again = load_scene(save_scene(scene, tmp_path / "again.toml"))
+    assert again == scene and again.current is not None
+    assert np.array_equal(again.current.values, scene.current.values)
+    assert load_scene(box_scene_toml(tmp_path, name="still.toml")).current is None
+
+
+def _layout_fields(tmp_path, geographic: bool):
+    """A field c = linear in (east m, north m, depth, t) written in one layout."""
+    frame = LocalFrame(latitude=45.0, longitude=-3.0) if geographic else None
+    depth = np.array([0.5, 3.0, 10.0, 30.0])
+    times = np.array(["2026-03-01T00:00", "2026-03-01T01:00", "2026-03-01T03:00"],
+                     dtype="datetime64[ns]")
+    if geographic:
+        u = np.linspace(-3.003, -2.997, 7)
+        v = np.linspace(44.997, 45.003, 6)
+    else:
+        u = np.linspace(-300.0, 300.0, 7)
+        v = np.linspace(-250.0, 250.0, 6)
+    T, D, V, U = np.meshgrid((times - times[0]) / np.timedelta64(1, "s"), depth, v, u,
+                             indexing="ij")
+    east = 0.1 + 0.02 * (D / 30.0) + 0.05 * T / 10800.0
+    north = 0.3 * (U - u[0]) / (u[-1] - u[0])
+    up = np.full(east.shape, 0.001)
+    path = write_current_netcdf(tmp_path / f"c{int(geographic)}.nc", u=u, v=v, depth=depth,
+                                uo=east, vo=north, wo=up, times=times, geographic=geographic)
+    return read_current(path, frame=frame), (u, v, depth, T, east, north)
+
+
+@pytest.mark.parametrize("geographic", [False, True])
+def test_reading_both_layouts(tmp_path, geographic):
+    field, (u, v, depth, T, east, north) = _layout_fields(tmp_path, geographic)
+    assert field.geographic == geographic and field.time.tolist() == [0.0, 3600.0, 10800.0]
+    assert field.time_origin == np.datetime64("2026-03-01T00:00:00")
+    # depth-and-time part of the east component, independently of the horizontal mapping
+    p = np.array([[0.0, 0.0, -6.5], [0.0, 0.0, -20.0]])
+    t = np.array([1800.0, 7200.0])
+    expected = 0.1 + 0.02 * (-p[:, 2] / 30.0) + 0.05 * t / 10800.0
+    value = field.compiled_velocity(p, t)
+    np.testing.assert_allclose(value[:, 0], expected, rtol=2e-3)
+    np.testing.assert_allclose(value[:, 2], 0.001, rtol=2e-3)
+    np.testing.assert_allclose(field.velocity(p, t), value, atol=1e-12)
+    rng = np.random.default_rng(3)
+    points = rng.uniform([-200, -200, -40], [200, 200, 0], size=(300, 3))
+    times = rng.uniform(0, 10800, size=300)
+    np.testing.assert_allclose(field.velocity(points, times), _reference(field, points, times),
+                               atol=1e-12)
+    if geographic:  # north grows linearly with longitude: with the frame's x, to 1e-3
+        x_east = field.frame.from_geodetic(45.0, u, 0.0)[0]
+        probe = np.array([[x_east[2], 0.0, -1.0]])
+        assert field.velocity(probe)[0, 1] == pytest.approx(north[0, 0, 0, 2], rel=1e-3)
+
+
+def test_scene_reads_the_file_relative_to_itself_and_round_trips(tmp_path):
+    _layout_fields(tmp_path, False)
+    path = box_scene_toml(tmp_path, extra='[current]\nfile = "c0.nc"\n',
+                          bounds=((-200.0, -200.0, -30.0), (200.0, 200.0, 0.0)))
+    scene = load_scene(path)
+    assert scene.current is not None and scene.current.depth.size == 4
+    (tmp_path / "sub").mkdir()
+    again = load_scene(save_scene(scene, tmp_path / "sub" / "again.toml"))
+    assert again == scene
+    assert 'file = "../c0.nc"' in (tmp_path / "sub" / "again.toml").read_text()
