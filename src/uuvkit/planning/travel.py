@@ -138,7 +138,9 @@ class TravelModel:
         if self.current is None:
             return np.zeros_like(flat)
         t = times if np.isscalar(times) else np.asarray(times, dtype=np.float64).ravel()
-        return np.asarray(self.current.velocity(flat, t), dtype=np.float64).reshape(flat.shape)
+        # the compiled interpolation when the field has one (CurrentField), same numbers
+        evaluate = getattr(self.current, "compiled_velocity", self.current.velocity)
+        return np.asarray(evaluate(flat, t), dtype=np.float64).reshape(flat.shape)
 
     def chords(self, points: ArrayLike) -> Chords:
         """Figures of each chord of the polylines ``points (pop, m, 3)`` (or ``(m, 3)``)."""
