@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -12,6 +13,7 @@ from uuvkit.cli.options import (
     out_option,
     positive_int,
     seed_option,
+    vehicle_option,
 )
 from uuvkit.optimize import ALGORITHMS
 
@@ -35,13 +37,25 @@ from uuvkit.optimize import ALGORITHMS
 @click.option("--tuned", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Use the tuned settings of --algorithm from this file (the tuned.json of "
                    "`uuvkit experiment optimizers`; graded cost's in robust mode).")
+@click.option("--objective", type=click.Choice(["length", "time"]), default="length",
+              show_default=True,
+              help="Shortest path, or fastest through the scene's current at --speed (robust "
+                   "mode).")
+@click.option("--speed", type=float, default=None,
+              help="Speed through the water, m/s: needed by --objective time; with length the "
+                   "path's travel time is reported.")
+@click.option("--start-time", default="0",
+              help="Start in a time-varying current: seconds since the field's first time, or "
+                   "an ISO 8601 date and time.")
+@vehicle_option()
 @seed_option()
 @out_option("results/plan")
 @figures_option()
 @force_option()
 def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | None,
          population: int | None, control_points: int, samples: int, mode: str,
-         clearance: float, tuned: Path | None, seed: int, out: Path, figures: bool,
+         clearance: float, tuned: Path | None, objective: str, speed: float | None,
+         start_time: str, vehicle_ref: str, seed: int, out: Path, figures: bool,
          force: bool) -> None:
     """Plan a spline path through SCENE (a preset name or a TOML file)."""
     import numpy as np
@@ -56,6 +70,11 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
                         ("--population", population), ("--control-points", control_points),
                         ("--samples", samples)):
         positive_int(name, value)
+    begin: float | str = start_time
+    try:
+        begin = float(start_time)
+    except ValueError:
+        pass  # a date: converted with the field's first time
     options = None
     if tuned is not None:
         from uuvkit.experiments.optimizer_study import load_tuned
@@ -71,7 +90,9 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
                           population=population,
                           control_points=control_points, samples=samples, seed=seed,
                           mode=mode, clearance=clearance,  # type: ignore[arg-type]
-                          options=options, callback=advance)
+                          options=options, callback=advance,
+                          objective=objective,  # type: ignore[arg-type]
+                          speed=speed, start_time=begin, vehicle=vehicle_ref)
     prepare_output_dir(out, "plan", force)
     atomic_write_json(out / "path.json", result.to_json())
     atomic_write_text(out / "path.csv", "x,y,z\n" + "\n".join(
@@ -88,5 +109,25 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
     click.echo(f"{scene.name}: {algorithm} seed {seed}: cost {result.cost:.6g}, length "
                f"{result.length:.4f} m, {verdict}, min clearance {result.min_clearance:.4f} m, "
                f"{result.nfev} evaluations, {result.wall_time_s:.2f} s")
+    if result.speed_through_water_m_s is not None:
+        click.echo(travel_line(result))
     click.echo(f"control points: {np.round(result.control_points, 3).tolist()}")
     click.echo(f"written: {', '.join(map(str, written))}")
+
+
+def travel_line(result: Any) -> str:
+    """One line of travel figures: time, energy and the shortest path's time for comparison."""
+    speed = result.speed_through_water_m_s
+    if result.travel_time_s is None:
+        return f"at {speed:g} m/s through the water the current beats the vehicle on this path"
+    line = (f"at {speed:g} m/s through the water: travel time {result.travel_time_s:.2f} s, "
+            f"energy {result.energy_J:.4g} J ({result.extra.get('vehicle')} drag)")
+    shortest = result.shortest_path_travel_time_s
+    if result.objective == "time" and shortest is not None:
+        line += (f"; the shortest path takes {shortest:.2f} s "
+                 f"({100.0 * (1.0 - result.travel_time_s / shortest):.1f} % saved)")
+    elif result.objective == "time":
+        line += "; the shortest path is infeasible in this current"
+    if "no current" in result.message:
+        line += "; the scene has no current: travel time = length / V"
+    return line

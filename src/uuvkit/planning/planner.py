@@ -113,7 +113,10 @@ def plan(
     if speed is not None:
         from uuvkit.planning.travel import TravelModel
 
-        value = validation.real(speed, "speed", ParameterError, low=0.0, low_open=True)
+        value = validation.real(speed, "speed", ParameterError)
+        if value <= 0.0:
+            raise ParameterError(f"must be > 0 m/s (the speed through the water), got {value:g}",
+                                 field="speed")
         current = getattr(scene, "current", None)
         travel = TravelModel(speed=value, current=current,
                              start_time=start_seconds(current, start_time))
