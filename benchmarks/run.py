@@ -25,6 +25,7 @@ SECTIONS = {
     "runner": "benchmarks.bench_runner",
     "cli": "benchmarks.bench_cli",
     "seabed": "benchmarks.bench_seabed",
+    "currents": "benchmarks.bench_currents",
 }
 
 

@@ -19,8 +19,9 @@ cheap gradients:
 - **Travel time** (the time objective, issue 16): with a
   :class:`~uuvkit.planning.travel.TravelModel` the length is replaced by ``V x T`` of the curve
   sampled at ``TIME_SAMPLES_PER_KNOT`` uniform parameters per knot interval (the optimiser's
-  slowness on the chords), its gradient by central differences, all 6 n + 1 curves evaluated
-  as one population (the field's gradient is not needed).
+  slowness on the chords), its gradient by forward differences, all 3 n + 1 curves evaluated
+  as one population (the field's gradient is not needed; the truncation error, about
+  ``TIME_STEP`` x the curvature of the objective, is far below SLSQP's tolerance).
 
 At the optimum the curve touches ``d = margin`` at some samples; between samples it may dip a
 little lower, which is why robust mode polishes at an internal margin above the one it certifies.
@@ -50,8 +51,8 @@ _SUBINTERVALS = 4
 #: infeasible start (depth below twice the margin; ds approximated by the chord / samples).
 PUSH_WEIGHT = 2.5e4
 #: Chords per knot interval of the travel-time objective of the polish.
-TIME_SAMPLES_PER_KNOT = 48
-#: Step of its central differences, m.
+TIME_SAMPLES_PER_KNOT = 24
+#: Step of its forward differences, m.
 TIME_STEP = 1e-5
 
 
@@ -275,8 +276,7 @@ def polish(
     if travel is not None:
         time_inner, time_ends = affine(np.linspace(0.0, 1.0, TIME_SAMPLES_PER_KNOT
                                                    * (n_knots - 1) + 1), 0)
-        steps = np.vstack([np.zeros(3 * n), TIME_STEP * np.eye(3 * n),
-                           -TIME_STEP * np.eye(3 * n)])
+        steps = np.vstack([np.zeros(3 * n), TIME_STEP * np.eye(3 * n)])
         shaping = objective.value_and_gradient
 
         def timed(x: FloatArray) -> tuple[float, FloatArray]:
@@ -285,7 +285,7 @@ def polish(
             polylines = np.einsum("qi,pij->pqj", time_inner, curves) + time_ends
             cost = travel.chords(polylines).cost()
             value, gradient = shaping(x)
-            change = (cost[1:1 + 3 * n] - cost[1 + 3 * n:]) / (2.0 * TIME_STEP)
+            change = (cost[1:] - cost[0]) / TIME_STEP
             return value + float(cost[0]), gradient + change
 
         length_and_gradient = timed

@@ -26,6 +26,7 @@ certified, feasible candidate wins; the certificate is the same.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
@@ -40,7 +41,7 @@ from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.optimize import AlgorithmOptions, Budget, lookup
 from uuvkit.planning.result import DENSE_SPACING, PlanResult
 from uuvkit.planning.seeding import RoadmapOptions
-from uuvkit.planning.travel import TravelModel
+from uuvkit.planning.travel import SEARCH_SWEEPS, TravelModel
 from uuvkit.scene import Scene, scene_to_mapping
 
 #: Cruise speed V_d of the paper (section 5), m/s: the turn rate reported is V_d x curvature.
@@ -48,6 +49,8 @@ CRUISE_SPEED = 0.2
 #: The global optimiser's best curve is polished when its cost is below this many times the
 #: shortest certified roadmap curve (a detour costing 1.5 x is not worth the polish time).
 GLOBAL_CANDIDATE_RATIO = 1.25
+#: Chords on which each candidate's travel time is measured.
+TIMING_SAMPLES = 4000
 #: Curve parameters per knot interval at which the curvature is evaluated for the report.
 CURVATURE_SAMPLES_PER_KNOT = 400
 
@@ -180,13 +183,15 @@ def _check_clearance(clearance: Any) -> float:
 
 
 def _travel_time(travel: TravelModel | None, knots: FloatArray) -> float:
-    """True travel time (s, inf where infeasible) of the spline through ``knots``."""
+    """True travel time (s, inf where infeasible) of the spline through ``knots``, on
+    ``TIMING_SAMPLES`` chords uniform in the parameter (the midpoint rule's error is below
+    1e-6 relative on the examples; the winner is timed again on its dense samples)."""
     from uuvkit.planning.spline import SplinePath
 
     if travel is None:
         return math.inf
-    dense = SplinePath(knots).resample(DENSE_SPACING)
-    return float(travel.chords(dense).travel_time()[0])
+    points = SplinePath(knots).position(np.linspace(0.0, 1.0, TIMING_SAMPLES + 1))
+    return float(travel.chords(points).travel_time()[0])
 
 
 def _polish_and_certify(field_: Any, source: str, points: FloatArray,
@@ -317,7 +322,11 @@ def plan_robust(
     if objective == "time" and travel is None:
         raise ParameterError("the time objective needs the speed through the water",
                              field="speed")
-    timed = travel if objective == "time" else None
+    # the polish sweeps a time-varying field SEARCH_SWEEPS times after the snapshot at the
+    # start (a smooth, bounded objective), the global search takes the snapshot only; the
+    # reported times are swept to TIME_TOLERANCE
+    timed = dataclasses.replace(travel, sweeps=SEARCH_SWEEPS) \
+        if objective == "time" and travel is not None else None
     field_ = PlanningField(scene, clearance)
     for label in ("start", "goal"):
         point = np.asarray(getattr(scene, label), dtype=np.float64)
@@ -345,7 +354,8 @@ def plan_robust(
 
     tick = time.perf_counter()
     cost = GradedCost(field_, n_control_points=control_points, samples=samples,
-                      margin=robust.internal_margin, travel=timed)
+                      margin=robust.internal_margin,
+                      travel=None if timed is None else dataclasses.replace(timed, sweeps=0))
     given = budget if budget is not None else Budget()
     budget = Budget(max_iterations=given.max_iterations,
                     max_evaluations=given.max_evaluations or robust.global_evaluations)
@@ -366,12 +376,11 @@ def plan_robust(
         def score(c: Candidate) -> float:
             return c.length
     else:
-        # every length-polished curve is polished again on time, and so are the fastest routes
-        candidates += [_polish_and_certify(field_, f"{c.source}, then polished for time",
-                                           c.knots[1:-1], robust, timed)
-                       for c in list(candidates)]
+        # the fastest roadmap routes are polished on time (else the length-polished curves)
         candidates += [_polish_and_certify(field_, source, points, robust, timed)
-                       for source, points in fast_seeds]
+                       for source, points in fast_seeds] or [
+            _polish_and_certify(field_, f"{c.source}, then polished for time", c.knots[1:-1],
+                                robust, timed) for c in list(candidates)]
         shortest = min((timed.speed * c.travel_time for c in candidates if c.certified),
                        default=math.inf)
 

@@ -260,14 +260,6 @@ def _segment_samples(length: float, spacing: float) -> int:
     return max(2, int(min(length / spacing, 20_000)))
 
 
-def _edge_times(travel: TravelModel, a: FloatArray, b: FloatArray
-                ) -> tuple[FloatArray, FloatArray]:
-    """Still-water-equivalent lengths ``ds sigma`` (m) of the segments a -> b and b -> a."""
-    forward = travel.chords(np.stack([a, b], axis=1))
-    backward = travel.chords(np.stack([b, a], axis=1))
-    return ((forward.lengths * forward.sigma)[:, 0], (backward.lengths * backward.sigma)[:, 0])
-
-
 def _roadmap_once(field: PlanningField, options: RoadmapOptions, cells: int,
                   travel: TravelModel | None = None
                   ) -> tuple[FloatArray | None, float, int, FloatArray | None]:
@@ -316,7 +308,7 @@ def _roadmap_once(field: PlanningField, options: RoadmapOptions, cells: int,
 
     fastest = None
     if travel is not None:
-        forward, backward = _edge_times(travel, everything[heads_all], everything[tails_all])
+        forward, backward = travel.segment_costs(everything[heads_all], everything[tails_all])
         fastest = shortest(np.concatenate([forward, backward]),
                            np.concatenate([heads_all, tails_all]),
                            np.concatenate([tails_all, heads_all]), True)

@@ -45,6 +45,11 @@ from uuvkit.planning.ground_speed import EXCESS_WEIGHT, FLOOR
 TIME_TOLERANCE = 1e-6
 #: Most Picard sweeps (each evaluates the field once at every chord).
 MAX_SWEEPS = 30
+#: Picard sweeps after the first of robust mode's search and polish (the first, the field at
+#: the start time, is off by the field's change over the path, 0.5 % in the tidal channel; the
+#: error contracts by about T |dc/dt| / V per sweep, 0.2 there; the reported time is swept to
+#: TIME_TOLERANCE, and the candidates are compared on it).
+SEARCH_SWEEPS = 1
 #: Points of the ground-speed profile written with a plan (the reference interpolates it).
 PROFILE_POINTS = 2001
 
@@ -110,6 +115,13 @@ class TravelModel:
         Time of the start in the field's time, s since its first time (ignored when steady).
     floor, weight
         The slowness's floor and excess weight (:mod:`uuvkit.planning.ground_speed`).
+    tolerance
+        The Picard sweeps stop when no time moves by more than this, s.
+    sweeps
+        None: sweep until ``tolerance`` (the reported times). A number: exactly that many
+        sweeps after the first (robust mode's search and polish use ``SEARCH_SWEEPS``): a
+        fixed number makes the objective a smooth function of the path, which the polish's
+        finite differences need, and it costs a bounded number of field evaluations.
     """
 
     speed: float
@@ -117,6 +129,8 @@ class TravelModel:
     start_time: float = 0.0
     floor: float = FLOOR
     weight: float = EXCESS_WEIGHT
+    tolerance: float = TIME_TOLERANCE
+    sweeps: int | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "speed", validation.real(self.speed, "speed", ParameterError,
@@ -127,6 +141,10 @@ class TravelModel:
                                                           low=0.0, high=1.0, low_open=True))
         object.__setattr__(self, "weight", validation.real(self.weight, "weight", ParameterError,
                                                            low=0.0))
+        object.__setattr__(self, "tolerance", validation.real(
+            self.tolerance, "tolerance", ParameterError, low=0.0, low_open=True))
+        if self.sweeps is not None:
+            validation.integer(self.sweeps, "sweeps", ParameterError, low=0, high=MAX_SWEEPS)
 
     @property
     def steady(self) -> bool:
@@ -167,16 +185,33 @@ class TravelModel:
             lengths, sigma, v_g, excess, currents = sweep(self.start_time)
             times = times_of(lengths, sigma)
         else:
-            steps = np.linalg.norm(np.diff(polylines, axis=1), axis=2)
-            times = times_of(steps, np.ones_like(steps))  # still water to begin with
-            for _ in range(MAX_SWEEPS):
+            # the first sweep takes the field as it is at the start everywhere
+            lengths, sigma, v_g, excess, currents = sweep(self.start_time)
+            times = times_of(lengths, sigma)
+            for _ in range(MAX_SWEEPS if self.sweeps is None else self.sweeps):
                 lengths, sigma, v_g, excess, currents = sweep(0.5 * (times[:, 1:] + times[:, :-1]))
                 new = times_of(lengths, sigma)
                 moved = float(np.max(np.abs(new - times)))
                 times = new
-                if moved <= TIME_TOLERANCE:
+                if self.sweeps is None and moved <= self.tolerance:
                     break
         return Chords(lengths, sigma, v_g, excess, times, currents)
+
+    def segment_costs(self, a: ArrayLike, b: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """``ds sigma`` (m) of the segments ``a -> b`` and ``b -> a`` (each ``(n, 3)``), in the
+        current at their midpoints as it is at the start time (a snapshot: for seeds)."""
+        from uuvkit.planning.ground_speed_kernels import chord_slowness
+
+        head = np.asarray(a, dtype=np.float64)
+        tail = np.asarray(b, dtype=np.float64)
+        currents = np.ascontiguousarray(
+            self._velocity(0.5 * (head + tail), self.start_time)[:, None, :])
+        out = []
+        for polylines in (np.stack([head, tail], axis=1), np.stack([tail, head], axis=1)):
+            lengths, sigma, _, _ = chord_slowness(np.ascontiguousarray(polylines), currents,
+                                                  self.speed, self.floor, self.weight)
+            out.append((lengths * sigma)[:, 0])
+        return out[0], out[1]
 
 
 @dataclass(frozen=True, kw_only=True)

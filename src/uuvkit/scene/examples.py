@@ -4,6 +4,8 @@
   the northern quay to 20 m at the southern entrance, given as a lat/lon CF NetCDF grid; a pier
   of 2 x 10 pilings (0.6 m thick, one STL) and a moored hull (an OBJ). The route crosses the
   pier between its pilings and passes the hull.
+* ``tidal-channel`` and ``double-gyre``: current fields (issue 16), see
+  :mod:`uuvkit.scene.current_examples`.
 * ``ridge-crossing``: a 200 m x 120 m ESRI ASCII grid (cell centres, ``xllcorner``) with a
   ridge rising from 30 m to 9 m deep across the route.
 
@@ -31,6 +33,10 @@ EXAMPLES = {
     "harbour": ("harbour.toml", "a 200 m harbour: sloping lat/lon NetCDF seabed, 20 pier "
                                 "pilings (STL) and a moored hull (OBJ)"),
     "ridge-crossing": ("ridge.toml", "a ridge across the route on an ESRI ASCII grid"),
+    "tidal-channel": ("tidal-channel.toml", "a 0.9 m/s tidal jet along a 200 m channel: lat/lon "
+                                            "CMEMS-layout NetCDF current (issue 16)"),
+    "double-gyre": ("double-gyre.toml", "a steady double gyre, 400 m x 200 m, peak 0.45 m/s: "
+                                        "local-metre NetCDF current (issue 16)"),
 }
 
 ORIGIN = (54.33, 10.15)
@@ -170,4 +176,6 @@ def write_examples(folder: str | os.PathLike[str] = EXAMPLES_DIR) -> list[Path]:
     """Generate every example scene into ``folder``; returns the scene files."""
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
-    return [write_harbour(out), write_ridge(out)]
+    from uuvkit.scene.current_examples import write_channel, write_gyre
+
+    return [write_harbour(out), write_ridge(out), write_channel(out), write_gyre(out)]
