@@ -131,20 +131,30 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     if speed is not None and not (np.isfinite(speed) and speed > 0):
         raise ParameterError(f"must be > 0 m/s, got {speed}", field="--speed")
     model = load_vehicle_model(vehicle_ref)
+    given_speed = speed
     speed = model.params.cruise_speed if speed is None else speed
     check_output_dir(out, "track", force=force)
     scene, planned = load_plan(source, seed=seed, iterations=iterations)
+    # a plan made for a speed through the water is flown at its ground-speed profile (issue 16)
+    from uuvkit.guidance.path import planned_ground_speed
+
+    profile = planned_ground_speed(planned) if given_speed is None else None
+    if profile is not None and planned.speed_through_water_m_s is not None:
+        speed = planned.speed_through_water_m_s
     params_of = {name: load_params(params_file, name, vehicle=model.params.name) if params_file
                  else shipped_params(name, model) for name in names}
     # every controller runs before anything is written: a diverging one leaves no output
-    results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed)
+    results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed,
+                                ground_speed=profile)
                for name in names}
     tracked = TrackResult.from_runs(
         scene=scene_to_mapping(scene), knots=planned.knots, speed=speed, results=results,
         path_samples=planned.samples if planned.samples.size else None,
         vehicle=model.params.name)
     note = off_channels_note(model)
-    click.echo(f"{model.params.name} at {speed:g} m/s" + (f"; {note}" if note else ""))
+    pace = (f"at {speed:g} m/s through the water (the plan's ground-speed profile)"
+            if profile is not None else f"at {speed:g} m/s")
+    click.echo(f"{model.params.name} {pace}" + (f"; {note}" if note else ""))
     prepare_output_dir(out, "track", force)
     for name, res in results.items():
         csv_name = "trajectory.csv" if name == names[0] else f"trajectory_{name}.csv"

@@ -10,6 +10,14 @@ without any drift of an ODE integrator. Desired signals (eq. 69)::
 with time derivatives ``v_d = V_d f'/|f'|`` and ``yaw_d' = (f_x' f_y'' - f_y' f_x'') /
 (f_x'^2 + f_y'^2) dk/dt``. After the curve ends the reference holds at the goal, at rest.
 
+**A planned ground-speed profile** (issue 16). A path planned for time through a current is
+flown at a constant speed V *through the water*, so over the ground at ``V_g(s)`` (the plan's
+``ground_speed_profile``). Given that profile, the reference moves along the curve at
+``ds/dt = V_g(s)`` instead of ``V_d``: the time of arc length s is
+``t(s) = int_0^s ds' / V_g(s')`` (trapezoid rule on the arc-length table), inverted like
+``s = V_d t`` above, and the velocity reference is ``V_g f' / |f'|``. Between the profile's
+points V_g is interpolated linearly (held at its ends).
+
 **A yaw the vehicle can follow.** At a cusp or a near-cusp of the curve (a knot close to the
 start, a tight loop) eq. 69's heading swings by up to pi in a fraction of a second: the
 env-2 path of the paper's cost (seed 1) asks for 13 rad/s at t = 0.4 s. No thruster can produce
@@ -23,7 +31,7 @@ unchanged (the vehicles can sway), so the path itself is still flown.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -126,6 +134,27 @@ def rate_limited(yaw: FloatArray, yaw_rate: FloatArray, max_rate: float,
     return out, rate
 
 
+def _profile(ground_speed: tuple[FloatArray, FloatArray]) -> tuple[FloatArray, FloatArray]:
+    """A ground-speed profile's arc lengths and speeds, checked (increasing, finite, > 0)."""
+    try:
+        at, v_g = (np.asarray(a, dtype=np.float64) for a in ground_speed)
+    except (TypeError, ValueError):
+        raise ParameterError("must be (arc lengths, ground speeds)",
+                             field="ground_speed") from None
+    if at.ndim != 1 or at.shape != v_g.shape or at.size < 1:
+        raise ParameterError(f"arc lengths and speeds must be two 1-D arrays of one length, got "
+                             f"{at.shape} and {v_g.shape}", field="ground_speed")
+    if not (np.all(np.isfinite(at)) and np.all(np.isfinite(v_g))):
+        raise ParameterError("must be finite", field="ground_speed")
+    if np.any(np.diff(at) <= 0.0):
+        raise ParameterError("arc lengths must increase", field="ground_speed")
+    if np.any(v_g <= 0.0):
+        raise ParameterError(f"ground speeds must be > 0 m/s (the plan is infeasible in its "
+                             f"current where not), got {float(np.min(v_g)):.4g}",
+                             field="ground_speed")
+    return at, v_g
+
+
 def path_reference(
     curve: Curve,
     *,
@@ -133,8 +162,10 @@ def path_reference(
     sample_time: float = DEFAULT_SAMPLE_TIME,
     hold: float = 5.0,
     max_yaw_rate: float = DEFAULT_MAX_YAW_RATE,
+    ground_speed: tuple[FloatArray, FloatArray] | None = None,
 ) -> Reference:
-    """Reference signals for travelling ``curve`` at constant ``speed`` (eq. 68-70).
+    """Reference signals for travelling ``curve`` at constant ``speed`` (eq. 68-70), or at a
+    planned ground-speed profile.
 
     Parameters
     ----------
@@ -149,10 +180,15 @@ def path_reference(
     max_yaw_rate
         Largest yaw rate of the reference, rad/s (> 0; ``inf``: eq. 69 unlimited). See the
         module docstring.
+    ground_speed
+        None: constant ``speed``. Else ``(arc_length (k,), V_g (k,))``: the ground speed (m/s,
+        > 0) at arc lengths (m, increasing) along the curve, which the reference follows
+        (module docstring); ``speed`` is then not used.
 
     Returns
     -------
-    Reference sampled at ``t = 0, sample_time, ...`` up to ``length / speed + hold``.
+    Reference sampled at ``t = 0, sample_time, ...`` up to the travel time plus ``hold``
+    (``length / speed + hold`` at constant speed).
     """
     for name, value, low in (("speed", speed, 0.0), ("sample_time", sample_time, 0.0)):
         if not np.isfinite(value) or value <= low:
@@ -164,15 +200,29 @@ def path_reference(
     table = ArcLengthTable.of(curve)
     if table.length <= 0:
         raise ParameterError("the path has zero length", field="path")
-    travel = table.length / speed
-    n = check_sample_count(travel + hold, sample_time, "speed")
-    t = np.arange(n, dtype=float) * sample_time
-    moving = speed * t < table.length * (1.0 - 1e-12)  # the final sample is at rest
-    k = table.parameter_at(speed * t)
+    if ground_speed is None:
+        travel = table.length / speed
+        n = check_sample_count(travel + hold, sample_time, "speed")
+        t = np.arange(n, dtype=float) * sample_time
+        moving = speed * t < table.length * (1.0 - 1e-12)  # the final sample is at rest
+        k = table.parameter_at(speed * t)
+        along = np.full(n, float(speed))
+    else:
+        at, v_g = _profile(ground_speed)
+        speeds = np.interp(table.s, at, v_g)
+        # t(s) = int ds / V_g (trapezoid rule on the table)
+        times = np.concatenate([[0.0], np.cumsum(0.5 * (1.0 / speeds[1:] + 1.0 / speeds[:-1])
+                                                 * np.diff(table.s))])
+        travel = float(times[-1])
+        n = check_sample_count(travel + hold, sample_time, "ground_speed")
+        t = np.arange(n, dtype=float) * sample_time
+        moving = t < travel * (1.0 - 1e-12)
+        k = np.interp(t, times, table.k)
+        along = np.interp(np.interp(t, times, table.s), at, v_g)
     d1 = curve.derivative(k, 1)
     d2 = curve.derivative(k, 2)
     norm = np.linalg.norm(d1, axis=1)
-    dk_dt = np.where(moving, speed / np.maximum(norm, 1e-300), 0.0)  # eq. 70
+    dk_dt = np.where(moving, along / np.maximum(norm, 1e-300), 0.0)  # eq. 70
 
     position = curve.position(k)  # eq. 69
     velocity = d1 * dk_dt[:, None]
@@ -197,3 +247,16 @@ def path_reference(
         velocity=velocity,
         attitude_rate=np.column_stack([zeros, zeros, yaw_rate]),
     )
+
+
+def planned_ground_speed(plan: Any) -> tuple[FloatArray, FloatArray] | None:
+    """The ground-speed profile a plan was made for (``extra["ground_speed_profile"]`` of a
+    :class:`uuvkit.planning.PlanResult` planned with a speed through the water), or None."""
+    extra = getattr(plan, "extra", None) or {}
+    profile = extra.get("ground_speed_profile")
+    if not profile:
+        return None
+    if not isinstance(profile, dict) or not {"arc_length_m", "ground_speed_m_s"} <= set(profile):
+        raise ParameterError("must have arc_length_m and ground_speed_m_s",
+                             field="ground_speed_profile")
+    return _profile((profile["arc_length_m"], profile["ground_speed_m_s"]))

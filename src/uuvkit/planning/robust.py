@@ -49,6 +49,9 @@ CRUISE_SPEED = 0.2
 #: The global optimiser's best curve is polished when its cost is below this many times the
 #: shortest certified roadmap curve (a detour costing 1.5 x is not worth the polish time).
 GLOBAL_CANDIDATE_RATIO = 1.25
+#: The same for the time objective (on V x T): there the fastest roadmap route already brings
+#: the topology, and a polish on time costs 10-20 times one on length.
+GLOBAL_TIME_RATIO = 1.1
 #: Chords on which each candidate's travel time is measured.
 TIMING_SAMPLES = 4000
 #: Curve parameters per knot interval at which the curvature is evaluated for the report.
@@ -387,7 +390,8 @@ def plan_robust(
         def score(c: Candidate) -> float:
             return c.travel_time if c.objective == "time" else math.inf
     # the global candidate is polished unless its cost (length + penalty) is far off already
-    if search.fun < GLOBAL_CANDIDATE_RATIO * shortest:
+    ratio = GLOBAL_CANDIDATE_RATIO if timed is None else GLOBAL_TIME_RATIO
+    if search.fun < ratio * shortest:
         candidates.append(_polish_and_certify(
             field_, f"{algorithm}, {control_points} control points",
             search.x.reshape(control_points, 3), robust, timed, travel))

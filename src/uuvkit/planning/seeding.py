@@ -20,8 +20,8 @@ shortest path on a coarse graph of free space finds the right topology directly,
 **Time.** With a :class:`~uuvkit.planning.travel.TravelModel` (the time objective, issue 16)
 the same graph is searched a second time, directed, each edge weighted by ``ds sigma`` (its
 still-water-equivalent length: the optimiser's slowness of :mod:`uuvkit.planning.ground_speed`
-in the current at the edge's midpoint, at the start time for a time-varying field: a seed, not
-the answer); that route is not string-pulled (a straight shortcut is rarely faster).
+in the mean current of the edge's ends, at the start time for a time-varying field: a seed,
+not the answer); that route is not string-pulled (a straight shortcut is rarely faster).
 
 :func:`fit_control_points` turns a polyline into the n control points of the spline (eq. 59-61)
 by least squares against the polyline resampled by arc length.
@@ -308,7 +308,12 @@ def _roadmap_once(field: PlanningField, options: RoadmapOptions, cells: int,
 
     fastest = None
     if travel is not None:
-        forward, backward = travel.segment_costs(everything[heads_all], everything[tails_all])
+        # an edge's current: the mean of its ends' (linear interpolation, error O(cell^2) for
+        # a seed), so the field is evaluated at the nodes only, not at every edge
+        water = travel.snapshot(everything)
+        forward, backward = travel.segment_costs(
+            everything[heads_all], everything[tails_all],
+            0.5 * (water[heads_all] + water[tails_all]))
         fastest = shortest(np.concatenate([forward, backward]),
                            np.concatenate([heads_all, tails_all]),
                            np.concatenate([tails_all, heads_all]), True)

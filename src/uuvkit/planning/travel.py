@@ -197,15 +197,20 @@ class TravelModel:
                     break
         return Chords(lengths, sigma, v_g, excess, times, currents)
 
-    def segment_costs(self, a: ArrayLike, b: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """``ds sigma`` (m) of the segments ``a -> b`` and ``b -> a`` (each ``(n, 3)``), in the
-        current at their midpoints as it is at the start time (a snapshot: for seeds)."""
+    def snapshot(self, points: ArrayLike) -> FloatArray:
+        """The current ``(n, 3)`` (m/s) at points ``(n, 3)`` at the start time."""
+        return self._velocity(np.asarray(points, dtype=np.float64), self.start_time)
+
+    def segment_costs(self, a: ArrayLike, b: ArrayLike, currents: ArrayLike | None = None
+                      ) -> tuple[FloatArray, FloatArray]:
+        """``ds sigma`` (m) of the segments ``a -> b`` and ``b -> a`` (each ``(n, 3)``), in
+        ``currents (n, 3)`` (default: the current at their midpoints at the start time)."""
         from uuvkit.planning.ground_speed_kernels import chord_slowness
 
         head = np.asarray(a, dtype=np.float64)
         tail = np.asarray(b, dtype=np.float64)
-        currents = np.ascontiguousarray(
-            self._velocity(0.5 * (head + tail), self.start_time)[:, None, :])
+        water = self.snapshot(0.5 * (head + tail)) if currents is None else currents
+        currents = np.ascontiguousarray(np.asarray(water, dtype=np.float64)[:, None, :])
         out = []
         for polylines in (np.stack([head, tail], axis=1), np.stack([tail, head], axis=1)):
             lengths, sigma, _, _ = chord_slowness(np.ascontiguousarray(polylines), currents,

@@ -36,6 +36,7 @@ def track_path(
     hold: float = DEFAULT_HOLD,
     weights: CostWeights | None = None,
     options: SimulationOptions | None = None,
+    ground_speed: tuple[FloatArray, FloatArray] | None = None,
 ) -> ClosedLoopResult:
     """Follow the spline through ``knots`` with ``controller`` (eq. 68-70 reference).
 
@@ -56,6 +57,11 @@ def track_path(
         (:func:`uuvkit.simulation.tuning.reference_for`).
     weights, options
         J's weights (eq. 48) and how the loop is run.
+    ground_speed
+        ``(arc length (k,) m, V_g (k,) m/s)``: follow this ground-speed profile instead of
+        ``speed`` (:func:`uuvkit.guidance.path.path_reference`). A plan made with a speed
+        through the water carries one (:func:`uuvkit.guidance.path.planned_ground_speed`),
+        used when neither ``speed`` nor ``ground_speed`` is given.
     """
     from uuvkit import vehicle
     from uuvkit.planning.spline import SplinePath
@@ -67,9 +73,13 @@ def track_path(
         params = shipped_params(controller, vehicle_model)
     else:
         params = controller
+    from uuvkit.guidance.path import planned_ground_speed
+
     points = getattr(knots, "knots", knots)
+    if ground_speed is None and speed is None:
+        ground_speed = planned_ground_speed(knots)
     reference = path_reference(SplinePath(np.asarray(points, dtype=float)),
                                speed=vehicle_model.params.cruise_speed if speed is None else speed,
-                               sample_time=sample_time, hold=hold)
+                               sample_time=sample_time, hold=hold, ground_speed=ground_speed)
     return simulate(vehicle_model, params, reference_for(reference, vehicle_model),
                     weights=weights, options=options)
