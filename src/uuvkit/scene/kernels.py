@@ -290,24 +290,26 @@ def solids_min(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z:
                out: FloatArray) -> None:
     """``out = min(out, solid value - clearance)`` for each compiled solid (terrain, mesh):
     one kernel call per solid for the whole batch of points (contiguous rows x, y, z)."""
+    from uuvkit.scene.land_kernels import land_min
     from uuvkit.scene.mesh_kernels import mesh_min
     from uuvkit.scene.terrain_kernels import terrain_min
 
+    kernels: dict[str, Any] = {"terrain": terrain_min, "mesh": mesh_min, "land": land_min}
     for solid in solids:
-        kernel: Any = terrain_min if solid.kind == "terrain" else mesh_min
-        kernel(x, y, z, *solid[:11], clearance, out)
+        kernels[solid.kind](x, y, z, *solid[:11], clearance, out)
 
 
 def solids_mark(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z: FloatArray,
                 hit: NDArray[np.bool_]) -> None:
     """``hit |= solid value < clearance`` for each compiled solid (points already hit are
     skipped: the cheap tests run first)."""
+    from uuvkit.scene.land_kernels import land_mark
     from uuvkit.scene.mesh_kernels import mesh_mark
     from uuvkit.scene.terrain_kernels import terrain_mark
 
+    kernels: dict[str, Any] = {"terrain": terrain_mark, "mesh": mesh_mark, "land": land_mark}
     for solid in sorted(solids, key=lambda s: s.kind != "terrain"):
-        kernel: Any = terrain_mark if solid.kind == "terrain" else mesh_mark
-        kernel(x, y, z, *solid[:11], clearance, hit)
+        kernels[solid.kind](x, y, z, *solid[:11], clearance, hit)
 
 
 def field_distance(field: CompiledField, points: ArrayLike) -> FloatArray:

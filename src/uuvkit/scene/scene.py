@@ -135,11 +135,17 @@ class Scene:
 
     def _solid_names(self) -> list[str]:
         names = ["seabed"] if self.terrain is not None else []
-        return names + [f"mesh {m.file}" for m in self.meshes]
+        names += [f"mesh {m.file}" for m in self.meshes]
+        return names + (["land of the current field"] if self._has_land else [])
+
+    @property
+    def _has_land(self) -> bool:
+        return self.current is not None and bool(np.any(self.current.land))
 
     @cached_property
     def solids(self) -> tuple[Any, ...]:
-        """The distance fields of the seabed and the meshes (built once)."""
+        """The distance fields of the seabed, the meshes and the current grid's land (built
+        once)."""
         from uuvkit.scene.terrain import TerrainField
 
         out: list[Any] = []
@@ -147,6 +153,12 @@ class Scene:
             out.append(TerrainField(grid=self.terrain.data, frame=self.origin,
                                     lower=self.bounds_min, upper=self.bounds_max))
         out.extend(m.distance_field for m in self.meshes)
+        if self._has_land:
+            from uuvkit.scene.land import LandField
+
+            assert self.current is not None
+            out.append(LandField(current=self.current, lower=self.bounds_min,
+                                 upper=self.bounds_max))
         return tuple(out)
 
     # ----------------------------------------------------------------- geometry (numpy)
