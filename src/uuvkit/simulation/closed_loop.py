@@ -4,7 +4,10 @@ Disturbances (issue 8), all off by default:
 
 * ocean current: ``simulate(..., current=...)``, a (3,) constant or (N, 3) table of world
   velocities (m/s) at the control instants, held over each sample
-  (:class:`uuvkit.vehicle.current.CurrentModel` samples one);
+  (:class:`uuvkit.vehicle.current.CurrentModel` samples one); and/or
+  ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.CurrentField` (a
+  scene's ``[current]``) evaluated inside the compiled loop at the vehicle's position and
+  time at every control step and held over it; the two add;
 * model error: pass a perturbed ``model`` (:mod:`uuvkit.vehicle.uncertainty`) and the nominal one
   as ``nominal_model``, from which the thrust allocation is built;
 * sensors: ``measurement_noise`` (N, 6) added to the measured pose (:class:`SensorNoise` draws
@@ -34,6 +37,7 @@ from uuvkit.control.params import ControllerParams
 from uuvkit.errors import ParameterError, SimulationDiverged
 from uuvkit.frames import STATE_NAMES
 from uuvkit.guidance.reference import Reference
+from uuvkit.scene.current import CurrentField
 from uuvkit.simulation.weights import CostWeights
 from uuvkit.vehicle.integrate import Envelope
 from uuvkit.vehicle.interface import Vehicle
@@ -242,6 +246,8 @@ def simulate(
     current: FloatArray | None = None,
     measurement_noise: FloatArray | None = None,
     nominal_model: Vehicle | None = None,
+    current_field: CurrentField | None = None,
+    start_time: float = 0.0,
 ) -> ClosedLoopResult:
     """Track ``reference`` with ``controller`` on ``model`` (compiled loop).
 
@@ -261,6 +267,12 @@ def simulate(
     current
         World velocity of the water, m/s: (3,) constant or (N, 3) at the reference's instants,
         row k held from t_k to t_(k+1) (default still water).
+    current_field
+        A current field (local frame = world frame, m/s): at each control instant t_k it is
+        evaluated at the vehicle's position and field time ``start_time + t_k`` and held
+        to t_(k+1), added to ``current``. Default none.
+    start_time
+        Field time (s since the field's first time) of the reference's t = 0.
     measurement_noise
         (N, 6) added to the pose [x, y, z, roll, pitch, yaw] (m, rad) the controller measures
         at each instant (default none; :class:`SensorNoise` draws one).
@@ -291,6 +303,11 @@ def simulate(
     lower, upper = thrust_limits(model, options)
     n = reference.t.shape[0]
     current_table = _table(current, n, 3, "current", row_allowed=True)
+    if current_field is not None and not isinstance(current_field, CurrentField):
+        raise ParameterError(f"must be a CurrentField, got {type(current_field).__name__}",
+                             field="current_field")
+    field_pack = (current_field or CurrentField.constant((0.0, 0.0, 0.0))).packed()
+    validation.finite_real(start_time, "start_time", ParameterError)
     noise_table = _table(measurement_noise, n, 6, "measurement_noise", row_allowed=False)
     states = np.empty((n, 12))
     thrusts = np.zeros((n, n_thr))
@@ -306,7 +323,8 @@ def simulate(
         controller.kind_code, np.ascontiguousarray(controller.packed(), dtype=float),
         allocator.kind, allocator.matrix, allocator.lower, allocator.upper,
         weights.p_diagonal(), weights.q_diagonal(n_thr), lower, upper, lag,
-        current_table, noise_table, options.measurement_delay, envelope, states, thrusts, cost,
+        current_table, field_pack, float(start_time), noise_table, options.measurement_delay,
+        envelope, states, thrusts, cost,
     )
     wall = time.perf_counter() - start
     if status >= 0:

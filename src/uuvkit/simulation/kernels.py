@@ -10,7 +10,8 @@ One control step k at time t_k = k * T_c::
     command     = allocator(tau): sat(A @ tau), tau in N and N m             (eq. 37-38 allocation)
     thrusts     = first-order lag(command)                                   (ideal by default)
     J          += (e^T P e + U^T Q U) * T_c,  e = q_d - q (true state)       (eq. 48, rectangle)
-    state       = RK4 over T_c in `substeps` steps, thrusts and current[k] held   (zero-order hold)
+    water       = current[k] + field(position, t0 + t_k)                    (world, m/s)
+    state       = RK4 over T_c in `substeps` steps, thrusts and water held   (zero-order hold)
 
 Saturation keeps the direction of the allocated thrust vector: when a jet's command exceeds its
 limit, the whole vector is scaled down by the largest factor that brings every jet within its
@@ -29,6 +30,7 @@ from numba import njit
 
 from uuvkit.control import layout
 from uuvkit.control.kernels import controller_output, tracking_error
+from uuvkit.scene.current_kernels import current_at
 from uuvkit.vehicle.allocation_kernels import allocate_into
 from uuvkit.vehicle.kernels import RK4_WORK_ROWS, outside_envelope, rk4_into
 
@@ -42,8 +44,8 @@ def _wrap(angle):  # type: ignore[no-untyped-def]
 @njit(cache=True)
 def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, packed_control,
                 alloc_kind, alloc_matrix, alloc_lower, alloc_upper, p_diag, q_diag,
-                lower, upper, lag_factor, current, noise, delay, envelope, states, thrusts,
-                cost):  # type: ignore[no-untyped-def]
+                lower, upper, lag_factor, current, current_field, time0, noise, delay, envelope,
+                states, thrusts, cost):  # type: ignore[no-untyped-def]
     """Run the loop over every reference row; write states, thrusts and running J in place.
 
     Parameters
@@ -60,6 +62,9 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     lower, upper : (n_thrusters,) thrust range of the simulated vehicle's jets, N.
     lag_factor : (n_thrusters,) 1 - exp(-T_c / T_lag) of each thruster's lag (1: none).
     current : (N, 3) world current, m/s, held over sample k.
+    current_field : a :class:`~uuvkit.scene.current.CurrentPack`, evaluated at the vehicle's
+        position and time ``time0 + k T_c`` (s in the field's time) at each sample and added
+        to ``current[k]`` (a still field packs as one zero node).
     noise : (N, 6) added to the pose [x, y, z, roll, pitch, yaw] measured at sample k, m, rad.
     delay : measurement delay, whole samples (>= 0).
     envelope : (4,) max speed (m/s), max rate (rad/s), max distance (m), max |pitch| (rad).
@@ -86,6 +91,7 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     measured = np.empty(12)
     following = np.empty(12)
     work = np.empty((RK4_WORK_ROWS, 15))  # reused by every RK4 step: no allocation inside
+    water = np.empty(3)
     h = sample_time / substeps
     total = 0.0
     for k in range(n):
@@ -128,7 +134,12 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
             step_cost += q_diag[i] * applied[i] * applied[i]
         total += step_cost * sample_time
         cost[k] = total
+        cx, cy, cz = current_at(current_field, state[0], state[1], state[2],
+                                time0 + k * sample_time)
+        water[0] = current[k, 0] + cx
+        water[1] = current[k, 1] + cy
+        water[2] = current[k, 2] + cz
         for _ in range(substeps):
-            rk4_into(state, applied, current[k], h, packed_model, work, following)
+            rk4_into(state, applied, water, h, packed_model, work, following)
             state, following = following, state
     return -1

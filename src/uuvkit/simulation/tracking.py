@@ -19,6 +19,7 @@ from uuvkit.simulation.weights import CostWeights
 
 if TYPE_CHECKING:
     from uuvkit.planning.result import PlanResult
+    from uuvkit.scene.current import CurrentField
     from uuvkit.vehicle import VehicleModel
 
 
@@ -36,6 +37,8 @@ def track_path(
     hold: float = DEFAULT_HOLD,
     weights: CostWeights | None = None,
     options: SimulationOptions | None = None,
+    current: CurrentField | None = None,
+    start_time: float = 0.0,
 ) -> ClosedLoopResult:
     """Follow the spline through ``knots`` with ``controller`` (eq. 68-70 reference).
 
@@ -56,6 +59,9 @@ def track_path(
         (:func:`uuvkit.simulation.tuning.reference_for`).
     weights, options
         J's weights (eq. 48) and how the loop is run.
+    current, start_time
+        The water's velocity field (a scene's ``current``), evaluated at the vehicle's
+        position at every control step, and the field time (s) of the path's start.
     """
     from uuvkit import vehicle
     from uuvkit.planning.spline import SplinePath
@@ -72,4 +78,5 @@ def track_path(
                                speed=vehicle_model.params.cruise_speed if speed is None else speed,
                                sample_time=sample_time, hold=hold)
     return simulate(vehicle_model, params, reference_for(reference, vehicle_model),
-                    weights=weights, options=options)
+                    weights=weights, options=options, current_field=current,
+                    start_time=start_time)
