@@ -137,7 +137,8 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     params_of = {name: load_params(params_file, name, vehicle=model.params.name) if params_file
                  else shipped_params(name, model) for name in names}
     # every controller runs before anything is written: a diverging one leaves no output
-    results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed)
+    results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed,
+                                current=scene.current)
                for name in names}
     tracked = TrackResult.from_runs(
         scene=scene_to_mapping(scene), knots=planned.knots, speed=speed, results=results,
@@ -145,6 +146,8 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
         vehicle=model.params.name)
     note = off_channels_note(model)
     click.echo(f"{model.params.name} at {speed:g} m/s" + (f"; {note}" if note else ""))
+    if scene.current is not None:
+        click.echo(f"in the scene's current: {scene.current.summary()}")
     prepare_output_dir(out, "track", force)
     for name, res in results.items():
         csv_name = "trajectory.csv" if name == names[0] else f"trajectory_{name}.csv"

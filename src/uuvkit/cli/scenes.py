@@ -8,7 +8,8 @@ from uuvkit.scene import scene_to_toml
 
 
 def _solid_lines(sc) -> list[str]:  # type: ignore[no-untyped-def]
-    """The seabed's extent, depth range and resolution and each mesh's triangles and box."""
+    """The seabed's extent, depth range and resolution, each mesh's triangles and box, and the
+    current's extent, depth levels, time span and largest speed."""
     from uuvkit.scene.solids import terrain_summary
 
     lines = []
@@ -19,6 +20,9 @@ def _solid_lines(sc) -> list[str]:  # type: ignore[no-untyped-def]
             sc.terrain.data, sc.origin, sc.bounds_min, sc.bounds_max))
     for j, mesh in enumerate(sc.meshes):
         lines.append(f"mesh {j}: {mesh.file}: {mesh.summary()}")
+    if sc.current is not None:
+        where = f"{sc.current.file}: " if sc.current.file else ""
+        lines.append(f"current: {where}{sc.current.summary()}")
     return lines
 
 

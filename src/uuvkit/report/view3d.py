@@ -286,12 +286,12 @@ def _solid_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
     """The seabed (a decimated surface over the bounds) and the mesh obstacles of a scene."""
     has_mesh = any(isinstance(o, Mapping) and o.get("type") == "mesh"
                    for o in scene.get("obstacles", []) or [])
-    if "terrain" not in scene and not has_mesh:
+    if "terrain" not in scene and not has_mesh and "current" not in scene:
         return []
     from uuvkit.scene import scene_from_mapping
 
     sc = scene_from_mapping(scene)
-    traces: list[Any] = []
+    traces: list[Any] = current_traces(go, sc)
     for solid in sc.solids:
         if hasattr(solid, "height"):
             xs = np.linspace(sc.bounds_min[0], sc.bounds_max[0], SEABED_NODES)
@@ -309,6 +309,47 @@ def _solid_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
             i=tri[:, 0], j=tri[:, 1], k=tri[:, 2], color=OBSTACLE_COLOR,
             opacity=OBSTACLE_OPACITY, name=f"mesh {j + 1}",
             hovertemplate=f"mesh {j + 1}: {_escape(mesh.file)}<extra></extra>"))
+    return traces
+
+
+#: Depths at which a view draws the current (evenly inside the bounds), and arrows per side.
+CURRENT_DEPTHS = 3
+CURRENT_ARROWS = 9
+
+
+def current_arrows(sc: Any, depths: int = CURRENT_DEPTHS, per_side: int = CURRENT_ARROWS
+                   ) -> list[tuple[float, FloatArray, FloatArray]]:
+    """``(z, points (m, 3), velocities (m, 3))`` of the scene's current at its first time on a
+    ``per_side`` x ``per_side`` grid at ``depths`` levels evenly inside the bounds (land and
+    still points left out)."""
+    if sc.current is None:
+        return []
+    lower, upper = np.asarray(sc.bounds_min), np.asarray(sc.bounds_max)
+    levels = np.linspace(upper[2], lower[2], depths + 2)[1:-1]
+    xs = np.linspace(lower[0], upper[0], per_side + 2)[1:-1]
+    ys = np.linspace(lower[1], upper[1], per_side + 2)[1:-1]
+    gx, gy = np.meshgrid(xs, ys)
+    out = []
+    for z in levels:
+        points = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)])
+        velocity = sc.current.velocity(points, 0.0)
+        moving = np.linalg.norm(velocity, axis=1) > 0.0
+        if np.any(moving):
+            out.append((float(z), points[moving], velocity[moving]))
+    return out
+
+
+def current_traces(go: Any, sc: Any) -> list[Any]:
+    """Cones of the scene's current at a few depths (:func:`current_arrows`), one trace each."""
+    traces = []
+    peak = sc.current.max_speed if sc.current is not None else 0.0
+    for z, points, velocity in current_arrows(sc):
+        traces.append(go.Cone(
+            x=points[:, 0], y=points[:, 1], z=points[:, 2], u=velocity[:, 0], v=velocity[:, 1],
+            w=velocity[:, 2], anchor="tail", sizemode="scaled", sizeref=0.6, cmin=0.0,
+            cmax=peak or 1.0, colorscale="Blues", showscale=False, opacity=0.7,
+            name=f"current at z = {z:.3g} m", showlegend=True,
+            hovertemplate="current %{u:.3f}, %{v:.3f}, %{w:.3f} m/s<extra></extra>"))
     return traces
 
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -140,7 +141,7 @@ class CurrentField:
     file: str | None = None
 
     def __post_init__(self) -> None:
-        source = self.file or "current"
+        source = "current.file" if self.file else "current"
         for name in ("time", "depth", "v", "u"):
             object.__setattr__(self, name, _axis(getattr(self, name), name, source))
         shape = (self.time.size, self.depth.size, self.v.size, self.u.size)
@@ -196,7 +197,7 @@ class CurrentField:
         other components must be NaN at exactly the same nodes and times, and the mask must
         not change with time (a NaN inside water is refused, not guessed).
         """
-        source = file or "current"
+        source = "current.file" if file else "current"
         axes = [_axis(a, n, source) for a, n in ((time, "time"), (depth, "depth"),
                                                   (v, "latitude" if geographic else "y"),
                                                   (u, "longitude" if geographic else "x"))]
@@ -384,12 +385,14 @@ def check_current_covers(current: CurrentField, lower: ArrayLike, upper: ArrayLi
     _, vv, uu = current.grid_coordinates(np.stack([gx, gy, np.zeros_like(gx)], axis=-1))
     unit = "degrees" if current.geographic else "m"
     names = ("latitude", "longitude") if current.geographic else ("y", "x")
+    where = f"{Path(current.file).name}: " if current.file else ""
     for name, axis, values in ((names[1], current.u, uu), (names[0], current.v, vv)):
         if axis.size > 1 and (values.min() < axis[0] or values.max() > axis[-1]):
-            raise SceneError(f"the grid's {name} {axis[0]:.9g}..{axis[-1]:.9g} {unit} does not "
-                             f"cover the bounds ({values.min():.9g}..{values.max():.9g} {unit})",
+            raise SceneError(f"{where}the grid's {name} {axis[0]:.9g}..{axis[-1]:.9g} {unit} "
+                             f"does not cover the bounds ({values.min():.9g}.."
+                             f"{values.max():.9g} {unit})",
                              field="current.file")
     deepest = -float(low[2])
     if current.depth.size > 1 and current.depth[-1] < deepest:
-        raise SceneError(f"the grid's deepest level ({current.depth[-1]:.6g} m) is above the "
-                         f"bounds' bottom ({deepest:.6g} m deep)", field="current.file")
+        raise SceneError(f"{where}the grid's deepest level ({current.depth[-1]:.6g} m) is above "
+                         f"the bounds' bottom ({deepest:.6g} m deep)", field="current.file")

@@ -103,23 +103,21 @@ def read_current(path: str | os.PathLike[str], *, frame: LocalFrame | None = Non
         with open_netcdf(path) as data:
             return _read(data, path, frame)
     except SceneError as exc:
-        if exc.field in (path.name, None, "current"):
-            exc.field = field
-            exc.args = (exc.message,)
-        raise
+        problem = exc.problem if exc.problem.startswith(path.name) else \
+            f"{path.name}: {exc.problem}"
+        raise SceneError(problem, field=field) from None
     except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
         raise SceneError(f"cannot read {path.name!r} as NetCDF: {one_line(exc)}",
                          field=field) from None
 
 
 def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
-    name = path.name
     found = {key: _find(data, key, path) for key in COMPONENTS}
     for key in ("uo", "vo"):
         if found[key] is None:
             names, standard = COMPONENTS[key]
             listed = ", ".join(map(str, data.data_vars)) or "none"
-            raise SceneError(f"{name} has no {key} (nor {'/'.join(names[1:])}, nor a "
+            raise SceneError(f"no {key} (nor {'/'.join(names[1:])}, nor a "
                              f"variable of standard_name {standard}); variables: {listed}",
                              field="current.file")
     east = found["uo"]
@@ -130,26 +128,26 @@ def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
         if axis is None:
             if east.sizes[dim] == 1:
                 continue
-            raise SceneError(f"{east.name} in {name} has dimension {dim!r}, which is none of "
+            raise SceneError(f"{east.name} has dimension {dim!r}, which is none of "
                              "time, depth, latitude/longitude, y/x", field="current.file")
         if axis in axes:
-            raise SceneError(f"{east.name} in {name} has two {axis} dimensions",
+            raise SceneError(f"{east.name} has two {axis} dimensions",
                              field="current.file")
         axes[axis] = dim
     geographic = "latitude" in axes or "longitude" in axes
     horizontal = ("latitude", "longitude") if geographic else ("y", "x")
     for axis in horizontal:
         if axis not in axes:
-            raise SceneError(f"{east.name} in {name} has dimensions {dims}; need "
+            raise SceneError(f"{east.name} has dimensions {dims}; need "
                              f"(time?, depth?, latitude, longitude) or (time?, depth?, y, x)",
                              field="current.file")
     if geographic and frame is None:
-        raise SceneError(f"{name} is on a lat/lon grid, which needs an [origin] table "
+        raise SceneError("a lat/lon grid needs an [origin] table "
                          "(latitude, longitude)", field="current.file")
     order = [axes[a] for a in ("time", "depth", *horizontal) if a in axes]
     nodes = int(np.prod([east.sizes[d] for d in dims]))
     if nodes > MAX_CURRENT_NODES:
-        raise SceneError(f"{east.name} in {name} has {nodes} nodes, over the limit of "
+        raise SceneError(f"{east.name} has {nodes} nodes, over the limit of "
                          f"{MAX_CURRENT_NODES}: cut the file to the scene's region",
                          field="current.file")
     components: dict[str, np.ndarray | None] = {}
@@ -158,11 +156,11 @@ def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
             components[key] = None
             continue
         if sorted(map(str, array.dims)) != sorted(dims):
-            raise SceneError(f"{array.name} in {name} has dimensions {list(map(str, array.dims))},"
+            raise SceneError(f"{array.name} has dimensions {list(map(str, array.dims))},"
                              f" {east.name} has {dims}", field="current.file")
         units = str(array.attrs.get("units", "m s-1")).strip().lower()
         if units not in VELOCITY_UNITS:
-            raise SceneError(f"{array.name} in {name} has units {units!r}; expected m s-1 "
+            raise SceneError(f"{array.name} has units {units!r}; expected m s-1 "
                              "(or cm s-1)", field="current.file")
         squeezed = array.transpose(*order, *[d for d in dims if d not in order])
         values = np.asarray(squeezed.values, dtype=np.float64) * VELOCITY_UNITS[units]
@@ -180,7 +178,7 @@ def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
             continue
         dim = axes[axis]
         if dim not in data.coords and dim not in data.variables:
-            raise SceneError(f"dimension {dim!r} of {east.name} in {name} has no coordinate "
+            raise SceneError(f"dimension {dim!r} of {east.name} has no coordinate "
                              "variable", field="current.file")
         coordinate = data[dim]
         raw = coordinate.values
@@ -202,7 +200,7 @@ def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
                 if comp is not None:
                     components[key] = np.flip(comp, axis=position)
     if np.any(coords["depth"] < 0.0):
-        raise SceneError(f"depth in {name} has negative values ({coords['depth'].min():.6g} m):"
+        raise SceneError(f"depth has negative values ({coords['depth'].min():.6g} m):"
                          " depth is positive down (say positive = \"up\" for heights)",
                          field="current.file")
     east_values, north_values = components["uo"], components["vo"]
