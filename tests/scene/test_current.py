@@ -7,6 +7,7 @@ import pytest
 from tests.scene.current_helpers import write_current_netcdf
 from tests.scene.seabed_helpers import box_scene_toml
 
+from uuvkit.errors import SceneError
 from uuvkit.scene import load_scene, save_scene
 from uuvkit.scene.current import CurrentField
 from uuvkit.scene.current_readers import read_current
@@ -139,3 +140,42 @@ def test_scene_reads_the_file_relative_to_itself_and_round_trips(tmp_path):
     again = load_scene(save_scene(scene, tmp_path / "sub" / "again.toml"))
     assert again == scene
     assert 'file = "../c0.nc"' in (tmp_path / "sub" / "again.toml").read_text()
+
+
+def test_hycom_variants_read_the_same_field(tmp_path):
+    # 0..360 longitudes, latitude stored north to south, depth as negative heights
+    # (positive = "up"), cm/s, HYCOM's names: the same numbers as the plain CMEMS layout
+    frame = LocalFrame(latitude=-33.0, longitude=-70.0)  # -70 E = 290 E
+    lon = np.linspace(289.99, 290.01, 5)
+    lat = np.linspace(-33.01, -32.99, 4)
+    depth = np.array([0.0, 10.0, 40.0])
+    rng = np.random.default_rng(7)
+    east, north = rng.normal(size=(2, 3, 4, 5)) * 0.3
+    plain = read_current(write_current_netcdf(
+        tmp_path / "plain.nc", u=lon - 360.0, v=lat, depth=depth, uo=east, vo=north,
+        geographic=True), frame=frame)
+    hycom = read_current(write_current_netcdf(
+        tmp_path / "hycom.nc", u=lon, v=lat, depth=-depth, uo=100 * east, vo=100 * north,
+        geographic=True, units="cm/s", names=("water_u", "water_v", "water_w"),
+        depth_attrs={"units": "m", "positive": "up"}, descending_v=True), frame=frame)
+    points = rng.uniform([-800, -800, -40], [800, 800, 0], size=(200, 3))
+    np.testing.assert_allclose(hycom.compiled_velocity(points), plain.velocity(points),
+                               atol=1e-12)
+    assert hycom.steady and hycom.time_origin is None
+
+
+def test_surface_only_file_and_field_time(tmp_path):
+    times = np.array(["2026-03-01T00:00", "2026-03-02T00:00"], dtype="datetime64[ns]")
+    path = write_current_netcdf(tmp_path / "s.nc", u=np.array([-10.0, 10.0]),
+                                v=np.array([-10.0, 10.0]), depth=None,
+                                uo=np.array([0.1, 0.3])[:, None, None] * np.ones((2, 2, 2)),
+                                vo=np.zeros((2, 2, 2)), times=times, geographic=False)
+    field = read_current(path)
+    assert field.depth.size == 1  # uniform in depth
+    start = field.field_time("2026-03-01T12:00")
+    assert start == 43200.0
+    assert field.velocity(np.array([[0.0, 0.0, -50.0]]), start)[0, 0] == pytest.approx(0.2)
+    with pytest.raises(SceneError, match="start_time: must be an ISO 8601 date"):
+        field.field_time("noon")
+    with pytest.raises(SceneError, match="has no dates"):
+        CurrentField.constant([0, 0, 0]).field_time("2026-03-01")

@@ -276,6 +276,24 @@ class CurrentField:
         """Time span of the grid, s (0 for a steady field)."""
         return float(self.time[-1] - self.time[0])
 
+    def field_time(self, when: str | np.datetime64) -> float:
+        """Seconds since :attr:`time_origin` of a date (ISO 8601 text or ``datetime64``).
+
+        Raises :class:`~uuvkit.errors.SceneError` when the field has no dates (a steady field
+        or a file without a time axis) or ``when`` is not a date.
+        """
+        if self.time_origin is None:
+            raise SceneError("the current field has no dates (steady, or no time axis in the "
+                             "file): give the start time in seconds", field="current")
+        try:
+            date = np.datetime64(when, "ms")
+        except (ValueError, TypeError):
+            raise SceneError(f"must be an ISO 8601 date such as 2026-03-01T12:00, got "
+                             f"{when!r}", field="start_time") from None
+        if np.isnat(date):
+            raise SceneError(f"must be a date, got {when!r}", field="start_time")
+        return float((date - self.time_origin) / np.timedelta64(1, "s"))
+
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, CurrentField):
             return NotImplemented

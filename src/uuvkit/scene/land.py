@@ -106,30 +106,23 @@ class LandField:
         reach = self.reach if self.reach is not None else max(MIN_REACH, 2.0 * widest)
         object.__setattr__(self, "reach", float(reach))
         depth_edges = _edges(c.depth)
-        starts = [0]
-        tops: list[float] = []
-        bottoms: list[float] = []
+        # runs of consecutive land levels in each column, in column order (row-major nonzero)
         nd, nv, nu = c.land.shape
-        for j in range(nv):
-            for i in range(nu):
-                column = c.land[:, j, i]
-                k = 0
-                while k < nd:
-                    if not column[k]:
-                        k += 1
-                        continue
-                    first = k
-                    while k < nd and column[k]:
-                        k += 1
-                    tops.append(-depth_edges[first])
-                    bottoms.append(-depth_edges[k])
-                starts.append(len(tops))
+        padded = np.zeros((nv, nu, nd + 2), dtype=np.int8)
+        padded[:, :, 1:-1] = c.land.transpose(1, 2, 0)
+        change = np.diff(padded, axis=2)
+        sj, si, first = np.nonzero(change == 1)
+        _, _, stop = np.nonzero(change == -1)
+        counts = np.bincount(sj * nu + si, minlength=nv * nu)
+        starts = np.concatenate([[0], np.cumsum(counts)])
+        tops = -depth_edges[first]
+        bottoms = -depth_edges[stop]
         frame = c.frame if c.geographic else None
         stretch = self._stretch(scale) if c.geographic else 1.0
         object.__setattr__(self, "_compiled", CompiledLand(
-            u_edges=u_edges, v_edges=v_edges, column_start=np.array(starts, dtype=np.int64),
-            run_top=np.array(tops, dtype=np.float64), run_bottom=np.array(bottoms,
-                                                                          dtype=np.float64),
+            u_edges=u_edges, v_edges=v_edges, column_start=starts.astype(np.int64),
+            run_top=np.ascontiguousarray(tops, dtype=np.float64),
+            run_bottom=np.ascontiguousarray(bottoms, dtype=np.float64),
             geographic=bool(c.geographic),
             rotation=np.ascontiguousarray(frame.rotation() if frame else np.eye(3)),
             ecef0=np.ascontiguousarray(frame.ecef_origin() if frame else np.zeros(3)),
