@@ -286,7 +286,7 @@ class CurrentField:
             raise SceneError("the current field has no dates (steady, or no time axis in the "
                              "file): give the start time in seconds", field="current")
         try:
-            date = np.datetime64(when, "ms")
+            date = np.datetime64(when, "ms")  # type: ignore[call-overload]
         except (ValueError, TypeError):
             raise SceneError(f"must be an ISO 8601 date such as 2026-03-01T12:00, got "
                              f"{when!r}", field="start_time") from None
