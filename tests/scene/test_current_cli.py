@@ -117,3 +117,16 @@ def test_view_draws_the_current_at_a_few_depths(tmp_path):
         # east = 0.01 * depth, linear between the levels 0.5, 5, 15 m
         assert np.allclose(cone.u, 0.01 * -z) and np.allclose(cone.v, 0.1)
         assert len(cone.x) == 81 and np.allclose(cone.z, z)
+
+
+def test_view_draws_the_land_cells(tmp_path):
+    from uuvkit.report.view3d import scene_figure
+    from uuvkit.scene import scene_to_mapping
+
+    east = _grid()
+    east[:, :, 2, 3] = np.nan  # the column at (10, 5): its cell x 5..15, y 0..10
+    scene = load_scene(_scene(tmp_path, uo=east, vo=np.where(np.isnan(east), np.nan, 0.1)))
+    figure = scene_figure(scene_to_mapping(scene))
+    (land,) = [t for t in figure.data if t.name == "land (current grid)"]
+    assert (min(land.x), max(land.x), min(land.y), max(land.y), min(land.z), max(land.z)) == \
+        (5.0, 10.0, 0.0, 10.0, -12.0, 0.0)  # cut to the bounds

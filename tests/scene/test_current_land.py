@@ -89,6 +89,10 @@ def test_latlon_land_is_a_lower_bound_of_the_local_distance():
     assert np.all(f[free] <= sampled[free] + 1e-9)
     assert np.all(f[free] >= np.minimum(sampled[free], 400.0) / 1.003 - 0.5)
     np.testing.assert_allclose(f, land.signed_distance(p), atol=1e-9)
+    boxes = land.boxes_within((-500, -500, -20), (500, 500, 0))  # drawn: 4 cells' extent
+    assert boxes.shape == (4, 2, 3)
+    extent = [boxes[:, 0, :2].min(axis=0), boxes[:, 1, :2].max(axis=0)]
+    np.testing.assert_allclose(extent, [[ox.min(), oy.min()], [ox.max(), oy.max()]], atol=0.5)
 
 
 def test_scene_makes_land_solid_and_refuses_a_start_on_land(tmp_path):
@@ -125,3 +129,12 @@ def test_fill_values_read_as_land(tmp_path):
     field = read_current(path)
     assert field.land[:, 0, 0].all() and np.count_nonzero(field.land) == 2
     assert field.max_speed == pytest.approx(0.1, rel=1e-6)
+
+
+def test_land_boxes_for_drawing_are_cut_to_the_bounds():
+    land = LandField(current=_field_with_island(), lower=(-40, -30, -20), upper=(40, 30, 0))
+    boxes = land.boxes_within((-35.0, -25.0, -12.0), (35.0, 25.0, 0.0))
+    expected = {((10.0, 0.0, -12.0), (30.0, 20.0, 0.0))}  # the dry column
+    expected |= {((-35.0, lo, -12.0), (-30.0, hi, -5.0))  # the western seabed, row by row
+                 for lo, hi in ((-25.0, -20.0), (-20.0, 0.0), (0.0, 20.0), (20.0, 25.0))}
+    assert {tuple(map(tuple, b)) for b in boxes} == expected

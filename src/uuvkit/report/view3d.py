@@ -315,6 +315,8 @@ def _solid_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
 #: Depths at which a view draws the current (evenly inside the bounds), and arrows per side.
 CURRENT_DEPTHS = 3
 CURRENT_ARROWS = 9
+#: Most land cells of a current grid drawn (each one box).
+MAX_LAND_BOXES = 5000
 
 
 def current_arrows(sc: Any, depths: int = CURRENT_DEPTHS, per_side: int = CURRENT_ARROWS
@@ -340,9 +342,24 @@ def current_arrows(sc: Any, depths: int = CURRENT_DEPTHS, per_side: int = CURREN
 
 
 def current_traces(go: Any, sc: Any) -> list[Any]:
-    """Cones of the scene's current at a few depths (:func:`current_arrows`), one trace each."""
+    """Cones of the scene's current at a few depths (:func:`current_arrows`), one trace each,
+    and the land cells of its grid inside the bounds (boxes)."""
     traces = []
     peak = sc.current.max_speed if sc.current is not None else 0.0
+    land = next((solid for solid in sc.solids if hasattr(solid, "boxes_within")), None)
+    if land is not None:
+        from uuvkit.report.meshes import box_mesh
+
+        boxes = land.boxes_within(sc.bounds_min, sc.bounds_max)[:MAX_LAND_BOXES]
+        if boxes.size:
+            meshes = [box_mesh(lo, hi) for lo, hi in boxes]
+            vertices = np.concatenate([m.vertices for m in meshes])
+            triangles = np.concatenate([m.triangles + 8 * k for k, m in enumerate(meshes)])
+            traces.append(go.Mesh3d(
+                x=vertices[:, 0], y=vertices[:, 1], z=vertices[:, 2], i=triangles[:, 0],
+                j=triangles[:, 1], k=triangles[:, 2], color="#b59b6d", opacity=0.6,
+                name="land (current grid)", showlegend=True,
+                hovertemplate="land of the current grid<extra></extra>"))
     for z, points, velocity in current_arrows(sc):
         traces.append(go.Cone(
             x=points[:, 0], y=points[:, 1], z=points[:, 2], u=velocity[:, 0], v=velocity[:, 1],

@@ -158,6 +158,35 @@ class LandField:
         """Number of land boxes (merged runs of land levels)."""
         return int(self._compiled.run_top.size)
 
+    def boxes_within(self, lower: ArrayLike, upper: ArrayLike) -> FloatArray:
+        """The land boxes cut to the box ``[lower, upper]`` (m): ``(m, 2, 3)`` lower and upper
+        corners in the local frame (for a lat/lon grid each cell's local bounding box: for
+        drawing, not for distances)."""
+        c = self._compiled
+        low, high = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
+        nu = c.u_edges.size - 1
+        columns = np.repeat(np.arange(c.column_start.size - 1), np.diff(c.column_start))
+        j, i = np.divmod(columns, nu)
+        u0, u1 = c.u_edges[i], c.u_edges[i + 1]
+        v0, v1 = c.v_edges[j], c.v_edges[j + 1]
+        if c.geographic:
+            frame = self.current.frame
+            assert frame is not None
+            corners_u = np.stack([u0, u1, u0, u1], -1) / c.scale[2] + c.scale[0]
+            corners_v = np.stack([v0, v0, v1, v1], -1) / c.scale[3] + c.scale[1]
+            with np.errstate(invalid="ignore"):
+                x, y, _ = frame.from_geodetic(np.clip(corners_v, -89.9, 89.9),
+                                              np.clip(corners_u, -1e3, 1e3), 0.0)
+            # edge cells reach to infinity: keep their unbounded sides unbounded
+            x = np.where(np.isfinite(corners_u), x, np.sign(corners_u) * math.inf)
+            y = np.where(np.isfinite(corners_v), y, np.sign(corners_v) * math.inf)
+            u0, u1, v0, v1 = x.min(-1), x.max(-1), y.min(-1), y.max(-1)
+        boxes = np.stack([np.stack([u0, v0, c.run_bottom], -1),
+                          np.stack([u1, v1, c.run_top], -1)], axis=1)
+        boxes = np.clip(boxes, low, high)
+        keep = np.all(boxes[:, 1] > boxes[:, 0], axis=-1)
+        return boxes[keep]
+
     def mapped(self, points: ArrayLike) -> FloatArray:
         """phi(p): the points in the grid's scaled coordinates, ``(..., 3)``, m."""
         array = as_points(points)
