@@ -145,7 +145,8 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
                  else shipped_params(name, model) for name in names}
     # every controller runs before anything is written: a diverging one leaves no output
     results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed,
-                                ground_speed=profile)
+                                current=scene.current, ground_speed=profile,
+                                start_time=float(planned.extra.get("start_time_s") or 0.0))
                for name in names}
     tracked = TrackResult.from_runs(
         scene=scene_to_mapping(scene), knots=planned.knots, speed=speed, results=results,
@@ -155,6 +156,8 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     pace = (f"at {speed:g} m/s through the water (the plan's ground-speed profile)"
             if profile is not None else f"at {speed:g} m/s")
     click.echo(f"{model.params.name} {pace}" + (f"; {note}" if note else ""))
+    if scene.current is not None:
+        click.echo(f"in the scene's current: {scene.current.summary()}")
     prepare_output_dir(out, "track", force)
     for name, res in results.items():
         csv_name = "trajectory.csv" if name == names[0] else f"trajectory_{name}.csv"
