@@ -298,22 +298,15 @@ def energy(params: Any, speed: float, travel_time: float) -> float:
 def start_seconds(current: Any, start_time: float | str) -> float:
     """``start_time`` as seconds since the current's first time.
 
-    A number is taken as seconds already; a string as an ISO 8601 date and time, converted with
-    the field's first time (``time_origin``, a numpy datetime64). A steady field, or none,
-    takes any time (a string then has no meaning and is refused).
+    A number is taken as seconds already; a string as an ISO 8601 date and time, converted by
+    :meth:`uuvkit.scene.current.CurrentField.field_time` (a field without dates refuses it).
     """
     if not isinstance(start_time, str):
         return validation.real(start_time, "start_time", ParameterError)
-    origin = getattr(current, "time_origin", None) if current is not None else None
-    if origin is None:
-        raise ParameterError(f"{start_time!r} is a date, but the scene's current has no time "
-                             "axis; give seconds", field="start_time")
-    try:
-        moment = np.datetime64(start_time, "ns")
-    except ValueError:
-        raise ParameterError(f"not an ISO 8601 date and time: {start_time!r}",
-                             field="start_time") from None
-    return float((moment - np.datetime64(origin, "ns")) / np.timedelta64(1, "s"))
+    if current is None:
+        raise ParameterError(f"{start_time!r} is a date, but the scene has no current; give "
+                             "seconds", field="start_time")
+    return float(current.field_time(start_time))
 
 
 def with_travel(result: Any, travel: TravelModel, objective: str, vehicle: Any = None) -> Any:
