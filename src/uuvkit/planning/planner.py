@@ -113,21 +113,21 @@ def plan(
     if speed is not None:
         from uuvkit.planning.travel import TravelModel
 
-        value = validation.real(speed, "speed", ParameterError)
-        if value <= 0.0:
-            raise ParameterError(f"must be > 0 m/s (the speed through the water), got {value:g}",
-                                 field="speed")
+        through = validation.real(speed, "speed", ParameterError)
+        if through <= 0.0:
+            raise ParameterError(f"must be > 0 m/s (the speed through the water), got "
+                                 f"{through:g}", field="speed")
         current = getattr(scene, "current", None)
-        travel = TravelModel(speed=value, current=current,
+        travel = TravelModel(speed=through, current=current,
                              start_time=start_seconds(current, start_time))
     if mode == "robust":
         from uuvkit.planning.robust import plan_robust
 
-        result = plan_robust(scene, algorithm=algorithm, budget=budget, population=population,
+        robust = plan_robust(scene, algorithm=algorithm, budget=budget, population=population,
                              control_points=control_points, samples=samples, seed=seed,
                              clearance=clearance, options=options, callback=callback,
                              travel=travel, objective=objective)
-        return result if travel is None else with_travel(result, travel, objective, vehicle)
+        return robust if travel is None else with_travel(robust, travel, objective, vehicle)
     from uuvkit.optimize import minimize
     from uuvkit.planning.cost import PaperCost
 

@@ -245,7 +245,7 @@ def _infeasible_message(travel: TravelModel, scene: Scene, best: Candidate) -> s
     speeds = np.linalg.norm(travel._velocity(grid, travel.start_time), axis=1)
     share = float(np.mean(speeds >= travel.speed))
     report = travel_report(travel, SplinePath(best.knots).resample(DENSE_SPACING))
-    x, y, z = (float(v) for v in report.worst_point)
+    x, y, z = (float(v) + 0.0 for v in report.worst_point)  # + 0.0: no "-0.0"
     return (f"no feasible path at V = {travel.speed:g} m/s: the current exceeds it in "
             f"{share:.0%} of the box (up to {float(np.max(speeds)):.3g} m/s) and along "
             f"{report.infeasible_length_m:.3g} m of the best path found, by up to "

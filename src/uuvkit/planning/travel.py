@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -40,6 +40,9 @@ from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 from uuvkit.planning.ground_speed import EXCESS_WEIGHT, FLOOR
+
+if TYPE_CHECKING:
+    from uuvkit.planning.result import PlanResult
 
 #: The Picard sweeps of a time-varying field stop when no time moves by more than this, s.
 TIME_TOLERANCE = 1e-6
@@ -309,7 +312,8 @@ def start_seconds(current: Any, start_time: float | str) -> float:
     return float(current.field_time(start_time))
 
 
-def with_travel(result: Any, travel: TravelModel, objective: str, vehicle: Any = None) -> Any:
+def with_travel(result: PlanResult, travel: TravelModel, objective: str,
+                vehicle: Any = None) -> PlanResult:
     """``result`` (a :class:`~uuvkit.planning.result.PlanResult`) with its travel figures.
 
     Sets ``objective``, ``speed_through_water_m_s``, ``travel_time_s``, ``energy_J`` and
