@@ -162,3 +162,23 @@ def test_cli_rejects_a_zero_speed_in_one_line(capsys, tmp_path) -> None:
                  "--out", str(tmp_path / "out")])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and err[0].startswith("uuvkit: --speed: must be > 0 m/s")
+
+
+def test_tracking_the_planned_profile_keeps_v_through_the_water(zermelo) -> None:
+    """The reference follows the plan's ground-speed profile, so in the field the tracked
+    vehicle moves at V relative to the water while its ground speed varies."""
+    from uuvkit.frames import rotation_matrix
+    from uuvkit.scene import scene_from_mapping
+    from uuvkit.simulation.tracking import track_path
+
+    result = zermelo[0]
+    scene = scene_from_mapping(result.scene)
+    run = track_path(result, "it2", model="BlueROV2", current=scene.current)
+    states, t = run.states, run.t
+    moving = (t > 10.0) & (t < result.travel_time_s - 5.0)
+    world = np.einsum("nij,nj->ni", np.array([rotation_matrix(*x[3:6]) for x in states[moving]]),
+                      states[moving, 6:9])
+    through = np.linalg.norm(world - scene.current.velocity(states[moving, :3]), axis=1)
+    ground = np.linalg.norm(world, axis=1)
+    np.testing.assert_allclose(through, SPEED, atol=0.01)
+    assert float(np.ptp(ground)) > 0.1  # while the ground speed varies along the route
