@@ -182,3 +182,40 @@ def test_tracking_the_planned_profile_keeps_v_through_the_water(zermelo) -> None
     ground = np.linalg.norm(world, axis=1)
     np.testing.assert_allclose(through, SPEED, atol=0.01)
     assert float(np.ptp(ground)) > 0.1  # while the ground speed varies along the route
+
+
+def write_rising_current(folder: Path, rate: float) -> Path:
+    """A spatially uniform eastward current u = rate * t on a file with dates (linear in time:
+    interpolated exactly between its two times)."""
+    import xarray as xr
+
+    x, y = np.array([-10.0, 200.0]), np.array([-50.0, 50.0])
+    times = np.array(["2026-03-20T06:00", "2026-03-20T07:00"], dtype="datetime64[ns]")
+    uo = np.stack([np.zeros((2, 2)), np.full((2, 2), rate * 3600.0)])
+    attrs = {"units": "m s-1"}
+    xr.Dataset({"uo": (("time", "y", "x"), uo, attrs),
+                "vo": (("time", "y", "x"), np.zeros_like(uo), attrs)},
+               coords={"time": ("time", times), "y": ("y", y, {"units": "m"}),
+                       "x": ("x", x, {"units": "m"})}
+               ).to_netcdf(folder / "rising.nc", engine="netcdf4")
+    return write_scene(folder, current='file = "rising.nc"', goal=(100.0, 0.0, -5.0),
+                       upper=(150.0, 30.0, 0.0))
+
+
+def test_a_time_varying_current_is_met_at_the_vehicles_time(tmp_path) -> None:
+    """u = a t along a straight path of length L: ds/dt = V + a (t0 + tau), so
+    L = (V + a t0) T + a T^2 / 2 and T = (-(V + a t0) + sqrt((V + a t0)^2 + 2 a L)) / a."""
+    from uuvkit.planning.travel import start_seconds
+
+    rate, length = 1e-4, 100.0
+    scene = load_scene(write_rising_current(tmp_path, rate))
+    line = np.linspace(scene.start, scene.goal, 20_001)  # 5 mm chords: midpoint error ~1e-9
+    for start in (0.0, "2026-03-20T06:30"):
+        t0 = start_seconds(scene.current, start)
+        model = TravelModel(speed=SPEED, current=scene.current, start_time=t0)
+        head = SPEED + rate * t0
+        expected = (-head + np.sqrt(head**2 + 2.0 * rate * length)) / rate
+        assert float(model.chords(line).travel_time()[0]) == pytest.approx(expected, rel=1e-7)
+    assert t0 == 1800.0
+    with pytest.raises(ParameterError, match="scene has no current"):
+        start_seconds(None, "2026-03-20T06:30")
