@@ -219,3 +219,49 @@ def test_a_time_varying_current_is_met_at_the_vehicles_time(tmp_path) -> None:
     assert t0 == 1800.0
     with pytest.raises(ParameterError, match="scene has no current"):
         start_seconds(None, "2026-03-20T06:30")
+
+
+def blob_grid() -> dict[str, np.ndarray]:
+    """A head current u = -0.8 exp(-r^2 / 10^2) m/s around (30, 0) (faster than V within
+    r = 10 sqrt(ln 1.6) = 6.9 m), on a 1 m grid, depth-uniform."""
+    x, y = np.arange(-10.0, 71.0), np.arange(-40.0, 41.0)
+    gx, gy = np.meshgrid(x, y)
+    u = -0.8 * np.exp(-((gx - 30.0) ** 2 + gy**2) / 100.0)
+    return {"x": x, "y": y, "u": np.broadcast_to(u, (1, 2, *u.shape)).copy()}
+
+
+def test_the_penalty_is_graded_so_the_search_feels_its_way_out() -> None:
+    grid = blob_grid()
+    field = CurrentField.from_grid(east=grid["u"], north=np.zeros_like(grid["u"]), time=[0.0],
+                                   depth=[0.0, 50.0], v=grid["y"], u=grid["x"])
+    model = TravelModel(speed=SPEED, current=field)
+    offsets = np.array([0.0, 2.0, 4.0, 6.0, 8.0, 12.0])
+    lines = np.stack([np.linspace([0.0, dy, -5.0], [60.0, dy, -5.0], 601) for dy in offsets])
+    chords = model.chords(lines)
+    cost = chords.cost()
+    feasible = chords.feasible
+    assert list(feasible) == [False, False, False, False, True, True]
+    assert np.all(np.diff(cost[~feasible]) < 0.0)  # less cost the farther out of the blob
+    assert np.all(np.isinf(chords.travel_time()[~feasible]))
+    assert np.all(np.isfinite(chords.travel_time()[feasible]))
+
+
+def test_a_plan_goes_around_a_head_current_it_cannot_stem(tmp_path) -> None:
+    import xarray as xr
+
+    grid = blob_grid()
+    attrs = {"units": "m s-1"}
+    xr.Dataset({"uo": (("depth", "y", "x"), grid["u"][0], attrs),
+                "vo": (("depth", "y", "x"), np.zeros_like(grid["u"][0]), attrs)},
+               coords={"depth": ("depth", [0.0, 50.0], {"units": "m"}),
+                       "y": ("y", grid["y"], {"units": "m"}), "x": ("x", grid["x"], {"units": "m"})}
+               ).to_netcdf(tmp_path / "blob.nc", engine="netcdf4")
+    scene = load_scene(write_scene(tmp_path, current='file = "blob.nc"'))
+    result = plan(scene, mode="robust", objective="time", speed=SPEED)
+    assert result.travel_time_s is not None and result.collision_free
+    assert result.extra["feasible_in_current"]
+    # it keeps out of the blob's infeasible core (|u| >= V within 6.9 m of (30, 0))
+    gap = np.hypot(result.samples[:, 0] - 30.0, result.samples[:, 1])
+    assert float(np.min(gap)) > 10.0 * np.sqrt(np.log(1.6))
+    # and the shortest path (straight through the blob) cannot be held
+    assert result.shortest_path_travel_time_s is None
