@@ -144,7 +144,11 @@ class RobustOptions:
 
 @dataclass(frozen=True)
 class Candidate:
-    """One polished, checked curve of robust mode."""
+    """One polished, checked curve of robust mode.
+
+    ``travel_time`` is its travel time (s; inf when infeasible or without a speed) and
+    ``objective`` what its polish minimised (``length`` or ``time``).
+    """
 
     source: str
     knots: FloatArray
@@ -242,7 +246,7 @@ def _infeasible_message(travel: TravelModel, scene: Scene, best: Candidate) -> s
     upper = np.asarray(scene.bounds_max, dtype=np.float64)
     axes = [np.linspace(lower[a], upper[a], 16) for a in range(3)]
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    speeds = np.linalg.norm(travel._velocity(grid, travel.start_time), axis=1)
+    speeds = np.linalg.norm(travel.snapshot(grid), axis=1)
     share = float(np.mean(speeds >= travel.speed))
     report = travel_report(travel, SplinePath(best.knots).resample(DENSE_SPACING))
     x, y, z = (float(v) + 0.0 for v in report.worst_point)  # + 0.0: no "-0.0"
