@@ -130,3 +130,23 @@ def test_view_draws_the_land_cells(tmp_path):
     (land,) = [t for t in figure.data if t.name == "land (current grid)"]
     assert (min(land.x), max(land.x), min(land.y), max(land.y), min(land.z), max(land.z)) == \
         (5.0, 10.0, 0.0, 10.0, -12.0, 0.0)  # cut to the bounds
+
+
+@pytest.mark.parametrize("variables, expected", [
+    ({"uo": (("depth", "y", "x"), np.zeros((3, 4, 5))), "vo": (("y", "x"), np.zeros((4, 5)))},
+     "vo has dimensions ['y', 'x'], uo has ['depth', 'y', 'x']"),
+    ({"uo": (("depth", "x"), np.zeros((3, 5))), "vo": (("depth", "x"), np.zeros((3, 5)))},
+     "uo has dimensions ['depth', 'x']; need (time?, depth?, latitude, longitude) or"),
+    ({"uo": (("y", "x", "band"), np.zeros((4, 5, 2))),
+      "vo": (("y", "x", "band"), np.zeros((4, 5, 2)))},
+     "uo has dimension 'band', which is none of time, depth, latitude/longitude, y/x"),
+])
+def test_bad_shapes_give_one_line_errors(tmp_path, capsys, variables, expected):
+    import xarray as xr
+
+    coords = {"depth": DEPTH, "y": Y, "x": X}
+    xr.Dataset(variables, coords=coords).to_netcdf(tmp_path / "c.nc", engine="netcdf4")
+    path = box_scene_toml(tmp_path, extra='[current]\nfile = "c.nc"\n', bounds=BOUNDS)
+    run = run_cli(capsys, "scene", "check", str(path))
+    assert run.code == 2 and len(run.err_lines) == 1, run.err
+    assert f"{path}: current.file: c.nc: {expected}" in run.err_lines[0]
