@@ -15,6 +15,7 @@ know its file format).
 
 from __future__ import annotations
 
+from uuvkit.scene.current import CurrentField
 from uuvkit.scene.obstacles import Box, Cylinder, Disk, Obstacle, Sphere
 from uuvkit.scene.presets import ALIASES, preset, preset_names, presets, resolve_scene
 from uuvkit.scene.scene import MAX_OBSTACLES, PackedScene, Scene
@@ -30,6 +31,7 @@ __all__ = [
     "ALIASES",
     "MAX_OBSTACLES",
     "Box",
+    "CurrentField",
     "Cylinder",
     "Disk",
     "Obstacle",
