@@ -179,3 +179,29 @@ def test_surface_only_file_and_field_time(tmp_path):
         field.field_time("noon")
     with pytest.raises(SceneError, match="has no dates"):
         CurrentField.constant([0, 0, 0]).field_time("2026-03-01")
+
+
+@pytest.mark.parametrize("geographic", [False, True])
+def test_written_fields_read_back_equal(tmp_path, geographic):
+    from uuvkit.scene.current_readers import write_current
+
+    rng = np.random.default_rng(8)
+    shape = (2, 3, 4, 5)
+    east = rng.normal(size=shape) * 0.2
+    east[:, 1:, 0, 0] = np.nan
+    frame = LocalFrame(latitude=60.0, longitude=5.0) if geographic else None
+    v = np.linspace(59.99, 60.01, 4) if geographic else np.linspace(-30, 30, 4)
+    u = np.linspace(4.98, 5.02, 5) if geographic else np.linspace(-40, 40, 5)
+    field = CurrentField.from_grid(
+        east=east, north=np.where(np.isnan(east), np.nan, 0.1), up=np.where(
+            np.isnan(east), np.nan, 0.01), time=[0.0, 1800.0], depth=[0.5, 4.0, 9.0], v=v, u=u,
+        geographic=geographic, frame=frame, time_origin=np.datetime64("2026-05-01T00:00"))
+    back = write_current(field, tmp_path / "w.nc")
+    np.testing.assert_allclose(back.values, field.values, atol=1e-15)
+    assert np.array_equal(back.land, field.land) and back.time_origin == field.time_origin
+    with pytest.raises(SceneError, match="has no file to name: write it"):
+        from uuvkit.scene import scene_to_mapping
+        from uuvkit.scene.scene import Scene
+
+        scene_to_mapping(Scene(name="s", start=(0, 0, -1), goal=(1, 0, -1), current=field,
+                               bounds_min=(-1, -1, -5), bounds_max=(2, 1, 0), origin=frame))

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField
+from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField, _node_axes
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.readers import check_file, one_line, open_netcdf
 
@@ -210,3 +210,48 @@ def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
         time=coords["time"], depth=coords["depth"], v=coords[horizontal[0]],
         u=coords[horizontal[1]], geographic=geographic, frame=frame if geographic else None,
         time_origin=time_origin, file=str(path))
+
+
+def write_current(field: CurrentField, path: str | os.PathLike[str]) -> CurrentField:
+    """Write ``field`` as a CMEMS-layout CF NetCDF file (atomically); returns the field read
+    back from it (its ``file`` set, so a scene holding it can be saved).
+
+    ``uo, vo, wo`` in m s-1 on ``(time, depth, latitude, longitude)`` or ``(time, depth, y,
+    x)``, NaN on land; a lat/lon field's local components are turned back into each node's
+    east, north and up. Times are dates when the field has a ``time_origin``, else seconds.
+    """
+    import tempfile
+
+    import xarray as xr
+
+    from uuvkit.io import atomic_write_bytes
+
+    values = np.array(field.values)
+    if field.geographic:
+        assert field.frame is not None
+        lat, lon = np.meshgrid(field.v, field.u, indexing="ij")
+        axes = _node_axes(lat, lon)  # ECEF unit vectors (nv, nu, 3)
+        world = values @ field.frame.rotation()  # local -> ECEF: R^T c, as rows
+        values = np.stack([np.sum(world * a, axis=-1) for a in axes], axis=-1)
+    values[:, field.land] = np.nan
+    horizontal = ("latitude", "longitude") if field.geographic else ("y", "x")
+    units = ("degrees_north", "degrees_east") if field.geographic else ("m", "m")
+    if field.time_origin is not None:
+        times: Any = field.time_origin + (field.time * 1e3).astype("timedelta64[ms]")
+        time_attrs: dict[str, str] = {}
+    else:
+        times, time_attrs = field.time, {"units": "s"}
+    dims = ("time", "depth", *horizontal)
+    data = xr.Dataset(
+        {name: (dims, values[..., k], {"units": "m s-1", "standard_name": COMPONENTS[name][1]})
+         for k, name in enumerate(("uo", "vo", "wo"))},
+        coords={"time": ("time", times, time_attrs),
+                "depth": ("depth", field.depth, {"units": "m", "positive": "down"}),
+                horizontal[0]: (horizontal[0], field.v, {"units": units[0]}),
+                horizontal[1]: (horizontal[1], field.u, {"units": units[1]})},
+        attrs={"Conventions": "CF-1.8", "title": "uuvkit current field"})
+    target = Path(path)
+    with tempfile.TemporaryDirectory() as scratch:  # netCDF4 writes to a path only
+        data.to_netcdf(Path(scratch) / "current.nc", engine="netcdf4")
+        atomic_write_bytes(target, (Path(scratch) / "current.nc").read_bytes())
+    return read_current(target, frame=field.frame)

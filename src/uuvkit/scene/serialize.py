@@ -230,7 +230,8 @@ def current_to_mapping(current: CurrentField, base: Path | None) -> dict[str, An
     if current.file is not None:
         return {"file": _written_path(current.file, base)}
     if not current.is_constant:
-        raise SceneError("a gridded current without a file cannot be written to a scene file",
+        raise SceneError("a gridded current built in memory has no file to name: write it "
+                         "with uuvkit.scene.current_readers.write_current first",
                          field="current")
     return {"velocity": [float(c) for c in current.values[0, 0, 0, 0]]}
 
