@@ -83,7 +83,7 @@ def _axis(values: Any, name: str, source: str) -> FloatArray:
     return np.ascontiguousarray(array)
 
 
-def _node_axes(lat: FloatArray, lon: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+def node_axes(lat: FloatArray, lon: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
     """ECEF unit vectors east, north, up ``(..., 3)`` at geodetic (lat, lon) degrees."""
     la, lo = np.radians(lat), np.radians(lon)
     east = np.stack([-np.sin(lo), np.cos(lo), np.zeros_like(lo)], axis=-1)
@@ -246,7 +246,7 @@ class CurrentField:
                 raise SceneError("a lat/lon current grid needs an [origin] table (latitude, "
                                  "longitude)", field="current.file")
             lat, lon = np.meshgrid(axes[2], axes[3], indexing="ij")
-            e, n, w = _node_axes(lat, lon)  # (nv, nu, 3) ECEF
+            e, n, w = node_axes(lat, lon)  # (nv, nu, 3) ECEF
             rotation = frame.rotation()
             world = (stacked[..., 0:1] * e + stacked[..., 1:2] * n + stacked[..., 2:3] * w)
             stacked = world @ rotation.T

@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField, _node_axes
+from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField, node_axes
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.readers import check_file, one_line, open_netcdf
 
@@ -230,7 +230,7 @@ def write_current(field: CurrentField, path: str | os.PathLike[str]) -> CurrentF
     if field.geographic:
         assert field.frame is not None
         lat, lon = np.meshgrid(field.v, field.u, indexing="ij")
-        axes = _node_axes(lat, lon)  # ECEF unit vectors (nv, nu, 3)
+        axes = node_axes(lat, lon)  # ECEF unit vectors (nv, nu, 3)
         world = values @ field.frame.rotation()  # local -> ECEF: R^T c, as rows
         values = np.stack([np.sum(world * a, axis=-1) for a in axes], axis=-1)
     values[:, field.land] = np.nan

@@ -105,6 +105,9 @@ class Scene:
         if self.current is not None:
             if not isinstance(self.current, CurrentField):
                 raise SceneError("must be a CurrentField", field="current")
+            if self.current.geographic and self.current.frame != self.origin:
+                raise SceneError("a lat/lon current grid must be read in the scene's [origin] "
+                                 "frame", field="current")
             check_current_covers(self.current, self.bounds_min, self.bounds_max)
         for label in ("start", "goal"):
             self._check_free(label, getattr(self, label))
