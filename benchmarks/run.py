@@ -24,6 +24,7 @@ SECTIONS = {
     "vehicles": "benchmarks.bench_vehicles",
     "runner": "benchmarks.bench_runner",
     "cli": "benchmarks.bench_cli",
+    "current-field": "benchmarks.bench_current_field",
     "seabed": "benchmarks.bench_seabed",
 }
 
