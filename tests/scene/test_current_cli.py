@@ -68,7 +68,9 @@ def test_bad_files_give_one_line_errors(tmp_path, capsys, change, expected):
 
 
 @pytest.mark.parametrize("table, expected", [
-    ("velocity = [0.1, 0.0]", "current.velocity: must be 3 finite numbers"),
+    ("velocity = [0.1, 0.0]", "current.velocity: must be a list of 3 numbers, got 2"),
+    ("velocity = [0.1, true, 0.0]", "current.velocity[1]: must be a number"),
+    ("velocity = [30.0, 0.0, 0.0]", "current.velocity: |velocity| = 30 m/s exceeds 20.0 m/s"),
     ('velocity = [0.1, 0.0, 0.0]\nfile = "c.nc"', "current: give exactly one of"),
     ("speed = 1.0", "current.speed: unknown field"),
     ('file = "missing.nc"', "current.file: cannot read"),

@@ -38,7 +38,7 @@ from numpy.typing import ArrayLike
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
-from uuvkit.scene.checks import describe
+from uuvkit.scene.checks import as_vector3
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.obstacles import as_points
 
@@ -171,11 +171,7 @@ class CurrentField:
     @classmethod
     def constant(cls, velocity: ArrayLike) -> CurrentField:
         """A uniform, steady current ``velocity`` (3,), m/s, local frame."""
-        array = np.asarray(velocity, dtype=np.float64) if not isinstance(velocity, str) \
-            else np.array([])
-        if array.shape != (3,) or not np.all(np.isfinite(array)):
-            raise SceneError(f"must be 3 finite numbers (m/s), got {describe(velocity)}",
-                             field="current.velocity")
+        array = np.array(as_vector3(velocity, "current.velocity"))  # booleans, NaN refused
         speed = float(np.linalg.norm(array))
         if speed > MAX_CURRENT_SPEED:
             raise SceneError(f"|velocity| = {speed:.6g} m/s exceeds {MAX_CURRENT_SPEED} m/s",
