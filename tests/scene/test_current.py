@@ -205,3 +205,21 @@ def test_written_fields_read_back_equal(tmp_path, geographic):
 
         scene_to_mapping(Scene(name="s", start=(0, 0, -1), goal=(1, 0, -1), current=field,
                                bounds_min=(-1, -1, -5), bounds_max=(2, 1, 0), origin=frame))
+
+
+def test_latlon_components_follow_each_nodes_east_and_north():
+    # a due-east current, 10 km east of an origin at 60 N, points along the local image of
+    # the parallel there (pyproj finite differences): 0.16 degrees off the x axis
+    frame = LocalFrame(latitude=60.0, longitude=5.0)
+    lon = np.linspace(5.0, 5.4, 41)
+    lat = np.linspace(59.9, 60.1, 21)
+    ones = np.ones((1, 1, lat.size, lon.size))
+    field = CurrentField.from_grid(east=ones, north=0 * ones, time=[0.0], depth=[0.0], v=lat,
+                                   u=lon, geographic=True, frame=frame)
+    node_lat, node_lon = lat[10], lon[18]  # a node ~10 km east
+    x0, y0, _ = frame.from_geodetic_pyproj(node_lat, node_lon)
+    x1, y1, _ = frame.from_geodetic_pyproj(node_lat, node_lon + 1e-6)
+    direction = np.array([x1 - x0, y1 - y0]) / np.hypot(x1 - x0, y1 - y0)
+    value = field.velocity(np.array([[float(x0), float(y0), 0.0]]))[0]
+    np.testing.assert_allclose(value, [*direction, 0.0], atol=1e-7)  # horizontal, 1 m/s
+    assert np.degrees(np.arctan2(value[1], value[0])) == pytest.approx(0.155, abs=0.002)

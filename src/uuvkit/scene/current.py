@@ -17,9 +17,10 @@ constant field is a grid with one node on every axis and the callers never branc
 kind. Land nodes (NaN or the fill value in the file) hold zero velocity, so the flow falls to
 zero towards a coast over one cell; their solid is :class:`uuvkit.scene.land.LandField`.
 
-For a lat/lon grid the file's eastward/northward/upward components at each node are turned
-into the local frame once, at load, through the node's own east/north/up axes (the meridians
-converge: at 60 degrees N, 10 km east of the origin, east differs from x by 0.08 degrees).
+For a lat/lon grid the file's eastward/northward components at each node are turned into local
+x, y once, at load, along the node's own east and north directions (:func:`horizontal_basis`;
+the meridians converge: at 60 degrees N, 10 km east of the origin, east differs from x by 0.16
+degrees); the upward component is z.
 
 :meth:`CurrentField.velocity` is the numpy definition; :func:`uuvkit.scene.current_kernels.
 current_at` compiles the same formula over :meth:`CurrentField.packed` arrays, and the tests
@@ -90,6 +91,21 @@ def node_axes(lat: FloatArray, lon: FloatArray) -> tuple[FloatArray, FloatArray,
     north = np.stack([-np.sin(la) * np.cos(lo), -np.sin(la) * np.sin(lo), np.cos(la)], axis=-1)
     up = np.stack([np.cos(la) * np.cos(lo), np.cos(la) * np.sin(lo), np.sin(la)], axis=-1)
     return east, north, up
+
+
+def horizontal_basis(frame: LocalFrame, lat: FloatArray, lon: FloatArray) -> FloatArray:
+    """``(nv, nu, 2, 2)``: the local (x, y) unit directions of east (``[..., 0, :]``) and
+    north (``[..., 1, :]``) at the nodes (lat, lon) degrees.
+
+    Each is the node's own east or north axis expressed in the origin's ENU frame, its small
+    vertical part (the Earth's curvature: 1.6e-3 rad at 10 km) dropped and the rest scaled
+    back to unit length: columns are vertical and z is height above the surface in a scene,
+    so a horizontal current stays horizontal and keeps its speed.
+    """
+    la, lo = np.meshgrid(lat, lon, indexing="ij")
+    east, north, _ = node_axes(la, lo)
+    out = np.stack([east @ frame.rotation().T, north @ frame.rotation().T], axis=-2)[..., :2]
+    return np.asarray(out / np.linalg.norm(out, axis=-1, keepdims=True), dtype=np.float64)
 
 
 def _locate(axis: FloatArray, value: FloatArray) -> tuple[Any, Any, FloatArray]:
@@ -241,11 +257,10 @@ class CurrentField:
             if frame is None:
                 raise SceneError("a lat/lon current grid needs an [origin] table (latitude, "
                                  "longitude)", field="current.file")
-            lat, lon = np.meshgrid(axes[2], axes[3], indexing="ij")
-            e, n, w = node_axes(lat, lon)  # (nv, nu, 3) ECEF
-            rotation = frame.rotation()
-            world = (stacked[..., 0:1] * e + stacked[..., 1:2] * n + stacked[..., 2:3] * w)
-            stacked = world @ rotation.T
+            basis = horizontal_basis(frame, axes[2], axes[3])  # (nv, nu, 2, 2)
+            horizontal = (stacked[..., 0:1] * basis[..., 0, :]
+                          + stacked[..., 1:2] * basis[..., 1, :])
+            stacked = np.concatenate([horizontal, stacked[..., 2:3]], axis=-1)
         return cls(time=axes[0], depth=axes[1], v=axes[2], u=axes[3], values=stacked,
                    land=land, geographic=geographic, frame=frame, time_origin=time_origin,
                    file=file)

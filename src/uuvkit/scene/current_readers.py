@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField, node_axes
+from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField, horizontal_basis
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.readers import check_file, one_line, open_netcdf
 
@@ -217,8 +217,8 @@ def write_current(field: CurrentField, path: str | os.PathLike[str]) -> CurrentF
     back from it (its ``file`` set, so a scene holding it can be saved).
 
     ``uo, vo, wo`` in m s-1 on ``(time, depth, latitude, longitude)`` or ``(time, depth, y,
-    x)``, NaN on land; a lat/lon field's local components are turned back into each node's
-    east, north and up. Times are dates when the field has a ``time_origin``, else seconds.
+    x)``, NaN on land; a lat/lon field's local x, y are turned back into each node's east and
+    north. Times are dates when the field has a ``time_origin``, else seconds.
     """
     import tempfile
 
@@ -229,10 +229,10 @@ def write_current(field: CurrentField, path: str | os.PathLike[str]) -> CurrentF
     values = np.array(field.values)
     if field.geographic:
         assert field.frame is not None
-        lat, lon = np.meshgrid(field.v, field.u, indexing="ij")
-        axes = node_axes(lat, lon)  # ECEF unit vectors (nv, nu, 3)
-        world = values @ field.frame.rotation()  # local -> ECEF: R^T c, as rows
-        values = np.stack([np.sum(world * a, axis=-1) for a in axes], axis=-1)
+        basis = horizontal_basis(field.frame, field.v, field.u)  # rows: east, north in x, y
+        inverse = np.linalg.inv(np.swapaxes(basis, -1, -2))  # x, y -> east, north
+        east_north = np.einsum("...ij,...j->...i", inverse, values[..., :2])
+        values = np.concatenate([east_north, values[..., 2:3]], axis=-1)
     values[:, field.land] = np.nan
     horizontal = ("latitude", "longitude") if field.geographic else ("y", "x")
     units = ("degrees_north", "degrees_east") if field.geographic else ("m", "m")
