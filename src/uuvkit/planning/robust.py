@@ -388,11 +388,23 @@ def plan_robust(
                        for source, points in fast_seeds] or [
             _polish_and_certify(field_, f"{c.source}, then polished for time", c.knots[1:-1],
                                 robust, timed) for c in list(candidates)]
+        fastest = min((c.travel_time for c in candidates if c.certified), default=math.inf)
+        # the shortest path polished on time too, when it is nearly as fast already (in a
+        # gentle current the fastest path is near the shortest, another local optimum than
+        # the fastest roadmap route's)
+        if shortest_candidate is not None and \
+                shortest_candidate.travel_time < GLOBAL_TIME_RATIO * fastest:
+            candidates.append(_polish_and_certify(
+                field_, f"{shortest_candidate.source}, then polished for time",
+                shortest_candidate.knots[1:-1], robust, timed))
         shortest = min((timed.speed * c.travel_time for c in candidates if c.certified),
                        default=math.inf)
 
         def score(c: Candidate) -> float:
-            return c.travel_time if c.objective == "time" else math.inf
+            # every candidate competes on its travel time: the result is never slower than
+            # the shortest path
+            return c.travel_time
+
     # the global candidate is polished unless its cost (length + penalty) is far off already
     ratio = GLOBAL_CANDIDATE_RATIO if timed is None else GLOBAL_TIME_RATIO
     if search.fun < ratio * shortest:
@@ -402,7 +414,7 @@ def plan_robust(
     timings["polish_and_certify_s"] = time.perf_counter() - tick
     certified = [c for c in candidates if c.certified]
     if timed is not None:
-        timely = [c for c in certified if c.objective == "time" and math.isfinite(c.travel_time)]
+        timely = [c for c in certified if math.isfinite(c.travel_time)]
         if not timely and candidates:
             best = min((c for c in candidates if c.objective == "time"),
                        key=lambda c: c.lower_bound if not c.certified else 0.0,
