@@ -71,6 +71,7 @@ def test_planned_path_in_a_uniform_current_is_the_straight_line_and_its_time(tmp
     assert result.cost == result.travel_time_s and result.objective == "time"
     assert result.length == pytest.approx(60.0, rel=1e-4)
     assert result.collision_free
+    assert result.travel_time_s <= result.shortest_path_travel_time_s  # never slower
 
 
 @pytest.fixture(scope="module")
