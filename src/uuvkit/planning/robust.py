@@ -21,7 +21,8 @@ the water in the scene's current (:mod:`uuvkit.planning.travel`). The roadmap is
 for the route of least time, the global search minimises ``V x T`` plus the same collision
 penalty, and the candidates are polished on ``V x T`` (the length-polished ones as well: the
 shortest path is reported for comparison, with its travel time in the same field). The fastest
-certified, feasible candidate wins; the certificate is the same.
+certified, feasible candidate wins, length-polished ones included (never slower than the
+shortest path); the certificate is the same.
 """
 
 from __future__ import annotations
