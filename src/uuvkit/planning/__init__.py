@@ -1,4 +1,5 @@
-"""Path planning: spline paths (eq. 59-61) and the paper's cost (eq. 63-67), plan() and its result.
+"""Path planning: spline paths (eq. 59-61) and the paper's cost (eq. 63-67), plan() and its result;
+ground speed and travel time through a current (issue 16).
 
 Names load on first use, so ``import uuvkit.planning`` stays cheap::
 
@@ -22,6 +23,8 @@ _EXPORTS = {
     "PlanResult": "uuvkit.planning.result",
     "check_path": "uuvkit.planning.result",
     "certify_curve": "uuvkit.planning.certify",
+    "TravelModel": "uuvkit.planning.travel",
+    "travel_report": "uuvkit.planning.travel",
     "Certificate": "uuvkit.planning.certify",
 }
 
