@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.checks import Vector3, as_name, as_text, as_vector3, corners, non_negative
+from uuvkit.scene.current import CurrentField, check_current_covers
 from uuvkit.scene.field import CompiledField, SceneField
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.obstacles import Obstacle, as_points
@@ -58,6 +59,9 @@ class Scene:
         The seabed (``[terrain]``), or None; its grid must cover the bounds.
     meshes
         Mesh obstacles (``[[obstacles]]`` of ``type = "mesh"``).
+    current
+        The water's velocity (``[current]``), or None (still water); a grid must cover the
+        bounds.
     """
 
     name: str
@@ -71,6 +75,7 @@ class Scene:
     origin: LocalFrame | None = None
     terrain: Terrain | None = None
     meshes: tuple[MeshObstacle, ...] = ()
+    current: CurrentField | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "name", as_name(self.name, "name"))
@@ -97,6 +102,13 @@ class Scene:
             if not isinstance(mesh, MeshObstacle):
                 raise SceneError("must be a MeshObstacle", field=f"meshes[{j}]")
         object.__setattr__(self, "meshes", meshes)
+        if self.current is not None:
+            if not isinstance(self.current, CurrentField):
+                raise SceneError("must be a CurrentField", field="current")
+            if self.current.geographic and self.current.frame != self.origin:
+                raise SceneError("a lat/lon current grid must be read in the scene's [origin] "
+                                 "frame", field="current")
+            check_current_covers(self.current, self.bounds_min, self.bounds_max)
         for label in ("start", "goal"):
             self._check_free(label, getattr(self, label))
 
@@ -126,11 +138,17 @@ class Scene:
 
     def _solid_names(self) -> list[str]:
         names = ["seabed"] if self.terrain is not None else []
-        return names + [f"mesh {m.file}" for m in self.meshes]
+        names += [f"mesh {m.file}" for m in self.meshes]
+        return names + (["land of the current field"] if self._has_land else [])
+
+    @property
+    def _has_land(self) -> bool:
+        return self.current is not None and bool(np.any(self.current.land))
 
     @cached_property
     def solids(self) -> tuple[Any, ...]:
-        """The distance fields of the seabed and the meshes (built once)."""
+        """The distance fields of the seabed, the meshes and the current grid's land (built
+        once)."""
         from uuvkit.scene.terrain import TerrainField
 
         out: list[Any] = []
@@ -138,6 +156,12 @@ class Scene:
             out.append(TerrainField(grid=self.terrain.data, frame=self.origin,
                                     lower=self.bounds_min, upper=self.bounds_max))
         out.extend(m.distance_field for m in self.meshes)
+        if self._has_land:
+            from uuvkit.scene.land import LandField
+
+            assert self.current is not None
+            out.append(LandField(current=self.current, lower=self.bounds_min,
+                                 upper=self.bounds_max))
         return tuple(out)
 
     # ----------------------------------------------------------------- geometry (numpy)
