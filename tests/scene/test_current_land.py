@@ -138,3 +138,24 @@ def test_land_boxes_for_drawing_are_cut_to_the_bounds():
     expected |= {((-35.0, lo, -12.0), (-30.0, hi, -5.0))  # the western seabed, row by row
                  for lo, hi in ((-25.0, -20.0), (-20.0, 0.0), (0.0, 20.0), (20.0, 25.0))}
     assert {tuple(map(tuple, b)) for b in boxes} == expected
+
+
+@pytest.mark.slow  # a robust plan: about 5 s on a loaded 2-core machine
+def test_a_planned_path_goes_round_the_land_and_is_certified(tmp_path):
+    from uuvkit.optimize import Budget
+    from uuvkit.planning import plan
+
+    x = np.linspace(-40.0, 40.0, 9)
+    east = np.full((2, 9, 9), 0.1)
+    east[:, 3:6, 4] = np.nan  # a wall: x in [-5, 5], y in [-15, 15], every depth
+    write_current_netcdf(tmp_path / "c.nc", u=x, v=x, depth=np.array([0.5, 20.0]), uo=east,
+                         vo=np.where(np.isnan(east), np.nan, 0.0), geographic=False)
+    scene = load_scene(box_scene_toml(tmp_path, extra='[current]\nfile = "c.nc"\n',
+                                      start=(-25, 0, -5), goal=(25, 0, -5),
+                                      bounds=((-30, -30, -15), (30, 30, 0))))
+    assert scene.collides(np.array([[0.0, 0.0, -5.0]]))[0]  # the straight line is blocked
+    result = plan(scene, mode="robust", seed=1, budget=Budget(max_iterations=60))
+    (land,) = [s for s in scene.solids if isinstance(s, LandField)]
+    assert result.collision_free
+    assert np.min(land.signed_distance(result.samples)) > 0.0  # the brute-force definition
+    assert result.length > 2 * math.hypot(25.0, 15.0) - 1.0  # round the wall's end
