@@ -142,6 +142,9 @@ def test_view_draws_the_land_cells(tmp_path):
     ({"uo": (("y", "x", "band"), np.zeros((4, 5, 2))),
       "vo": (("y", "x", "band"), np.zeros((4, 5, 2)))},
      "uo has dimension 'band', which is none of time, depth, latitude/longitude, y/x"),
+    ({"uo": (("y", "x"), np.zeros((4, 5))), "vo": (("y", "x"), np.zeros((4, 5))),
+      "nav_lat": (("y", "x"), np.zeros((4, 5)))},
+     "a curvilinear grid (nav_lat are 2-D) is not supported"),
 ])
 def test_bad_shapes_give_one_line_errors(tmp_path, capsys, variables, expected):
     import xarray as xr

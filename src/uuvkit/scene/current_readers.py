@@ -135,6 +135,14 @@ def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
                              field="current.file")
         axes[axis] = dim
     geographic = "latitude" in axes or "longitude" in axes
+    if not geographic:  # NEMO's native grid: index dimensions y, x with 2-D nav_lat, nav_lon
+        curvilinear = [str(n) for n, v in data.variables.items() if v.ndim == 2
+                       and str(n).lower() in ("lat", "latitude", "nav_lat", "lon", "longitude",
+                                              "nav_lon")]
+        if curvilinear:
+            raise SceneError(f"a curvilinear grid ({', '.join(curvilinear)} are 2-D) is not "
+                             "supported: regrid to a regular latitude/longitude grid",
+                             field="current.file")
     horizontal = ("latitude", "longitude") if geographic else ("y", "x")
     for axis in horizontal:
         if axis not in axes:
