@@ -55,7 +55,7 @@ LENGTH_UNITS = {"m": 1.0, "meter": 1.0, "meters": 1.0, "metre": 1.0, "metres": 1
                 "km": 1000.0}
 
 
-def _find(data: Any, key: str, path: Path) -> Any:
+def _find(data: Any, key: str) -> Any:
     names, standard = COMPONENTS[key]
     for name in names:
         if name in data.data_vars:
@@ -112,7 +112,7 @@ def read_current(path: str | os.PathLike[str], *, frame: LocalFrame | None = Non
 
 
 def _read(data: Any, path: Path, frame: LocalFrame | None) -> CurrentField:
-    found = {key: _find(data, key, path) for key in COMPONENTS}
+    found = {key: _find(data, key) for key in COMPONENTS}
     for key in ("uo", "vo"):
         if found[key] is None:
             names, standard = COMPONENTS[key]
