@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -142,12 +143,42 @@ def test_hand_tuned_pid_places_a_double_pole_on_every_axis_of_any_vehicle():
         gains = PIDParams.hand_tuned(model).gains()
         mass = np.diag(model.mass_matrix)
         damping = np.array(params.linear_damping)
+        limits = model.axis_limits()
+        reach = np.minimum(-limits[:, 0], limits[:, 1])
         for c in range(6):
-            omega = 1.5 if c < 3 else 2.0
+            # the documented pole, lowered when the 3 N jets can't give kp at 0.3 m / 0.15 rad
+            omega = min(1.5 if c < 3 else 2.0, np.sqrt(reach[c] / (mass[c] * (0.3 if c < 3
+                                                                              else 0.15))))
             kp, _, kd = gains[c]
             # M s^2 + (D + kd) s + kp: the derivative on the measurement adds to the damping
             roots = np.roots([mass[c], damping[c] + kd, kp])
             np.testing.assert_allclose(roots, [-omega, -omega], rtol=1e-6)
+
+
+def test_hand_tuned_poles_are_lowered_to_what_weak_thrusters_can_give():
+    """kp = M w^2 asks for at most the axis's thrust range at FULL_THRUST_ERROR: with 0.2 N jets
+    (mUUV-WJ-1's layout, so surge reaches 2 x 0.2 N both ways, alone) the surge pole drops
+    from 1.5 rad/s to sqrt(0.4 / (M 0.3)); the 3 N presets keep every documented pole."""
+    from uuvkit import vehicle
+    from uuvkit.control.params import FULL_THRUST_ERROR
+
+    base = vehicle.preset_params()
+    weak = dataclasses.replace(base, thrusters=tuple(
+        dataclasses.replace(t, max_forward_thrust=0.2, max_reverse_thrust=0.2)
+        for t in base.thrusters))
+    model = vehicle.VehicleModel(weak)
+    reach = np.minimum(-model.axis_limits()[:, 0], model.axis_limits()[:, 1])
+    assert reach[0] == pytest.approx(0.4)  # XR + XL, each 0.2 N, give surge alone
+    gains = PIDParams.hand_tuned(model).gains()
+    mass = np.diag(model.mass_matrix)
+    assert gains[0, 0] * FULL_THRUST_ERROR[0] == pytest.approx(0.4)
+    assert gains[0, 0] == pytest.approx(mass[0] * 0.4 / (mass[0] * 0.3))
+    assert np.all(gains[:, 0] * np.asarray(FULL_THRUST_ERROR) <= reach * (1 + 1e-12))
+    for name in ("mUUV-WJ-1", "BlueROV2-Heavy", "BlueROV2"):
+        m = vehicle.preset(name)
+        omega = np.array([1.5] * 3 + [2.0] * 3)
+        np.testing.assert_allclose(PIDParams.hand_tuned(m).gains()[:, 0],
+                                   np.diag(m.mass_matrix) * omega**2, rtol=1e-12)
 
 
 def test_packed_layouts():
@@ -160,6 +191,10 @@ def test_packed_layouts():
         assert packed[layout.PID_KI + c] == gains.ki
         assert packed[layout.PID_KD + c] == gains.kd
         assert packed[layout.PID_TF + c] == pytest.approx(gains.kd / (10.0 * gains.kp))
+    assert packed[layout.PID_C] == 0.0
+    weighted = dataclasses.replace(pid, derivative_weight=0.25)
+    assert weighted.packed()[layout.PID_C] == 0.25
+    np.testing.assert_array_equal(weighted.packed()[:layout.PID_C], packed[:layout.PID_C])
     it2 = IT2Params.hand_tuned()
     packed = it2.packed()
     t1 = it2.type1
@@ -205,6 +240,10 @@ def _t1(**changes):
         (lambda: IT2Params(type1=T1Params.hand_tuned(), bg=1.0, alpha=0.1), "bg"),
         (lambda: IT2Params(type1=T1Params.hand_tuned(), bg=2.0, alpha=-0.1), "alpha"),
         (lambda: PIDGains(kp=1.0, ki=-1.0, kd=1.0), "ki"),
+        (lambda: dataclasses.replace(PIDParams.hand_tuned(), derivative_weight=1.5),
+         "derivative_weight"),
+        (lambda: PIDParams.from_mapping(PIDParams.hand_tuned().to_mapping()
+                                        | {"derivative_weight": "one"}), "derivative_weight"),
         (lambda: FuzzyScaling(input_gain=1.0, rate_gain=1.0, output_gain=0.0), "output_gain"),
         (lambda: _t1(surge=PIDGains(kp=1.0, ki=1.0, kd=1.0)), "surge"),
         (lambda: T1Params.from_vector(np.zeros(28)), "T1Params vector"),
@@ -215,6 +254,19 @@ def test_invalid_parameters_name_the_field(build, field):
     with pytest.raises(ParameterError) as caught:
         build()
     assert caught.value.field == field
+
+
+def test_pid_derivative_weight_is_kept_by_json_and_by_the_tuner_vector():
+    pid = dataclasses.replace(PIDParams.hand_tuned(), derivative_weight=1.0)
+    data = pid.to_mapping()
+    assert data["derivative_weight"] == 1.0
+    assert PIDParams.from_mapping(data) == pid
+    del data["derivative_weight"]  # files written before the setting existed
+    assert PIDParams.from_mapping(data).derivative_weight == 0.0
+    moved = pid.with_vector(pid.to_vector() + 0.1)
+    assert moved.derivative_weight == 1.0
+    assert moved.surge.kp == pytest.approx(pid.surge.kp * np.exp(0.1))
+    assert PIDParams.from_vector(pid.to_vector()).derivative_weight == 0.0
 
 
 def test_mapping_errors_name_the_nested_field():

@@ -37,11 +37,19 @@ def _controllers(value: str) -> list[str]:
               help="pid, t1, it2, a comma list, or all.")
 @click.option("--evaluations", type=int, default=1000, show_default=True,
               help="Nelder-Mead budget (function evaluations).")
+@click.option("--pid-derivative-weight", "derivative_weight", type=float, default=0.0,
+              show_default=True,
+              help="PID only: weight c of the reference's rate in the derivative, 0..1 "
+                   "(0: on the measurement; 1: on the error). Fixed, not tuned.")
 @vehicle_option()
 @out_option("results/tune")
 @force_option()
-def tune(controller: str, evaluations: int, vehicle_ref: str, out: Path, force: bool) -> None:
+def tune(controller: str, evaluations: int, derivative_weight: float, vehicle_ref: str,
+         out: Path, force: bool) -> None:
     """Tune controllers with Nelder-Mead on J (eq. 48) from their hand-tuned starts."""
+    from dataclasses import replace
+
+    from uuvkit.control import PIDParams
     from uuvkit.io import atomic_write_json, atomic_write_text, prepare_output_dir
     from uuvkit.report.figures import tuning_figure
     from uuvkit.simulation.tuning import TuningSetup, params_document
@@ -50,6 +58,10 @@ def tune(controller: str, evaluations: int, vehicle_ref: str, out: Path, force: 
     positive_int("--evaluations", evaluations)
     names = _controllers(controller)
     model = load_vehicle_model(vehicle_ref)
+    try:
+        pid_start = replace(PIDParams.hand_tuned(model), derivative_weight=derivative_weight)
+    except ParameterError as error:
+        raise ParameterError(error.problem, field="--pid-derivative-weight") from None
     setup = TuningSetup(evaluations=evaluations)
     prepare_output_dir(out, "tune", force)  # each controller's results are kept as it ends
     note = off_channels_note(model)
@@ -59,7 +71,8 @@ def tune(controller: str, evaluations: int, vehicle_ref: str, out: Path, force: 
     for name in names:
         folder = out if len(names) == 1 else out / name
         click.echo(f"tuning {name} on {model.params.name} ({evaluations} evaluations) ...")
-        result = run_tuning(name, setup=setup, model=model)
+        result = run_tuning(name, setup=setup, model=model,
+                            start=pid_start if name == "pid" else None)
         atomic_write_json(folder / "params.json", params_document(result, setup))
         rows = "\n".join(f"{i + 1},{j!r}" for i, j in enumerate(result.history))
         atomic_write_text(folder / "tuning.csv", "evaluation,J\n" + rows + "\n")
@@ -131,20 +144,33 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     if speed is not None and not (np.isfinite(speed) and speed > 0):
         raise ParameterError(f"must be > 0 m/s, got {speed}", field="--speed")
     model = load_vehicle_model(vehicle_ref)
+    given_speed = speed
     speed = model.params.cruise_speed if speed is None else speed
     check_output_dir(out, "track", force=force)
     scene, planned = load_plan(source, seed=seed, iterations=iterations)
+    # a plan made for a speed through the water is flown at its ground-speed profile (issue 16)
+    from uuvkit.guidance.path import planned_ground_speed
+
+    profile = planned_ground_speed(planned) if given_speed is None else None
+    if profile is not None and planned.speed_through_water_m_s is not None:
+        speed = planned.speed_through_water_m_s
     params_of = {name: load_params(params_file, name, vehicle=model.params.name) if params_file
                  else shipped_params(name, model) for name in names}
     # every controller runs before anything is written: a diverging one leaves no output
-    results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed)
+    results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed,
+                                current=scene.current, ground_speed=profile,
+                                start_time=float(planned.extra.get("start_time_s") or 0.0))
                for name in names}
     tracked = TrackResult.from_runs(
         scene=scene_to_mapping(scene), knots=planned.knots, speed=speed, results=results,
         path_samples=planned.samples if planned.samples.size else None,
-        vehicle=model.params.name)
+        vehicle=model.params.name, channels_off=model.authority.off_axes)
     note = off_channels_note(model)
-    click.echo(f"{model.params.name} at {speed:g} m/s" + (f"; {note}" if note else ""))
+    pace = (f"at {speed:g} m/s through the water (the plan's ground-speed profile)"
+            if profile is not None else f"at {speed:g} m/s")
+    click.echo(f"{model.params.name} {pace}" + (f"; {note}" if note else ""))
+    if scene.current is not None:
+        click.echo(f"in the scene's current: {scene.current.summary()}")
     prepare_output_dir(out, "track", force)
     for name, res in results.items():
         csv_name = "trajectory.csv" if name == names[0] else f"trajectory_{name}.csv"

@@ -232,19 +232,23 @@ def _solid_kernels(kind: str) -> tuple[Any, Any]:
         from uuvkit.scene.primitive_kernels import primitives_mark, primitives_min
 
         return primitives_min, primitives_mark
+    if kind == "land":
+        from uuvkit.scene.land_kernels import land_mark, land_min
+
+        return land_min, land_mark
     from uuvkit.scene.mesh_kernels import mesh_mark, mesh_min
 
     return mesh_min, mesh_mark
 
 
 #: Order in which :func:`solids_mark` tests the kinds: cheapest first (points hit are skipped).
-_MARK_ORDER = {"terrain": 0, "primitives": 1, "mesh": 2}
+_MARK_ORDER = {"terrain": 0, "land": 1, "primitives": 2, "mesh": 3}
 
 
 def solids_min(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z: FloatArray,
                out: FloatArray) -> None:
-    """``out = min(out, solid value - clearance)`` for each compiled solid (terrain, mesh,
-    indexed primitives): one kernel call per solid for the whole batch of points (contiguous
+    """``out = min(out, solid value - clearance)`` for each compiled solid (terrain, land,
+    mesh, indexed primitives): one kernel call per solid for the whole batch of points (contiguous
     rows x, y, z)."""
     for solid in solids:
         _solid_kernels(solid.kind)[0](x, y, z, *solid[:-1], clearance, out)
@@ -254,7 +258,7 @@ def solids_mark(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z
                 hit: NDArray[np.bool_]) -> None:
     """``hit |= solid value < clearance`` for each compiled solid (points already hit are
     skipped: the cheap tests run first)."""
-    for solid in sorted(solids, key=lambda s: _MARK_ORDER.get(s.kind, 3)):
+    for solid in sorted(solids, key=lambda s: _MARK_ORDER.get(s.kind, 4)):
         _solid_kernels(solid.kind)[1](x, y, z, *solid[:-1], clearance, hit)
 
 
