@@ -390,9 +390,9 @@ def mesh_mark(
     """``hit[i] |= sd(p_i) < clearance`` (points already hit are skipped). The bricks and
     voxels (as in :func:`mesh_min`) decide every point whose voxel lies wholly on one side of
     ``sd = clearance``. The exact test runs only in the voxels that the level set crosses:
-    where sd is known to be positive, whether any triangle is nearer than the clearance
-    (:func:`any_within`, which stops at the first); elsewhere the nearest triangle within the
-    radius the voxel bounds and its pseudonormal."""
+    where sd is known to exceed ``-clearance``, whether any triangle is nearer than the
+    clearance (:func:`any_within`, which stops at the first); elsewhere the nearest triangle
+    within the radius the voxel bounds and its pseudonormal."""
     ox, oy, oz = origin[0], origin[1], origin[2]
     nx, ny, nz = voxels.shape[0], voxels.shape[1], voxels.shape[2]
     x0, y0, z0, x1, y1, z1 = lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]
@@ -416,7 +416,9 @@ def mesh_mark(
         if high < clearance:
             hit[k] = True
             continue
-        if low >= 0.0:  # outside: hit exactly when a triangle is nearer than the clearance
+        if low > -clearance:
+            # sd > -clearance here, so sd < clearance exactly when |sd| < clearance: when some
+            # triangle is nearer than the clearance (no sign needed)
             hit[k] = any_within(x[k], y[k], z[k], clearance, tri, lo, hi, left, right, start,
                                 count)
             continue
