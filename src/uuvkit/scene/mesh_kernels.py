@@ -345,12 +345,15 @@ def mesh_min(
     last_abs = math.inf
     for k in range(x.shape[0]):
         limit = out[k] + clearance
+        g2 = gap2(x[k], y[k], z[k], x0, y0, z0, x1, y1, z1)
+        if g2 > 0.0 and (limit <= 0.0 or g2 >= limit * limit * (1.0 + 1e-9)):
+            continue  # outside the root box (so sd > 0) and farther than the limit: no voxel
         i = cell_of(x[k], ox, size, nx)
         j = cell_of(y[k], oy, size, ny)
         m = cell_of(z[k], oz, size, nz)
         bound = math.inf
         if i < 0 or j < 0 or m < 0:
-            low = math.sqrt(gap2(x[k], y[k], z[k], x0, y0, z0, x1, y1, z1))
+            low = math.sqrt(g2)
         else:
             low = bricks[i // BRICK, j // BRICK, m // BRICK]
             if low < limit:
@@ -396,15 +399,19 @@ def mesh_mark(
     ox, oy, oz = origin[0], origin[1], origin[2]
     nx, ny, nz = voxels.shape[0], voxels.shape[1], voxels.shape[2]
     x0, y0, z0, x1, y1, z1 = lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]
+    far = clearance * clearance * (1.0 + 1e-9) + 1e-300  # squared root-box gap surely enough
     for k in range(x.shape[0]):
         if hit[k]:
             continue
+        g2 = gap2(x[k], y[k], z[k], x0, y0, z0, x1, y1, z1)
+        if g2 >= far:
+            continue  # farther from the root box than the clearance (most points): no voxel
         i = cell_of(x[k], ox, size, nx)
         j = cell_of(y[k], oy, size, ny)
         m = cell_of(z[k], oz, size, nz)
         high = bound = math.inf
         if i < 0 or j < 0 or m < 0:
-            low = math.sqrt(gap2(x[k], y[k], z[k], x0, y0, z0, x1, y1, z1))
+            low = math.sqrt(g2)
         else:
             low = bricks[i // BRICK, j // BRICK, m // BRICK]
             if low < clearance:
