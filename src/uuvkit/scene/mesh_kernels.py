@@ -182,9 +182,11 @@ def closest_point(
 def nearest(
     x: float, y: float, z: float, bound2: float, tri: FloatArray, lo: FloatArray,
     hi: FloatArray, left: IntArray, right: IntArray, start: IntArray, count: IntArray,
+    stop: float = 0.0,
 ) -> tuple[float, int, int, float, float, float]:
     """Nearest triangle to (x, y, z) closer than ``sqrt(bound2)``: squared distance, triangle,
-    feature and closest point (triangle -1 when none is that close).
+    feature and closest point (triangle -1 when none is that close). With ``stop > 0`` the
+    first triangle found nearer than ``stop`` is returned at once (not the nearest).
 
     The stack keeps each pushed node's box distance, so every box is measured once. The loop
     reads the arrays itself and calls only helpers of scalars: a compiled call that takes
@@ -216,6 +218,8 @@ def nearest(
                 if d2 < best2:
                     best2, best_i, best_f = d2, i, feature
                     bx, by, bz = qx, qy, qz
+                    if math.sqrt(d2) < stop:
+                        return best2, best_i, best_f, bx, by, bz
             continue
         b = right[node]
         da = gap2(x, y, z, lo[a, 0], lo[a, 1], lo[a, 2], hi[a, 0], hi[a, 1], hi[a, 2])
@@ -278,40 +282,10 @@ def any_within(
     hi: FloatArray, left: IntArray, right: IntArray, start: IntArray, count: IntArray,
 ) -> bool:
     """Whether some triangle is nearer than ``bound`` to (x, y, z) (``sqrt(d2) < bound``, as
-    the distance is compared elsewhere): the descent of :func:`nearest` that stops at the
-    first such triangle."""
-    bound2 = bound * bound * (1.0 + 1e-12)  # candidates; each is confirmed by its sqrt
-    stack = np.empty(STACK, dtype=np.int64)
-    top = 0
-    if gap2(x, y, z, lo[0, 0], lo[0, 1], lo[0, 2], hi[0, 0], hi[0, 1], hi[0, 2]) < bound2:
-        stack[0] = 0
-        top = 1
-    while top > 0:
-        top -= 1
-        node = stack[top]
-        a = left[node]
-        if a < 0:
-            for i in range(start[node], start[node] + count[node]):
-                qx, qy, qz, _ = closest_point(
-                    x, y, z, tri[i, 0, 0], tri[i, 0, 1], tri[i, 0, 2], tri[i, 1, 0],
-                    tri[i, 1, 1], tri[i, 1, 2], tri[i, 2, 0], tri[i, 2, 1], tri[i, 2, 2])
-                d2 = (x - qx) ** 2 + (y - qy) ** 2 + (z - qz) ** 2
-                if d2 < bound2 and math.sqrt(d2) < bound:
-                    return True
-            continue
-        b = right[node]
-        da = gap2(x, y, z, lo[a, 0], lo[a, 1], lo[a, 2], hi[a, 0], hi[a, 1], hi[a, 2])
-        db = gap2(x, y, z, lo[b, 0], lo[b, 1], lo[b, 2], hi[b, 0], hi[b, 1], hi[b, 2])
-        if da > db:
-            a, b = b, a
-            da, db = db, da
-        if db < bound2:
-            stack[top] = b
-            top += 1
-        if da < bound2:
-            stack[top] = a
-            top += 1
-    return False
+    distances are compared elsewhere): :func:`nearest` stopping at the first such triangle."""
+    d2, i, _, _, _, _ = nearest(x, y, z, bound * bound * (1.0 + 1e-12), tri, lo, hi, left,
+                                right, start, count, bound)
+    return i >= 0 and math.sqrt(d2) < bound
 
 
 @njit(cache=True)
