@@ -59,6 +59,8 @@ bench: venv $(PEERS)/.installed
 bench-planning: venv
 	$(BIN)/python -m pip install --quiet -e '.[dev,bench,ompl]'
 	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m benchmarks.bench_planning --out results/bench-planning
+	OPENBLAS_NUM_THREADS=1 NUMBA_NUM_THREADS=1 $(BIN)/python -m benchmarks.bench_planning_seabed \
+	  --out results/bench-planning
 
 clean:
 	rm -rf $(VENV) $(PEERS) .cache results build src/*.egg-info

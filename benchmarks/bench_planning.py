@@ -123,53 +123,23 @@ def ompl_available() -> bool:
 
 
 def ompl_once(env: str, planner: str, seed: int, seconds: float) -> dict[str, Any]:
-    """One OMPL run in this process: the simplified path's length, certificate and CPU time."""
-    from ompl import base as ob
-    from ompl import geometric as og
-    from ompl import util as ou
-
+    """One OMPL run in this process (:func:`benchmarks.ompl_field.solve_once` with OMPL's own
+    discrete motion checks and a wall-clock budget): the simplified path's length, certificate
+    and CPU time."""
+    from benchmarks.ompl_field import solve_once
     from uuvkit.planning.graded import PlanningField
     from uuvkit.scene import preset
 
-    ou.setLogLevel(ou.LOG_NONE)
-    ou.RNG.setSeed(seed + 1)  # OMPL refuses seed 0
     scene = preset(env)
     field = PlanningField(scene, 0.0)
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for axis in range(3):
-        bounds.setLow(axis, scene.bounds_min[axis])
-        bounds.setHigh(axis, scene.bounds_max[axis])
-    space.setBounds(bounds)
-    info = ob.SpaceInformation(space)
-    info.setStateValidityChecker(
-        lambda state: bool(field(np.array([state[0], state[1], state[2]])) > 0.0))
-    info.setup()
-    start, goal = space.allocState(), space.allocState()
-    for axis in range(3):
-        start[axis], goal[axis] = scene.start[axis], scene.goal[axis]
-    problem = ob.ProblemDefinition(info)
-    problem.setStartAndGoalStates(start, goal)
-    problem.setOptimizationObjective(ob.PathLengthOptimizationObjective(info))
-    algorithm = getattr(og, planner)(info)
-    algorithm.setProblemDefinition(problem)
-    algorithm.setup()
-    cpu, wall = time.process_time(), time.perf_counter()
-    algorithm.solve(seconds)
-    solved = bool(problem.hasExactSolution())
-    if not solved:
-        return {"solved": False, "length": float("nan"), "certified": False,
-                "cpu_time": time.process_time() - cpu, "wall_time": time.perf_counter() - wall}
-    path = problem.getSolutionPath()
-    og.PathSimplifier(info).simplifyMax(path)
-    cpu_time, wall_time = time.process_time() - cpu, time.perf_counter() - wall
-    points = np.array([[path.getState(i)[axis] for axis in range(3)]
-                       for i in range(path.getStateCount())])
+    record = solve_once(scene, field, planner, seed, seconds, certified_motions=False,
+                        cpu_clock=False)
+    if not record["solved"]:
+        return {**record, "certified": False}
+    points = np.asarray(record.pop("points"))
     dense = np.vstack([np.linspace(a, b, max(2, int(np.linalg.norm(b - a) / 1e-3) + 1))
                        for a, b in zip(points[:-1], points[1:], strict=True)])
-    return {"solved": True, "length": float(path.length()),
-            "certified": certify_polyline(points, field), "cpu_time": cpu_time,
-            "wall_time": wall_time, "vertices": int(points.shape[0]),
+    return {**record, "certified": certify_polyline(points, field),
             "min_distance_1mm": float(np.min(field(dense)))}
 
 
