@@ -116,7 +116,15 @@ def best_certified(records: list[dict[str, Any]]) -> float:
 
 def summary(name: str, robust: list[dict[str, Any]], ompl: dict[str, list[dict[str, Any]]]
             ) -> dict[str, Any]:
-    """The figures the rows and docs show for one scene."""
+    """The figures the rows and docs show for one scene.
+
+    ``straight`` is |goal - start|, a lower bound of every path's length, so
+    ``uuvkit_length / straight`` bounds the ratio to any planner, however long it runs.
+    """
+    from uuvkit.scene import resolve_scene
+
+    scene = resolve_scene(name)
+    straight = float(np.linalg.norm(np.subtract(scene.goal, scene.start)))
     uuvkit_length = robust[0]["length"]
     per_planner = {planner: {
         "best_certified_length": best_certified(records),
@@ -127,35 +135,45 @@ def summary(name: str, robust: list[dict[str, Any]], ompl: dict[str, list[dict[s
         for planner, records in ompl.items()}
     best = min((p["best_certified_length"] for p in per_planner.values()
                 if np.isfinite(p["best_certified_length"])), default=float("nan"))
-    return {"scene": name, "uuvkit_length": uuvkit_length,
-            "uuvkit_certified": robust[0]["certified"],
+    later = [r["cpu_time"] for r in robust[1:]] or [robust[0]["cpu_time"]]
+    return {"scene": name, "clearance": float(scene.clearance), "straight": straight,
+            "uuvkit_length": uuvkit_length, "uuvkit_certified": robust[0]["certified"],
+            "uuvkit_lower_bound": robust[0]["lower_bound"],
             "uuvkit_lengths": [r["length"] for r in robust],
             "uuvkit_all_certified": all(r["certified"] for r in robust),
-            "uuvkit_cpu_time": robust[0]["cpu_time"], "ompl": per_planner,
+            "uuvkit_first_cpu_time": robust[0]["cpu_time"],
+            "uuvkit_cpu_time": float(np.median(later)), "ompl": per_planner,
             "best_ompl_length": best,
-            "ratio": uuvkit_length / best if np.isfinite(best) else float("nan")}
+            "ratio": uuvkit_length / best if np.isfinite(best) else float("nan"),
+            "ratio_bound": uuvkit_length / straight}
 
 
 def rows_for(figures: dict[str, Any], seconds: float, seeds: int) -> list[Row]:
-    """Rows of one scene's summary."""
+    """Rows of one scene's summary (lengths in the JSON at full precision; the markdown table
+    of :func:`figures_table` shows them to 0.1 mm)."""
     section = f"planning {figures['scene']}"
     best = figures["best_ompl_length"]
+    excess = 100.0 * (figures["ratio"] - 1.0)
     peer = f"best OMPL ({seeds} seeds x {seconds:g} CPU s, simplified)"
     rows = [
         Row(section, "robust seed 0: length, certified at the scene's clearance"
             if figures["uuvkit_certified"] else "robust seed 0: length, NOT certified",
             figures["uuvkit_length"], "m", peer, best if np.isfinite(best) else None,
             higher_is_better=False),
-        Row(section, "robust: length / best OMPL length", figures["ratio"], "",
-            target=f"<= {WITHIN:.2f}, certified",
+        Row(section, "robust: length over the best OMPL length, minus 1", excess, "%",
+            target=f"<= {100 * (WITHIN - 1):.0f} %, certified",
             met=bool(figures["uuvkit_certified"] and figures["ratio"] <= WITHIN)
             if np.isfinite(figures["ratio"]) else None, higher_is_better=False),
-        Row(section, f"robust: lengths of seeds 0-{len(figures['uuvkit_lengths']) - 1} (max)",
+        Row(section, "robust: length over the straight line start-goal, minus 1 (bounds the "
+            "above for any planner and budget)", 100.0 * (figures["ratio_bound"] - 1.0), "%",
+            higher_is_better=False),
+        Row(section, f"robust: longest of seeds 0-{len(figures['uuvkit_lengths']) - 1}",
             max(figures["uuvkit_lengths"]), "m",
             note="all certified" if figures["uuvkit_all_certified"] else "NOT all certified",
             higher_is_better=False),
-        Row(section, "robust seed 0: CPU time", figures["uuvkit_cpu_time"], "s",
-            higher_is_better=False),
+        Row(section, "robust: CPU time per run (median; the process's first run "
+            f"{figures['uuvkit_first_cpu_time']:.1f} s with the kernels' load)",
+            figures["uuvkit_cpu_time"], "s", higher_is_better=False),
     ]
     for planner, p in figures["ompl"].items():
         rows.append(Row(section, f"OMPL {planner}: best certified length "
@@ -165,6 +183,26 @@ def rows_for(figures: dict[str, Any], seconds: float, seeds: int) -> list[Row]:
                              f"{p['median_cpu_time']:.1f} CPU s per run",
                         higher_is_better=False))
     return rows
+
+
+def figures_table(details: dict[str, Any], seconds: float, seeds: int) -> str:
+    """Markdown: per scene, uuvkit's length and each planner's best and median, to 0.1 mm."""
+    planners = list(next(iter(details.values()))["ompl"]) if details else []
+    head = ["scene", "clearance", "uuvkit robust (seed 0)", *[f"OMPL {p} best / median"
+                                                            for p in planners],
+            "best OMPL", "uuvkit / best OMPL", "uuvkit / line"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for name, f in details.items():
+        cells = [name, f"{f['clearance']:g} m",
+                 f"{f['uuvkit_length']:.4f} m" + (" certified" if f["uuvkit_certified"]
+                                                   else " NOT certified")]
+        cells += [f"{p['best_certified_length']:.4f} / {p['median_length']:.4f} m "
+                  f"({p['certified']}/{p['runs']} certified)" for p in f["ompl"].values()]
+        cells += [f"{f['best_ompl_length']:.4f} m", f"{f['ratio']:.6f}",
+                  f"{f['ratio_bound']:.6f}"]
+        lines.append("| " + " | ".join(cells) + " |")
+    return (f"OMPL: {seeds} seeds per planner, {seconds:g} CPU s per run, "
+            "PathSimplifier.simplifyMax.\n\n" + "\n".join(lines))
 
 
 def run(scenes: tuple[str, ...] = EXAMPLES, planners: tuple[str, ...] = OMPL_PLANNERS,
@@ -226,8 +264,11 @@ def main(argv: list[str] | None = None) -> int:
     atomic_write_json(out / "bench-planning-seabed.json",
                       {"rows": [r.as_dict() for r in rows], "settings": settings,
                        "details": details, "elapsed_s": time.perf_counter() - start})
+    figures = {name: {k: v for k, v in d.items() if not k.endswith("_records")}
+               for name, d in details.items()}
     atomic_write_text(out / "bench-planning-seabed.md",
                       f"# uuvkit robust mode against OMPL on the seabed examples\n\n"
+                      f"{figures_table(figures, args.ompl_seconds, args.ompl_seeds)}\n\n"
                       f"settings: {json.dumps(settings)}\n\n{table}\n")
     print(table)
     print(f"\nwritten: {out / 'bench-planning-seabed.json'}, {out / 'bench-planning-seabed.md'}")
