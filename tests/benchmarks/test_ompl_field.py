@@ -102,3 +102,20 @@ def test_polyline_certificate_is_that_of_its_worst_leg():
     assert clear and 0.0 < bound <= exact + 1e-12
     through = np.vstack([around[:2], [[0.0, 1.1, 0.0]], around[2:]])  # dips into the clearance
     assert certify_polyline_legs(through, field) == (False, -np.inf)
+
+
+def test_the_comparison_takes_the_shortest_certified_ompl_path_only():
+    from benchmarks.bench_planning_seabed import summary
+
+    robust = [{"length": 170.0, "certified": True, "lower_bound": 0.01, "cpu_time": 2.0},
+              {"length": 171.0, "certified": True, "lower_bound": 0.02, "cpu_time": 1.0}]
+    ompl = {"A": [{"length": 160.5, "certified": False, "solved": True, "cpu_time": 1.0},
+                  {"length": 168.0, "certified": True, "solved": True, "cpu_time": 1.0}],
+            "B": [{"length": float("nan"), "certified": False, "solved": False, "cpu_time": 1.0},
+                  {"length": 169.0, "certified": True, "solved": True, "cpu_time": 1.0}]}
+    figures = summary("ridge-crossing", robust, ompl)  # start-goal 160.3 m apart
+    assert figures["best_ompl_length"] == 168.0  # the shorter, uncertified 160.5 m is no rival
+    assert figures["ratio"] == 170.0 / 168.0
+    assert np.isclose(figures["ratio_bound"], 170.0 / np.hypot(160.0, 10.0))
+    assert figures["ompl"]["B"]["median_length"] == 169.0  # unsolved runs have no length
+    assert figures["uuvkit_cpu_time"] == 1.0  # the first run (kernels' load) is apart
