@@ -2,7 +2,9 @@
 
 Usage: ``python -m benchmarks.bench_planning [--runs N] [--paper-runs P] [--ompl-runs M]
 [--ompl-seconds S] [--envs env1 env2 env3] [--out DIR]``
-(``make bench-planning``). Also a section of ``benchmarks.run`` (``run()``, default runs).
+(``make bench-planning``, which then runs :mod:`benchmarks.bench_planning_seabed`: the seabed
+examples against OMPL in uuvkit's own distance field). Also a section of ``benchmarks.run``
+(``run()``, default runs).
 
 Methods, all on the same scenes, one core (set ``OPENBLAS_NUM_THREADS=1``):
 
