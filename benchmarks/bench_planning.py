@@ -26,10 +26,6 @@ robust to other load on a shared machine; wall times are in the JSON too.
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import subprocess
-import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -147,16 +143,10 @@ def ompl_once(env: str, planner: str, seed: int, seconds: float) -> dict[str, An
 
 def run_ompl(env: str, planner: str, runs: int, seconds: float) -> dict[str, Any]:
     """``runs`` OMPL runs, each in a fresh process (one seed per process)."""
-    records = []
-    for seed in range(runs):
-        completed = subprocess.run(
-            [sys.executable, "-m", "benchmarks.bench_planning", "--ompl-worker", env, planner,
-             str(seed), str(seconds)],
-            capture_output=True, text=True, check=False, env=os.environ.copy())
-        lines = [line for line in completed.stdout.splitlines() if line.startswith("{")]
-        if completed.returncode != 0 and not lines:
-            raise RuntimeError(f"OMPL worker failed: {completed.stderr[-500:]}")
-        records.append(json.loads(lines[-1]))
+    from benchmarks.ompl_field import run_worker
+
+    records = [run_worker("benchmarks.bench_planning", env, planner, seed, seconds)
+               for seed in range(runs)]
     summary = _summary([r["length"] for r in records], [r["certified"] for r in records],
                        [r["cpu_time"] for r in records], env)
     return {**summary, "records": records}
@@ -251,8 +241,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.ompl_worker:
         env, planner, seed, seconds = args.ompl_worker
-        print(json.dumps(ompl_once(env, planner, int(seed), float(seconds))), flush=True)
-        os._exit(0)  # skip nanobind's leak report at interpreter exit
+        from benchmarks.ompl_field import answer_worker
+
+        answer_worker(ompl_once(env, planner, int(seed), float(seconds)))
     from benchmarks.run import _format
     from uuvkit.io import atomic_write_json, atomic_write_text
 

@@ -29,8 +29,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
-import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -69,16 +67,12 @@ def ompl_worker(name: str, planner: str, seed: int, seconds: float) -> dict[str,
 
 def run_ompl(name: str, planner: str, seeds: int, seconds: float) -> list[dict[str, Any]]:
     """``seeds`` runs, each in a fresh process (OMPL's RNG is seeded once per process)."""
+    from benchmarks.ompl_field import run_worker
+
     records = []
     for seed in range(seeds):
-        completed = subprocess.run(
-            [sys.executable, "-m", "benchmarks.bench_planning_seabed", "--ompl-worker", name,
-             planner, str(seed), str(seconds)],
-            capture_output=True, text=True, check=False, env=os.environ.copy())
-        lines = [line for line in completed.stdout.splitlines() if line.startswith("{")]
-        if not lines:
-            raise RuntimeError(f"OMPL worker failed: {completed.stderr[-500:]}")
-        records.append(json.loads(lines[-1]))
+        records.append(run_worker("benchmarks.bench_planning_seabed", name, planner, seed,
+                                  seconds))
         print(f"   {name} {planner} seed {seed}: {records[-1]['length']:.4f} m, certified "
               f"{records[-1]['certified']}", flush=True)
     return records
@@ -242,8 +236,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.ompl_worker:
         name, planner, seed, seconds = args.ompl_worker
-        print(json.dumps(ompl_worker(name, planner, int(seed), float(seconds))), flush=True)
-        os._exit(0)  # skip nanobind's leak report at interpreter exit
+        from benchmarks.ompl_field import answer_worker
+
+        answer_worker(ompl_worker(name, planner, int(seed), float(seconds)))
     from benchmarks.bench_planning import ompl_available
     from benchmarks.run import _format
     from uuvkit.io import atomic_write_json, atomic_write_text

@@ -25,9 +25,13 @@ uuvkit's certifier (:func:`uuvkit.export.waypoints.certify_leg`, i.e.
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
 import time
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -189,3 +193,22 @@ def solve_once(scene: Any, field: Any, planner: str, seed: int, seconds: float, 
             "vertices": int(points.shape[0]), "points": points.tolist(),
             "cpu_time": time.process_time() - cpu, "wall_time": time.perf_counter() - wall,
             "motion_checks": checks[0]}
+
+
+def run_worker(module: str, *arguments: object) -> dict[str, Any]:
+    """``python -m module --ompl-worker arguments...`` in a fresh process (OMPL's RNG is
+    seeded once per process): the JSON record it prints last."""
+    completed = subprocess.run(
+        [sys.executable, "-m", module, "--ompl-worker", *map(str, arguments)],
+        capture_output=True, text=True, check=False, env=os.environ.copy())
+    lines = [line for line in completed.stdout.splitlines() if line.startswith("{")]
+    if not lines:
+        raise RuntimeError(f"OMPL worker failed: {completed.stderr[-500:]}")
+    record: dict[str, Any] = json.loads(lines[-1])
+    return record
+
+
+def answer_worker(record: dict[str, Any]) -> NoReturn:
+    """Print a worker's record for :func:`run_worker` and leave at once."""
+    print(json.dumps(record), flush=True)
+    os._exit(0)  # skip nanobind's leak report at interpreter exit
