@@ -2,7 +2,9 @@
 
 Usage: ``python -m benchmarks.bench_planning [--runs N] [--paper-runs P] [--ompl-runs M]
 [--ompl-seconds S] [--envs env1 env2 env3] [--out DIR]``
-(``make bench-planning``). Also a section of ``benchmarks.run`` (``run()``, default runs).
+(``make bench-planning``, which then runs :mod:`benchmarks.bench_planning_seabed`: the seabed
+examples against OMPL in uuvkit's own distance field). Also a section of ``benchmarks.run``
+(``run()``, default runs).
 
 Methods, all on the same scenes, one core (set ``OPENBLAS_NUM_THREADS=1``):
 
@@ -24,10 +26,6 @@ robust to other load on a shared machine; wall times are in the JSON too.
 from __future__ import annotations
 
 import argparse
-import json
-import os
-import subprocess
-import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -123,68 +121,32 @@ def ompl_available() -> bool:
 
 
 def ompl_once(env: str, planner: str, seed: int, seconds: float) -> dict[str, Any]:
-    """One OMPL run in this process: the simplified path's length, certificate and CPU time."""
-    from ompl import base as ob
-    from ompl import geometric as og
-    from ompl import util as ou
-
+    """One OMPL run in this process (:func:`benchmarks.ompl_field.solve_once` with OMPL's own
+    discrete motion checks and a wall-clock budget): the simplified path's length, certificate
+    and CPU time."""
+    from benchmarks.ompl_field import solve_once
     from uuvkit.planning.graded import PlanningField
     from uuvkit.scene import preset
 
-    ou.setLogLevel(ou.LOG_NONE)
-    ou.RNG.setSeed(seed + 1)  # OMPL refuses seed 0
     scene = preset(env)
     field = PlanningField(scene, 0.0)
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for axis in range(3):
-        bounds.setLow(axis, scene.bounds_min[axis])
-        bounds.setHigh(axis, scene.bounds_max[axis])
-    space.setBounds(bounds)
-    info = ob.SpaceInformation(space)
-    info.setStateValidityChecker(
-        lambda state: bool(field(np.array([state[0], state[1], state[2]])) > 0.0))
-    info.setup()
-    start, goal = space.allocState(), space.allocState()
-    for axis in range(3):
-        start[axis], goal[axis] = scene.start[axis], scene.goal[axis]
-    problem = ob.ProblemDefinition(info)
-    problem.setStartAndGoalStates(start, goal)
-    problem.setOptimizationObjective(ob.PathLengthOptimizationObjective(info))
-    algorithm = getattr(og, planner)(info)
-    algorithm.setProblemDefinition(problem)
-    algorithm.setup()
-    cpu, wall = time.process_time(), time.perf_counter()
-    algorithm.solve(seconds)
-    solved = bool(problem.hasExactSolution())
-    if not solved:
-        return {"solved": False, "length": float("nan"), "certified": False,
-                "cpu_time": time.process_time() - cpu, "wall_time": time.perf_counter() - wall}
-    path = problem.getSolutionPath()
-    og.PathSimplifier(info).simplifyMax(path)
-    cpu_time, wall_time = time.process_time() - cpu, time.perf_counter() - wall
-    points = np.array([[path.getState(i)[axis] for axis in range(3)]
-                       for i in range(path.getStateCount())])
+    record = solve_once(scene, field, planner, seed, seconds, certified_motions=False,
+                        cpu_clock=False)
+    if not record["solved"]:
+        return {**record, "certified": False}
+    points = np.asarray(record.pop("points"))
     dense = np.vstack([np.linspace(a, b, max(2, int(np.linalg.norm(b - a) / 1e-3) + 1))
                        for a, b in zip(points[:-1], points[1:], strict=True)])
-    return {"solved": True, "length": float(path.length()),
-            "certified": certify_polyline(points, field), "cpu_time": cpu_time,
-            "wall_time": wall_time, "vertices": int(points.shape[0]),
+    return {**record, "certified": certify_polyline(points, field),
             "min_distance_1mm": float(np.min(field(dense)))}
 
 
 def run_ompl(env: str, planner: str, runs: int, seconds: float) -> dict[str, Any]:
     """``runs`` OMPL runs, each in a fresh process (one seed per process)."""
-    records = []
-    for seed in range(runs):
-        completed = subprocess.run(
-            [sys.executable, "-m", "benchmarks.bench_planning", "--ompl-worker", env, planner,
-             str(seed), str(seconds)],
-            capture_output=True, text=True, check=False, env=os.environ.copy())
-        lines = [line for line in completed.stdout.splitlines() if line.startswith("{")]
-        if completed.returncode != 0 and not lines:
-            raise RuntimeError(f"OMPL worker failed: {completed.stderr[-500:]}")
-        records.append(json.loads(lines[-1]))
+    from benchmarks.ompl_field import run_worker
+
+    records = [run_worker("benchmarks.bench_planning", env, planner, seed, seconds)
+               for seed in range(runs)]
     summary = _summary([r["length"] for r in records], [r["certified"] for r in records],
                        [r["cpu_time"] for r in records], env)
     return {**summary, "records": records}
@@ -279,8 +241,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.ompl_worker:
         env, planner, seed, seconds = args.ompl_worker
-        print(json.dumps(ompl_once(env, planner, int(seed), float(seconds))), flush=True)
-        os._exit(0)  # skip nanobind's leak report at interpreter exit
+        from benchmarks.ompl_field import answer_worker
+
+        answer_worker(ompl_once(env, planner, int(seed), float(seconds)))
     from benchmarks.run import _format
     from uuvkit.io import atomic_write_json, atomic_write_text
 
