@@ -7,6 +7,7 @@ exception is a bug in uuvkit and is reported as one, with a hint to rerun with `
 
 from __future__ import annotations
 
+import gc
 import importlib
 import sys
 import traceback
@@ -76,8 +77,39 @@ def cli(ctx: click.Context, debug: bool) -> None:
     ctx.obj["debug"] = debug
 
 
+#: Young-generation threshold of CPython's cyclic collector while a command runs. A command
+#: imports numpy, numba and scipy: about 110,000 long-lived objects, which the default threshold
+#: (700) makes the collector walk again and again (measured: 0.15-0.2 s of a 0.9 s
+#: `uuvkit plan`). 200,000 young objects (mypy sets the same) hold a few MB at most; the older
+#: generations keep their default thresholds, so long commands still collect cycles.
+GC_YOUNG_THRESHOLD = 200_000
+
+
 def main(argv: list[str] | None = None) -> Any:
     """Run the CLI; return its exit code (0 success, 2 bad input, 1 bug, 130 interrupted)."""
+    threshold = gc.get_threshold()
+    gc.set_threshold(max(threshold[0], GC_YOUNG_THRESHOLD), *threshold[1:])
+    try:
+        return _main(argv)
+    finally:
+        gc.set_threshold(*threshold)
+
+
+def run() -> int:
+    """The ``uuvkit`` console script: :func:`main`, whose exit code the script exits with.
+
+    The objects alive at exit are frozen (:func:`gc.freeze`) first, so that the interpreter's
+    shutdown does not walk the ~110,000 objects of numpy, numba and scipy again for cycles
+    (0.1 s per process, measured); everything is still flushed and every ``atexit`` handler
+    runs. Only the script does this: :func:`main` called in-process leaves the collector as it
+    found it.
+    """
+    code: int = main()
+    gc.freeze()
+    return code
+
+
+def _main(argv: list[str] | None) -> int:
     args = sys.argv[1:] if argv is None else argv
     debug = "--debug" in args
     try:
@@ -156,4 +188,4 @@ def _exit(code: int | None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run())
