@@ -14,7 +14,7 @@ import re
 import stat
 import tempfile
 import tomllib
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -96,8 +96,25 @@ def atomic_write_json(
     path: str | os.PathLike[str], obj: Any, *, indent: int | None = 2, fsync: bool = True
 ) -> Path:
     """Write ``obj`` as JSON atomically; numpy values become lists, NaN/inf become null."""
-    text = json.dumps(_finite(json.loads(json.dumps(obj, default=_json_default))), indent=indent)
+    compact = json.dumps(obj, default=_json_default)
+    if "NaN" in compact or "Infinity" in compact:  # a non-finite float (or such a string)
+        text = json.dumps(_finite(json.loads(compact)), indent=indent)
+    else:  # nothing to replace: skip the round trip (a third of the time of a track.json)
+        text = compact if indent is None else json.dumps(obj, default=_json_default,
+                                                         indent=indent)
     return atomic_write_text(path, text + "\n", fsync=fsync)
+
+
+def csv_text(header: Sequence[str], rows: Iterable[Sequence[float]]) -> str:
+    """CSV text: the header line, then one line per row, each number written exactly (``repr``,
+    the shortest text that reads back as the same float); ends with a newline.
+
+    Pass a numpy table as ``table.tolist()``: Python floats, formatted without a per-value
+    conversion (a 5,600 x 27 trajectory in about a quarter of the time).
+    """
+    lines = [",".join(header)]
+    lines.extend(",".join(map(repr, row)) for row in rows)
+    return "\n".join(lines) + "\n"
 
 
 def write_figure(fig: Any, path: str | os.PathLike[str], **savefig_kwargs: Any) -> Path:

@@ -282,3 +282,33 @@ def test_concurrent_readers_never_see_a_partial_file(tmp_path):
     stop.set()
     reader.join()
     assert seen <= set(payloads) and seen
+
+
+def test_json_output_turns_non_finite_numbers_into_null_and_keeps_every_other_value(tmp_path):
+    import numpy as np
+
+    # two paths through atomic_write_json: with a non-finite float somewhere, and without
+    clean = {"a": np.arange(3.0), "b": np.float64(0.1), "c": np.int64(7), "s": "x", "t": (1, 2)}
+    dirty = {**clean, "bad": [1.0, float("nan"), np.inf, -np.inf]}
+    for obj, indent in ((clean, 2), (dirty, 2), (clean, None), (dirty, None)):
+        path = io.atomic_write_json(tmp_path / "r.json", obj, indent=indent)
+        text = path.read_text()
+        back = json.loads(text)
+        assert back["a"] == [0.0, 1.0, 2.0] and back["b"] == 0.1 and back["c"] == 7
+        assert back["s"] == "x" and back["t"] == [1, 2]
+        assert back.get("bad", [1.0, None, None, None]) == [1.0, None, None, None]
+        assert ("\n  " in text) == (indent == 2) and text.endswith("\n")
+
+
+def test_csv_text_writes_every_float_exactly():
+    import csv
+    import io as text_io
+
+    import numpy as np
+
+    table = np.random.default_rng(3).normal(size=(50, 4)) * 10.0 ** np.arange(-150, 150, 75)
+    text = io.csv_text(("a", "b", "c", "d"), table.tolist())
+    rows = list(csv.reader(text_io.StringIO(text)))
+    assert rows[0] == ["a", "b", "c", "d"] and len(rows) == 51
+    np.testing.assert_array_equal(np.array(rows[1:], dtype=float), table)
+    assert text.endswith("\n") and not text.endswith("\n\n")

@@ -47,7 +47,13 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
     import numpy as np
 
     from uuvkit.cli.progress import iteration_progress
-    from uuvkit.io import atomic_write_json, atomic_write_text, check_output_dir, prepare_output_dir
+    from uuvkit.io import (
+        atomic_write_json,
+        atomic_write_text,
+        check_output_dir,
+        csv_text,
+        prepare_output_dir,
+    )
     from uuvkit.optimize import Budget
     from uuvkit.planning import plan as run_plan
     from uuvkit.scene import resolve_scene
@@ -74,8 +80,7 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
                           options=options, callback=advance)
     prepare_output_dir(out, "plan", force)
     atomic_write_json(out / "path.json", result.to_json())
-    atomic_write_text(out / "path.csv", "x,y,z\n" + "\n".join(
-        ",".join(repr(float(v)) for v in row) for row in result.samples) + "\n")
+    atomic_write_text(out / "path.csv", csv_text(("x", "y", "z"), result.samples.tolist()))
     written = [out / "path.json", out / "path.csv"]
     if figures:
         from uuvkit.report.figures import path_figure

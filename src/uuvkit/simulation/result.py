@@ -19,6 +19,7 @@ import numpy as np
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError
 from uuvkit.frames import STATE_NAMES, THRUST_NAMES
+from uuvkit.io import csv_text
 
 if TYPE_CHECKING:
     from uuvkit.simulation.closed_loop import ClosedLoopResult
@@ -47,8 +48,7 @@ def trajectory_csv(result: ClosedLoopResult) -> str:
         n = result.thrusts.shape[1]
         header = ["t", *STATE_NAMES, *(f"{s}_d" for s in STATE_NAMES[:6]),
                   *(f"F_{i}" for i in range(n)), "J"]
-    return ",".join(header) + "\n" + "\n".join(
-        ",".join(repr(float(v)) for v in row) for row in table) + "\n"
+    return csv_text(header, table.tolist())
 
 
 @dataclass(frozen=True, kw_only=True)
