@@ -266,7 +266,8 @@ class Task:
     # ------------------------------------------------------------------ geometry
     def clip(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """``points`` clipped into the bounds (a new array)."""
-        return np.minimum(np.maximum(points, self.lower), self.upper)
+        clipped = np.maximum(points, self.lower)
+        return np.minimum(clipped, self.upper, out=clipped)
 
     def random_points(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]:
         """``n`` points drawn uniformly in the bounds, shape ``(n, d)``."""
@@ -294,8 +295,9 @@ class Task:
         if m == 0:
             return np.empty(0)
         batch = self.clip(points[:m])
-        # the objective gets its own copy: writing into it cannot alter population or best x
-        costs = np.asarray(self.fun(batch.copy()), dtype=np.float64)
+        # the objective gets its own array (the clipped copy), and the best x is clipped from
+        # `points` again below: writing into the batch cannot alter population or best x
+        costs = np.asarray(self.fun(batch), dtype=np.float64)
         if costs.shape != (m,):
             raise ParameterError(
                 f"{self.algorithm}: the objective returned shape {costs.shape} for {m} points; "
@@ -306,17 +308,18 @@ class Task:
         if not finite.all():
             bad = np.flatnonzero(~finite)
             i = int(bad[0])
+            x = np.array2string(self.clip(points[i]), precision=6)
             raise NumericalError(
                 f"{self.algorithm}: the objective returned {costs[i]} for {bad.size} of {m} "
-                f"points (first: row {i}, x = {np.array2string(batch[i], precision=6)}); "
+                f"points (first: row {i}, x = {x}); "
                 "costs must be finite (use a large finite penalty)",
                 field="fun",
             )
         self.nfev += m
-        i = int(np.argmin(costs))
+        i = int(costs.argmin())
         if costs[i] < self.best_fun:
             self.best_fun = float(costs[i])
-            self.best_x = batch[i].copy()
+            self.best_x = self.clip(points[i])
         return costs
 
     # ------------------------------------------------------------------ records

@@ -33,7 +33,12 @@ from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import NumericalError, ParameterError
-from uuvkit.planning.spline import SplinePath, sample_parameters, sample_planes
+from uuvkit.planning.spline import (
+    SplinePath,
+    knot_planes,
+    sample_matrix,
+    sample_parameters,
+)
 from uuvkit.scene.scene import PackedScene, Scene
 
 #: Collision penalty base of eq. 66.
@@ -60,6 +65,9 @@ class PaperCost:
     n_control_points: int = 5
     samples: int = 100
     _packed: PackedScene = field(init=False, repr=False)
+    _matrix: FloatArray = field(init=False, repr=False)
+    _start: FloatArray = field(init=False, repr=False)
+    _goal: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.scene, Scene):
@@ -71,6 +79,11 @@ class PaperCost:
         object.__setattr__(self, "n_control_points", int(n))
         object.__setattr__(self, "samples", int(self.samples))
         object.__setattr__(self, "_packed", self.scene.packed())
+        # made once here (the scene checked its ends), so that a call goes straight to the
+        # product of knot_planes
+        object.__setattr__(self, "_matrix", sample_matrix(int(n) + 2, self.samples))
+        object.__setattr__(self, "_start", np.array(self.scene.start, dtype=np.float64))
+        object.__setattr__(self, "_goal", np.array(self.scene.goal, dtype=np.float64))
 
     @property
     def dimension(self) -> int:
@@ -117,31 +130,32 @@ class PaperCost:
 
         ``X (pop, 3 n)`` (or one candidate ``(3 n,)``) -> ``(lengths (pop,), counts (pop,))``.
         """
+        population = self._population(X)
+        pop = population.shape[0]
+        points = population.reshape(pop, self.n_control_points, 3)
+        # chunks of CHUNK candidates (an empty population is one empty chunk)
+        chunks = [self._chunk_parts(points[begin:begin + CHUNK])
+                  for begin in range(0, max(pop, 1), CHUNK)]
+        if len(chunks) == 1:
+            return chunks[0]
+        return (np.concatenate([lengths for lengths, _ in chunks]),
+                np.concatenate([counts for _, counts in chunks]))
+
+    def _chunk_parts(self, points: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
         from uuvkit.scene.kernels import (
             planes_hits,
             polyline_length_and_collisions,
             polyline_lengths,
         )
 
-        population = self._population(X)
-        pop, n = population.shape[0], self.n_control_points
-        points = population.reshape(pop, n, 3)
-        lengths = np.empty(pop)
-        counts = np.empty(pop, dtype=np.int64)
+        vertices = knot_planes(self._matrix, points, self._start, self._goal)
         packed = self._packed
-        for begin in range(0, pop, CHUNK):
-            end = min(begin + CHUNK, pop)
-            vertices = sample_planes(
-                points[begin:end], self.scene.start, self.scene.goal, self.samples
-            )
-            if packed.solids:  # seabed, meshes: one kernel per kind over the whole chunk
-                lengths[begin:end] = polyline_lengths(vertices)
-                counts[begin:end] = planes_hits(packed, vertices).sum(axis=0)
-                continue
-            lengths[begin:end], counts[begin:end] = polyline_length_and_collisions(
-                vertices, packed.codes, packed.params, packed.clearance, packed.lower,
-                packed.upper,
-            )
+        if packed.solids:  # seabed, meshes: one kernel per kind over the whole chunk
+            counts: NDArray[np.int64] = planes_hits(packed, vertices).sum(axis=0)
+            return polyline_lengths(vertices), counts
+        lengths, counts = polyline_length_and_collisions(
+            vertices, packed.codes, packed.params, packed.clearance, packed.lower, packed.upper,
+        )
         return lengths, counts
 
     def __call__(self, X: ArrayLike) -> Any:

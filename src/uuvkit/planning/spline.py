@@ -172,13 +172,21 @@ def sample_planes(
         raise ParameterError(
             f"must have shape (pop, n, 3), got {points.shape}", field="control_points"
         )
+    matrix = sample_matrix(points.shape[1] + 2, nop)
+    return knot_planes(matrix, points, _as_point(start, "start"), _as_point(goal, "goal"))
+
+
+def knot_planes(matrix: FloatArray, points: FloatArray, start: FloatArray,
+                goal: FloatArray) -> FloatArray:
+    """The product of :func:`sample_planes` without its checks, for callers that made them once
+    (:class:`uuvkit.planning.cost.PaperCost`): ``matrix (m, n + 2)`` (a :func:`sample_matrix`),
+    float ``points (pop, n, 3)``, ``start`` and ``goal (3,)`` -> ``(m, 3, pop)``."""
     pop, n = points.shape[0], points.shape[1]
-    matrix = sample_matrix(n + 2, nop)
     by_knot = np.empty((n + 2, 3, pop))
-    by_knot[0] = _as_point(start, "start")[:, None]
+    by_knot[0] = start[:, None]
     by_knot[1:-1] = points.transpose(1, 2, 0)
-    by_knot[-1] = _as_point(goal, "goal")[:, None]
-    out = (matrix @ by_knot.reshape(n + 2, 3 * pop)).reshape(len(matrix), 3, pop)
+    by_knot[-1] = goal[:, None]
+    out: FloatArray = (matrix @ by_knot.reshape(n + 2, 3 * pop)).reshape(len(matrix), 3, pop)
     return out
 
 
