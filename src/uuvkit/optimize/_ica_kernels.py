@@ -146,30 +146,30 @@ def advance_kernel(positions, empire, imperialists, k, uniform, tan_theta, side,
     moved = np.empty((m, d))
     towards = np.empty(d)
     buffer = np.empty(d)
+    dots = np.empty(d)
     orthogonal = np.empty(d)
     for j in range(m):
         i = index[j]
         ruler = imperialists[empire[i]]
-        for c in range(d):
+        for c in range(d):  # one pass: the direction, its square and its dot with the side draw
             towards[c] = positions[ruler, c] - positions[i, c]
             buffer[c] = towards[c] * towards[c]
+            dots[c] = side[j, c] * towards[c]
         squared = _pairwise(buffer, 0, d)
         step = uniform[j] * beta  # eq. 75: x = step * d ~ U(0, beta d)
-        for c in range(d):
-            moved[j, c] = positions[i, c] + step * towards[c]
+        sideways = 0.0
         if d > 1:
-            for c in range(d):
-                buffer[c] = side[j, c] * towards[c]
-            along = _pairwise(buffer, 0, d) / max(squared, 1e-300)
+            along = _pairwise(dots, 0, d) / max(squared, 1e-300)
             for c in range(d):
                 orthogonal[c] = side[j, c] - along * towards[c]
                 buffer[c] = orthogonal[c] * orthogonal[c]
             side_squared = max(_pairwise(buffer, 0, d), 1e-300)
             sideways = step * np.sqrt(squared / side_squared) * tan_theta[j]  # x tan(theta)
-            for c in range(d):
-                moved[j, c] += sideways * orthogonal[c]
-        for c in range(d):
-            moved[j, c] = min(max(moved[j, c], lower[c]), upper[c])
+        for c in range(d):  # (position + step d) + x tan(theta) along the orthogonal, clipped
+            value = positions[i, c] + step * towards[c]
+            if d > 1:
+                value += sideways * orthogonal[c]
+            moved[j, c] = min(max(value, lower[c]), upper[c])
     if rate > 0.0 and m > 0:
         start = 3 * n + 1
         labels = np.empty(m, dtype=np.int64)

@@ -295,9 +295,8 @@ class Task:
         if m == 0:
             return np.empty(0)
         batch = self.clip(points[:m])
-        # the objective gets its own array (the clipped copy), and the best x is clipped from
-        # `points` again below: writing into the batch cannot alter population or best x
-        costs = np.asarray(self.fun(batch), dtype=np.float64)
+        # the objective gets its own copy: writing into it cannot alter population or best x
+        costs = np.asarray(self.fun(batch.copy()), dtype=np.float64)
         if costs.shape != (m,):
             raise ParameterError(
                 f"{self.algorithm}: the objective returned shape {costs.shape} for {m} points; "
@@ -308,7 +307,7 @@ class Task:
         if not finite.all():
             bad = np.flatnonzero(~finite)
             i = int(bad[0])
-            x = np.array2string(self.clip(points[i]), precision=6)
+            x = np.array2string(batch[i], precision=6)
             raise NumericalError(
                 f"{self.algorithm}: the objective returned {costs[i]} for {bad.size} of {m} "
                 f"points (first: row {i}, x = {x}); "
@@ -319,7 +318,7 @@ class Task:
         i = int(costs.argmin())
         if costs[i] < self.best_fun:
             self.best_fun = float(costs[i])
-            self.best_x = self.clip(points[i])
+            self.best_x = batch[i].copy()
         return costs
 
     # ------------------------------------------------------------------ records

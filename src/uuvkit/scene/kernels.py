@@ -274,15 +274,17 @@ def polyline_length_and_collisions(
     for j in range(nop):
         x, y, z = vertices[j, 0], vertices[j, 1], vertices[j, 2]
         mark_collisions(x, y, z, codes, params, clearance, lower, upper, hit)
-        for c in range(pop):
-            counts[c] += hit[c]
-        if j > 0:
-            px, py, pz = vertices[j - 1, 0], vertices[j - 1, 1], vertices[j - 1, 2]
+        if j == 0:
             for c in range(pop):
-                dx = x[c] - px[c]
-                dy = y[c] - py[c]
-                dz = z[c] - pz[c]
-                lengths[c] += math.sqrt(dx * dx + dy * dy + dz * dz)
+                counts[c] += hit[c]
+            continue
+        px, py, pz = vertices[j - 1, 0], vertices[j - 1, 1], vertices[j - 1, 2]
+        for c in range(pop):  # one pass over the row: the count and the segment ending here
+            counts[c] += hit[c]
+            dx = x[c] - px[c]
+            dy = y[c] - py[c]
+            dz = z[c] - pz[c]
+            lengths[c] += math.sqrt(dx * dx + dy * dy + dz * dz)
     return lengths, counts
 
 
