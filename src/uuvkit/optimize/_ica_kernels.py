@@ -21,7 +21,7 @@ from numba import njit
 NORMALISATION_CODES = {"cost": 0, "rank": 1, "log": 2}
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call (and no reference counting) per sum
 def _block_sum(a, lo, n):  # type: ignore[no-untyped-def]
     # numpy's pairwise summation of a block of n <= 128 values (DOUBLE_pairwise_sum)
     if n < 8:
@@ -50,7 +50,7 @@ def _block_sum(a, lo, n):  # type: ignore[no-untyped-def]
     return res
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _pairwise(a, lo, n):  # type: ignore[no-untyped-def]
     """``a[lo:lo + n].sum()`` in numpy's pairwise order, so that sums match numpy's bit for bit.
 
