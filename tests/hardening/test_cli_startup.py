@@ -4,8 +4,14 @@ rows): the collector settings of a command, and the modules a command does not i
 from __future__ import annotations
 
 import gc
+import json
+import os
+import subprocess
+import sys
 import tomllib
 from pathlib import Path
+
+import pytest
 
 from uuvkit.cli import main as cli_main
 
@@ -40,3 +46,45 @@ def test_the_console_script_runs_main_and_freezes_what_is_left(monkeypatch):
         assert gc.get_freeze_count() > 0
     finally:
         gc.unfreeze()
+
+
+#: What a fresh ``uuvkit plan`` / ``uuvkit track`` process may not import: scipy.optimize and
+#: scipy.interpolate (0.3-0.6 s; numba itself brings only scipy.linalg), the figure libraries
+#: (figures are opt-in) and the kernels of the other command.
+NOT_IMPORTED = {
+    "plan": ("scipy.optimize", "scipy.interpolate", "matplotlib", "plotly",
+             "uuvkit.simulation.kernels", "uuvkit.control.kernels", "uuvkit.vehicle.kernels",
+             "uuvkit.planning.graded_kernels"),
+    "track": ("scipy.optimize", "scipy.interpolate", "matplotlib", "plotly",
+              "uuvkit.scene.kernels", "uuvkit.optimize._ica_kernels",
+              "uuvkit.planning.graded_kernels"),
+}
+PROBE = (
+    "import json, sys\n"
+    "from uuvkit.cli.main import main\n"
+    "code = main(sys.argv[1:])\n"
+    "print(json.dumps({'code': code, 'modules': sorted(sys.modules)}))\n"
+)
+
+
+def _command_modules(args: list[str], cwd: Path) -> set[str]:
+    env = {**os.environ, "MPLBACKEND": "Agg", "NUMBA_CACHE_DIR": os.environ.get(
+        "NUMBA_CACHE_DIR", str(ROOT / ".cache" / "numba"))}
+    done = subprocess.run([sys.executable, "-c", PROBE, *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=600, check=True)
+    report = json.loads(done.stdout.strip().splitlines()[-1])
+    assert report["code"] == 0, done.stderr
+    return set(report["modules"])
+
+
+@pytest.mark.slow
+def test_plan_and_track_import_only_what_they_use(tmp_path):
+    plan = _command_modules(["plan", "two-cylinders", "--iterations", "3", "--out", "plan"],
+                            tmp_path)
+    track = _command_modules(["track", "plan/path.json", "--controller", "it2", "--out",
+                              "track"], tmp_path)
+    for name, modules in (("plan", plan), ("track", track)):
+        assert "numba" in modules and "scipy.linalg" in modules  # the probe saw the kernels
+        unwanted = sorted(m for m in modules for prefix in NOT_IMPORTED[name]
+                          if m == prefix or m.startswith(prefix + "."))
+        assert unwanted == [], f"uuvkit {name} imported {unwanted}"
