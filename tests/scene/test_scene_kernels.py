@@ -74,3 +74,37 @@ def test_polyline_length_and_collisions(name):
     np.testing.assert_allclose(lengths, expected_lengths, rtol=1e-13)
     np.testing.assert_array_equal(counts, scene.collides(polylines).sum(axis=1))
     assert counts.min() < counts.max()
+
+
+def test_vertical_cylinders_agree_with_the_general_projection_on_their_surfaces():
+    # the kernel's vertical-axis branch (axial = dz, radial^2 = dx^2 + dy^2) against the general
+    # projection evaluated in numpy in the kernel's order, on points at the surface and caps,
+    # one ulp either side, where any difference in rounding would flip the answer
+    cylinder = Cylinder((2.0, -1.0, -5.0), 0.7, length=3.0)
+    hollow = Disk((-1.0, 2.0, -5.0), (0.0, 0.0, 1.0), thickness=2.0, radius=1.1, hole_radius=0.4)
+    radii = np.array([0.4, 0.7, 1.1])
+    angles = np.linspace(0.0, 2.0 * np.pi, 97)
+    heights = np.array([-1.5, -1.0, 0.0, 1.0, 1.5])
+    points = []
+    for cx, cy, cz in ((2.0, -1.0, -5.0), (-1.0, 2.0, -5.0)):
+        for r in radii:
+            for rr in (np.nextafter(r, 0.0), r, np.nextafter(r, 2.0)):
+                for h in heights:
+                    for hh in (np.nextafter(h, -9.0), h, np.nextafter(h, 9.0)):
+                        points.append(np.column_stack([cx + rr * np.cos(angles),
+                                                       cy + rr * np.sin(angles),
+                                                       np.full(angles.size, cz + hh)]))
+    points = np.vstack(points)
+    for obstacle in (cylinder, hollow):
+        scene = Scene(name="one", start=(7, 7, -0.5), goal=(7, 6, -0.5), bounds_min=(-6, -6, -10),
+                      bounds_max=(8, 8, 0), obstacles=(obstacle,))
+        code, p = obstacle.packed()
+        assert tuple(p[3:6]) == (0.0, 0.0, 1.0)  # the vertical branch is the one tested
+        dx, dy, dz = (points[:, 0] - p[0], points[:, 1] - p[1], points[:, 2] - p[2])
+        axial = dx * p[3] + dy * p[4] + dz * p[5]
+        rx, ry, rz = dx - axial * p[3], dy - axial * p[4], dz - axial * p[5]
+        radial2 = rx * rx + ry * ry + rz * rz
+        general = ((radial2 < p[7] * p[7]) & ((p[6] <= 0.0) | (radial2 > p[6] * p[6]))
+                   & (np.abs(axial) < p[8]))
+        assert 0.05 < general.mean() < 0.95
+        np.testing.assert_array_equal(kernels.collides(scene, points), general)

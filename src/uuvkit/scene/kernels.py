@@ -158,6 +158,16 @@ def mark_collisions(
             for i in range(n):
                 g1, g2, g3 = box_gaps(x[i], y[i], z[i], c0, c1, c2, c3, c4, c5)
                 hit[i] |= gaps_within(g1, g2, g3, clearance)
+        elif clearance == 0.0 and c3 == 0.0 and c4 == 0.0 and c5 == 1.0:
+            # a vertical axis (every preset's cylinders): the projection below reduces to
+            # axial = dz and radial^2 = dx^2 + dy^2 exactly (its other terms are +-0), in half
+            # the operations
+            inner2, outer2 = c6 * c6, c7 * c7
+            for i in range(n):
+                dx, dy = x[i] - c0, y[i] - c1
+                radial2 = dx * dx + dy * dy
+                hit[i] |= ((radial2 < outer2) & ((c6 <= 0.0) | (radial2 > inner2))
+                           & (abs(z[i] - c2) < c8))
         elif clearance == 0.0:
             # strictly inside, without the square root: radial^2 against the radii squared
             inner2, outer2 = c6 * c6, c7 * c7
