@@ -307,10 +307,9 @@ class Task:
         if not finite.all():
             bad = np.flatnonzero(~finite)
             i = int(bad[0])
-            x = np.array2string(batch[i], precision=6)
             raise NumericalError(
                 f"{self.algorithm}: the objective returned {costs[i]} for {bad.size} of {m} "
-                f"points (first: row {i}, x = {x}); "
+                f"points (first: row {i}, x = {np.array2string(batch[i], precision=6)}); "
                 "costs must be finite (use a large finite penalty)",
                 field="fun",
             )
