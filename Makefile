@@ -4,6 +4,9 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 export NUMBA_CACHE_DIR := $(CURDIR)/.cache/numba
+# The package's bytecode, written once: an editable install has none, and where the environment
+# sets PYTHONDONTWRITEBYTECODE every `uuvkit` process would compile ~60 modules again (40 ms).
+BYTECODE = $(BIN)/python -m compileall -q src/uuvkit
 export MPLBACKEND := Agg
 
 .PHONY: venv system-deps test demo lint bench bench-planning tuned-params clean
@@ -20,6 +23,7 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BYTECODE)
 	touch $(STAMP)
 
 test: venv system-deps
@@ -54,6 +58,7 @@ $(PEERS)/.installed:
 
 bench: venv $(PEERS)/.installed
 	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
+	$(BYTECODE)
 	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m benchmarks.run --out results/bench
 
 bench-planning: venv
