@@ -7,7 +7,7 @@ import pytest
 
 from uuvkit.errors import InfeasibleError, NumericalError, ParameterError
 from uuvkit.optimize import Budget, minimize, parse_bounds
-from uuvkit.optimize.task import DEFAULT_MAX_ITERATIONS, Task, make_rng
+from uuvkit.optimize.task import DEFAULT_MAX_ITERATIONS, TILED_ROWS, Task, make_rng
 
 BOX = (np.zeros(3), np.ones(3))
 
@@ -133,3 +133,21 @@ def test_callback_sees_progress_and_can_stop():
     assert [s[0] for s in seen] == [1, 2, 3, 4]
     assert [s[1] for s in seen] == [200, 300, 400, 500]
     assert [s[2] for s in seen] == result.history[1:].tolist()
+
+
+def test_clip_equals_numpys_clip_for_every_batch_size():
+    lower, upper = np.array([-1.0, 0.0, 2.0]), np.array([1.0, 5.0, 2.5])
+    task = Task(lambda x: np.zeros(len(x)), (lower, upper), algorithm="t")
+    rng = np.random.default_rng(4)
+    for rows in (1, 90, 7, 300, TILED_ROWS, TILED_ROWS + 1, 2):  # grows, shrinks, broadcasts
+        points = rng.normal(size=(rows, 3)) * 4.0
+        clipped = task.clip(points)
+        np.testing.assert_array_equal(clipped, np.clip(points, lower, upper))
+        assert clipped is not points and np.shares_memory(clipped, points) is False
+    np.testing.assert_array_equal(task.clip(np.array([9.0, -9.0, 0.0])), [1.0, 0.0, 2.0])
+
+
+def test_finite_costs_whose_sum_overflows_are_accepted():
+    task = Task(lambda x: np.full(len(x), 1e308), BOX, algorithm="t")
+    costs = task.evaluate(np.full((3, 3), 0.5))  # the sum is inf, every cost finite
+    assert costs.tolist() == [1e308] * 3 and task.nfev == 3

@@ -44,6 +44,9 @@ from uuvkit.optimize.result import (
 #: Iterations run when neither ``max_iterations`` nor ``max_evaluations`` is given (the paper's).
 DEFAULT_MAX_ITERATIONS = 1000
 
+#: Largest batch that :meth:`Task.clip` clips against bounds repeated per row (see there).
+TILED_ROWS = 4096
+
 #: A vectorised objective: ``(n, d)`` candidate points to ``(n,)`` costs.
 Objective = Callable[[NDArray[np.float64]], ArrayLike]
 #: Called after each iteration; returning ``True`` stops the run.
@@ -235,6 +238,11 @@ class Task:
         self._nfev_history: list[int] = []
         self._stopped_by_callback = False
         self._start = time.perf_counter()
+        # the bounds repeated over the rows of a batch: clipping a small (n, d) batch against a
+        # (d,) row broadcasts, which costs more than the clip itself (grown to the largest batch
+        # up to TILED_ROWS; larger batches broadcast, the cost then being the clip's)
+        self._rows_lower = self.lower[None, :]
+        self._rows_upper = self.upper[None, :]
 
     # ------------------------------------------------------------------ budget
     def require_initial(self, n: int, what: str) -> None:
@@ -266,8 +274,14 @@ class Task:
     # ------------------------------------------------------------------ geometry
     def clip(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
         """``points`` clipped into the bounds (a new array)."""
-        clipped = np.maximum(points, self.lower)
-        return np.minimum(clipped, self.upper, out=clipped)
+        if np.ndim(points) != 2 or points.shape[1] != self.dim or len(points) > TILED_ROWS:
+            return np.minimum(np.maximum(points, self.lower), self.upper)
+        rows = points.shape[0]
+        if self._rows_lower.shape[0] < rows:
+            self._rows_lower = np.tile(self.lower, (rows, 1))
+            self._rows_upper = np.tile(self.upper, (rows, 1))
+        clipped = np.maximum(points, self._rows_lower[:rows])
+        return np.minimum(clipped, self._rows_upper[:rows], out=clipped)
 
     def random_points(self, rng: np.random.Generator, n: int) -> NDArray[np.float64]:
         """``n`` points drawn uniformly in the bounds, shape ``(n, d)``."""
@@ -303,16 +317,19 @@ class Task:
                 f"it must return one cost per row, shape ({m},)",
                 field="fun",
             )
-        finite = np.isfinite(costs)
-        if not finite.all():
-            bad = np.flatnonzero(~finite)
-            i = int(bad[0])
-            raise NumericalError(
-                f"{self.algorithm}: the objective returned {costs[i]} for {bad.size} of {m} "
-                f"points (first: row {i}, x = {np.array2string(batch[i], precision=6)}); "
-                "costs must be finite (use a large finite penalty)",
-                field="fun",
-            )
+        # a finite sum means that every cost is finite (one reduction); a NaN or infinite sum,
+        # or one that overflowed, is looked at cost by cost
+        if not math.isfinite(costs.sum()):
+            finite = np.isfinite(costs)
+            if not finite.all():
+                bad = np.flatnonzero(~finite)
+                i = int(bad[0])
+                raise NumericalError(
+                    f"{self.algorithm}: the objective returned {costs[i]} for {bad.size} of "
+                    f"{m} points (first: row {i}, x = {np.array2string(batch[i], precision=6)}); "
+                    "costs must be finite (use a large finite penalty)",
+                    field="fun",
+                )
         self.nfev += m
         i = int(costs.argmin())
         if costs[i] < self.best_fun:
