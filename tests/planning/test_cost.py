@@ -149,3 +149,26 @@ def test_cost_pickles():
     clone = pickle.loads(pickle.dumps(cost))
     x = _straight()
     assert clone(x) == cost(x)
+
+
+@pytest.mark.parametrize("name", ["env1", "env2", "env3"])
+def test_the_one_compiled_call_equals_the_product_then_the_kernel(name):
+    from uuvkit.planning.cost_kernels import paper_parts
+    from uuvkit.planning.spline import knot_planes, sample_matrix
+    from uuvkit.scene.kernels import polyline_length_and_collisions
+
+    cost = PaperCost(preset(name))
+    scene = cost.scene
+    packed = scene.packed()
+    lower, upper = cost.bounds
+    rng = np.random.default_rng(11)
+    for pop in (0, 1, 90, 257):
+        points = rng.uniform(lower, upper, size=(pop, 15)).reshape(pop, 5, 3)
+        matrix = sample_matrix(7, cost.samples)
+        start, goal = np.array(scene.start), np.array(scene.goal)
+        planes = knot_planes(matrix, points, start, goal)  # numpy's product, then the kernel
+        expected = polyline_length_and_collisions(planes, *packed[:5])
+        lengths, counts = paper_parts(points, matrix, start, goal, *packed[:5])
+        np.testing.assert_array_equal(counts, expected[1])
+        np.testing.assert_array_equal(lengths, expected[0])  # the same dgemm: the same bits
+        assert lengths.shape == counts.shape == (pop,)

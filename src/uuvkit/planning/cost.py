@@ -18,7 +18,8 @@ scene's bounds as a collision too (:meth:`uuvkit.scene.Scene.collides`).
 
 Speed: the samples of a chunk of candidates are one BLAS product with the cached spline matrix;
 one numba kernel (:func:`uuvkit.scene.kernels.polyline_length_and_collisions`) then sums the
-lengths and counts the colliding samples over the packed scene. :meth:`PaperCost.reference`
+lengths and counts the colliding samples over the packed scene. Both run in one compiled call
+per chunk (:func:`uuvkit.planning.cost_kernels.paper_parts`). :meth:`PaperCost.reference`
 is the plain per-candidate definition (scipy ``CubicSpline`` + numpy geometry), for tests and
 benchmarks.
 """
@@ -142,19 +143,18 @@ class PaperCost:
                 np.concatenate([counts for _, counts in chunks]))
 
     def _chunk_parts(self, points: FloatArray) -> tuple[FloatArray, NDArray[np.int64]]:
-        from uuvkit.scene.kernels import (
-            planes_hits,
-            polyline_length_and_collisions,
-            polyline_lengths,
-        )
-
-        vertices = knot_planes(self._matrix, points, self._start, self._goal)
         packed = self._packed
         if packed.solids:  # seabed, meshes: one kernel per kind over the whole chunk
+            from uuvkit.scene.kernels import planes_hits, polyline_lengths
+
+            vertices = knot_planes(self._matrix, points, self._start, self._goal)
             counts: NDArray[np.int64] = planes_hits(packed, vertices).sum(axis=0)
             return polyline_lengths(vertices), counts
-        lengths, counts = polyline_length_and_collisions(
-            vertices, packed.codes, packed.params, packed.clearance, packed.lower, packed.upper,
+        from uuvkit.planning.cost_kernels import paper_parts
+
+        lengths, counts = paper_parts(
+            np.ascontiguousarray(points), self._matrix, self._start, self._goal, packed.codes,
+            packed.params, packed.clearance, packed.lower, packed.upper,
         )
         return lengths, counts
 
