@@ -1,7 +1,9 @@
 """CLI start-up: wall time of whole commands against ``python -c "import numpy, scipy.optimize"``.
 
 Every command runs in a fresh process with the compiled-kernel cache warm (each is run once
-before timing); the baseline is measured in the same run, so the ratios hold on any machine.
+before timing) and uuvkit's bytecode compiled (as an installed package has it: an editable
+install under ``PYTHONDONTWRITEBYTECODE`` would compile every module in every process); the
+baseline is measured in the same run, so the ratios hold on any machine.
 """
 
 from __future__ import annotations
@@ -24,6 +26,12 @@ def _uuvkit() -> list[str]:
 
 
 def run(repeat: int = 5) -> list[Row]:
+    import compileall
+    from importlib.util import find_spec
+
+    spec = find_spec("uuvkit")
+    if spec is not None and spec.origin is not None:
+        compileall.compile_dir(Path(spec.origin).parent, quiet=1)
     env = {**os.environ, "MPLBACKEND": "Agg"}
     baseline_argv = [sys.executable, "-c", "import numpy, scipy.optimize"]
     rows = []
