@@ -93,3 +93,25 @@ def test_bad_field_arguments():
         simulate(model, params, reference, current_field=np.zeros(3))  # type: ignore[arg-type]
     with pytest.raises(ParameterError, match="start_time"):
         simulate(model, params, reference, current_field=_shear_field(), start_time=np.nan)
+
+
+def test_tracking_a_plan_flies_in_its_scenes_current_unless_told_otherwise():
+    """uuvkit.track(plan) uses the plan's scene current and start time like `uuvkit track`;
+    current=None is still water, which the same reference flies differently."""
+    import uuvkit
+    from uuvkit.guidance.path import planned_ground_speed
+    from uuvkit.optimize import Budget
+    from uuvkit.scene import resolve_scene
+
+    plan = uuvkit.plan("double-gyre", mode="robust", objective="time", speed=0.5, seed=0,
+                       budget=Budget.iterations(20))
+    scene = resolve_scene("double-gyre")
+    default = uuvkit.track(plan, "it2", model="BlueROV2")
+    explicit = uuvkit.track(plan.knots, "it2", model="BlueROV2", current=scene.current,
+                            ground_speed=planned_ground_speed(plan), start_time=0.0)
+    np.testing.assert_array_equal(default.states, explicit.states)
+    still = uuvkit.track(plan, "it2", model="BlueROV2", current=None)
+    assert np.max(np.abs(still.states - default.states)) > 1e-3
+    with pytest.raises(ParameterError) as caught:
+        uuvkit.track(plan, "it2", current="sea")
+    assert caught.value.field == "current"

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
 from uuvkit.arrays import FloatArray
+from uuvkit.errors import ParameterError
 from uuvkit.guidance import path_reference
 from uuvkit.guidance.path import DEFAULT_SAMPLE_TIME
+from uuvkit.scene import scene_from_mapping
 from uuvkit.simulation.closed_loop import (
     ClosedLoopResult,
     ControllerParams,
@@ -37,8 +39,8 @@ def track_path(
     hold: float = DEFAULT_HOLD,
     weights: CostWeights | None = None,
     options: SimulationOptions | None = None,
-    current: CurrentField | None = None,
-    start_time: float = 0.0,
+    current: CurrentField | Literal["scene"] | None = "scene",
+    start_time: float | None = None,
     ground_speed: tuple[FloatArray, FloatArray] | None = None,
 ) -> ClosedLoopResult:
     """Follow the spline through ``knots`` with ``controller`` (eq. 68-70 reference).
@@ -61,8 +63,11 @@ def track_path(
     weights, options
         J's weights (eq. 48) and how the loop is run.
     current, start_time
-        The water's velocity field (a scene's ``current``), evaluated at the vehicle's
-        position at every control step, and the field time (s) of the path's start.
+        The water's velocity field, evaluated at the vehicle's position at every control
+        step, and the field time (s) of the path's start. ``"scene"`` (the default): the
+        current of a plan's scene (still water for bare knots or a scene without one), from
+        the plan's start time; None: still water. ``start_time`` None: the plan's start
+        time (0 for bare knots).
     ground_speed
         ``(arc length (k,) m, V_g (k,) m/s)``: follow this ground-speed profile instead of
         ``speed`` (:func:`uuvkit.guidance.path.path_reference`). A plan made with a speed
@@ -82,6 +87,14 @@ def track_path(
     from uuvkit.guidance.path import planned_ground_speed
 
     points = getattr(knots, "knots", knots)
+    if isinstance(current, str):
+        if current != "scene":
+            raise ParameterError(f"must be a CurrentField, 'scene' or None, got {current!r}",
+                                 field="current")
+        current = _scene_current(knots)
+    if start_time is None:
+        extra = getattr(knots, "extra", None) or {}
+        start_time = float(extra.get("start_time_s") or 0.0)
     if ground_speed is None and speed is None:
         ground_speed = planned_ground_speed(knots)
     reference = path_reference(SplinePath(np.asarray(points, dtype=float)),
@@ -90,3 +103,11 @@ def track_path(
     return simulate(vehicle_model, params, reference_for(reference, vehicle_model),
                     weights=weights, options=options, current_field=current,
                     start_time=start_time)
+
+
+def _scene_current(plan: object) -> CurrentField | None:
+    """The current of a plan's scene (None for bare knots or a scene without one)."""
+    mapping = getattr(plan, "scene", None)
+    if not mapping:
+        return None
+    return scene_from_mapping(mapping).current
