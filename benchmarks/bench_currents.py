@@ -48,6 +48,7 @@ def lattice_fastest(scene: Any, speed: float, *, spacing: float = LATTICE_SPACIN
     from scipy.sparse.csgraph import dijkstra
 
     from uuvkit.planning.ground_speed import ground_speed
+    from uuvkit.planning.seeding import lattice_pairs
 
     lower = np.asarray(scene.bounds_min, dtype=float)
     upper = np.asarray(scene.bounds_max, dtype=float)
@@ -61,20 +62,11 @@ def lattice_fastest(scene: Any, speed: float, *, spacing: float = LATTICE_SPACIN
         axes.append(np.concatenate([below, above[1:]]))
     counts = tuple(len(a) for a in axes)
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    index = np.arange(grid.shape[0]).reshape(counts)
     field = scene.field()
     free = field(grid) > 0.0
     offsets = [(i, j, 0) for i, j in HEADINGS]
     offsets += [(i, j, k) for k in (-1, 1) for i, j in [(0, 0), *HEADINGS]]
-    heads, tails = [], []
-    for offset in offsets:
-        src = tuple(slice(max(0, -o), c - max(0, o)) for o, c in zip(offset, counts, strict=True))
-        dst = tuple(slice(max(0, o), c - max(0, -o)) for o, c in zip(offset, counts, strict=True))
-        a, b = index[src].ravel(), index[dst].ravel()
-        keep = free[a] & free[b]
-        heads.append(a[keep])
-        tails.append(b[keep])
-    a, b = np.concatenate(heads), np.concatenate(tails)
+    a, b = lattice_pairs(counts, offsets, free)
     middle = 0.5 * (grid[a] + grid[b])
     keep = field(middle) > 0.0
     a, b, middle = a[keep], b[keep], middle[keep]

@@ -176,20 +176,28 @@ def _segments_free(field: PlanningField, a: FloatArray, b: FloatArray, samples: 
     return free
 
 
-def _roadmap_edges(field: PlanningField, nodes: FloatArray, values: FloatArray,
-                   free: NDArray[np.bool_], counts: NDArray[Any], samples: int
-                   ) -> tuple[NDArray[Any], NDArray[Any], FloatArray]:
-    """Lattice edges between free nodes whose segment is free: heads, tails, lengths (m)."""
-    index = np.arange(nodes.shape[0]).reshape(tuple(counts))
+def lattice_pairs(counts: Any, offsets: Any, free: NDArray[np.bool_]
+                  ) -> tuple[NDArray[Any], NDArray[Any]]:
+    """Index pairs (a, b) of a C-ordered lattice of ``counts`` nodes per axis with b = a +
+    offset (in cells) for every offset, both ends ``free`` (flat, one per node)."""
+    counts = tuple(int(c) for c in counts)
+    index = np.arange(int(np.prod(counts))).reshape(counts)
     heads, tails = [], []
-    for offset in _OFFSETS:
+    for offset in offsets:
         src = tuple(slice(max(0, -o), c - max(0, o)) for o, c in zip(offset, counts, strict=True))
         dst = tuple(slice(max(0, o), c - max(0, -o)) for o, c in zip(offset, counts, strict=True))
         a, b = index[src].ravel(), index[dst].ravel()
         keep = free[a] & free[b]
         heads.append(a[keep])
         tails.append(b[keep])
-    a, b = np.concatenate(heads), np.concatenate(tails)
+    return np.concatenate(heads), np.concatenate(tails)
+
+
+def _roadmap_edges(field: PlanningField, nodes: FloatArray, values: FloatArray,
+                   free: NDArray[np.bool_], counts: NDArray[Any], samples: int
+                   ) -> tuple[NDArray[Any], NDArray[Any], FloatArray]:
+    """Lattice edges between free nodes whose segment is free: heads, tails, lengths (m)."""
+    a, b = lattice_pairs(counts, _OFFSETS, free)
     # 1-Lipschitz field: the balls of radius d around both ends cover a segment shorter than
     # d_a + d_b, so such an edge is free without sampling (most edges, away from obstacles)
     length = np.linalg.norm(nodes[a] - nodes[b], axis=1)
