@@ -125,25 +125,48 @@ def _round_half_up(value):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def advance_kernel(positions, empire, imperialists, k, uniform, tan_theta, side, beta,  # type: ignore[no-untyped-def]
-                   lower, upper, rate):
-    """Assimilation (eq. 75) and revolution (``rate > 0``) of every colony.
+def draw_kernel(rng, decades, width, n, d):  # type: ignore[no-untyped-def]
+    """``rng.random((decades, width))`` then ``rng.standard_normal((decades, n, d))``.
 
-    Returns ``(index (m,), moved (m, d))``, the colonies in ascending order and their new
-    positions, as :func:`uuvkit.optimize.empires.advance_decade`.
+    numba's Generator methods are numpy's algorithms (the same ziggurat) drawing from the same
+    bit generator, so the numbers and the stream's state afterwards are numpy's bit for bit
+    (a test checks it); compiled, the standard normals cost about a third of numpy's time.
+    """
+    uniform = rng.random((decades, width))
+    side = rng.standard_normal((decades, n, d))
+    return uniform, side
+
+
+def draw_decades(rng, decades, n, d, settings):  # type: ignore[no-untyped-def]
+    """:func:`uuvkit.optimize.empires.draw_decades`, the same numbers, drawn by
+    :func:`draw_kernel`."""
+    from uuvkit.optimize import empires as ops
+
+    if d == 1:  # no Gaussian part
+        return ops.draw_decades(rng, decades, n, d, settings)
+    uniform, side = draw_kernel(rng, decades, ops.draw_width(n, d, settings.revolution), n, d)
+    return uniform, ops.tan_angles(uniform, n, settings.gamma), side
+
+
+@njit(cache=True)
+def advance_kernel(positions, empire, imperialists, k, uniform, tan_theta, side, beta,  # type: ignore[no-untyped-def]
+                   lower, upper, rate, index, moved):
+    """Assimilation (eq. 75) and revolution (``rate > 0``) of every colony, into buffers.
+
+    Writes the ``m = n - k`` colonies in ascending order into ``index[:m]`` and their new
+    positions into ``moved[:m]`` (as :func:`uuvkit.optimize.empires.advance_decade` returns
+    them; the buffers are reused from decade to decade) and returns ``m``.
     """
     n, d = positions.shape
     is_imperialist = np.zeros(n, dtype=np.bool_)
     for e in range(k):
         is_imperialist[imperialists[e]] = True
     m = n - k
-    index = np.empty(m, dtype=np.int64)
     j = 0
     for i in range(n):
         if not is_imperialist[i]:
             index[j] = i
             j += 1
-    moved = np.empty((m, d))
     towards = np.empty(d)
     buffer = np.empty(d)
     dots = np.empty(d)
@@ -193,7 +216,7 @@ def advance_kernel(positions, empire, imperialists, k, uniform, tan_theta, side,
                     value = lower[c] + uniform[start + n + j * d + c] * (upper[c] - lower[c])
                     moved[j, c] = min(max(value, lower[c]), upper[c])
             rank += 1
-    return index, moved
+    return m
 
 
 @njit(cache=True)
@@ -308,4 +331,21 @@ def settle_kernel(positions, costs, empire, imperialists, k, index, moved, new_c
     if any_empty:
         into = np.full(k, heir, dtype=np.int64)
         k = _merge(empire, imperialists, k, absorbed, into)
+    return k
+
+
+@njit(cache=True)
+def step_kernel(positions, costs, empire, imperialists, k, index, moved, new_costs,  # type: ignore[no-untyped-def]
+                settle_uniform, uniform, tan_theta, side, row, beta, lower, upper, rate, zeta,
+                unite_distance, competition_probability, code, stop_at_one):
+    """One call between two evaluations: :func:`settle_kernel` for the decade just evaluated
+    (random numbers ``settle_uniform``), then :func:`advance_kernel` for the next one (row
+    ``row`` of the drawn ``uniform``, ``tan_theta`` and ``side``), unless ``stop_at_one`` and a
+    single empire is left. Returns the number of empires after the settling.
+    """
+    k = settle_kernel(positions, costs, empire, imperialists, k, index, moved, new_costs,
+                      settle_uniform, zeta, unite_distance, competition_probability, code)
+    if not (stop_at_one and k == 1):
+        advance_kernel(positions, empire, imperialists, k, uniform[row], tan_theta[row],
+                       side[row], beta, lower, upper, rate, index, moved)
     return k

@@ -550,10 +550,14 @@ def draw_decades(
         ``(decades, n, d)`` standard Gaussian numbers (``(decades, 0, 0)`` when ``d == 1``).
     """
     uniform = rng.random((decades, draw_width(n, d, settings.revolution)))
-    gamma = settings.gamma
-    tan_theta = np.tan(-gamma + (2.0 * gamma) * uniform[:, n : 2 * n])  # eq. 75
     side = rng.standard_normal((decades, n, d)) if d > 1 else np.empty((decades, 0, 0))
-    return uniform, tan_theta, side
+    return uniform, tan_angles(uniform, n, settings.gamma), side
+
+
+def tan_angles(uniform: FloatArray, n: int, gamma: float) -> FloatArray:
+    """``tan(theta)``, ``theta = -gamma + 2 gamma u``, for the angle part ``[n, 2n)`` of rows
+    of :func:`draw_decades`'s ``uniform``, shape ``(decades, n)`` (eq. 75)."""
+    return np.tan(-gamma + (2.0 * gamma) * uniform[:, n : 2 * n])  # eq. 75
 
 
 def advance_decade(

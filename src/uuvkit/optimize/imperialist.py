@@ -270,20 +270,21 @@ def _run(task: Task, opts: ICAOptions, seed: Seed, *, compiled: bool) -> Optimiz
         lower=lower,
         upper=upper,
     )
-    n, d = state.positions.shape
-    k = state.n_empires
-    empires_history = [k]
-    rate = opts.revolution_rate
-    message = None
     if compiled:
-        from uuvkit.optimize import _ica_kernels as kern
+        empires_history, message = _compiled_decades(task, opts, rng, state, settings)
+    else:
+        empires_history, message = _plain_decades(task, opts, rng, state, settings)
+    return task.result(seed, message, empires_history=empires_history)
 
-        code = kern.NORMALISATION_CODES[opts.normalisation]
-        positions = np.ascontiguousarray(state.positions)
-        country_costs = state.costs.copy()
-        empire = state.empire.copy()
-        rulers = np.zeros(n, dtype=np.int64)
-        rulers[:k] = state.imperialists
+
+def _plain_decades(
+    task: Task, opts: ICAOptions, rng: np.random.Generator, state: ops.Empires,
+    settings: ops.DecadeSettings,
+) -> tuple[list[int], str | None]:
+    """The decades with the plain definitions; returns the empires' history and the message."""
+    n, d = state.positions.shape
+    empires_history = [state.n_empires]
+    rate = opts.revolution_rate
     row = ops.DRAW_CHUNK
     while not task.done:
         if row == ops.DRAW_CHUNK:
@@ -291,28 +292,72 @@ def _run(task: Task, opts: ICAOptions, seed: Seed, *, compiled: bool) -> Optimiz
             row = 0
         if rate > 0.0:
             rate *= opts.revolution_damping
-        if compiled:
-            index, moved = kern.advance_kernel(
-                positions, empire, rulers, k, uniform[row], tan_theta[row], side[row],
-                opts.beta, lower, upper, rate,
-            )
-            new_costs = task.evaluate(moved)
-            k = kern.settle_kernel(
-                positions, country_costs, empire, rulers, k, index, moved, new_costs,
-                uniform[row], settings.zeta, settings.unite_distance,
-                settings.competition_probability, code,
-            )
-        else:
-            index, moved = ops.advance_decade(
-                state, uniform[row], tan_theta[row], side[row], rate, settings
-            )
-            new_costs = task.evaluate(moved)
-            state = ops.settle_decade(state, index, moved, new_costs, uniform[row], settings)
-            k = state.n_empires
+        index, moved = ops.advance_decade(
+            state, uniform[row], tan_theta[row], side[row], rate, settings
+        )
+        new_costs = task.evaluate(moved)
+        state = ops.settle_decade(state, index, moved, new_costs, uniform[row], settings)
         row += 1
-        empires_history.append(k)
+        empires_history.append(state.n_empires)
         task.end_iteration()
-        if opts.stop_when_one_empire and k == 1:
-            message = "one empire left"
-            break
-    return task.result(seed, message, empires_history=empires_history)
+        if opts.stop_when_one_empire and state.n_empires == 1:
+            return empires_history, "one empire left"
+    return empires_history, None
+
+
+def _compiled_decades(
+    task: Task, opts: ICAOptions, rng: np.random.Generator, state: ops.Empires,
+    settings: ops.DecadeSettings,
+) -> tuple[list[int], str | None]:
+    """The decades of :func:`_plain_decades` with the kernels of
+    :mod:`uuvkit.optimize._ica_kernels`, the same steps in the same order except that a
+    decade's settling and the next decade's advance run in one call, after the task has
+    recorded the decade (which the settling does not change)."""
+    from uuvkit.optimize import _ica_kernels as kern
+
+    code = kern.NORMALISATION_CODES[opts.normalisation]
+    n, d = state.positions.shape
+    k = state.n_empires
+    empires_history = [k]
+    positions = np.ascontiguousarray(state.positions)
+    costs = state.costs.copy()
+    empire = state.empire.copy()
+    rulers = np.zeros(n, dtype=np.int64)
+    rulers[:k] = state.imperialists
+    index = np.empty(n, dtype=np.int64)  # the colonies moved and their positions, reused
+    moved = np.empty((n, d))
+    lower, upper = settings.lower, settings.upper
+    zeta, unite, compete = (settings.zeta, settings.unite_distance,
+                            settings.competition_probability)
+    stop_at_one = opts.stop_when_one_empire
+    rate = opts.revolution_rate
+    if task.done:
+        return empires_history, None
+    # the first decade's advance; then each call settles a decade and advances the next
+    uniform, tan_theta, side = kern.draw_decades(rng, ops.DRAW_CHUNK, n, d, settings)
+    row = 0
+    if rate > 0.0:
+        rate *= opts.revolution_damping
+    kern.advance_kernel(positions, empire, rulers, k, uniform[row], tan_theta[row], side[row],
+                        opts.beta, lower, upper, rate, index, moved)
+    while True:
+        new_costs = task.evaluate(moved[: n - k], inside=True)  # the kernel clipped them
+        settle_uniform = uniform[row]
+        row += 1
+        task.end_iteration()
+        if task.done:
+            k = kern.settle_kernel(positions, costs, empire, rulers, k, index, moved, new_costs,
+                                   settle_uniform, zeta, unite, compete, code)
+            empires_history.append(k)
+            return empires_history, ("one empire left" if stop_at_one and k == 1 else None)
+        if row == ops.DRAW_CHUNK:
+            uniform, tan_theta, side = kern.draw_decades(rng, ops.DRAW_CHUNK, n, d, settings)
+            row = 0
+        if rate > 0.0:
+            rate *= opts.revolution_damping
+        k = kern.step_kernel(positions, costs, empire, rulers, k, index, moved, new_costs,
+                             settle_uniform, uniform, tan_theta, side, row, opts.beta, lower,
+                             upper, rate, zeta, unite, compete, code, stop_at_one)
+        empires_history.append(k)
+        if stop_at_one and k == 1:
+            return empires_history, "one empire left"

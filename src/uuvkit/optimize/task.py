@@ -288,13 +288,19 @@ class Task:
         return self.clip(self.lower + rng.random((n, self.dim)) * self.span)
 
     # ------------------------------------------------------------------ evaluation
-    def evaluate(self, points: NDArray[np.float64]) -> NDArray[np.float64]:
+    def evaluate(
+        self, points: NDArray[np.float64], *, inside: bool = False
+    ) -> NDArray[np.float64]:
         """Costs of the first rows of ``points`` that the evaluation budget allows.
 
         Parameters
         ----------
         points
             Candidates, shape ``(n, d)``.
+        inside
+            True when the caller has clipped every row into the bounds with the same
+            ``min(max(x, lower), upper)``: clipping again would return the same values bit for
+            bit, so the guard is skipped (the ICA's compiled decade; about 2 us a batch).
 
         Returns
         -------
@@ -308,7 +314,7 @@ class Task:
             m = max(min(n, self.max_evaluations - self.nfev), 0)
         if m == 0:
             return np.empty(0)
-        batch = self.clip(points[:m])
+        batch = points[:m] if inside else self.clip(points[:m])
         # the objective gets its own copy: writing into it cannot alter population or best x
         costs = np.asarray(self.fun(batch.copy()), dtype=np.float64)
         if costs.shape != (m,):
