@@ -54,12 +54,32 @@ def _block_sum(a, lo, n):  # type: ignore[no-untyped-def]
 def _pairwise(a, lo, n):  # type: ignore[no-untyped-def]
     """``a[lo:lo + n].sum()`` in numpy's pairwise order, so that sums match numpy's bit for bit.
 
-    numpy splits ``n > 128`` values at ``half = n // 2 - (n // 2) % 8`` and adds the two
-    halves' sums; this walks the same tree without recursion (a recursive function does not
-    survive numba's on-disk cache).
+    A loop that calls this for short sums runs slower for the call to :func:`_pairwise_tree`
+    it then contains, even if never taken: :func:`_row_sums` sums many rows at once.
     """
     if n <= 128:
         return _block_sum(a, lo, n)
+    return _pairwise_tree(a, lo, n)
+
+
+@njit(cache=True)
+def _row_sums(flat, m, d, out):  # type: ignore[no-untyped-def]
+    """``out[j] = flat[j d:(j + 1) d].sum()`` for ``j < m`` in numpy's pairwise order (the rows
+    of an ``(m, d)`` array, as ``a.sum(axis=1)``), the length tested once for all rows."""
+    if d <= 128:
+        for j in range(m):
+            out[j] = _block_sum(flat, j * d, d)
+    else:
+        for j in range(m):
+            out[j] = _pairwise_tree(flat, j * d, d)
+
+
+@njit(cache=True)
+def _pairwise_tree(a, lo, n):  # type: ignore[no-untyped-def]
+    """:func:`_pairwise` of ``n > 128`` values: numpy splits them at
+    ``half = n // 2 - (n // 2) % 8`` and adds the two halves' sums; this walks the same tree
+    without recursion (a recursive function does not survive numba's on-disk cache).
+    """
     # explicit post-order walk: frames (lo, n, stage), partial sums on a value stack
     f_lo = np.empty(64, dtype=np.int64)
     f_n = np.empty(64, dtype=np.int64)
@@ -167,32 +187,48 @@ def advance_kernel(positions, empire, imperialists, k, uniform, tan_theta, side,
         if not is_imperialist[i]:
             index[j] = i
             j += 1
-    towards = np.empty(d)
-    buffer = np.empty(d)
-    dots = np.empty(d)
-    orthogonal = np.empty(d)
-    for j in range(m):
+    # in passes over all colonies, each pass's sums by _row_sums (in one pass per colony the
+    # sums called the tree walk and ran a fifth slower); row j of the flat (m, d) buffers
+    # belongs to colony j
+    towards = np.empty(m * d)
+    products = np.empty(m * d)
+    squared = np.empty(m)
+    for j in range(m):  # the direction to the imperialist
         i = index[j]
         ruler = imperialists[empire[i]]
-        for c in range(d):  # one pass: the direction, its square and its dot with the side draw
-            towards[c] = positions[ruler, c] - positions[i, c]
-            buffer[c] = towards[c] * towards[c]
-            dots[c] = side[j, c] * towards[c]
-        squared = _pairwise(buffer, 0, d)
-        step = uniform[j] * beta  # eq. 75: x = step * d ~ U(0, beta d)
-        sideways = 0.0
-        if d > 1:
-            along = _pairwise(dots, 0, d) / max(squared, 1e-300)
+        for c in range(d):
+            t = positions[ruler, c] - positions[i, c]
+            towards[j * d + c] = t
+            products[j * d + c] = t * t
+    _row_sums(products, m, d, squared)  # its squared length
+    if d > 1:
+        along = np.empty(m)
+        for j in range(m):
             for c in range(d):
-                orthogonal[c] = side[j, c] - along * towards[c]
-                buffer[c] = orthogonal[c] * orthogonal[c]
-            side_squared = max(_pairwise(buffer, 0, d), 1e-300)
-            sideways = step * np.sqrt(squared / side_squared) * tan_theta[j]  # x tan(theta)
-        for c in range(d):  # (position + step d) + x tan(theta) along the orthogonal, clipped
-            value = positions[i, c] + step * towards[c]
-            if d > 1:
-                value += sideways * orthogonal[c]
-            moved[j, c] = min(max(value, lower[c]), upper[c])
+                products[j * d + c] = side[j, c] * towards[j * d + c]
+        _row_sums(products, m, d, along)
+        orthogonal = np.empty(m * d)
+        for j in range(m):  # the side draw without its component along the direction
+            a = along[j] / max(squared[j], 1e-300)
+            for c in range(d):
+                o = side[j, c] - a * towards[j * d + c]
+                orthogonal[j * d + c] = o
+                products[j * d + c] = o * o
+        side_squared = np.empty(m)
+        _row_sums(products, m, d, side_squared)
+    for j in range(m):  # (position + step d) + x tan(theta) along the orthogonal, clipped
+        i = index[j]
+        step = uniform[j] * beta  # eq. 75: x = step * d ~ U(0, beta d)
+        if d > 1:
+            sideways = step * np.sqrt(squared[j] / max(side_squared[j], 1e-300)) * tan_theta[j]
+            for c in range(d):
+                value = positions[i, c] + step * towards[j * d + c]
+                value += sideways * orthogonal[j * d + c]  # x tan(theta)
+                moved[j, c] = min(max(value, lower[c]), upper[c])
+        else:
+            for c in range(d):
+                value = positions[i, c] + step * towards[j * d + c]
+                moved[j, c] = min(max(value, lower[c]), upper[c])
     if rate > 0.0 and m > 0:
         start = 3 * n + 1
         labels = np.empty(m, dtype=np.int64)
