@@ -271,3 +271,20 @@ def test_compiled_and_plain_agree_when_settle_sees_a_truncated_batch():
     assert np.array_equal(empire, plain.empire)
     assert np.array_equal(rulers[:k], plain.imperialists)
     assert np.array_equal(costs[index[10:]], state.costs[index[10:]])  # not evaluated: unmoved
+
+
+@pytest.mark.parametrize(("n", "d", "revolution"), [(100, 15, False), (30, 4, True), (12, 1, True)])
+def test_compiled_draws_are_numpys_numbers_and_leave_the_stream_where_numpy_does(n, d, revolution):
+    from uuvkit.optimize import _ica_kernels as kern
+
+    settings_ = ops.DecadeSettings(beta=2.0, gamma=0.7, zeta=0.1, competition_probability=1.0,
+                                   normalisation="cost", unite_distance=0.0,
+                                   revolution=revolution, lower=np.zeros(d), upper=np.ones(d))
+    plain_rng, compiled_rng = np.random.default_rng(11), np.random.default_rng(11)
+    for _ in range(3):  # 3 x 32 decades: about 0.7 % of the normals take the ziggurat's slow path
+        plain = ops.draw_decades(plain_rng, ops.DRAW_CHUNK, n, d, settings_)
+        compiled = kern.draw_decades(compiled_rng, ops.DRAW_CHUNK, n, d, settings_)
+        for a, b in zip(plain, compiled, strict=True):
+            assert a.shape == b.shape and np.array_equal(a, b)
+    assert plain_rng.bit_generator.state == compiled_rng.bit_generator.state
+    assert plain_rng.standard_normal() == compiled_rng.standard_normal()

@@ -151,3 +151,13 @@ def test_finite_costs_whose_sum_overflows_are_accepted():
     task = Task(lambda x: np.full(len(x), 1e308), BOX, algorithm="t")
     costs = task.evaluate(np.full((3, 3), 0.5))  # the sum is inf, every cost finite
     assert costs.tolist() == [1e308] * 3 and task.nfev == 3
+
+
+def test_best_point_of_a_batch_evaluated_inside_is_a_copy():
+    # the ICA's compiled decade passes its reused buffer (already clipped) with inside=True
+    task = Task(lambda x: x[:, 0], BOX, algorithm="t")
+    buffer = np.full((4, 3), 0.5)
+    buffer[2, 0] = 0.125
+    assert task.evaluate(buffer, inside=True).tolist() == [0.5, 0.5, 0.125, 0.5]
+    buffer[:] = 0.75  # the next decade overwrites the buffer
+    assert task.best_x.tolist() == [0.125, 0.5, 0.5] and task.best_fun == 0.125
