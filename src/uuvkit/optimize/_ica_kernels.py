@@ -3,11 +3,12 @@
 
 The state lives in four arrays that the kernels update in place: ``positions (n, d)``,
 ``costs (n,)``, ``empire (n,)`` (labels ``0 .. k-1``) and ``imperialists (n,)`` (the first
-``k`` entries are the imperialists of empires ``0 .. k-1``). The random numbers are drawn in
-numpy (:func:`uuvkit.optimize.empires.draw_decades`) and passed in, and every sum is taken in
+``k`` entries are the imperialists of empires ``0 .. k-1``). The random numbers are those of
+:func:`uuvkit.optimize.empires.draw_decades` (drawn by :func:`draw_kernel`, numba's version of
+numpy's generator methods, from the same stream) and passed in, and every sum is taken in
 numpy's pairwise order, so that a compiled run and a plain one give the same result bit for
 bit (with ``normalisation="log"`` the logarithm is numba's, which may differ from numpy's in
-the last bit).
+the last bit). Between two evaluations the loop makes one call, :func:`step_kernel`.
 
 Imported on first use only (``import uuvkit`` does not load numba).
 """
