@@ -14,15 +14,49 @@ from uuvkit.scene.current_examples import channel_velocity, gyre_velocity
 STATED = {"tidal-channel": (620.5, 1087.9), "double-gyre": (556.3, 988.0)}
 
 
+def _polyline_time(points: np.ndarray, current, speed: float, start: float = 0.0) -> float:
+    """Travel time along a dense polyline, written out independently of uuvkit's planner:
+    each segment at the ground speed V_g = c.t + sqrt(V^2 - |c - (c.t) t|^2) of the current at
+    its midpoint, at the time the vehicle gets there (the issue's formula). Arrival times are
+    found by fixed-point iteration: the field changes over hours, the paths take minutes."""
+    step = np.diff(points, axis=0)
+    ds = np.linalg.norm(step, axis=1)
+    keep = ds > 0.0
+    step, ds, middle = step[keep], ds[keep], ((points[:-1] + points[1:]) / 2)[keep]
+    tangent = step / ds[:, None]
+    arrival = np.full(ds.size, start)
+    for _ in range(4):
+        c = current.velocity(middle, arrival)
+        along = np.sum(c * tangent, axis=1)
+        cross = c - along[:, None] * tangent
+        ground = along + np.sqrt(speed**2 - np.sum(cross * cross, axis=1))
+        assert np.all(ground > 0.0)
+        dt = ds / ground
+        arrival = start + np.concatenate([[0.0], np.cumsum(dt)[:-1]]) + dt / 2
+    return float(np.sum(dt))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(STATED))
 def test_an_example_plans_within_its_stated_figures(name: str) -> None:
+    """Both travel times recomputed along the paths agree with the plan's, the documented
+    figures hold, and the fastest path beats the shortest by the issue's 15 %."""
+    from uuvkit.planning.spline import SplinePath
+
     fastest, shortest = STATED[name]
     result = plan(name, mode="robust", objective="time", speed=0.5, vehicle="BlueROV2")
     assert result.collision_free
-    assert result.travel_time_s <= fastest * 1.01
+    current = resolve_scene(name).current
+    start = float(result.extra["start_time_s"] or 0.0)
+    ours = _polyline_time(result.samples, current, 0.5, start)
+    knots = np.asarray(result.extra["shortest_path"]["knots"], dtype=float)
+    line = SplinePath(knots).position(np.linspace(0.0, 1.0, 20001))
+    theirs = _polyline_time(line, current, 0.5, start)
+    assert result.travel_time_s == pytest.approx(ours, rel=1e-5)
+    assert result.shortest_path_travel_time_s == pytest.approx(theirs, rel=1e-5)
+    assert result.travel_time_s == pytest.approx(fastest, rel=0.01)  # docs/currents.md
     assert result.shortest_path_travel_time_s == pytest.approx(shortest, rel=0.01)
-    assert 1.0 - result.travel_time_s / result.shortest_path_travel_time_s >= 0.15
+    assert 1.0 - ours / theirs >= 0.15  # issue 16's target, on the recomputed times
 
 
 def test_the_example_files_hold_the_documented_flows() -> None:
