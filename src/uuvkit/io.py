@@ -72,6 +72,19 @@ def atomic_write_text(path: str | os.PathLike[str], text: str, *, fsync: bool = 
     return atomic_write_bytes(path, text.encode("utf-8"), fsync=fsync)
 
 
+def atomic_write_netcdf(path: str | os.PathLike[str], dataset: Any,
+                        encoding: dict[str, Any] | None = None) -> Path:
+    """Write an xarray ``dataset`` to ``path`` as NetCDF-4 atomically.
+
+    The netCDF4 engine writes only to a path, so the file is made in a scratch folder and its
+    bytes are then written by :func:`atomic_write_bytes`.
+    """
+    with tempfile.TemporaryDirectory() as scratch:
+        staged = Path(scratch) / "data.nc"
+        dataset.to_netcdf(staged, engine="netcdf4", encoding=encoding)
+        return atomic_write_bytes(path, staged.read_bytes())
+
+
 def _json_default(obj: Any) -> Any:
     # numpy scalars and arrays, without importing numpy here
     if hasattr(obj, "tolist"):

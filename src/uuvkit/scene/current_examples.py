@@ -22,12 +22,11 @@ Both are small (under 1 MB) and made with xarray and netCDF4.
 from __future__ import annotations
 
 import math
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from uuvkit.io import atomic_write_bytes, atomic_write_text
+from uuvkit.io import atomic_write_netcdf, atomic_write_text
 
 #: Origin of the tidal channel's local frame (latitude, longitude), degrees.
 CHANNEL_ORIGIN = (51.0, 1.5)
@@ -51,13 +50,6 @@ def gyre_velocity(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     k = np.pi / GYRE_SIZE
     return (-GYRE_SPEED * np.sin(k * x) * np.cos(k * y),
             GYRE_SPEED * np.cos(k * x) * np.sin(k * y))
-
-
-def _netcdf(folder: Path, name: str, dataset: object, encoding: dict[str, object]) -> None:
-    with tempfile.TemporaryDirectory() as scratch:  # netCDF4 writes to a path only
-        dataset.to_netcdf(Path(scratch) / name, engine="netcdf4",  # type: ignore[attr-defined]
-                          encoding=encoding)
-        atomic_write_bytes(folder / name, (Path(scratch) / name).read_bytes())
 
 
 def write_channel(folder: Path) -> Path:
@@ -96,7 +88,7 @@ def write_channel(folder: Path) -> Path:
         attrs={"Conventions": "CF-1.8",
                "title": "uuvkit example tidal channel (generated, CMEMS layout)"})
     fill = {"_FillValue": np.float32(-9999.0), "dtype": "float32", "zlib": True}
-    _netcdf(folder, "tidal-channel.nc", data, {"uo": fill, "vo": fill})
+    atomic_write_netcdf(folder / "tidal-channel.nc", data, {"uo": fill, "vo": fill})
     text = f'''name = "tidal-channel"
 description = "Generated tidal channel: a 0.9 m/s jet along a 200 m wide channel (CMEMS layout)."
 start = [20.0, -80.0, -6.0]
@@ -135,7 +127,8 @@ def write_gyre(folder: Path) -> Path:
         coords={"depth": ("depth", depth, {"units": "m", "positive": "down"}),
                 "y": ("y", y, {"units": "m"}), "x": ("x", x, {"units": "m"})},
         attrs={"Conventions": "CF-1.8", "title": "uuvkit example double gyre (generated)"})
-    _netcdf(folder, "double-gyre.nc", data, {"uo": {"zlib": True}, "vo": {"zlib": True}})
+    atomic_write_netcdf(folder / "double-gyre.nc", data,
+                        {"uo": {"zlib": True}, "vo": {"zlib": True}})
     text = '''name = "double-gyre"
 description = "Generated steady double gyre, 400 m x 200 m, peak 0.45 m/s (local metres)."
 start = [20.0, 100.0, -6.0]

@@ -228,11 +228,9 @@ def write_current(field: CurrentField, path: str | os.PathLike[str]) -> CurrentF
     x)``, NaN on land; a lat/lon field's local x, y are turned back into each node's east and
     north. Times are dates when the field has a ``time_origin``, else seconds.
     """
-    import tempfile
-
     import xarray as xr
 
-    from uuvkit.io import atomic_write_bytes
+    from uuvkit.io import atomic_write_netcdf
 
     values = np.array(field.values)
     if field.geographic:
@@ -258,8 +256,4 @@ def write_current(field: CurrentField, path: str | os.PathLike[str]) -> CurrentF
                 horizontal[0]: (horizontal[0], field.v, {"units": units[0]}),
                 horizontal[1]: (horizontal[1], field.u, {"units": units[1]})},
         attrs={"Conventions": "CF-1.8", "title": "uuvkit current field"})
-    target = Path(path)
-    with tempfile.TemporaryDirectory() as scratch:  # netCDF4 writes to a path only
-        data.to_netcdf(Path(scratch) / "current.nc", engine="netcdf4")
-        atomic_write_bytes(target, (Path(scratch) / "current.nc").read_bytes())
-    return read_current(target, frame=field.frame)
+    return read_current(atomic_write_netcdf(path, data), frame=field.frame)

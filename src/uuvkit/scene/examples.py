@@ -17,14 +17,13 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.io import atomic_write_bytes, atomic_write_text
+from uuvkit.io import atomic_write_bytes, atomic_write_netcdf, atomic_write_text
 
 #: Folder of the shipped example scenes.
 EXAMPLES_DIR = Path(__file__).resolve().parent.parent / "data" / "scenes"
@@ -91,10 +90,7 @@ def write_harbour(folder: Path) -> Path:
                               "lon": ("lon", lon, {"units": "degrees_east"})},
                       attrs={"Conventions": "CF-1.8",
                              "title": "uuvkit example harbour seabed (generated)"})
-    with tempfile.TemporaryDirectory() as scratch:  # netCDF4 writes to a path only
-        data.to_netcdf(Path(scratch) / "seabed.nc", engine="netcdf4")
-        atomic_write_bytes(folder / "harbour-seabed.nc",
-                           (Path(scratch) / "seabed.nc").read_bytes())
+    atomic_write_netcdf(folder / "harbour-seabed.nc", data)
     pilings = [_cylinder(x, y_, 0.3, -25.0, 1.0) for x in (-3.0, 3.0)
                for y_ in np.arange(24.0, 100.0, 8.0)]
     pier: Any = trimesh.util.concatenate(pilings)
