@@ -226,3 +226,26 @@ def test_infeasible_and_invalid_requests_are_refused():
         plan(preset("env1"), mode="robust", clearance=-1.0)
     with pytest.raises(ParameterError, match="internal_margin"):
         RobustOptions(internal_margin=0.0)
+
+
+def test_plan_says_it_certified_at_the_scene_clearance_plus_the_option(capsys, tmp_path) -> None:
+    """A scene's clearance is part of its field and --clearance adds to it: the line names the
+    sum, and every sample of the written path is that far from the sphere (analytic)."""
+    import json
+
+    from uuvkit.cli.main import main
+
+    scene = tmp_path / "ball.toml"
+    scene.write_text('name = "ball"\nstart = [0.0, 0.0, -5.0]\ngoal = [10.0, 0.0, -5.0]\n'
+                     'clearance = 0.3\n[bounds]\nmin = [-1.0, -5.0, -10.0]\n'
+                     'max = [11.0, 5.0, 0.0]\n[[obstacles]]\ntype = "sphere"\n'
+                     'center = [5.0, 0.0, -5.0]\nradius = 1.0\n')
+    out = tmp_path / "out"
+    assert main(["plan", str(scene), "--mode", "robust", "--clearance", "0.2", "--out",
+                 str(out), "--no-figures"]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    assert ("collision-free (certified) at 0.5 m from every obstacle (scene clearance 0.3 m + "
+            "--clearance 0.2 m)") in line
+    samples = np.asarray(json.loads((out / "path.json").read_text())["samples"])
+    gap = np.linalg.norm(samples - [5.0, 0.0, -5.0], axis=1) - 1.0
+    assert gap.min() >= 0.5

@@ -266,3 +266,4 @@ def test_a_plan_goes_around_a_head_current_it_cannot_stem(tmp_path) -> None:
     assert float(np.min(gap)) > 10.0 * np.sqrt(np.log(1.6))
     # and the shortest path (straight through the blob) cannot be held
     assert result.shortest_path_travel_time_s is None
+

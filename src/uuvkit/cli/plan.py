@@ -111,13 +111,11 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
                                    title=f"{scene.name}: {algorithm}, length "
                                          f"{result.length:.3f} m"))
     verdict = "collision-free (certified)" if result.collision_free else "NOT collision-free"
-    total = float(scene.clearance) + (clearance if mode == "robust" else 0.0)
-    if total > 0.0:  # the scene's clearance is in its field; --clearance adds to it
-        verdict += (f" at {total:g} m from every obstacle (scene clearance "
-                    f"{float(scene.clearance):g} m + --clearance "
-                    f"{clearance if mode == 'robust' else 0.0:g} m)")
-    beyond = (f" beyond the scene's {float(scene.clearance):g} m" if scene.clearance > 0.0
-              else "")
+    added = clearance if mode == "robust" else 0.0  # the scene's clearance is in its field
+    if scene.clearance + added > 0.0:
+        verdict += (f" at {scene.clearance + added:g} m from every obstacle (scene clearance "
+                    f"{scene.clearance:g} m + --clearance {added:g} m)")
+    beyond = f" beyond the scene's {scene.clearance:g} m" if scene.clearance > 0.0 else ""
     click.echo(f"{scene.name}: {algorithm} seed {seed}: cost {result.cost:.6g}, length "
                f"{result.length:.4f} m, {verdict}, min clearance {result.min_clearance:.4f} m"
                f"{beyond}, "

@@ -61,7 +61,7 @@ FULL_THRUST_ERROR = (0.3, 0.3, 0.3, 0.15, 0.15, 0.15)
 T1_ORIGIN_SLOPE = 0.3076
 
 
-def _axis_mass_and_damping(model: VehicleModel | None) -> tuple[FloatArray, FloatArray,
+def _axis_mass_damping_reach(model: VehicleModel | None) -> tuple[FloatArray, FloatArray,
                                                                  FloatArray]:
     """(6,) diagonal of M_RB + M_A (kg, kg m^2), (6,) linear damping of the vehicle and (6,)
     the largest |tau| each axis reaches both ways within the thrust limits (0: axis off)."""
@@ -280,7 +280,7 @@ class PIDParams:
         model
             The vehicle (default: the mUUV-WJ-1 preset).
         """
-        mass, damping, reach = _axis_mass_and_damping(model)
+        mass, damping, reach = _axis_mass_damping_reach(model)
         omega = hand_tuned_poles(mass, reach)
         kp = mass * omega**2
         kd = np.maximum(2.0 * mass * omega - damping, 0.1 * mass * omega)
