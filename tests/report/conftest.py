@@ -162,10 +162,10 @@ class Browser:
             self._events.append(message)
 
     def load(self, page: Path, timeout: float = PAGE_TIMEOUT, *, width: int | None = None,
-             probe: str | None = None) -> PageLoad:
+             height: int = 900, probe: str | None = None) -> PageLoad:
         """Open ``page`` from file://, record everything, wait for its self-check verdict.
 
-        ``width``: the window's width in CSS px (height 900; default the browser's 1100).
+        ``width``, ``height``: the window in CSS px (default the browser's 1100 x 900).
         ``probe``: a JavaScript expression evaluated once the page is ready; its JSON value is
         ``PageLoad.probe``.
         """
@@ -175,10 +175,10 @@ class Browser:
             "sessionId"]
         for domain in ("Runtime", "Log", "Network", "Page"):
             self.call(f"{domain}.enable", session=session)
-        if width is not None:
+        if width is not None or height != 900:
             self.call("Emulation.setDeviceMetricsOverride", {
-                "width": int(width), "height": 900, "deviceScaleFactor": 1, "mobile": False},
-                session=session)
+                "width": int(width or 1100), "height": int(height), "deviceScaleFactor": 1,
+                "mobile": False}, session=session)
         self._events.clear()
         self.call("Page.navigate", {"url": page.resolve().as_uri()}, session=session)
         state = "pending"

@@ -62,15 +62,18 @@ def assert_drawn(image: np.ndarray, line_colours: list[str]) -> None:
         assert pixels_near(image, colour) > 60, f"no line of colour {colour} on screen"
 
 
-def assert_clean_load(load, page, views: int) -> None:
+def assert_clean_load(load, page, views: int, webgl: int | None = None) -> None:
+    """No error, no request out; ``views`` views, of which the first ``webgl`` (default: all)
+    are 3-D and have plotly's WebGL canvas inside their .gl-container."""
+    webgl = views if webgl is None else webgl
     assert load.errors == [], f"console errors: {load.errors}"
     assert only_local(load.requests, page) == []
     assert load.status_state == "ready", load.status
     assert load.status["errors"] == [] and load.status["external"] == []
     assert load.status["views"] == views
-    assert len(load.status["canvases"]) == views and all(n > 0 for n in load.status["canvases"])
-    # and in the live DOM: plotly's WebGL canvas inside each view's .gl-container
-    assert load.html.count('class="gl-container"') == views
+    assert len(load.status["canvases"]) == views
+    assert all(n > 0 for n in load.status["canvases"][:webgl])
+    assert load.html.count('class="gl-container"') == webgl
 
 
 def assert_table_matches_csv(rows_on_page, csv_path) -> None:
@@ -140,10 +143,12 @@ def test_view_page_in_chromium(tmp_path, browser, tables_of):
     page = tmp_path / "view.html"
 
     load = browser.load(page)
-    assert_clean_load(load, page, views=1)
+    assert_clean_load(load, page, views=2, webgl=1)  # the 3-D view and the chart
     assert_drawn(load.views[0], [PALETTE[0], PALETTE[1]])  # planned path, trajectory
-    summary = {cells[0][1]: parse_cell(cells[1][1]) for cells in tables_of(load.html)["Summary"]}
-    assert summary == {"controller": "IT2FLC", "j_index": 0.205, "max_error_m": 0.0712}
+    details = {cells[0][1]: (parse_cell(cells[1][1]), cells[2][1])
+               for cells in tables_of(load.html)["Details"]}
+    assert details == {"controller": ("IT2FLC", ""), "j_index": (0.205, ""),
+                       "max_error_m": (0.0712, "m")}
 
 
 def test_a_page_that_reaches_out_is_caught(tmp_path, browser):

@@ -65,12 +65,34 @@ def test_table6_losing_any_one_of_the_three_is_not_reproduced(change, failed) ->
     assert f"{failed}: no" in note and note.count(": no") == 1
 
 
-def test_table6_a_tie_counts_for_ica() -> None:
-    tied = rows6(ica=(10.5, 10.9, 0.6), pso=(10.5, 10.9, 0.6))
-    assert table6_verdict(tied, "two-cylinders")[0] is True
-    # and the smallest step past the tie loses
-    past = rows6(ica=(10.5, np.nextafter(10.9, 11.0), 0.6), pso=(10.5, 10.9, 0.6))
-    assert table6_verdict(past, "two-cylinders")[0] is False
+def test_table6_an_equal_pr_counts_for_ica_but_costs_within_the_band_are_a_tie() -> None:
+    equal_pr = rows6(ica=(10.0, 10.2, 0.6), pso=(10.5, 10.9, 0.6))
+    assert table6_verdict(equal_pr, "two-cylinders")[0] is True
+    # equal costs, and costs 0.4 % apart either way: decided by less than the 0.5 % band
+    for factor in (1.0, 1.004, 1 / 1.004):
+        tied = rows6(ica=(10.5, 10.9 * factor, 0.6), pso=(10.5, 10.9, 0.6))
+        verdict, _, note = table6_verdict(tied, "two-cylinders")
+        assert verdict is Verdict.TIE and "mean: tie" in note and "best: tie" in note
+    # 0.6 % is past the band: decided
+    assert table6_verdict(rows6(ica=(10.0, 10.9 * 1.006, 1.0), pso=(10.5, 10.9, 0.6)),
+                          "two-cylinders")[0] is False
+    assert table6_verdict(rows6(ica=(10.0, 10.9 / 1.006, 1.0), pso=(10.5, 10.9, 0.6)),
+                          "two-cylinders")[0] is True
+
+
+def test_table6_means_are_over_collision_free_runs_with_the_colliding_counted() -> None:
+    rows = [{**r, "colliding_runs": 2 if r["algorithm"] == "ica" else 0} for r in rows6()]
+    _, evidence, note = table6_verdict(rows, "two-cylinders")
+    assert evidence["ica colliding runs (left out of the mean)"] == 2
+    assert "collision-free" in note
+    # table6_rows: a colliding run's 1e10 penalty never reaches the mean
+    records = [{"status": "ok", "params": {"scene": "open-water", "algorithm": "ica"},
+                "result": {"cost": c, "collision_free": free, "length": 9.5,
+                           "wall_time_s": 1.0, "nfev": 10}}
+               for c, free in ((9.5, True), (9.7, True), (1e10, False))]
+    (row,) = paper.table6_rows(records)
+    assert row["mean"] == pytest.approx(9.6) and row["colliding_runs"] == 1
+    assert row["mean_all_runs"] > 1e9
 
 
 def test_table6_missing_algorithm_environment_or_nan_is_no_data() -> None:
@@ -240,13 +262,21 @@ def row7(env: str, controller: str, J: float, *, first: float = 0.0,  # noqa: N8
             "J_first_second_share": first / J if J else 0.0, "mean_abs_thrust_N": force}
 
 
-def test_ordering_is_strict_and_needs_every_controller() -> None:
+def test_ordering_needs_every_controller_and_a_near_tie_is_a_tie() -> None:
     rows = [row7("two-cylinders", "pid", 0.5), row7("two-cylinders", "t1", 0.3),
             row7("two-cylinders", "it2", 0.2)]
     verdict, evidence, _ = ordering_verdict(rows, "two-cylinders", "J")
     assert verdict is True and evidence["pid J (paper)"] == 0.514
     tie = [*rows[:1], row7("two-cylinders", "t1", 0.2), rows[2]]
-    assert ordering_verdict(tie, "two-cylinders", "J")[0] is False
+    verdict, _, note = ordering_verdict(tie, "two-cylinders", "J")
+    assert verdict is Verdict.TIE and "IT2FLC vs T1FLC: tie" in note
+    # 0.4 % apart: a tie; 0.6 % apart: decided (the 0.5 % band)
+    near = [*rows[:1], row7("two-cylinders", "t1", 0.2 * 1.004), rows[2]]
+    assert ordering_verdict(near, "two-cylinders", "J")[0] is Verdict.TIE
+    apart = [*rows[:1], row7("two-cylinders", "t1", 0.2 * 1.006), rows[2]]
+    assert ordering_verdict(apart, "two-cylinders", "J")[0] is True
+    wrong = [*rows[:1], row7("two-cylinders", "t1", 0.2 / 1.006), rows[2]]
+    assert ordering_verdict(wrong, "two-cylinders", "J")[0] is False
     swapped = [row7("two-cylinders", "pid", 0.25), *rows[1:]]
     assert ordering_verdict(swapped, "two-cylinders", "J")[0] is False
     verdict, _, note = ordering_verdict(rows[:2], "two-cylinders", "J")
@@ -266,8 +296,8 @@ def test_ordering_says_when_the_first_second_decides_it() -> None:
     assert evidence["pid J after the first second"] == pytest.approx(0.05)
     assert "does not hold without the first second" in note and "start transient" in note
     rows[0] = row7("holed-wall", "pid", 0.5, first=0.01)
-    assert ordering_verdict(rows, "holed-wall", "J")[2] == ("the ordering also holds without "
-                                                            "the first second")
+    assert ordering_verdict(rows, "holed-wall", "J")[2].endswith(
+        "; the ordering also holds without the first second")
 
 
 def test_table7_claims_in_a_report() -> None:

@@ -135,7 +135,7 @@ def test_html_is_self_contained_and_escapes_text(tmp_path):
     figure = json.loads(specs[0])
     names = [trace.get("name") for trace in figure["data"]]
     assert "</script><b>ICA" in names
-    assert figure["layout"]["scene"]["aspectmode"] == "data"
+    assert figure["layout"]["scene"]["aspectmode"] == "manual"  # true proportions, set
 
 
 def test_html_without_views_has_no_plotly(tmp_path):
@@ -150,7 +150,7 @@ def test_html_claims_choices_figures_and_provenance(tmp_path):
     page = report.write_html(tmp_path / "report.html").read_text()
     verdicts = re.findall(r'<tr class="claim" data-verdict="([^"]+)"', page)
     assert verdicts == ["reproduced", "no data"]
-    assert "2 claims checked: 1 reproduced, 0 not reproduced, 1 no data." in page
+    assert "2 claims checked: 1 reproduced, 0 not reproduced, 1 no data." in page  # no tie
     assert 'data-value="10000000000.0">1e+10<' in page  # evidence keeps its exact value
     assert "<code>[1, 1, 1, 0.1]</code>" in page
     assert "uuvkit reproduce --quick --out results" in page

@@ -37,7 +37,12 @@ def reproduction(tmp_path_factory):
 def test_every_claim_has_a_verdict_and_every_file_is_there(reproduction):
     out, results, report = reproduction
     assert len(report.claims) >= 15
-    assert all(c.verdict in (Verdict.REPRODUCED, Verdict.NOT_REPRODUCED) for c in report.claims)
+    assert all(c.verdict is not Verdict.NO_DATA for c in report.claims)
+    # the study's cells have 3 held-out seeds here: none can reach significance, and each
+    # says so rather than "not reproduced"
+    study_claims = [c for c in report.claims if "tuned ICA beats" in c.statement]
+    assert study_claims and all(c.verdict is Verdict.UNDERPOWERED for c in study_claims)
+    assert all("cannot decide the claim" in c.note for c in study_claims)
     for name in ("report.html", "report.md", "table4/table4.csv", "table4/tuning.svg",
                  "table6/table6.csv", "table6/runs.csv", "table6/convergence.png",
                  "table7/table7.csv", "table7/fig15_env3.svg", "table7/thrusts_env2.png",

@@ -44,14 +44,18 @@ def test_figure_draws_obstacles_paths_trajectories_start_goal():
     assert "radius 1.5 m, infinite" in meshes[0].hovertemplate
     assert "hole radius 0.5 m" in meshes[3].hovertemplate
     lines = {t.name: t for t in traces_of(figure, "scatter3d")}
-    np.testing.assert_array_equal(np.column_stack([lines["ICA"].x, lines["ICA"].y,
-                                                   lines["ICA"].z]), path)
+    # drawn in float32 (half the page size): 1e-7 relative, 0.06 mm at 600 m
+    np.testing.assert_allclose(np.column_stack([lines["ICA"].x, lines["ICA"].y,
+                                                lines["ICA"].z]), path, rtol=1e-6)
     assert lines["ICA"].line.dash == "solid" and lines["IT2FLC"].line.dash == "dash"
-    np.testing.assert_array_equal(lines["IT2FLC"].z, trajectory[:, 2])
+    np.testing.assert_allclose(lines["IT2FLC"].z, trajectory[:, 2], rtol=1e-6)
     assert (lines["start"].x[0], lines["start"].y[0], lines["start"].z[0]) == (0.5, 0.5, -10.5)
     assert (lines["goal"].x[0], lines["goal"].z[0]) == (10.0, -10.5)
     assert len(lines["control points"].x) == 3 and lines["control points"].mode == "markers"
-    assert figure.layout.scene.aspectmode == "data"
+    # true proportions: 11 x 23 x 20 m bounds are tall already, no exaggeration
+    assert figure.layout.scene.aspectmode == "manual"
+    ratio = figure.layout.scene.aspectratio
+    assert (ratio.x, ratio.y, ratio.z) == pytest.approx((11.0 / 23.0, 1.0, 20.0 / 23.0))
     assert figure.layout.title.text == "mixed"
     # the bounds box: 12 edges, each 2 points and a break
     bounds = lines["bounds"]

@@ -38,8 +38,8 @@ def path_json(tmp_path, **changes):
 def test_path_json_gives_path_points_and_summary(tmp_path):
     view = read_result(path_json(tmp_path))
     assert view.scene == SCENE
-    np.testing.assert_array_equal(view.paths["ica"], SAMPLES)
-    np.testing.assert_array_equal(view.points["ica control points"], [[5.0, -1.0, -5.0]])
+    np.testing.assert_array_equal(view.paths["ica path"], SAMPLES)
+    np.testing.assert_array_equal(view.points["ica path control points"], [[5.0, -1.0, -5.0]])
     assert dict(view.summary) == {"algorithm": "ica", "seed": 3, "cost": 10.2}
 
 
@@ -73,7 +73,7 @@ def test_folder_merges_results_on_the_same_scene(tmp_path):
     write(tmp_path / "zz.json", {"scene": other, "samples": SAMPLES})
     views = read_results(tmp_path)
     assert [v.name for v in views] == ["one-sphere", "other"]
-    assert set(views[0].paths) == {"ica", "planned path"}
+    assert set(views[0].paths) == {"ica path", "planned path"}
     assert set(views[0].trajectories) == {"PID"}
     assert ("path.cost", 10.2) in views[0].summary and ("track.controller", "PID") in \
         views[0].summary
@@ -141,7 +141,7 @@ def test_cli_writes_page_beside_result_or_to_out(tmp_path, capsys, monkeypatch):
     page = tmp_path / "view.html"
     assert capsys.readouterr().out.strip() == f"wrote {page}"
     text = page.read_text()
-    assert '<div class="uuvkit-view" id="view-1"' in text and "one-sphere" in text
+    assert "<div class=\"uuvkit-view fill\" id=\"view-1\"" in text and "one-sphere" in text
     opened = []
     monkeypatch.setattr("webbrowser.open", lambda url: opened.append(url) or True)
     out = tmp_path / "pages" / "mine.html"
@@ -157,7 +157,8 @@ def test_reads_what_the_planner_writes(tmp_path):
     atomic_write_json(tmp_path / "path.json", result.to_json())
     view = read_result(tmp_path / "path.json")
     assert view.name == "two-cylinders"
-    np.testing.assert_allclose(view.paths[result.algorithm], result.samples)
-    np.testing.assert_allclose(view.points[f"{result.algorithm} control points"],
+    # named for what planned it: the paper mode's optimiser
+    np.testing.assert_allclose(view.paths[f"{result.algorithm} path"], result.samples)
+    np.testing.assert_allclose(view.points[f"{result.algorithm} path control points"],
                                result.control_points)
     assert ("length", result.length) in view.summary

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from tests.hardening.hardening_helpers import run_cli
@@ -113,8 +115,18 @@ def test_view_draws_the_current_at_a_few_depths(tmp_path):
                               * 0.01))
     figure = scene_figure(scene_to_mapping(scene), {"path": [[-8, 0, -3], [8, 0, -3]]})
     cones = [t for t in figure.data if t.type == "cone"]
-    assert [c.name for c in cones] == ["current at z = -3 m", "current at z = -6 m",
-                                       "current at z = -9 m"]
+    # named after the file (its stem) and the depth; one colour bar of speed, m/s
+    stem = Path(scene.current.file).stem
+    assert [c.name for c in cones] == [f"{stem} current at z = -3 m",
+                                       f"{stem} current at z = -6 m",
+                                       f"{stem} current at z = -9 m"]
+    assert [c.showscale for c in cones] == [True, False, False]
+    assert cones[0].colorbar.title.text == "current (m/s)"
+    # sized in metres: the fastest arrow is 0.8 of the spacing between arrows
+    peak = max(np.max(np.linalg.norm(np.column_stack([c.u, c.v, c.w]), axis=1)) for c in cones)
+    spacing = min(np.ptp(cones[0].x), np.ptp(cones[0].y)) / (9 - 1)
+    assert all(c.sizemode == "raw" for c in cones)
+    assert peak * cones[0].sizeref == pytest.approx(0.8 * spacing)
     for cone, z in zip(cones, (-3.0, -6.0, -9.0), strict=True):
         # east = 0.01 * depth, linear between the levels 0.5, 5, 15 m
         assert np.allclose(cone.u, 0.01 * -z) and np.allclose(cone.v, 0.1)

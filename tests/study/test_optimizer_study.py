@@ -166,12 +166,12 @@ def test_study_size_checks():
     assert ost.StudySize(budgets=(300, 100, 300)).budgets == (100, 300)
 
 
-def _verdict_records(shift):
+def _verdict_records(shift, blocks=10):
     """Fake evaluation records: ica-paper lower than every rival by ``shift``."""
     rng = np.random.default_rng(0)
     out = []
     for name in ("ica-paper", "pso-inertia", "pso-constriction", "abc"):
-        for block in range(10):
+        for block in range(blocks):
             cost = 10 + rng.random() + (0.0 if name == "ica-paper" else shift)
             out.append({"status": "ok",
                         "params": {"environment": "env1", "cost": "paper", "contender": name,
@@ -192,6 +192,35 @@ def test_verdicts_planted_and_null():
     ica = next(r for r in rows if r["contender"] == "ica-paper")
     assert ica["PR"] == 1.0 and ica["mean_rank"] == 1.0 and ica["runs"] == 10
     assert next(r for r in rows if r["contender"] == "abc")["PR"] == 0.0
+
+
+def test_a_five_seed_cell_reads_underpowered_and_an_eight_seed_one_can_win():
+    from uuvkit.experiments import statistics as st
+    from uuvkit.report.document import Verdict
+    from uuvkit.report.optimizer_study import explain_study_row, study_verdict
+
+    # the exact two-sided Wilcoxon floor 2 / 2^n, checked against scipy at its extreme
+    from scipy import stats
+    for n in (3, 5, 8):
+        diffs = np.arange(1.0, n + 1)
+        assert st.smallest_wilcoxon_p(n) == pytest.approx(
+            stats.wilcoxon(diffs, method="exact").pvalue)
+    tuned = {"chosen": {"paper": {"ica": "ica-paper"}}}
+    # ICA lower than every rival on every seed, yet 5 seeds x 3 Holm comparisons cannot
+    # reach 0.05 (3 x 0.0625): underpowered, not "not reproduced"
+    (five,) = ost.verdict_rows(_verdict_records(5.0, blocks=5), tuned)
+    assert five["underpowered"] and not five["beats_all"]
+    assert five["verdict"].startswith("underpowered")
+    assert five["smallest_reachable_p"] == pytest.approx(3 * 0.0625)
+    assert study_verdict(five) is Verdict.UNDERPOWERED
+    assert "cannot decide the claim" in explain_study_row(five)
+    # 8 seeds: 3 x 2/256 < 0.05, so the same planted win is reproduced
+    (eight,) = ost.verdict_rows(_verdict_records(5.0, blocks=8), tuned)
+    assert eight["beats_all"] and not eight["underpowered"]
+    assert study_verdict(eight) is Verdict.REPRODUCED
+    # 8 seeds and no difference: not underpowered, simply not reproduced
+    (null,) = ost.verdict_rows(_verdict_records(0.0, blocks=8), tuned)
+    assert study_verdict(null) is Verdict.NOT_REPRODUCED
 
 
 @pytest.mark.slow

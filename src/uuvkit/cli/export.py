@@ -119,19 +119,16 @@ def _write_findings(out: Path, mission: Path, scene: object, points: object, leg
     from uuvkit.scene import scene_to_mapping
 
     prepare_output_dir(out, "check-mission", force)
-    atomic_write_json(out / "findings.json", {
+    findings = {
         "format": "uuvkit.mission-check", "version": 1, "mission": str(mission),
         "clearance_m": clearance, "safe": all(leg.safe for leg in legs),
-        "waypoints": np.asarray(points).tolist(), "legs": [leg.to_json() for leg in legs]})
-    paths = {"mission": np.asarray(points)}
-    for leg in legs:
-        if not leg.safe:
-            paths[f"UNSAFE leg {leg.index}"] = np.vstack([leg.start, leg.end])
-    closest = [leg.where for leg in legs if not leg.safe]
-    view = ResultView(scene=scene_to_mapping(scene),  # type: ignore[arg-type]
-                      paths=paths, sources=[str(mission)],
-                      points={"closest approach of an unsafe leg": np.array(closest)}
-                      if closest else {})
+        "scene": scene_to_mapping(scene),  # type: ignore[arg-type]
+        "waypoints": np.asarray(points).tolist(), "legs": [leg.to_json() for leg in legs]}
+    atomic_write_json(out / "findings.json", findings)
+    view = ResultView(scene=dict(findings["scene"]), kind="mission", data=findings,
+                      paths={"mission": np.asarray(points)}, sources=[str(mission)],
+                      summary=[("mission", str(mission)), ("clearance_m", clearance),
+                               ("safe", bool(findings["safe"]))])
     view_report([view], title=f"uuvkit check-mission: {mission.name}").write_html(
         out / "view.html")
     click.echo(f"written: {out / 'findings.json'}, {out / 'view.html'}")

@@ -656,17 +656,22 @@ def verdict_rows(records: Sequence[Mapping[str, Any]], tuned: Mapping[str, Any],
             pairs = [(i, r) for i in icas for r in rivals]
             comparisons = st.compare_pairs(paired, pairs, alpha=alpha) if pairs and n >= 2 \
                 else []
+            reachable = max(len(pairs), 1) * st.smallest_wilcoxon_p(n)
             for ica in icas:
                 mine = [c for c in comparisons if c.first == ica]
                 wins = [c.second for c in mine if c.significant and c.better == ica]
                 loses = [c.second for c in mine if c.significant and c.better == c.second]
                 beats = bool(mine) and len(wins) == len(mine)
+                underpowered = not beats and not st.can_reach_significance(n, len(pairs), alpha)
+                verdict = "ICA beats PSO and ABC" if beats else (
+                    f"underpowered: {n} seeds cannot reach p <= {alpha:g} (smallest Holm p "
+                    f"{reachable:.3g} over {len(pairs)} comparisons)" if underpowered
+                    else _verdict(wins, loses, [c.second for c in mine]))
                 row: dict[str, Any] = {
                     "environment": env, "cost": cost, "budget": budget, "ica": ica,
                     "blocks": n, "friedman_p": fried.pvalue if fried else math.nan,
-                    "verdict": "ICA beats PSO and ABC" if beats
-                    else _verdict(wins, loses, [c.second for c in mine]),
-                    "beats_all": beats}
+                    "verdict": verdict, "beats_all": beats, "underpowered": underpowered,
+                    "smallest_reachable_p": reachable}
                 for c in mine:
                     row[f"p_holm_{c.second}"] = c.pvalue_holm
                     row[f"A12_{c.second}"] = c.a12

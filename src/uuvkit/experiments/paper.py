@@ -130,8 +130,10 @@ def table6_rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 
     PR is the fraction of an algorithm's runs whose cost is within :data:`PR_TOLERANCE` of
     the lowest cost any algorithm reached in that environment (:func:`within_tolerance`).
-    A run whose cost is NaN counts in ``runs`` and against PR; best, mean, std and worst are
-    over the finite costs (NaN when there are none), and ``finite_runs`` says how many.
+    A run whose cost is NaN counts in ``runs`` and against PR; best and worst are over the
+    finite costs (NaN when there are none), and ``finite_runs`` says how many. ``mean`` and
+    ``std`` are the paper's, over the collision-free runs (NaN when none is), with
+    ``colliding_runs`` counting the others; ``mean_all_runs`` is over every finite cost.
     """
     ok = [r for r in records if r.get("status") == "ok"]
     rows = []
@@ -144,14 +146,20 @@ def table6_rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
             res = [r["result"] for r in in_env if r["params"]["algorithm"] == alg]
             costs = np.array([x["cost"] for x in res], dtype=float)
             finite = costs[np.isfinite(costs)]
+            free = np.array([bool(x["collision_free"]) for x in res])
+            clean = costs[free & np.isfinite(costs)]
             rows.append({
                 "environment": env,
                 "algorithm": alg,
                 "runs": len(res),
                 "finite_runs": int(finite.size),
+                "colliding_runs": int(np.sum(~free)),
                 "best": float(finite.min()) if finite.size else math.nan,
-                "mean": float(finite.mean()) if finite.size else math.nan,
-                "std": float(finite.std(ddof=1)) if finite.size > 1 else 0.0,
+                # the paper's mean: over the collision-free paths (a colliding run's cost
+                # holds the 1e10 penalty, which would swamp every average)
+                "mean": float(clean.mean()) if clean.size else math.nan,
+                "mean_all_runs": float(finite.mean()) if finite.size else math.nan,
+                "std": float(clean.std(ddof=1)) if clean.size > 1 else 0.0,
                 "worst": float(finite.max()) if finite.size else math.nan,
                 "PR": float(np.mean(within_tolerance(costs, global_best))),
                 "collision_free_fraction": float(np.mean([x["collision_free"] for x in res])),

@@ -127,6 +127,22 @@ def wilcoxon_paired(x: ArrayLike, y: ArrayLike) -> tuple[float, float]:
     return float(result.statistic), float(result.pvalue)
 
 
+def smallest_wilcoxon_p(pairs: int) -> float:
+    """The smallest two-sided p-value the exact Wilcoxon signed-rank test can give with
+    ``pairs`` non-zero paired differences: every difference of one sign, 2 / 2^n (5 pairs:
+    0.0625, so no 5-seed comparison can reach 0.05)."""
+    if pairs < 1:
+        return 1.0
+    return min(1.0, 2.0 / 2.0 ** pairs)
+
+
+def can_reach_significance(pairs: int, comparisons: int, alpha: float) -> bool:
+    """Whether a family of ``comparisons`` Wilcoxon tests on ``pairs`` pairs, Holm-corrected,
+    can reject at ``alpha`` at all: its smallest adjusted p is ``comparisons`` times
+    :func:`smallest_wilcoxon_p` (Holm's first step)."""
+    return max(comparisons, 1) * smallest_wilcoxon_p(pairs) <= alpha
+
+
 def holm(pvalues: ArrayLike) -> FloatArray:
     """Holm's step-down adjusted p-values (family-wise error control), in the input order.
 

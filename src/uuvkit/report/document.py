@@ -35,6 +35,10 @@ class Verdict(enum.Enum):
 
     REPRODUCED = "reproduced"
     NOT_REPRODUCED = "not reproduced"
+    #: decided by less than the claim's tolerance band (< 0.5 % for the paper's orderings)
+    TIE = "tie"
+    #: a statistical test with too few samples to reach its significance level at all
+    UNDERPOWERED = "underpowered"
     NO_DATA = "no data"
 
     @classmethod
@@ -118,6 +122,9 @@ def _pairs(evidence: Mapping[str, Any] | None) -> tuple[tuple[str, Cell], ...]:
     return tuple((str(k), _cell(v)) for k, v in (evidence or {}).items())
 
 
+#: plotly trace types drawn without WebGL (a view of only these is a 2-D plot).
+TWO_D_TRACES = frozenset({"scatter", "contour", "heatmap", "bar", "histogram", "box"})
+
 #: Image types a report embeds, by file ending.
 MEDIA_TYPES = {".png": "image/png", ".svg": "image/svg+xml", ".jpg": "image/jpeg",
                ".jpeg": "image/jpeg"}
@@ -155,11 +162,22 @@ class Figure:
 
 @dataclass(frozen=True)
 class View:
-    """An interactive plotly figure, kept as its JSON (``{"data": [...], "layout": {...}}``)."""
+    """An interactive plotly figure, kept as its JSON (``{"data": [...], "layout": {...}}``).
+
+    Attributes
+    ----------
+    webgl
+        True for a 3-D view (the page's self-check wants a WebGL canvas in it); False for a
+        2-D plot (chart view, time plots).
+    fill
+        True: sized to the browser window (the picture a review page opens on).
+    """
 
     title: str
     spec: str
     caption: str = ""
+    webgl: bool = True
+    fill: bool = False
 
 
 @dataclass(frozen=True)
@@ -192,6 +210,14 @@ class Report:
     figures: list[Figure] = field(default_factory=list)
     views: list[View] = field(default_factory=list)
     provenance: Provenance | None = None
+    #: ``"report"`` (table of contents, verdicts first) or ``"review"`` (one result: the
+    #: pictures first, then the summary in words, then the details)
+    layout: str = "report"
+    #: Sentences in words and units, shown under the pictures of a review page.
+    summary: list[str] = field(default_factory=list)
+    #: ``(state, text)`` shown before everything (check-mission / fly: ``"safe"`` or
+    #: ``"unsafe"`` and the verdict in words), or None.
+    banner: tuple[str, str] | None = None
 
     def add_table(
         self,
@@ -298,15 +324,21 @@ class Report:
         self.figures.append(item)
         return item
 
-    def add_view(self, figure: Any, title: str, *, caption: str = "") -> View:
-        """Add an interactive 3-D view: a plotly figure (or its ``{"data", "layout"}`` dict)."""
+    def add_view(self, figure: Any, title: str, *, caption: str = "", fill: bool = False
+                 ) -> View:
+        """Add an interactive view: a plotly figure (or its ``{"data", "layout"}`` dict); 3-D
+        when it has a ``scene`` (WebGL), else a 2-D plot. ``fill``: sized to the window."""
         from plotly.utils import PlotlyJSONEncoder
 
         spec = figure.to_plotly_json() if hasattr(figure, "to_plotly_json") else figure
         if not isinstance(spec, Mapping) or "data" not in spec:
             raise InvalidInputError("must be a plotly figure or a dict with 'data'",
                                     field="figure")
-        view = View(title=title, spec=json.dumps(spec, cls=PlotlyJSONEncoder), caption=caption)
+        # a 2-D plot is one whose traces are all 2-D; anything else wants a WebGL canvas
+        webgl = "scene" in (spec.get("layout") or {}) or not spec["data"] or any(
+            t.get("type", "scatter") not in TWO_D_TRACES for t in spec["data"])
+        view = View(title=title, spec=json.dumps(spec, cls=PlotlyJSONEncoder), caption=caption,
+                    webgl=webgl, fill=fill)
         self.views.append(view)
         return view
 

@@ -41,7 +41,19 @@ body { margin: 0; color: var(--ink); background: var(--paper);
 header { padding: 28px 32px 12px; border-bottom: 1px solid var(--line); background: var(--band); }
 header h1 { margin: 0 0 6px; font-size: 26px; }
 nav a { margin-right: 16px; color: #2451a6; text-decoration: none; }
-main { padding: 8px 32px 48px; max-width: 1280px; }
+main { padding: 8px 32px 48px; }
+body.review header { padding: 8px 20px 6px; }
+body.review header h1 { font-size: 19px; margin: 0 0 2px; }
+body.review main { padding: 4px 20px 40px; }
+.uuvkit-view.fill { height: calc(100vh - 110px); min-height: 420px; }
+details.section > summary { cursor: pointer; list-style: revert; }
+details.section > summary h2 { display: inline-block; margin: 28px 0 4px; font-size: 21px; }
+ul.summary { font-size: 16px; margin: 10px 0 4px; padding-left: 20px; }
+.banner { padding: 10px 16px; margin: 8px 0; border-radius: 6px; font-size: 18px;
+  font-weight: 600; color: #fff; }
+.banner.safe { background: var(--ok); } .banner.unsafe { background: var(--bad); }
+.badge.tie, .badge.underpowered { background: #a15c00; }
+.explain { color: var(--muted); font-size: 13px; }
 section > h2 { margin-top: 36px; border-bottom: 1px solid var(--line); padding-bottom: 4px; }
 h3 { margin: 24px 0 4px; font-size: 17px; }
 .caption, .source, figcaption, .muted { color: var(--muted); }
@@ -117,6 +129,7 @@ _RENDERER = """
   Promise.all(jobs).then(function () {
     var canvases = views.map(function (el) {
       var n = el.querySelectorAll('.gl-container canvas').length;
+      if (el.getAttribute('data-webgl') !== '1') { return n; }
       if (n === 0) {
         var note = document.createElement('p');
         note.className = 'no-webgl';
@@ -128,7 +141,8 @@ _RENDERER = """
     var external = performance.getEntriesByType('resource').map(function (e) { return e.name; })
       .filter(function (name) { return !/^(data|blob|about):/.test(name); });
     var ok = state.errors.length === 0 && external.length === 0 &&
-      canvases.every(function (n) { return n > 0; });
+      canvases.every(function (n, i) {
+        return n > 0 || views[i].getAttribute('data-webgl') !== '1'; });
     status.textContent = JSON.stringify({views: views.length, canvases: canvases,
       errors: state.errors, warnings: state.warnings, external: external});
     status.setAttribute('data-state', ok ? 'ready' : 'error');
@@ -243,14 +257,27 @@ def render_figure(figure: Figure, index: int) -> str:
 
 
 def render_view(view: View, index: int) -> str:
-    """A view's placeholder ``<div>`` and its figure JSON; the renderer script plots it."""
-    height = json.loads(view.spec).get("layout", {}).get("height", 620)
+    """A view's placeholder ``<div>`` and its figure JSON; the renderer script plots it.
+
+    A ``fill`` view is sized to the window by the page's style (its figure's own height is
+    dropped, so plotly follows the box)."""
+    spec = view.spec
+    layout = json.loads(spec).get("layout", {})
+    height = layout.get("height", 620)
     caption = f"<figcaption>{_e(view.caption)}</figcaption>" if view.caption else ""
+    if view.fill:
+        whole = json.loads(spec)
+        whole.setdefault("layout", {}).pop("height", None)
+        whole["layout"]["autosize"] = True
+        spec, size, title = json.dumps(whole), "", ""
+    else:
+        size, title = f' style="height:{int(height)}px"', f"<h3>{_e(view.title)}</h3>"
     return (
-        f'<figure class="view-block"><h3>{_e(view.title)}</h3>'
-        f'<div class="uuvkit-view" id="view-{index}" data-spec="view-spec-{index}" '
-        f'style="height:{int(height)}px"></div>{caption}'
-        f'<script type="application/json" id="view-spec-{index}">{script_json(view.spec)}'
+        f'<figure class="view-block">{title}'
+        f'<div class="uuvkit-view{" fill" if view.fill else ""}" id="view-{index}" '
+        f'data-spec="view-spec-{index}" data-webgl="{int(view.webgl)}" '
+        f'data-title="{_e(view.title)}"{size}></div>{caption}'
+        f'<script type="application/json" id="view-spec-{index}">{script_json(spec)}'
         "</script></figure>"
     )
 
@@ -282,26 +309,30 @@ def _summary(report: Report) -> str:
     if not report.claims:
         return ""
     counts = report.verdict_counts()
-    parts = ", ".join(f"{n} {v.value}" for v, n in counts.items())
+    # tie and underpowered are named only when they occur
+    parts = ", ".join(f"{n} {v.value}" for v, n in counts.items()
+                      if n or v.value in ("reproduced", "not reproduced", "no data"))
     return f'<p id="claims-summary">{len(report.claims)} claims checked: {_e(parts)}.</p>'
 
 
-def render_html(report: Report) -> str:
-    """The whole page as text."""
-    sections: list[tuple[str, str, str]] = []  # (id, heading, body)
+def _sections(report: Report) -> list[tuple[str, str, str]]:
+    """``(id, heading, body)`` of a page's sections, in the order of its layout."""
+    sections: list[tuple[str, str, str]] = []
     if report.claims:
         sections.append(("claims", "The paper's claims", _summary(report)
                          + render_claims(report.claims)))
+    views = ("views", "Interactive views",
+             '<p class="muted">Drag to rotate, scroll to zoom, hover for values; '
+             "click a legend entry to hide it.</p>"
+             + "".join(render_view(v, i) for i, v in enumerate(report.views, 1)))
+    if report.views and report.layout != "review":
+        sections.append(views)
     if report.tables:
-        sections.append(("tables", "Tables", "".join(render_table(t) for t in report.tables)))
+        sections.append(("tables", "Tables" if report.layout != "review" else "Details",
+                         "".join(render_table(t) for t in report.tables)))
     if report.figures:
         sections.append(("figures", "Figures", "".join(
             render_figure(f, i) for i, f in enumerate(report.figures, 1))))
-    if report.views:
-        sections.append(("views", "Interactive 3-D views",
-                         '<p class="muted">Drag to rotate, scroll to zoom, hover for values; '
-                         "click a legend entry to hide it.</p>"
-                         + "".join(render_view(v, i) for i, v in enumerate(report.views, 1))))
     if report.choices:
         rows = "".join(f"<tr><td>{_e(c.name)}</td><td><code>{_e(c.value)}</code></td>"
                        f"<td>{_e(c.why)}</td></tr>" for c in report.choices)
@@ -311,19 +342,48 @@ def render_html(report: Report) -> str:
                          "</div>"))
     if report.provenance is not None:
         sections.append(("provenance", "How to reproduce", render_provenance(report.provenance)))
+    return sections
+
+
+def _lead(report: Report) -> str:
+    """What a review page opens on: the verdict banner, the pictures, the summary in words."""
+    if report.layout != "review":
+        return ""
+    out = ""
+    if report.banner is not None:
+        state, text = report.banner
+        out += f'<p class="banner {_e(slug(state))}" id="verdict">{_e(text)}</p>'
+    views = [render_view(v, i) for i, v in enumerate(report.views, 1)]
+    # the first picture, then the result in words, then the other pictures (chart, plots)
+    out += "".join(views[:1])
+    if report.summary:
+        out += ('<ul class="summary" id="summary">'
+                + "".join(f"<li>{_e(line)}</li>" for line in report.summary) + "</ul>")
+    return out + "".join(views[1:])
+
+
+def render_html(report: Report) -> str:
+    """The whole page as text: a table of contents and collapsible sections (``<details>``,
+    open), after a review page's pictures and summary."""
+    sections = _sections(report)
     nav = "".join(f'<a href="#{sid}">{_e(heading)}</a>' for sid, heading, _ in sections)
-    body = "".join(f'<section id="{sid}"><h2>{_e(heading)}</h2>{content}</section>'
-                   for sid, heading, content in sections)
+    body = "".join(f'<details class="section" id="{sid}" open><summary><h2>{_e(heading)}</h2>'
+                   f"</summary>{content}</details>" for sid, heading, content in sections)
     intro = f"<p>{_e(report.introduction)}</p>" if report.introduction else ""
+    if report.layout == "review":  # the picture, not the file names, comes first
+        intro = ""
+        body += (f'<p class="source muted">{_e(report.introduction)}</p>'
+                 if report.introduction else "")
     library = f"<script>{plotly_js()}</script>" if report.views else ""
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         f'<meta http-equiv="Content-Security-Policy" content="{CONTENT_SECURITY_POLICY}">'
         '<meta name="viewport" content="width=device-width, initial-scale=1">'
         f"<title>{_e(report.title)}</title><style>{_STYLE}</style>"
-        f"<script>{_COLLECTOR}</script>{library}</head>\n<body>"
-        f"<header><h1>{_e(report.title)}</h1>{intro}<nav>{nav}</nav></header>"
-        f"<main>{body}</main>"
+        f"<script>{_COLLECTOR}</script>{library}</head>\n"
+        f'<body class="{_e(report.layout)}">'
+        f'<header><h1>{_e(report.title)}</h1>{intro}<nav id="toc">{nav}</nav></header>'
+        f"<main>{_lead(report)}{body}</main>"
         '<div id="uuvkit-status" hidden data-state="pending"></div>'
         f"<script>{_RENDERER}</script></body></html>\n"
     )

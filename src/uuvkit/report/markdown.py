@@ -63,7 +63,8 @@ def render_markdown(report: Report, folder: Path) -> str:
     if report.introduction:
         out += [report.introduction, ""]
     if report.claims:
-        counts = ", ".join(f"{n} {v.value}" for v, n in report.verdict_counts().items())
+        counts = ", ".join(f"{n} {v.value}" for v, n in report.verdict_counts().items()
+                           if n or v.value in ("reproduced", "not reproduced", "no data"))
         out += ["## The paper's claims", "", f"{len(report.claims)} claims checked: {counts}.", ""]
         rows = []
         for c in report.claims:

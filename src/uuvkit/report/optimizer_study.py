@@ -18,7 +18,7 @@ import numpy as np
 
 from uuvkit.experiments import optimizer_study as study_mod
 from uuvkit.experiments import statistics as st
-from uuvkit.report.document import Report
+from uuvkit.report.document import Report, Verdict
 
 SECTION_TITLE = "Does ICA beat PSO and ABC?"
 _ENV_NAMES = {"env1": "env 1 (open water)", "env2": "env 2 (two cylinders)",
@@ -114,6 +114,35 @@ def _fmt(value: Any) -> str:
     return str(value)
 
 
+def study_verdict(row: Mapping[str, Any]) -> Verdict:
+    """A study cell's verdict: reproduced when ICA significantly beats every rival,
+    underpowered when its seeds cannot reach significance at all (a cell of 5 seeds: the
+    smallest two-sided Wilcoxon p is 0.0625), else not reproduced."""
+    if row.get("beats_all"):
+        return Verdict.REPRODUCED
+    if row.get("underpowered"):
+        return Verdict.UNDERPOWERED
+    return Verdict.NOT_REPRODUCED
+
+
+def explain_study_row(row: Mapping[str, Any]) -> str:
+    """The cell's statistics in one line: what Friedman's p and the paired tests say."""
+    alpha = study_mod.ALPHA
+    fried = row.get("friedman_p")
+    if isinstance(fried, float) and math.isfinite(fried):
+        overall = (f"Friedman p = {fried:.2g}: the contenders' costs "
+                   + ("differ somewhere" if fried <= alpha else "do not differ detectably"))
+    else:
+        overall = "too few seeds for Friedman's test"
+    if row.get("underpowered"):
+        paired = (f"with {row['blocks']} seeds no paired comparison can reach {alpha:g} after "
+                  f"Holm (smallest possible p {row.get('smallest_reachable_p', math.nan):.3g}"
+                  "), so this cell cannot decide the claim")
+    else:
+        paired = (f"paired Wilcoxon tests, Holm-corrected at {alpha:g}: {row['verdict']}")
+    return f"{overall}; {paired}. A12 = P(ICA's cost < rival's)."
+
+
 def add_optimizer_study(report: Report, study: Mapping[str, Any], folder: Path) -> Report:
     """Add the section "Does ICA beat PSO and ABC?" to ``report``: one claim per
     environment x cost x budget (the paper's ICA, tuned, against PSO in both forms and ABC;
@@ -142,12 +171,11 @@ def add_optimizer_study(report: Report, study: Mapping[str, Any], folder: Path) 
         report.add_claim(
             f"{env}, {row['cost']} cost, {row['budget']} evaluations: tuned ICA beats tuned "
             "PSO (inertia and constriction) and ABC",
-            bool(row["beats_all"]), evidence(row), reference="Table 6, tuned optimiser study",
-            note=f"{row['verdict']}; A12 = P(ICA's cost < rival's), Wilcoxon on paired seeds "
-                 f"with Holm's correction at {study_mod.ALPHA}",
+            study_verdict(row), evidence(row), reference="Table 6, tuned optimiser study",
+            note=explain_study_row(row),
             alternative=None if other is None else (
-                f"tuned-best ICA variant {other['ica']!r}", bool(other["beats_all"]),
-                evidence(other), other["verdict"]))
+                f"tuned-best ICA variant {other['ica']!r}", study_verdict(other),
+                evidence(other), explain_study_row(other)))
     report.add_table(f"{SECTION_TITLE} verdicts", verdicts,
                      caption="Per environment, cost and budget: Friedman's p across all "
                              "contenders; Holm-corrected Wilcoxon p and A12 of ICA against "

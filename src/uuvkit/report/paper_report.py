@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.experiments import paper
+from uuvkit.report.document import Verdict
 from uuvkit.scene import scene_to_mapping
 
 _ENV_LABEL = {env: f"env {i}" for i, env in enumerate(paper.ENVIRONMENTS, start=1)}
@@ -40,8 +41,31 @@ def _finite(values: Any) -> bool:
         return False
 
 
-#: A claim function's outcome: verdict (True / False / None for no data), evidence, note.
-Outcome = tuple[bool | None, dict[str, Any], str]
+#: A claim function's outcome: verdict (True / False / None for no data, or
+#: ``Verdict.TIE``), evidence, note.
+Outcome = tuple[bool | Verdict | None, dict[str, Any], str]
+#: A claim decided by a relative difference below this is a tie (0.5 %), not reproduced or
+#: not: run-to-run noise of a few runs is larger.
+TIE_BAND = 0.005
+
+
+def compare(a: float, b: float, band: float = TIE_BAND) -> str:
+    """``"lower"``, ``"higher"`` or ``"tie"``: ``a`` against ``b``, a tie when they differ by
+    less than ``band`` of the larger magnitude."""
+    scale = max(abs(a), abs(b))
+    if scale == 0.0 or abs(a - b) < band * scale:
+        return "tie"
+    return "lower" if a < b else "higher"
+
+
+def banded(outcomes: Sequence[str]) -> bool | Verdict:
+    """One verdict from comparisons that should all be ``"lower"`` (or ``"ok"``): False if
+    any went the wrong way, a tie if none did but one is within the band, else True."""
+    if any(o in ("higher", "no") for o in outcomes):
+        return False
+    if "tie" in outcomes:
+        return Verdict.TIE
+    return True
 
 
 def variant_label(variant: str) -> str:
@@ -90,12 +114,21 @@ def table6_verdict(rows: Sequence[Mapping[str, Any]], env: str) -> Outcome:
         evidence[f"ICA mean below {o['algorithm']} (ours, %)"] = 100 * (1 - ica["mean"]
                                                                       / o["mean"])
         evidence[f"ICA mean below {o['algorithm']} (paper, %)"] = paper_gain
-    wins = {"best": all(ica["best"] <= o["best"] for o in others),
-            "mean": all(ica["mean"] <= o["mean"] for o in others),
-            "PR": all(ica["PR"] >= o["PR"] for o in others)}
-    return (all(wins.values()), evidence,
-            "; ".join(f"{m}: {'yes' if ok else 'no'}" for m, ok in wins.items())
-            + " (a tie counts for ICA)")
+    for r in (ica, *others):
+        if "colliding_runs" in r:
+            evidence[f"{r['algorithm']} colliding runs (left out of the mean)"] = \
+                r["colliding_runs"]
+    outcomes: dict[str, list[str]] = {
+        m: [compare(ica[m], o[m]) for o in others] for m in ("best", "mean")}
+    outcomes["PR"] = ["lower" if ica["PR"] >= o["PR"] else "higher" for o in others]
+    def word(v: list[str]) -> str:
+        verdict = banded(v)
+        return "tie" if verdict is Verdict.TIE else "yes" if verdict else "no"
+
+    return (banded([o for v in outcomes.values() for o in v]), evidence,
+            "; ".join(f"{m}: {word(v)}" for m, v in outcomes.items())
+            + f" (against PSO and ABC; costs within {TIE_BAND:.1%} are a tie, an equal PR "
+              "counts for ICA; means over the collision-free runs)")
 
 
 def table6_claims(report: Any, rows: Sequence[Mapping[str, Any]], *,
@@ -230,8 +263,10 @@ def ordering_verdict(rows: Sequence[Mapping[str, Any]], env: str, metric: str) -
     evidence: dict[str, Any] = {f"{c} {label}": v for c, v in values.items()}
     if not _finite(values.values()):
         return None, evidence, "no data: a deciding value is not finite (NaN)"
-    ok = values["it2"] < values["t1"] < values["pid"]
-    note = ""
+    steps = [compare(values["it2"], values["t1"]), compare(values["t1"], values["pid"])]
+    ok = banded(steps)
+    note = (f"IT2FLC vs T1FLC: {steps[0]}, T1FLC vs PID: {steps[1]} (a tie: within "
+            f"{TIE_BAND:.1%})")
     if metric == "J":
         i = paper.ENVIRONMENTS.index(env) if env in paper.ENVIRONMENTS else None
         if i is not None:
@@ -246,9 +281,9 @@ def ordering_verdict(rows: Sequence[Mapping[str, Any]], env: str, metric: str) -
             evidence.update({f"{c} J after the first second": later[c]
                              for c in paper.CONTROLLERS})
             holds = later["it2"] < later["t1"] < later["pid"]
-            note = ("the ordering " + ("also holds" if holds else "does not hold")
-                    + " without the first second" + ("" if holds == ok else
-                                                     ": the start transient decides it"))
+            note += ("; the ordering " + ("also holds" if holds else "does not hold")
+                     + " without the first second" + ("" if holds == (ok is True) else
+                                                      ": the start transient decides it"))
     return ok, evidence, note
 
 

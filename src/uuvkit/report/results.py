@@ -58,6 +58,17 @@ class ResultView:
     points: dict[str, FloatArray] = field(default_factory=dict)
     summary: list[tuple[str, Cell]] = field(default_factory=list)
     sources: list[str] = field(default_factory=list)
+    #: ``"path"``, ``"track"`` or ``"mission"``: which page module draws it
+    #: (:data:`uuvkit.report.pages.PAGE_MODULES`)
+    kind: str = "path"
+    #: The result document as read (for the page's summary in words).
+    data: dict[str, Any] = field(default_factory=dict)
+    #: Controller -> time series (``track.json`` ``series``, or from the trajectory CSVs).
+    series: dict[str, dict[str, Any]] = field(default_factory=dict)
+    #: ``(lower, upper)`` per thruster, N, or None.
+    thrust_limits: tuple[list[float], list[float]] | None = None
+    #: Named points drawn large at the scene's scale (closest approaches), (n, 3) m.
+    highlights: dict[str, FloatArray] = field(default_factory=dict)
 
     @property
     def name(self) -> str:
@@ -91,7 +102,7 @@ def resolve_scene(value: Any) -> dict[str, Any]:
 
 
 #: ``format`` fields of the results a view reads (files without one are judged by content).
-FORMATS = {"uuvkit.path": "path", "uuvkit.track": "track"}
+FORMATS = {"uuvkit.path": "path", "uuvkit.track": "track", "uuvkit.mission-check": "mission"}
 
 
 def _kind(data: Any) -> str | None:
@@ -104,6 +115,8 @@ def _kind(data: Any) -> str | None:
         return "path"
     if "path_samples" in data or "trajectory" in data:
         return "track"
+    if "legs" in data and "waypoints" in data:
+        return "mission"
     return None
 
 
@@ -166,37 +179,98 @@ def read_result(path: str | os.PathLike[str]) -> ResultView:
                 field="samples",
             )
         scene = resolve_scene(fields.require(data, "scene", "scene", InvalidInputError))
-        view = ResultView(scene=scene, summary=_summary(data, ""), sources=[str(p)])
+        view = ResultView(scene=scene, summary=_summary(data, ""), sources=[str(p)], kind=kind,
+                          data=dict(data))
         if kind == "path":
             fields.require(data, "samples", "samples", InvalidInputError)
-            label = str(data.get("algorithm", p.stem))
+            from uuvkit.report.pages.plan import path_label
+
+            label = path_label(data, p.stem)
             view.paths[label] = fields.points(data["samples"], "samples", InvalidInputError, 2)
             if data.get("control_points") is not None:
                 view.points[f"{label} control points"] = fields.points(
                     data["control_points"], "control_points", InvalidInputError, 1
                 )
+        elif kind == "mission":
+            view.paths["mission"] = fields.points(fields.require(
+                data, "waypoints", "waypoints", InvalidInputError), "waypoints",
+                InvalidInputError, 2)
         else:
-            label = str(data.get("controller", p.stem))
-            if data.get("path_samples") is not None:
-                view.paths["planned path"] = fields.points(
-                    data["path_samples"], "path_samples", InvalidInputError, 2
-                )
-            if data.get("trajectory") is not None:
-                view.trajectories[label] = fields.points(
-                    data["trajectory"], "trajectory", InvalidInputError, 2
-                )
-            else:
-                csv_path = p.with_name(TRAJECTORY_CSV)
-                if not csv_path.is_file():
-                    raise InvalidInputError(
-                        f"missing (neither inline nor in {TRAJECTORY_CSV} beside the file)",
-                        field="trajectory",
-                    )
-                view.trajectories[label] = read_trajectory_csv(csv_path)
-                view.sources.append(str(csv_path))
+            _read_track(view, data, p)
     except UuvkitError as exc:
         raise exc.with_source(str(p)) from None
     return view
+
+
+def _read_track(view: ResultView, data: Mapping[str, Any], p: Path) -> None:
+    """Every controller of a track result: its trajectory and time series from ``track.json``
+    (version 2), or from the trajectory CSVs beside it (version 1 holds the first run only)."""
+    label = str(data.get("controller", p.stem))
+    if data.get("path_samples") is not None:
+        view.paths["planned path"] = fields.points(
+            data["path_samples"], "path_samples", InvalidInputError, 2
+        )
+    if isinstance(data.get("trajectories"), Mapping) and data["trajectories"]:
+        for name, xyz in data["trajectories"].items():
+            view.trajectories[str(name)] = fields.points(xyz, f"trajectories.{name}",
+                                                         InvalidInputError, 2)
+    elif data.get("trajectory") is not None:
+        view.trajectories[label] = fields.points(
+            data["trajectory"], "trajectory", InvalidInputError, 2
+        )
+    else:
+        csv_path = p.with_name(TRAJECTORY_CSV)
+        if not csv_path.is_file():
+            raise InvalidInputError(
+                f"missing (neither inline nor in {TRAJECTORY_CSV} beside the file)",
+                field="trajectory",
+            )
+        view.trajectories[label] = read_trajectory_csv(csv_path)
+        view.sources.append(str(csv_path))
+    if isinstance(data.get("series"), Mapping) and data["series"]:
+        from uuvkit.simulation.result import TrackResult
+
+        track = TrackResult.from_json(dict(data), source=str(p))
+        view.series, view.thrust_limits = track.series, track.thrust_limits
+        return
+    runs = data.get("runs") if isinstance(data.get("runs"), Mapping) else {label: {}}
+    for k, name in enumerate(runs):  # version 1: the CSVs the track command wrote beside it
+        csv_path = p.with_name(TRAJECTORY_CSV if k == 0 else f"trajectory_{name}.csv")
+        if csv_path.is_file():
+            if name not in view.trajectories:
+                view.trajectories[str(name)] = read_trajectory_csv(csv_path)
+            series = series_from_csv(csv_path)
+            if series is not None:
+                view.series[str(name)] = series
+            view.sources.append(str(csv_path))
+
+
+#: Columns of a trajectory CSV that time plots need (``uuvkit track`` writes them all).
+SERIES_CSV_COLUMNS = ("t", "x", "y", "z", "roll", "pitch", "yaw", "x_d", "y_d", "z_d", "roll_d",
+                      "pitch_d", "yaw_d", "J")
+
+
+def series_from_csv(path: Path) -> dict[str, Any] | None:
+    """A run's time series (as ``track.json``'s ``series``) from its trajectory CSV, None if
+    it has positions only; no saturation is known without the thrust limits."""
+    header, records = read_csv(path)
+    if any(name not in header for name in SERIES_CSV_COLUMNS):
+        return None
+    col = {name: header.index(name) for name in SERIES_CSV_COLUMNS}
+    try:
+        table = np.asarray(records, dtype=float)
+    except ValueError as exc:
+        raise InvalidInputError(f"not a trajectory CSV ({exc})", source=str(path)) from None
+    if table.ndim != 2 or not np.all(np.isfinite(table)):
+        raise InvalidInputError("must hold finite numbers only", source=str(path))
+    thrust = table[:, col["yaw_d"] + 1:col["J"]]
+    error = table[:, [col["x"], col["y"], col["z"]]] - table[:, [col["x_d"], col["y_d"],
+                                                                  col["z_d"]]]
+    return {"t_s": table[:, col["t"]].tolist(),
+            "position_error_m": np.linalg.norm(error, axis=1).tolist(),
+            "attitude_rad": table[:, [col["roll"], col["pitch"], col["yaw"]]].tolist(),
+            "attitude_d_rad": table[:, [col["roll_d"], col["pitch_d"], col["yaw_d"]]].tolist(),
+            "thrust_N": thrust.tolist(), "saturated": [False] * len(table)}
 
 
 def read_results(path: str | os.PathLike[str]) -> list[ResultView]:
@@ -240,20 +314,8 @@ def _merge(views: list[ResultView], new: ResultView, stem: str) -> None:
 
 
 def view_report(views: list[ResultView], title: str | None = None) -> Any:
-    """A :class:`~uuvkit.report.document.Report` with one 3-D view (and summary) per scene."""
-    from uuvkit.report.document import Report
-    from uuvkit.report.view3d import scene_figure
+    """A review :class:`~uuvkit.report.document.Report` of the views (one page kind per
+    result: :func:`uuvkit.report.pages.build_review`)."""
+    from uuvkit.report.pages import build_review
 
-    names = ", ".join(v.name for v in views)
-    report = Report(title or f"uuvkit view: {names}",
-                    introduction="Read from " + ", ".join(s for v in views for s in v.sources))
-    for view in views:
-        figure = scene_figure(view.scene, view.paths, view.trajectories, view.points)
-        report.add_view(figure, view.name, caption=str(view.scene.get("description", "")))
-    for view in views:
-        if view.summary:
-            report.add_table(
-                f"Summary: {view.name}" if len(views) > 1 else "Summary",
-                [{"field": k, "value": v} for k, v in view.summary],
-            )
-    return report
+    return build_review(views, title)

@@ -21,6 +21,17 @@ from numpy.typing import ArrayLike
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, SceneError
 from uuvkit.report import fields
+from uuvkit.report.camera import aspect_ratio, auto_exaggeration, camera, exaggeration_menu
+from uuvkit.report.layers import (  # noqa: F401 - the names this module always offered
+    CURRENT_ARROWS,
+    CURRENT_DEPTHS,
+    MAX_DRAWN_TRIANGLES,
+    MAX_LAND_BOXES,
+    SEABED_NODES,
+    current_arrows,
+    current_traces,
+    file_layer_traces,
+)
 from uuvkit.report.meshes import (
     DEFAULT_SEGMENTS,
     TriangleMesh,
@@ -32,14 +43,11 @@ from uuvkit.report.meshes import (
 
 #: Most vertices drawn per polyline; longer ones are thinned evenly (ends kept). A 100 Hz
 #: trajectory of 60 s has 6000 samples, more than a screen shows, and each costs page size.
-MAX_POLYLINE_POINTS = 4000
+MAX_POLYLINE_POINTS = 1200
 #: Opacity of obstacle surfaces: solid enough to read as objects, clear enough to show a
 #: path behind or through them (the env-3 hole).
 OBSTACLE_OPACITY = 0.55
 OBSTACLE_COLOR = "#7f8fa6"
-#: Where the camera starts (plotly's units of the scene box): from the -x, -y, +z side, so that
-#: x grows from left to right and start (small x) sits on the left, as in the paper's figures.
-CAMERA_EYE = (-1.0, -1.6, 0.8)
 #: Colours of paths and trajectories in turn (plotly's default qualitative set).
 PALETTE = (
     "#636efa", "#ef553b", "#00cc96", "#ab63fa", "#ffa15a",
@@ -189,6 +197,8 @@ def scene_figure(
     *,
     title: str | None = None,
     segments: int = DEFAULT_SEGMENTS,
+    exaggeration: int | None = None,
+    highlights: Mapping[str, ArrayLike] | None = None,
 ) -> Any:
     """A plotly figure of a scene, its paths and trajectories.
 
@@ -207,6 +217,11 @@ def scene_figure(
         Figure title; the scene's name by default.
     segments
         Facets around the axis of round obstacles.
+    exaggeration
+        Vertical exaggeration the view opens with (None: :func:`~uuvkit.report.camera.
+        auto_exaggeration` of the bounds); buttons on the view change it.
+    highlights
+        Named point sets (n, 3), m, drawn large (closest approaches): visible at any scale.
 
     Returns
     -------
@@ -216,10 +231,59 @@ def scene_figure(
 
     spec = read_scene(scene)
     traces: list[Any] = [_bounds_trace(go, spec["bounds_min"], spec["bounds_max"])]
+    traces.extend(obstacle_traces(go, spec, segments))
+    traces.extend(file_layer_traces(go, scene))
+    traces.extend(line_traces(go, paths, trajectories))
+    for name, cloud in (points or {}).items():
+        xyz = fields.points(_as_list(cloud), f"points {name!r}", InvalidInputError, 1)
+        traces.append(_marker_trace(go, xyz, str(name), "#444444", "circle-open", 4))
+    for name, cloud in (highlights or {}).items():
+        xyz = fields.points(_as_list(cloud), f"highlights {name!r}", InvalidInputError, 1)
+        traces.append(_marker_trace(go, xyz, str(name), HIGHLIGHT_COLOR, "x", 9))
+    traces.append(_marker_trace(go, spec["start"][None], "start", START_COLOR, "circle", 7))
+    traces.append(_marker_trace(go, spec["goal"][None], "goal", GOAL_COLOR, "diamond", 7))
+    lower, upper = spec["bounds_min"], spec["bounds_max"]
+    factor = auto_exaggeration(lower, upper) if exaggeration is None else int(exaggeration)
+    axis_style = {"showbackground": True, "backgroundcolor": "#f4f6fa", "gridcolor": "#d5dae3"}
+    figure = go.Figure(traces)
+    z_title = "z (m), up" + (f" (depth \u00d7{factor})" if factor != 1 else "")
+    figure.update_layout(
+        title={"text": _escape(title if title is not None else spec["name"]), "x": 0.5,
+               "font": {"size": 15}},
+        scene={
+            "aspectmode": "manual",
+            "aspectratio": aspect_ratio(lower, upper, factor),
+            "camera": camera(),
+            # the bounds, not what is drawn (a cone at the edge), set the box
+            "xaxis": {"title": {"text": "x (m), east"}, "range": [lower[0], upper[0]],
+                      **axis_style},
+            "yaxis": {"title": {"text": "y (m), north"}, "range": [lower[1], upper[1]],
+                      **axis_style},
+            "zaxis": {"title": {"text": z_title}, "range": [lower[2], upper[2]], **axis_style},
+        },
+        updatemenus=exaggeration_menu(lower, upper, factor),
+        legend={"itemsizing": "constant", "x": 0.0, "y": 0.94, "xanchor": "left",
+                "bgcolor": "rgba(255,255,255,0.7)"},
+        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        height=620, template="none",
+    )
+    return figure
+
+
+#: Colours of the start and goal markers: in no palette, so a screenshot finds them.
+START_COLOR = "#2ca02c"
+GOAL_COLOR = "#d62728"
+HIGHLIGHT_COLOR = "#ff00aa"
+
+
+def obstacle_traces(go: Any, spec: Mapping[str, Any], segments: int = DEFAULT_SEGMENTS
+                    ) -> list[Any]:
+    """The primitive obstacles (not mesh files) as closed surfaces, one legend entry."""
+    traces: list[Any] = []
     first_obstacle = True
     for j, obstacle in enumerate(spec["obstacles"]):
         if isinstance(obstacle, Mapping) and obstacle.get("type") == "mesh":
-            continue  # drawn from the file by _solid_traces
+            continue  # drawn from the file by layers.mesh_trace
         mesh = obstacle_mesh(
             obstacle, spec["bounds_min"], spec["bounds_max"], f"obstacles[{j}]", segments
         )
@@ -237,12 +301,18 @@ def scene_figure(
             )
         )
         first_obstacle = False
-    traces.extend(_solid_traces(go, scene))
+    return traces
+
+
+def line_traces(go: Any, paths: Mapping[str, ArrayLike] | None,
+                trajectories: Mapping[str, ArrayLike] | None) -> list[Any]:
+    """Paths (solid) and trajectories (dashed), one named trace each, colours in turn."""
+    traces: list[Any] = []
     colour = iter(PALETTE * 100)
     for group, dash, named in (("path", "solid", paths), ("trajectory", "dash", trajectories)):
         for name, polyline in (named or {}).items():
             xyz = decimate(fields.points(_as_list(polyline), f"{group} {name!r}",
-                                         InvalidInputError, 2))
+                                         InvalidInputError, 2)).astype(np.float32)
             traces.append(
                 go.Scatter3d(
                     x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2], mode="lines", name=str(name),
@@ -253,120 +323,6 @@ def scene_figure(
                     ),
                 )
             )
-    for name, cloud in (points or {}).items():
-        xyz = fields.points(_as_list(cloud), f"points {name!r}", InvalidInputError, 1)
-        traces.append(_marker_trace(go, xyz, str(name), "#444444", "circle-open", 4))
-    traces.append(_marker_trace(go, spec["start"][None], "start", "#2ca02c", "circle", 7))
-    traces.append(_marker_trace(go, spec["goal"][None], "goal", "#d62728", "diamond", 7))
-    axis_style = {"showbackground": True, "backgroundcolor": "#f4f6fa", "gridcolor": "#d5dae3"}
-    figure = go.Figure(traces)
-    figure.update_layout(
-        title={"text": _escape(title if title is not None else spec["name"])},
-        scene={
-            "aspectmode": "data",
-            "camera": {"eye": dict(zip("xyz", CAMERA_EYE, strict=True))},
-            "xaxis": {"title": {"text": "x (m)"}, **axis_style},
-            "yaxis": {"title": {"text": "y (m)"}, **axis_style},
-            "zaxis": {"title": {"text": "z (m), up"}, **axis_style},
-        },
-        legend={"itemsizing": "constant"},
-        margin={"l": 0, "r": 0, "t": 40, "b": 0},
-        height=620,
-    )
-    return figure
-
-
-#: Nodes per side of the decimated seabed surface of a view.
-SEABED_NODES = 80
-#: Most mesh triangles drawn (more are thinned by taking every k-th triangle).
-MAX_DRAWN_TRIANGLES = 100_000
-
-
-def _solid_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
-    """The seabed (a decimated surface over the bounds) and the mesh obstacles of a scene."""
-    has_mesh = any(isinstance(o, Mapping) and o.get("type") == "mesh"
-                   for o in scene.get("obstacles", []) or [])
-    if "terrain" not in scene and not has_mesh and "current" not in scene:
-        return []
-    from uuvkit.scene import scene_from_mapping
-
-    sc = scene_from_mapping(scene)
-    traces: list[Any] = current_traces(go, sc)
-    for solid in sc.solids:
-        if hasattr(solid, "height"):
-            xs = np.linspace(sc.bounds_min[0], sc.bounds_max[0], SEABED_NODES)
-            ys = np.linspace(sc.bounds_min[1], sc.bounds_max[1], SEABED_NODES)
-            gx, gy = np.meshgrid(xs, ys)
-            gz = np.clip(solid.height(gx, gy), sc.bounds_min[2], None)
-            traces.append(go.Surface(x=xs, y=ys, z=gz, colorscale="Earth", showscale=False,
-                                     opacity=0.9, name="seabed",
-                                     hovertemplate="seabed %{z:.2f} m<extra></extra>"))
-    for j, mesh in enumerate(sc.meshes):
-        data = mesh.data
-        tri = data.triangles[::max(1, data.triangles.shape[0] // MAX_DRAWN_TRIANGLES)]
-        traces.append(go.Mesh3d(
-            x=data.vertices[:, 0], y=data.vertices[:, 1], z=data.vertices[:, 2],
-            i=tri[:, 0], j=tri[:, 1], k=tri[:, 2], color=OBSTACLE_COLOR,
-            opacity=OBSTACLE_OPACITY, name=f"mesh {j + 1}",
-            hovertemplate=f"mesh {j + 1}: {_escape(mesh.file)}<extra></extra>"))
-    return traces
-
-
-#: Depths at which a view draws the current (evenly inside the bounds), and arrows per side.
-CURRENT_DEPTHS = 3
-CURRENT_ARROWS = 9
-#: Most land cells of a current grid drawn (each one box).
-MAX_LAND_BOXES = 5000
-
-
-def current_arrows(sc: Any, depths: int = CURRENT_DEPTHS, per_side: int = CURRENT_ARROWS
-                   ) -> list[tuple[float, FloatArray, FloatArray]]:
-    """``(z, points (m, 3), velocities (m, 3))`` of the scene's current at its first time on a
-    ``per_side`` x ``per_side`` grid at ``depths`` levels evenly inside the bounds (land and
-    still points left out)."""
-    if sc.current is None:
-        return []
-    lower, upper = np.asarray(sc.bounds_min), np.asarray(sc.bounds_max)
-    levels = np.linspace(upper[2], lower[2], depths + 2)[1:-1]
-    xs = np.linspace(lower[0], upper[0], per_side + 2)[1:-1]
-    ys = np.linspace(lower[1], upper[1], per_side + 2)[1:-1]
-    gx, gy = np.meshgrid(xs, ys)
-    out = []
-    for z in levels:
-        points = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)])
-        velocity = sc.current.velocity(points, 0.0)
-        moving = np.linalg.norm(velocity, axis=1) > 0.0
-        if np.any(moving):
-            out.append((float(z), points[moving], velocity[moving]))
-    return out
-
-
-def current_traces(go: Any, sc: Any) -> list[Any]:
-    """Cones of the scene's current at a few depths (:func:`current_arrows`), one trace each,
-    and the land cells of its grid inside the bounds (boxes)."""
-    traces = []
-    peak = sc.current.max_speed if sc.current is not None else 0.0
-    land = next((solid for solid in sc.solids if hasattr(solid, "boxes_within")), None)
-    if land is not None:
-        from uuvkit.report.meshes import box_mesh
-
-        boxes = land.boxes_within(sc.bounds_min, sc.bounds_max)[:MAX_LAND_BOXES]
-        if boxes.size:
-            meshes = [box_mesh(lo, hi) for lo, hi in boxes]
-            vertices = np.concatenate([m.vertices for m in meshes])
-            triangles = np.concatenate([m.triangles + 8 * k for k, m in enumerate(meshes)])
-            traces.append(go.Mesh3d(
-                x=vertices[:, 0], y=vertices[:, 1], z=vertices[:, 2], i=triangles[:, 0],
-                j=triangles[:, 1], k=triangles[:, 2], color="#b59b6d", opacity=0.6,
-                name="land (current grid)", showlegend=True,
-                hovertemplate="land of the current grid<extra></extra>"))
-    for z, points, velocity in current_arrows(sc):
-        traces.append(go.Cone(
-            x=points[:, 0], y=points[:, 1], z=points[:, 2], u=velocity[:, 0], v=velocity[:, 1],
-            w=velocity[:, 2], anchor="tail", sizemode="scaled", sizeref=0.6, cmin=0.0,
-            cmax=peak or 1.0, colorscale="Blues", showscale=False, opacity=0.7,
-            name=f"current at z = {z:.3g} m", showlegend=True,
-            hovertemplate="current %{u:.3f}, %{v:.3f}, %{w:.3f} m/s<extra></extra>"))
     return traces
 
 

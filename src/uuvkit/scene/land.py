@@ -180,7 +180,12 @@ class LandField:
             # edge cells reach to infinity: keep their unbounded sides unbounded
             x = np.where(np.isfinite(corners_u), x, np.sign(corners_u) * math.inf)
             y = np.where(np.isfinite(corners_v), y, np.sign(corners_v) * math.inf)
-            u0, u1, v0, v1 = x.min(-1), x.max(-1), y.min(-1), y.max(-1)
+            # a corner at an infinite latitude (longitude) was projected from the clipped
+            # pole (antimeridian): its x (y) is meaningless, so it does not widen the box
+            x = np.where(np.isfinite(corners_v) | ~np.isfinite(corners_u), x, np.nan)
+            y = np.where(np.isfinite(corners_u) | ~np.isfinite(corners_v), y, np.nan)
+            u0, u1 = np.nanmin(x, -1), np.nanmax(x, -1)
+            v0, v1 = np.nanmin(y, -1), np.nanmax(y, -1)
         boxes = np.stack([np.stack([u0, v0, c.run_bottom], -1),
                           np.stack([u1, v1, c.run_top], -1)], axis=1)
         boxes = np.clip(boxes, low, high)

@@ -1,0 +1,249 @@
+"""The 2-D chart view of a scene: top-down, as a nautical chart.
+
+Seabed depth as filled contours (shallow light, deep dark blue: :data:`layers.DEPTH_SCALE`)
+with labelled lines, obstacles' footprints (the convex hull of each connected piece of its
+surface, projected on the horizontal), paths coloured by depth (or by any value given, such as
+speed) with a colour bar, start and goal. Axes are east and north in metres at equal scale;
+when the scene has an ``[origin]`` each tick also reads its latitude or longitude (WGS 84,
+through the scene's local tangent plane).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from uuvkit.arrays import FloatArray
+from uuvkit.report.layers import DEPTH_SCALE, layer_names, seabed_grid
+
+#: Colours of a path's depth (or speed) markers: another scale than the seabed's.
+PATH_SCALE = "Plasma"
+#: Most markers drawn per path.
+MAX_PATH_MARKERS = 600
+FOOTPRINT_COLOR = "rgba(90, 100, 120, 0.55)"
+
+
+def _cross(a: FloatArray, b: FloatArray) -> float:
+    """z of the cross product of two plane vectors (> 0: b is counter-clockwise of a)."""
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def convex_hull_2d(points: ArrayLike) -> FloatArray:
+    """``(m, 2)`` the convex hull of ``(n, 2)`` points, counter-clockwise (Andrew's monotone
+    chain), first point not repeated."""
+    p = np.unique(np.asarray(points, dtype=float), axis=0)
+    if len(p) < 3:
+        return p
+
+    def half(rows: FloatArray) -> list[FloatArray]:
+        out: list[FloatArray] = []
+        for q in rows:
+            while len(out) >= 2 and _cross(out[-1] - out[-2], q - out[-2]) <= 0:
+                out.pop()
+            out.append(q)
+        return out
+
+    lower, upper = half(p), half(p[::-1])
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def footprints(vertices: ArrayLike, triangles: ArrayLike) -> list[FloatArray]:
+    """One ``(m, 2)`` convex footprint per connected piece of a triangle mesh (20 pilings give
+    20 footprints, not one hull around all of them)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    v = np.asarray(vertices, dtype=float)
+    t = np.asarray(triangles, dtype=np.int64)
+    rows = np.concatenate([t[:, 0], t[:, 1]])
+    cols = np.concatenate([t[:, 1], t[:, 2]])
+    graph = coo_matrix((np.ones(rows.size), (rows, cols)), shape=(len(v), len(v)))
+    count, label = connected_components(graph, directed=False)
+    used = np.zeros(len(v), dtype=bool)
+    used[t.ravel()] = True
+    return [convex_hull_2d(v[(label == k) & used, :2]) for k in range(count)
+            if np.any((label == k) & used)]
+
+
+def _footprint_trace(go: Any, hulls: list[FloatArray], name: str) -> Any:
+    """Polygons as one filled trace (``None`` between them), one legend entry."""
+    xs: list[float | None] = []
+    ys: list[float | None] = []
+    for hull in hulls:
+        if len(hull) < 3:
+            continue
+        xs += [*hull[:, 0].tolist(), float(hull[0, 0]), None]
+        ys += [*hull[:, 1].tolist(), float(hull[0, 1]), None]
+    return go.Scatter(x=xs, y=ys, mode="lines", fill="toself", fillcolor=FOOTPRINT_COLOR,
+                      line={"color": "#4a5363", "width": 1}, name=name, legendgroup=name,
+                      hoverinfo="name")
+
+
+def obstacle_footprint_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
+    """Footprints of the primitive obstacles (one entry) and of each mesh file (its stem)."""
+    from uuvkit.report.view3d import obstacle_mesh, read_scene
+
+    spec = read_scene(scene)
+    hulls = []
+    for j, obstacle in enumerate(spec["obstacles"]):
+        if isinstance(obstacle, Mapping) and obstacle.get("type") == "mesh":
+            continue
+        mesh = obstacle_mesh(obstacle, spec["bounds_min"], spec["bounds_max"], f"obstacles[{j}]")
+        if mesh is not None:
+            hulls.append(convex_hull_2d(mesh.vertices[:, :2]))
+    traces = [_footprint_trace(go, hulls, "obstacles")] if hulls else []
+    if any(isinstance(o, Mapping) and o.get("type") == "mesh" for o in spec["obstacles"]):
+        from uuvkit.scene import scene_from_mapping
+
+        names = layer_names(scene)
+        for j, mesh in enumerate(scene_from_mapping(scene).meshes):
+            traces.append(_footprint_trace(go, footprints(mesh.data.vertices,
+                                                          mesh.data.triangles),
+                                           names.get(f"mesh {j}", f"mesh {j + 1}")))
+    return traces
+
+
+def seabed_contour_trace(go: Any, scene: Mapping[str, Any]) -> Any:
+    """Depth contours of the scene's seabed (None without one), labelled, with a colour bar."""
+    if "terrain" not in scene:
+        return None
+    from uuvkit.scene import scene_from_mapping
+
+    sc = scene_from_mapping(scene)
+    solid = next((s for s in sc.solids if hasattr(s, "height")), None)
+    if solid is None:
+        return None
+    lower, upper = np.asarray(sc.bounds_min), np.asarray(sc.bounds_max)
+    xs, ys, gz = seabed_grid(solid, lower, upper)
+    name = layer_names(scene).get("seabed", "seabed")
+    return go.Contour(
+        x=xs.astype(np.float32), y=ys.astype(np.float32), z=(-gz).astype(np.float32),
+        colorscale=[list(c) for c in DEPTH_SCALE], name=name, showlegend=True,
+        contours={"showlabels": True, "labelfont": {"size": 10, "color": "#1f2430"}},
+        line={"width": 0.6, "color": "#5d7f99"}, opacity=0.9,
+        colorbar={"title": {"text": "depth (m)"}, "x": 1.0, "len": 0.45, "y": 0.75,
+                  "thickness": 14},
+        hovertemplate="depth %{z:.2f} m<extra></extra>")
+
+
+def _geo_ticks(scene: Mapping[str, Any], lower: FloatArray, upper: FloatArray
+               ) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Axis settings of east and north: metres, and latitude/longitude under an origin."""
+    x_axis: dict[str, Any] = {"title": {"text": "x (m), east"}}
+    y_axis: dict[str, Any] = {"title": {"text": "y (m), north"}}
+    origin = scene.get("origin")
+    if not isinstance(origin, Mapping):
+        return x_axis, y_axis
+    from uuvkit.scene.geodesy import LocalFrame
+
+    frame = LocalFrame(latitude=origin["latitude"], longitude=origin["longitude"])
+    middle = 0.5 * (lower + upper)
+    for axis, k, hemis in ((x_axis, 0, "EW"), (y_axis, 1, "NS")):
+        ticks = _nice_ticks(lower[k], upper[k])
+        at = [(t, middle[1]) if k == 0 else (middle[0], t) for t in ticks]
+        lat, lon, _ = frame.to_geodetic(np.array([a[0] for a in at]), np.array([a[1] for a in at]))
+        degrees = lon if k == 0 else lat
+        axis.update(tickvals=ticks.tolist(), ticktext=[
+            f"{t:g} m<br>{abs(d):.4f}\u00b0{hemis[0] if d >= 0 else hemis[1]}"
+            for t, d in zip(ticks, degrees, strict=True)])
+        axis["title"]["text"] += " [origin " + (
+            f"{frame.latitude:.4f}\u00b0, {frame.longitude:.4f}\u00b0]")
+    return x_axis, y_axis
+
+
+def _nice_ticks(low: float, high: float, count: int = 6) -> FloatArray:
+    """About ``count`` round tick values in [low, high]."""
+    raw = (high - low) / count
+    step = 10 ** np.floor(np.log10(raw))
+    step *= min((m for m in (1, 2, 5, 10) if m * step >= raw), default=10)
+    return np.arange(np.ceil(low / step) * step, high + 1e-9 * step, step)
+
+
+def path_trace(go: Any, name: str, xyz: FloatArray, colour: str,
+               values: tuple[str, FloatArray] | None, show_scale: bool) -> list[Any]:
+    """A path top-down: its line, and markers coloured by depth (or ``values``: (title,
+    (n,) per point)), with a colour bar when ``show_scale``."""
+    from uuvkit.report.view3d import decimate
+
+    title, per_point = values if values is not None else ("path depth (m)", -xyz[:, 2])
+    drawn = decimate(xyz, 2 * MAX_PATH_MARKERS)
+    line = go.Scatter(x=drawn[:, 0].astype(np.float32), y=drawn[:, 1].astype(np.float32),
+                      mode="lines", line={"color": colour, "width": 2}, name=name,
+                      legendgroup=name)
+    keep = decimate(np.column_stack([xyz, per_point]), MAX_PATH_MARKERS)
+    markers = go.Scatter(
+        x=keep[:, 0].astype(np.float32), y=keep[:, 1].astype(np.float32), mode="markers",
+        marker={"color": keep[:, 3].astype(np.float32), "colorscale": PATH_SCALE, "size": 5,
+                # at least 1 unit of range: a level path is one colour, not noise
+                "cmin": float(np.floor(np.min(keep[:, 3]))),
+                "cmax": float(max(np.ceil(np.max(keep[:, 3])), np.floor(np.min(keep[:, 3])) + 1)),
+                "showscale": show_scale,
+                "colorbar": {"title": {"text": title}, "x": 1.09, "len": 0.45, "y": 0.25,
+                             "thickness": 14}},
+        name=f"{name} ({title})", legendgroup=name, showlegend=False,
+        hovertemplate=f"{name}<br>x %{{x:.1f}} m, y %{{y:.1f}} m<br>{title} "
+                      "%{marker.color:.2f}<extra></extra>")
+    return [line, markers]
+
+
+def chart_figure(scene: Mapping[str, Any], paths: Mapping[str, ArrayLike] | None = None,
+                 *, values: Mapping[str, tuple[str, ArrayLike]] | None = None,
+                 highlights: Mapping[str, ArrayLike] | None = None,
+                 title: str | None = None) -> Any:
+    """A top-down plotly chart of a scene mapping and its paths.
+
+    Parameters
+    ----------
+    scene
+        Scene mapping (``docs/scenes.md``).
+    paths
+        Name -> (n, 3) positions, m.
+    values
+        Name of a path -> (title, (n,) values) to colour it by (default its depth, m).
+    highlights
+        Named point sets (n, 3), m, drawn large (closest approaches).
+    title
+        Figure title (default: the scene's name, "chart").
+
+    Returns
+    -------
+    plotly.graph_objects.Figure
+    """
+    import plotly.graph_objects as go
+
+    from uuvkit.report.view3d import GOAL_COLOR, HIGHLIGHT_COLOR, PALETTE, START_COLOR, read_scene
+
+    spec = read_scene(scene)
+    lower, upper = spec["bounds_min"], spec["bounds_max"]
+    traces: list[Any] = []
+    contour = seabed_contour_trace(go, scene)
+    if contour is not None:
+        traces.append(contour)
+    traces += obstacle_footprint_traces(go, scene)
+    for k, (name, polyline) in enumerate((paths or {}).items()):
+        xyz = np.asarray(polyline, dtype=float)
+        given = (values or {}).get(name)
+        traces += path_trace(go, str(name), xyz, PALETTE[k % len(PALETTE)],
+                             None if given is None else (given[0], np.asarray(given[1], float)),
+                             show_scale=k == 0)
+    for label, cloud in (highlights or {}).items():
+        xyz = np.asarray(cloud, dtype=float).reshape(-1, 3)
+        traces.append(go.Scatter(x=xyz[:, 0], y=xyz[:, 1], mode="markers", name=label,
+                                 marker={"color": HIGHLIGHT_COLOR, "size": 14, "symbol": "x"}))
+    for label, point, colour, symbol in (("start", spec["start"], START_COLOR, "circle"),
+                                         ("goal", spec["goal"], GOAL_COLOR, "diamond")):
+        traces.append(go.Scatter(x=[point[0]], y=[point[1]], mode="markers", name=label,
+                                 marker={"color": colour, "size": 11, "symbol": symbol}))
+    x_axis, y_axis = _geo_ticks(scene, lower, upper)
+    figure = go.Figure(traces)
+    figure.update_layout(
+        title={"text": title or f"{spec['name']}: chart (top-down)", "x": 0.5,
+               "font": {"size": 15}},
+        xaxis={**x_axis, "range": [lower[0], upper[0]], "constrain": "domain"},
+        yaxis={**y_axis, "range": [lower[1], upper[1]], "scaleanchor": "x", "scaleratio": 1},
+        legend={"x": 0.0, "y": -0.12, "orientation": "h"}, height=640, template="none",
+        margin={"l": 90, "r": 40, "t": 40, "b": 90}, plot_bgcolor="#ffffff")
+    return figure

@@ -1,0 +1,83 @@
+"""What every review page has: the 3-D view sized to the window, the 2-D chart, the details
+table with units. A kind's page module calls these and adds its own summary and plots."""
+
+from __future__ import annotations
+
+import re
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from uuvkit.report.document import Report
+    from uuvkit.report.results import ResultView
+
+#: Units of result fields that do not end in a unit suffix.
+FIELD_UNITS = {
+    "length": "m", "min_clearance": "m", "clearance": "m", "certified_margin": "m",
+    "clearance_lower_bound": "m", "internal_margin": "m", "roadmap_length": "m",
+    "max_curvature": "1/m", "min_turn_radius": "m", "cruise_speed": "m/s",
+    "max_turn_rate": "rad/s", "J": "", "J_first_second": "", "speed": "m/s",
+    "clearance_m": "m",
+}
+#: Unit suffixes of field names (longest first).
+SUFFIX_UNITS = (("_m_s", "m/s"), ("_rad_s", "rad/s"), ("_Ns", "N s"), ("_s", "s"),
+                ("_m", "m"), ("_J", "J"), ("_N", "N"), ("_W", "W"), ("_rad", "rad"),
+                ("_fraction", "fraction"), ("_share", "fraction"))
+
+
+def unit_of(name: str) -> str:
+    """The unit of a result field, from :data:`FIELD_UNITS` or its suffix ("" if none)."""
+    last = name.rsplit(".", 1)[-1]
+    if last in FIELD_UNITS:
+        return FIELD_UNITS[last]
+    return next((unit for suffix, unit in SUFFIX_UNITS if last.endswith(suffix)), "")
+
+
+def words(value: float, unit: str = "", digits: int = 3) -> str:
+    """A number for a sentence: ``digits`` significant digits, thousands kept whole."""
+    text = f"{value:.0f}" if abs(value) >= 10 ** digits else f"{value:.{digits}g}"
+    return f"{text} {unit}".strip()
+
+
+def add_scene_views(report: Report, view: ResultView, *,
+                    values: dict[str, tuple[str, Any]] | None = None) -> None:
+    """The 3-D view (sized to the window) and the top-down chart of a result's scene."""
+    from uuvkit.report.chart import chart_figure
+    from uuvkit.report.view3d import scene_figure
+
+    figure = scene_figure(view.scene, view.paths, view.trajectories, view.points,
+                          title=f"{view.name}: 3-D view", highlights=view.highlights)
+    report.add_view(figure, f"{view.name}: 3-D view", fill=True,
+                    caption=str(view.scene.get("description", "")))
+    lines = {**view.paths, **view.trajectories}
+    report.add_view(chart_figure(view.scene, lines, values=values, highlights=view.highlights),
+                    f"{view.name}: chart")
+
+
+def add_details(report: Report, view: ResultView, name: str | None = None) -> None:
+    """The result's scalar fields, with their units, as the page's details table."""
+    rows = [{"field": k, "value": v, "unit": unit_of(k)} for k, v in view.summary]
+    if rows:
+        title = name or "Details"
+        if any(t.name == title for t in report.tables):
+            title = f"{title} ({len(report.tables) + 1})"
+        report.add_table(title, rows, caption="From " + ", ".join(view.sources) + ".")
+
+
+def scalar(data: dict[str, Any], key: str) -> float | None:
+    """``data[key]`` as a float, None when absent or not a number."""
+    value = data.get(key)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    return float(value)
+
+
+def slug_name(text: str) -> str:
+    """A short, safe label."""
+    return re.sub(r"\s+", " ", text).strip()
+
+
+def add_page(report: Report, view: ResultView) -> None:
+    """The generic page: scene views and details (for a kind without its own module)."""
+    add_scene_views(report, view)
+    add_details(report, view)
+

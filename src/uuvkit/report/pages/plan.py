@@ -1,0 +1,95 @@
+"""The page of a planned path (``path.json``): the path in its scene, and in words its length,
+its certificate (at what distance) and, for a plan through a current, its travel time and
+energy beside the shortest path's."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from uuvkit.report.pages.common import add_details, add_scene_views, scalar, words
+
+if TYPE_CHECKING:
+    from uuvkit.report.document import Report
+    from uuvkit.report.results import ResultView
+
+
+def path_label(data: dict[str, Any], fallback: str) -> str:
+    """The legend name of a planned path: what planned it, not only the optimiser (a robust
+    plan is the robust planner's, searched with ICA; a time plan is the fastest path)."""
+    algorithm = str(data.get("algorithm", fallback))
+    if data.get("objective") == "time":
+        return "fastest path"
+    if data.get("mode") == "robust":
+        return "robust path"
+    return f"{algorithm} path"
+
+
+def shortest_path_samples(data: dict[str, Any]) -> Any:
+    """``(n, 3)`` samples of the shortest path a time plan recorded beside it, or None."""
+    record = data.get("shortest_path")
+    if not isinstance(record, dict):
+        travel = data.get("travel")
+        record = travel.get("shortest_path") if isinstance(travel, dict) else None
+    if not isinstance(record, dict) or record.get("knots") is None:
+        return None
+    from uuvkit.planning.spline import SplinePath
+
+    knots = np.asarray(record["knots"], dtype=float)
+    if knots.ndim != 2 or knots.shape[1] != 3 or knots.shape[0] < 2 or not np.all(
+            np.isfinite(knots)):
+        return None
+    return SplinePath(knots).resample(0.5)
+
+
+def summary(data: dict[str, Any], scene: dict[str, Any]) -> list[str]:
+    """The plan in sentences, with units."""
+    lines = []
+    length = scalar(data, "length")
+    start, goal = np.asarray(scene["start"], float), np.asarray(scene["goal"], float)
+    straight = float(np.linalg.norm(goal - start))
+    if length is not None:
+        lines.append(f"Path length {words(length, 'm')} (straight line start to goal "
+                     f"{words(straight, 'm')}, {100 * (length / straight - 1):.1f} % longer).")
+    margin = (scalar({"c": scene.get("clearance", 0.0)}, "c") or 0.0) + (
+        scalar(data, "clearance") or 0.0 if data.get("mode") == "robust" else 0.0)
+    closest = scalar(data, "min_clearance")
+    if data.get("collision_free"):
+        text = "Certified collision-free"
+        text += f", keeping at least {words(margin, 'm')} from every obstacle, the seabed " \
+                "and the bounds" if margin > 0 else " against every obstacle, the seabed and " \
+                                                    "the bounds"
+        if closest is not None:
+            text += f"; closest approach {words(closest, 'm')} beyond that"
+        lines.append(text + ".")
+    else:
+        lines.append("NOT certified collision-free" + (
+            f": the path comes within {words(closest, 'm')} of an obstacle (negative: inside)."
+            if closest is not None else "."))
+    time_s, energy = scalar(data, "travel_time_s"), scalar(data, "energy_J")
+    speed = scalar(data, "speed_through_water_m_s")
+    if time_s is not None and speed is not None:
+        text = f"At {words(speed, 'm/s')} through the water: travel time {words(time_s, 's')}"
+        if energy is not None:
+            text += f", energy {words(energy, 'J')}"
+        shortest = scalar(data, "shortest_path_travel_time_s")
+        if shortest is not None and data.get("objective") == "time":
+            text += (f"; the shortest path takes {words(shortest, 's')}, so this one saves "
+                     f"{100 * (1 - time_s / shortest):.1f} %")
+        lines.append(text + ".")
+    lines.append(f"Planned by {data.get('mode', 'paper')} mode with {data.get('algorithm')}, "
+                 f"seed {data.get('seed')}, {data.get('nfev')} cost evaluations.")
+    return lines
+
+
+def add_page(report: Report, view: ResultView) -> None:
+    """Scene views (the path coloured by depth on the chart), summary, details."""
+    data = view.data
+    if data:
+        shortest = shortest_path_samples(data)
+        if shortest is not None and "shortest path" not in view.paths:
+            view.paths["shortest path"] = shortest
+        report.summary += summary(data, view.scene)
+    add_scene_views(report, view)
+    add_details(report, view)

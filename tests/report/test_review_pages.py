@@ -1,0 +1,264 @@
+"""Review pages as a new user opens them: headless Chromium at 1400 x 1000, from file://.
+
+Each page type (plan, track, check-mission) must open on its picture: the 3-D view's box within
+the first screen, every layer in the legend under its real name, the start and goal markers
+on screen (inside the camera's frustum and drawn), and on the track page every controller of
+the run. Each check is run on a page built to fail it too (a negative control), so a check
+that cannot fail is caught. The reproduction report's first screen is its verdict table.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from uuvkit.report import Report
+from uuvkit.report.results import read_results, view_report
+from uuvkit.report.view3d import GOAL_COLOR, START_COLOR
+from uuvkit.scene import resolve_scene, scene_to_mapping
+
+WIDTH, HEIGHT = 1400, 1000
+#: The page size limit of the issue: 5 MB (plotly.js alone is 4.8 MB of it).
+PAGE_LIMIT = 5 * 2 ** 20
+
+#: Per view: its box on the page, and the names plotly shows in its legend and its traces'.
+PROBE = """JSON.parse(JSON.stringify(Array.prototype.map.call(
+  document.querySelectorAll('.uuvkit-view'), function (el) {
+    var r = el.getBoundingClientRect();
+    return {top: r.top, bottom: r.bottom, left: r.left, right: r.right,
+            webgl: el.getAttribute('data-webgl') === '1',
+            legend: Array.prototype.map.call(el.querySelectorAll('.legendtext'),
+                                             function (t) { return t.textContent; }),
+            traces: (el.data || []).map(function (t) {
+              return {name: t.name, type: t.type, showlegend: t.showlegend}; })};
+  })))"""
+
+
+def rgb(hex_colour: str) -> np.ndarray:
+    return np.array([int(hex_colour[k:k + 2], 16) for k in (1, 3, 5)])
+
+
+def pixels_of(image: np.ndarray, hex_colour: str, tolerance: int = 22) -> int:
+    return int((np.abs(image - rgb(hex_colour)).max(axis=2) <= tolerance).sum())
+
+
+# ----------------------------------------------------------------------------- the checks
+def assert_in_first_screen(view: dict) -> None:
+    """The 3-D view's box lies within the first 1400 x 1000 screen, and fills most of it."""
+    assert view["top"] >= 0 and view["bottom"] <= HEIGHT + 0.5, view
+    assert view["left"] >= 0 and view["right"] <= WIDTH + 0.5, view
+    assert view["bottom"] - view["top"] >= 0.7 * HEIGHT, "the 3-D view is not window-sized"
+
+
+def assert_legend_names(view: dict, layers: set[str]) -> None:
+    """Every layer is an entry of the legend, under its name."""
+    missing = layers - set(view["legend"])
+    assert not missing, f"not in the legend: {sorted(missing)} (legend: {view['legend']})"
+
+
+def assert_start_and_goal_on_screen(image: np.ndarray) -> None:
+    """The start and goal markers are drawn (inside the camera's frustum, not hidden)."""
+    assert pixels_of(image, START_COLOR) >= 8, "start is not on screen"
+    assert pixels_of(image, GOAL_COLOR) >= 8, "goal is not on screen"
+
+
+def assert_every_controller(views: list[dict], controllers: list[str]) -> None:
+    """The 3-D view holds one trajectory per controller, and every time plot a legend entry
+    for each."""
+    names = [t["name"] for t in views[0]["traces"]]
+    for name in controllers:
+        assert names.count(name) == 1, f"{name}: {names.count(name)} traces in the 3-D view"
+    plots = [v for v in views if not v["webgl"] and "position error (cm)" not in v["legend"]
+             and any(t["type"] == "scatter" for t in v["traces"])][1:]  # after the chart
+    assert len(plots) == 2, "no time plots"
+    for plot in plots:
+        assert set(controllers) <= set(plot["legend"]), plot["legend"]
+
+
+# ----------------------------------------------------------------------------- the pages
+def harbour_path(tmp_path: Path) -> Path:
+    """A path.json on the harbour (seabed, 20 pilings, a hull) as a robust plan writes it."""
+    scene = scene_to_mapping(resolve_scene("harbour"))
+    t = np.linspace(0.0, 1.0, 400)[:, None]
+    start, goal = np.array(scene["start"]), np.array(scene["goal"])
+    samples = start + t * (goal - start) + np.column_stack(
+        [0 * t[:, 0], 4 * np.sin(np.pi * t[:, 0]), 0 * t[:, 0]])
+    doc = {"format": "uuvkit.path", "version": 1, "scene": scene, "algorithm": "ica",
+           "mode": "robust", "seed": 0, "nfev": 3000, "length": 120.6, "cost": 120.6,
+           "collision_free": True, "min_clearance": 0.4, "clearance": 0.0,
+           "samples": samples.tolist()}
+    path = tmp_path / "plan" / "path.json"
+    path.parent.mkdir()
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def track_doc(controllers: tuple[str, ...] = ("pid", "t1", "it2"), *, version: int = 2
+              ) -> dict:
+    """A track.json of ``controllers`` on env 2 (version 1: the first run's trajectory only)."""
+    scene = scene_to_mapping(resolve_scene("env2"))
+    t = np.linspace(0.0, 50.0, 2000)
+    planned = np.column_stack([0.5 + 0.19 * t, 0.5 + np.sin(t / 8), np.full_like(t, -10.5)])
+    runs, trajectories, series = {}, {}, {}
+    for k, name in enumerate(controllers):
+        offset = 0.02 * (k + 1) * np.exp(-t / 5)
+        trajectories[name] = (planned + offset[:, None]).tolist()
+        runs[name] = {"controller": name, "J": 0.05 + 0.01 * k, "rms_position_error_m": 0.01,
+                      "max_position_error_m": 0.03, "final_position_error_m": 0.001,
+                      "max_abs_thrust_N": 2.0, "saturated_fraction": 0.01}
+        thrust = np.column_stack([np.sin(t / (3 + j)) * (3 if j == 0 else 1) for j in range(6)])
+        series[name] = {"t_s": t.tolist(), "position_error_m": (offset * np.sqrt(3)).tolist(),
+                        "attitude_rad": np.zeros((t.size, 3)).tolist(),
+                        "attitude_d_rad": np.zeros((t.size, 3)).tolist(),
+                        "thrust_N": np.clip(thrust, -2.0, 2.0).tolist(),
+                        "saturated": (np.abs(thrust[:, 0]) >= 2.0).tolist()}
+    doc = {"format": "uuvkit.track", "version": version, "scene": scene, "speed_m_s": 0.2,
+           "knots": planned[::400].tolist(), "path_samples": planned.tolist(),
+           **runs[controllers[0]], "runs": runs, "trajectory": trajectories[controllers[0]]}
+    if version >= 2:
+        doc |= {"trajectories": trajectories, "series": series,
+                "thrust_limits_N": [[-2.0] * 6, [2.0] * 6]}
+    return doc
+
+
+def write_track(tmp_path: Path, name: str, doc: dict) -> Path:
+    path = tmp_path / name / "track.json"
+    path.parent.mkdir()
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def mission_findings(tmp_path: Path) -> Path:
+    """check-mission's findings.json on the harbour: leg 0 unsafe near the pier."""
+    scene = scene_to_mapping(resolve_scene("harbour"))
+    points = [[-60.0, 50.0, -4.0], [0.0, 47.0, -4.0], [30.0, 46.0, -4.0], [60.0, 45.0, -4.0]]
+    legs = []
+    for k in range(3):
+        legs.append({"leg": k, "from": points[k], "to": points[k + 1], "safe": k != 0,
+                     "proven_margin_m": None if k == 0 else 0.5,
+                     "min_clearance_m": 0.0002 if k == 0 else 1.5 + k,
+                     "where": [-3.0, 47.2, -4.0] if k == 0 else points[k + 1]})
+    doc = {"format": "uuvkit.mission-check", "version": 1, "mission": "mission.plan",
+           "clearance_m": 1.0, "safe": False, "scene": scene, "waypoints": points,
+           "legs": legs}
+    path = tmp_path / "check" / "findings.json"
+    path.parent.mkdir()
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def page_of(result: Path) -> Path:
+    return view_report(read_results(result)).write_html(result.parent / "view.html")
+
+
+def load(browser, page: Path):
+    got = browser.load(page, width=WIDTH, height=HEIGHT, probe=PROBE)
+    assert got.errors == [] and got.status_state == "ready", got.status
+    assert page.stat().st_size <= PAGE_LIMIT, f"{page}: {page.stat().st_size} bytes"
+    return got
+
+
+# ----------------------------------------------------------------------------- the tests
+@pytest.mark.slow
+def test_plan_page_opens_on_its_picture_with_every_layer_named(tmp_path, browser):
+    page = page_of(harbour_path(tmp_path))
+    got = load(browser, page)
+    view3d, chart = got.probe[0], got.probe[1]
+    assert view3d["webgl"] and not chart["webgl"]
+    assert_in_first_screen(view3d)
+    # the layers by their files' stems, the robust planner's path by its name, not "ica"
+    layers = {"harbour-seabed", "pier", "hull", "robust path", "start", "goal"}
+    assert_legend_names(view3d, layers)
+    assert_legend_names(chart, layers)
+    assert "ica" not in view3d["legend"]
+    assert_start_and_goal_on_screen(got.views[0])
+    # the chart reads latitude and longitude, and the summary is in words with units
+    assert "54.3" in got.html and "\u00b0N" in got.html
+    assert re.search(r"Path length 121 m", got.html)
+    assert "Certified collision-free" in got.html
+
+
+@pytest.mark.slow
+def test_the_checks_fail_on_pages_built_to_fail_them(tmp_path, browser):
+    """Negative controls: the 3-D view below a long table, layers without legend entries,
+    a camera looking away from the scene."""
+    views = read_results(harbour_path(tmp_path))
+    old = Report("old layout")  # the table first, as the page opened before
+    old.add_table("Summary", [{"field": f"f{k}", "value": k} for k in range(28)])
+    review = view_report(views)
+    spec = json.loads(review.views[0].spec)
+    for trace in spec["data"]:
+        if trace["type"] in ("surface", "mesh3d"):
+            trace["showlegend"] = False  # plotly's default for surfaces and meshes
+    old.add_view(spec, "harbour")
+    away = json.loads(review.views[0].spec)
+    away["layout"]["scene"]["camera"] = {"eye": {"x": 4.0, "y": 4.0, "z": 0.4},
+                                         "center": {"x": 3.0, "y": 3.0, "z": 0.0}}
+    old.add_view(away, "looking away")
+    page = old.write_html(tmp_path / "old.html")
+    got = browser.load(page, width=WIDTH, height=HEIGHT, probe=PROBE)
+    assert got.errors == []
+    with pytest.raises(AssertionError, match="top|bottom"):
+        assert_in_first_screen(got.probe[0])
+    with pytest.raises(AssertionError, match="not in the legend.*harbour-seabed.*hull.*pier"):
+        assert_legend_names(got.probe[0], {"harbour-seabed", "pier", "hull"})
+    assert_start_and_goal_on_screen(got.views[0])  # the same camera as the review page's
+    with pytest.raises(AssertionError, match="start is not on screen"):
+        assert_start_and_goal_on_screen(got.views[1])
+
+
+@pytest.mark.slow
+def test_track_page_shows_every_controller_with_time_plots(tmp_path, browser):
+    page = page_of(write_track(tmp_path, "all", track_doc()))
+    got = load(browser, page)
+    assert_in_first_screen(got.probe[0])
+    assert_every_controller(got.probe, ["pid", "t1", "it2"])
+    thrust = got.probe[3]
+    assert "saturated (at a limit)" in thrust["legend"]
+    assert sum(t["name"] == "saturated" for t in thrust["traces"]) >= 1  # marks drawn
+    assert_start_and_goal_on_screen(got.views[0])
+    for name in ("pid:", "t1:", "it2:"):
+        assert name in got.html  # one sentence per controller
+    # negative control: a version-1 track.json of the same run without its CSVs holds the
+    # first controller only, and the check says so
+    old = page_of(write_track(tmp_path, "v1", track_doc(version=1)))
+    got_old = load(browser, old)
+    with pytest.raises(AssertionError, match="t1: 0 traces"):
+        assert_every_controller(got_old.probe, ["pid", "t1", "it2"])
+
+
+@pytest.mark.slow
+def test_mission_page_says_the_verdict_first_and_lists_the_legs(tmp_path, browser, tables_of):
+    page = page_of(mission_findings(tmp_path))
+    got = load(browser, page)
+    verdict = got.html.index('id="verdict"')
+    assert verdict < got.html.index('class="uuvkit-view')  # the verdict before the picture
+    assert "UNSAFE: 1 of 3 legs" in got.html
+    assert_in_first_screen(got.probe[0])
+    assert_legend_names(got.probe[0], {"harbour-seabed", "pier", "hull", "UNSAFE leg 0",
+                                       "closest approach of each leg"})
+    legs = tables_of(got.html)["Legs"]
+    assert [[c for c, _, _ in row] for row in legs][0] == [
+        "leg", "length_m", "smallest_clearance_m", "where (x, y, z m)", "safe"]
+    first = {c: v for c, v, _ in legs[0]}
+    assert float(first["length_m"]) == pytest.approx(np.hypot(60.0, 3.0))
+    assert first["safe"] == "false" and float(first["smallest_clearance_m"]) == 0.0002
+
+
+def test_the_report_opens_on_its_verdict_table():
+    """A report's first thing after its header is the claims table; every section folds."""
+    from uuvkit.report.html import render_html
+
+    report = Report("r", introduction="intro")
+    for k in range(30):
+        report.add_table(f"t{k}", [{"a": k}])
+    report.add_claim("c", True, {"x": 1.0})
+    text = render_html(report)
+    body = text[text.index("<main>"):]
+    assert body.index('id="claims"') < body.index('id="tables"')
+    assert body.count('<details class="section"') == 2
+    assert 'id="toc"' in text and 'href="#claims"' in text
