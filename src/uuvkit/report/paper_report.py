@@ -96,6 +96,22 @@ def table6_statement(env: str) -> str:
             f"({env})")
 
 
+def _mean_to_compare(row: Mapping[str, Any]) -> float:
+    """A row's mean over its collision-free runs; +inf when every run collided (it found no
+    path, which loses to any that did); NaN when unknown."""
+    mean = row["mean"]
+    if isinstance(mean, float) and math.isnan(mean) and row.get("colliding_runs", 0) and \
+            row.get("colliding_runs") == row.get("runs", -1):
+        return math.inf
+    return float(mean)
+
+
+def _compare_means(a: float, b: float) -> str:
+    if math.isinf(a) or math.isinf(b):
+        return "tie" if a == b else ("lower" if a < b else "higher")
+    return compare(a, b)
+
+
 def table6_verdict(rows: Sequence[Mapping[str, Any]], env: str) -> Outcome:
     """Whether ICA's row of ``env`` has a best and a mean cost no higher than PSO's and ABC's
     and a PR no lower (ties count for ICA). No data (None) when a row is missing or a deciding
@@ -108,18 +124,23 @@ def table6_verdict(rows: Sequence[Mapping[str, Any]], env: str) -> Outcome:
     ica, others = present["ica"], [present["pso"], present["abc"]]
     evidence: dict[str, Any] = {f"{r['algorithm']} {m}": r[m] for r in (ica, *others)
                                 for m in ("best", "mean", "PR")}
-    if not _finite(evidence.values()):
+    means = {r["algorithm"]: _mean_to_compare(r) for r in (ica, *others)}
+    if not _finite([evidence[f"{r['algorithm']} {m}"] for r in (ica, *others)
+                    for m in ("best", "PR")]) or any(math.isnan(v) for v in means.values()) \
+            or all(math.isinf(v) for v in means.values()):
         return None, evidence, "no data: a deciding value is not finite (NaN)"
     for o, paper_gain in zip(others, paper.PAPER_TABLE6_MEAN_GAIN[env], strict=True):
-        evidence[f"ICA mean below {o['algorithm']} (ours, %)"] = 100 * (1 - ica["mean"]
-                                                                      / o["mean"])
+        if math.isfinite(means["ica"]) and math.isfinite(means[o["algorithm"]]):
+            evidence[f"ICA mean below {o['algorithm']} (ours, %)"] = 100 * (
+                1 - ica["mean"] / o["mean"])
         evidence[f"ICA mean below {o['algorithm']} (paper, %)"] = paper_gain
     for r in (ica, *others):
         if "colliding_runs" in r:
             evidence[f"{r['algorithm']} colliding runs (left out of the mean)"] = \
                 r["colliding_runs"]
     outcomes: dict[str, list[str]] = {
-        m: [compare(ica[m], o[m]) for o in others] for m in ("best", "mean")}
+        "best": [compare(ica["best"], o["best"]) for o in others],
+        "mean": [_compare_means(means["ica"], means[o["algorithm"]]) for o in others]}
     outcomes["PR"] = ["lower" if ica["PR"] >= o["PR"] else "higher" for o in others]
     def word(v: list[str]) -> str:
         verdict = banded(v)

@@ -120,11 +120,19 @@ def _kind(data: Any) -> str | None:
     return None
 
 
+#: Records of a result whose scalar fields the details table lists too (``record.field``).
+NESTED_RECORDS = ("certification", "travel", "vehicle", "robust", "survey", "smoothness",
+                  "coverage")
+
+
 def _summary(data: Mapping[str, Any], prefix: str) -> list[tuple[str, Cell]]:
-    return [
-        (f"{prefix}{k}", v) for k, v in data.items()
-        if isinstance(v, str | int | float | bool) and k != "scene"
-    ]
+    out: list[tuple[str, Cell]] = []
+    for k, v in data.items():
+        if isinstance(v, str | int | float | bool) and k != "scene":
+            out.append((f"{prefix}{k}", v))
+        elif k in NESTED_RECORDS and isinstance(v, Mapping):
+            out += _summary(v, f"{prefix}{k}.")
+    return out
 
 
 def read_trajectory_csv(path: Path) -> FloatArray:

@@ -26,17 +26,43 @@ def path_label(data: dict[str, Any], fallback: str) -> str:
     return f"{algorithm} path"
 
 
+def plan_facts(data: dict[str, Any]) -> dict[str, Any]:
+    """The figures a plan page tells, flat, from a path.json of version 2 (typed records:
+    ``certification``, ``travel``, ``robust``) or version 1 (flat keys)."""
+    cert = data.get("certification") if isinstance(data.get("certification"), dict) else {}
+    travel = data.get("travel") if isinstance(data.get("travel"), dict) else {}
+    robust = data.get("robust") if isinstance(data.get("robust"), dict) else {}
+    scene = data.get("scene") if isinstance(data.get("scene"), dict) else {}
+    if cert:
+        certified = bool(cert.get("certified"))
+        distance = scalar(cert, "certified_distance_m")
+        if distance is None:
+            distance = (scalar(cert, "scene_clearance_m") or 0.0) + (
+                scalar(cert, "extra_clearance_m") or 0.0)
+        closest = scalar(cert, "measured_min_margin_m")
+    else:
+        certified = bool(data.get("collision_free"))
+        distance = (scalar(scene, "clearance") or 0.0) + (
+            (scalar(data, "clearance") or 0.0) if data.get("mode") == "robust" else 0.0)
+        closest = scalar(data, "min_clearance")
+    source = travel or data
+    shortest = robust.get("shortest_path") if robust else data.get("shortest_path")
+    return {"length": scalar(data, "length"), "certified": certified, "distance": distance,
+            "closest": closest, "travel_time_s": scalar(source, "travel_time_s"),
+            "energy_J": scalar(source, "energy_J"),
+            "speed": scalar(source, "speed_through_water_m_s"),
+            "shortest_time_s": scalar(source, "shortest_path_travel_time_s"),
+            "shortest_knots": shortest.get("knots") if isinstance(shortest, dict) else None}
+
+
 def shortest_path_samples(data: dict[str, Any]) -> Any:
     """``(n, 3)`` samples of the shortest path a time plan recorded beside it, or None."""
-    record = data.get("shortest_path")
-    if not isinstance(record, dict):
-        travel = data.get("travel")
-        record = travel.get("shortest_path") if isinstance(travel, dict) else None
-    if not isinstance(record, dict) or record.get("knots") is None:
+    knots_list = plan_facts(data)["shortest_knots"]
+    if knots_list is None:
         return None
     from uuvkit.planning.spline import SplinePath
 
-    knots = np.asarray(record["knots"], dtype=float)
+    knots = np.asarray(knots_list, dtype=float)
     if knots.ndim != 2 or knots.shape[1] != 3 or knots.shape[0] < 2 or not np.all(
             np.isfinite(knots)):
         return None
@@ -45,21 +71,19 @@ def shortest_path_samples(data: dict[str, Any]) -> Any:
 
 def summary(data: dict[str, Any], scene: dict[str, Any]) -> list[str]:
     """The plan in sentences, with units."""
+    facts = plan_facts({**data, "scene": scene})
     lines = []
-    length = scalar(data, "length")
+    length = facts["length"]
     start, goal = np.asarray(scene["start"], float), np.asarray(scene["goal"], float)
     straight = float(np.linalg.norm(goal - start))
     if length is not None:
         lines.append(f"Path length {words(length, 'm')} (straight line start to goal "
                      f"{words(straight, 'm')}, {100 * (length / straight - 1):.1f} % longer).")
-    margin = (scalar({"c": scene.get("clearance", 0.0)}, "c") or 0.0) + (
-        scalar(data, "clearance") or 0.0 if data.get("mode") == "robust" else 0.0)
-    closest = scalar(data, "min_clearance")
-    if data.get("collision_free"):
-        text = "Certified collision-free"
-        text += f", keeping at least {words(margin, 'm')} from every obstacle, the seabed " \
-                "and the bounds" if margin > 0 else " against every obstacle, the seabed and " \
-                                                    "the bounds"
+    margin, closest = facts["distance"] or 0.0, facts["closest"]
+    if facts["certified"]:
+        text = "Certified collision-free, keeping " + (
+            f"at least {words(margin, 'm')} from" if margin > 0 else "clear of")
+        text += " every obstacle, the seabed and the bounds"
         if closest is not None:
             text += f"; closest approach {words(closest, 'm')} beyond that"
         lines.append(text + ".")
@@ -67,13 +91,12 @@ def summary(data: dict[str, Any], scene: dict[str, Any]) -> list[str]:
         lines.append("NOT certified collision-free" + (
             f": the path comes within {words(closest, 'm')} of an obstacle (negative: inside)."
             if closest is not None else "."))
-    time_s, energy = scalar(data, "travel_time_s"), scalar(data, "energy_J")
-    speed = scalar(data, "speed_through_water_m_s")
+    time_s, energy, speed = facts["travel_time_s"], facts["energy_J"], facts["speed"]
     if time_s is not None and speed is not None:
         text = f"At {words(speed, 'm/s')} through the water: travel time {words(time_s, 's')}"
         if energy is not None:
             text += f", energy {words(energy, 'J')}"
-        shortest = scalar(data, "shortest_path_travel_time_s")
+        shortest = facts["shortest_time_s"]
         if shortest is not None and data.get("objective") == "time":
             text += (f"; the shortest path takes {words(shortest, 's')}, so this one saves "
                      f"{100 * (1 - time_s / shortest):.1f} %")
