@@ -17,7 +17,7 @@ from uuvkit.export.mission import export_mission
 from uuvkit.export.waypoints import certified_waypoints, certify_leg, segment_distances
 from uuvkit.planning.spline import SplinePath
 from uuvkit.scene import Cylinder, Scene, preset
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 ORIGIN = (54.33, 10.15)
 

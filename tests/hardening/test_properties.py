@@ -25,7 +25,7 @@ def scenes(draw):
     """A valid scene: a box, start and goal inside it, and up to four obstacles (spheres and
     boxes) shrunk, where needed, so that neither start nor goal is inside one."""
     from uuvkit.scene import Scene
-    from uuvkit.scene.obstacles import Box, Sphere
+    from uuvkit.scene.primitives.obstacles import Box, Sphere
 
     low = np.array([draw(coordinate) for _ in range(3)])
     size = np.array([draw(st.floats(0.5, 30.0)) for _ in range(3)])

@@ -7,7 +7,7 @@ import pytest
 
 from uuvkit.planning import plan
 from uuvkit.scene import resolve_scene
-from uuvkit.scene.current_examples import channel_velocity, gyre_velocity
+from uuvkit.scene.current.examples import channel_velocity, gyre_velocity
 
 #: docs/currents.md, "Examples and benchmarks": (time-optimal s, shortest path s) at 0.5 m/s,
 #: measured; the lattice optimum of the benchmark is 621.3 s and 562.8 s.

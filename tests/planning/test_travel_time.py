@@ -13,7 +13,7 @@ from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.planning import PlanResult, plan
 from uuvkit.planning.travel import TravelModel
 from uuvkit.scene import load_scene
-from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current.field import CurrentField
 
 SPEED = 0.5
 

@@ -9,9 +9,9 @@ from tests.scene.seabed_helpers import box_scene_toml
 
 from uuvkit.errors import SceneError
 from uuvkit.scene import load_scene, save_scene
-from uuvkit.scene.current import CurrentField
-from uuvkit.scene.current_readers import read_current
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.current.field import CurrentField
+from uuvkit.scene.current.reader import read_current
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 
 def _random_grid(rng: np.random.Generator, shape=(3, 4, 5, 6)) -> CurrentField:
@@ -183,7 +183,7 @@ def test_surface_only_file_and_field_time(tmp_path):
 
 @pytest.mark.parametrize("geographic", [False, True])
 def test_written_fields_read_back_equal(tmp_path, geographic):
-    from uuvkit.scene.current_readers import write_current
+    from uuvkit.scene.current.reader import write_current
 
     rng = np.random.default_rng(8)
     shape = (2, 3, 4, 5)

@@ -11,10 +11,10 @@ from tests.scene.seabed_helpers import box_scene_toml
 
 from uuvkit.errors import SceneError
 from uuvkit.scene import load_scene
-from uuvkit.scene.current import CurrentField
-from uuvkit.scene.current_readers import read_current
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.land import LandField
+from uuvkit.scene.current.field import CurrentField
+from uuvkit.scene.current.reader import read_current
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.land.field import LandField
 
 X = np.array([-40.0, -20.0, 0.0, 20.0, 40.0])
 Y = np.array([-30.0, -10.0, 10.0, 30.0])

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from uuvkit.scene import Box, Cylinder, Disk, Scene, Sphere, kernels, preset
-from uuvkit.scene.field import _pack
-from uuvkit.scene.primitive_index import INDEX_MIN, bounding_boxes
+from uuvkit.scene.scene_field import _pack
+from uuvkit.scene.primitives.index import INDEX_MIN, bounding_boxes
 
 RNG = np.random.default_rng(2015)
 LOWER, UPPER = np.array([0.0, 0.0, -20.0]), np.array([40.0, 30.0, 0.0])

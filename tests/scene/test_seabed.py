@@ -17,9 +17,9 @@ from tests.scene.seabed_helpers import (
 
 from uuvkit.errors import SceneError
 from uuvkit.scene import load_scene
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.mesh import Mesh, MeshField, brute_signed_distance, check_closed, transform
-from uuvkit.scene.terrain import TerrainField, TerrainGrid
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.mesh.field import Mesh, MeshField, brute_signed_distance, check_closed, transform
+from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
 
 trimesh = pytest.importorskip("trimesh")
 RNG = np.random.default_rng(15)
@@ -44,7 +44,7 @@ def test_geodesy_round_trip_against_pyproj():
 
 
 def test_compiled_geodesy_matches_numpy():
-    from uuvkit.scene.terrain_kernels import local_to_geodetic
+    from uuvkit.scene.terrain.kernels import local_to_geodetic
 
     frame = LocalFrame(latitude=-33.9, longitude=151.2)
     for x, y in RNG.uniform(-2000, 2000, (20, 2)):
@@ -181,7 +181,7 @@ def test_transform_is_zyx():
 
 
 def test_compiled_mark_matches_distance():
-    from uuvkit.scene.mesh_kernels import mesh_mark
+    from uuvkit.scene.mesh.kernels import mesh_mark
 
     field = MeshField(mesh=_sphere_mesh())
     c = field.compiled()
@@ -204,7 +204,7 @@ def _grid_axes():
 
 @pytest.mark.parametrize("kind", ["asc", "asc-center", "xyz", "nc", "tif"])
 def test_every_terrain_format_round_trips(tmp_path, kind):
-    from uuvkit.scene.readers import read_terrain
+    from uuvkit.scene.terrain.reader import read_terrain
 
     x, y, z = _grid_axes()
     path = {"asc": lambda: write_asc(tmp_path / "g.asc", x, y, z),
@@ -218,7 +218,7 @@ def test_every_terrain_format_round_trips(tmp_path, kind):
 
 
 def test_esri_corner_and_center_differ_by_half_a_cell(tmp_path):
-    from uuvkit.scene.readers import read_terrain
+    from uuvkit.scene.terrain.reader import read_terrain
 
     text = "ncols 2\nnrows 2\n{k}x 0.0\n{k}y 0.0\ncellsize 10.0\n1 2\n3 4\n"
     (tmp_path / "a.asc").write_text(text.format(k="xllcorner").replace("x 0.0\nxllcornery",
@@ -317,9 +317,9 @@ def test_bad_inputs_give_one_line_errors(tmp_path, monkeypatch):
     trimesh.creation.box(extents=(2.0, 2.0, 2.0)).export(tmp_path / "cube.stl")
     assert "inside the mesh" in _error(
         tmp_path, '[[obstacles]]\ntype = "mesh"\nfile = "cube.stl"\ntranslate = [-8, 0, -3]\n')
-    from uuvkit.scene import readers
+    from uuvkit.scene import files
 
-    monkeypatch.setattr(readers, "MAX_FILE_BYTES", 100)
+    monkeypatch.setattr(files, "MAX_FILE_BYTES", 100)
     assert "over the limit" in _error(tmp_path, '[terrain]\nfile = "g.asc"\n')
 
 

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.mesh import Mesh, MeshField, brute_signed_distance, check_closed
-from uuvkit.scene.terrain import TerrainField, TerrainGrid
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.mesh.field import Mesh, MeshField, brute_signed_distance, check_closed
+from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
 
 trimesh = pytest.importorskip("trimesh")
 RNG = np.random.default_rng(1515)
@@ -60,7 +60,7 @@ def test_voxel_bounds_hold_at_every_point(torus_and_points):
 
 @pytest.mark.parametrize("clearance", [0.0, 0.25, 1.0])
 def test_mesh_mark_equals_the_exact_inside_test(torus_and_points, clearance):
-    from uuvkit.scene.mesh_kernels import mesh_mark
+    from uuvkit.scene.mesh.kernels import mesh_mark
 
     mesh, points, exact = torus_and_points
     c = MeshField(mesh=mesh).compiled()
@@ -73,7 +73,7 @@ def test_mesh_mark_equals_the_exact_inside_test(torus_and_points, clearance):
 
 
 def test_mesh_min_equals_the_brute_force_distance_under_any_limit(torus_and_points):
-    from uuvkit.scene.mesh_kernels import mesh_min
+    from uuvkit.scene.mesh.kernels import mesh_min
 
     mesh, points, exact = torus_and_points
     c = MeshField(mesh=mesh).compiled()
@@ -100,7 +100,7 @@ def _rough_grid(geographic: bool) -> tuple[TerrainGrid, LocalFrame | None]:
 
 @pytest.mark.parametrize("geographic", [False, True])
 def test_terrain_block_ranges_leave_counts_and_values_exact(geographic):
-    from uuvkit.scene.terrain_kernels import terrain_mark, terrain_min, terrain_rows
+    from uuvkit.scene.terrain.kernels import terrain_mark, terrain_min, terrain_rows
 
     grid, frame = _rough_grid(geographic)
     field = TerrainField(grid=grid, frame=frame, lower=(-80, -80, -40), upper=(80, 80, 0))

@@ -8,7 +8,7 @@ import pytest
 from uuvkit import vehicle
 from uuvkit.errors import ParameterError
 from uuvkit.guidance import Reference
-from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current.field import CurrentField
 from uuvkit.simulation import simulate
 from uuvkit.simulation.tracking import track_path
 from uuvkit.simulation.tuning import shipped_params

@@ -10,7 +10,7 @@ from uuvkit.scene import scene_to_toml
 def _solid_lines(sc) -> list[str]:  # type: ignore[no-untyped-def]
     """The seabed's extent, depth range and resolution, each mesh's triangles and box, and the
     current's extent, depth levels, time span and largest speed."""
-    from uuvkit.scene.solids import terrain_summary
+    from uuvkit.scene.terrain.solid import terrain_summary
 
     lines = []
     if sc.origin is not None:

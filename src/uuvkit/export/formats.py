@@ -1,7 +1,7 @@
 """Mission files out (QGroundControl plan and WPL, GeoJSON, CSV, ROS 2 bag) and back in.
 
 Every writer takes a :class:`Mission`: waypoints in the scene's local frame (x east, y north,
-z up, m) and the WGS 84 tangent plane (:class:`uuvkit.scene.geodesy.LocalFrame`) that ties it
+z up, m) and the WGS 84 tangent plane (:class:`uuvkit.scene.geodesy.frame.LocalFrame`) that ties it
 to the Earth. The MAVLink numbers come from pymavlink's ArduPilot dialect (not typed in by
 hand): ``MAV_CMD_NAV_WAYPOINT`` (16), ``MAV_CMD_DO_CHANGE_SPEED`` (178),
 ``MAV_FRAME_GLOBAL_RELATIVE_ALT`` (3), ``MAV_FRAME_GLOBAL_TERRAIN_ALT`` (10),
@@ -27,7 +27,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, ParameterError
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 AltitudeFrame = Literal["relative", "terrain"]
 #: The formats ``uuvkit export`` writes, and the file each writes.

@@ -35,7 +35,7 @@ from uuvkit.planning.result import PlanResult
 from uuvkit.planning.spline import SplinePath
 from uuvkit.scene import Scene, scene_from_mapping
 from uuvkit.scene.field import evaluate
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 #: Spacing of the poses of the ROS 2 path, m.
 POSE_SPACING = 0.1
@@ -155,7 +155,7 @@ def plan_mission(plan: PlanResult, format: str, *,
 def seabed_elevation(scene: Scene, points: FloatArray, field: str = "altitude_frame"
                      ) -> FloatArray:
     """``(m,)`` elevation of the scene's seabed below each point (x, y), m (a ``[terrain]``)."""
-    from uuvkit.scene.terrain import TerrainField
+    from uuvkit.scene.terrain.field import TerrainField
 
     terrain = next((s for s in scene.solids if isinstance(s, TerrainField)), None)
     if terrain is None:

@@ -40,8 +40,9 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import NumericalError, ParameterError
 from uuvkit.planning.cost import CHUNK
 from uuvkit.planning.spline import sample_planes
-from uuvkit.scene.field import Guarantee, SceneField, value_and_gradient
+from uuvkit.scene.field import Guarantee, value_and_gradient
 from uuvkit.scene.scene import PackedScene, Scene
+from uuvkit.scene.scene_field import SceneField
 
 if TYPE_CHECKING:
     from uuvkit.planning.travel import TravelModel

@@ -112,8 +112,9 @@ class TravelModel:
         V, the speed through the water, m/s (> 0).
     current
         The water's velocity: an object with ``velocity(points (n, 3), t) -> (n, 3)`` (m/s;
-        ``t`` s, a float or ``(n,)``) and ``steady`` (:class:`uuvkit.scene.current.CurrentField`),
-        or None for still water (the travel time is then length / V).
+        ``t`` s, a float or ``(n,)``) and ``steady``
+        (:class:`uuvkit.scene.current.field.CurrentField`), or None for still water (the travel
+        time is then length / V).
     start_time
         Time of the start in the field's time, s since its first time (ignored when steady).
     floor, weight
@@ -302,7 +303,7 @@ def start_seconds(current: Any, start_time: float | str) -> float:
     """``start_time`` as seconds since the current's first time.
 
     A number is taken as seconds already; a string as an ISO 8601 date and time, converted by
-    :meth:`uuvkit.scene.current.CurrentField.field_time` (a field without dates refuses it).
+    :meth:`uuvkit.scene.current.field.CurrentField.field_time` (a field without dates refuses it).
     """
     if not isinstance(start_time, str):
         return validation.real(start_time, "start_time", ParameterError)

@@ -1,8 +1,9 @@
 """Reports and interactive 3-D views.
 
-- :class:`Report` (:mod:`uuvkit.report.document`): tables (ours beside the paper's), claims
-  with verdicts, choices, figures, 3-D views and provenance, written as one self-contained
-  HTML page (:mod:`uuvkit.report.html`) and as Markdown (:mod:`uuvkit.report.markdown`).
+- :class:`Report` (:mod:`uuvkit.report.document`, its content in :mod:`uuvkit.report.content`):
+  tables (ours beside the paper's), claims with verdicts, choices, figures, 3-D views and
+  provenance, written as one self-contained HTML page (:mod:`uuvkit.report.html`) and as Markdown
+  (:mod:`uuvkit.report.markdown`).
 - :func:`scene_figure` (:mod:`uuvkit.report.view3d`): a plotly figure of a scene mapping with
   paths and trajectories.
 - :func:`read_results` / :func:`view_report` (:mod:`uuvkit.report.results`): what
@@ -18,13 +19,13 @@ from uuvkit._lazy import lazy_exports
 #: Public name -> module that defines it (loaded on first access, so that a command drawing
 #: one figure does not import the report, table and 3-D view modules).
 _EXPORTS = {
-    "Choice": "uuvkit.report.document",
-    "Claim": "uuvkit.report.document",
-    "Figure": "uuvkit.report.document",
-    "Provenance": "uuvkit.report.document",
+    "Choice": "uuvkit.report.content",
+    "Claim": "uuvkit.report.content",
+    "Figure": "uuvkit.report.content",
+    "Provenance": "uuvkit.report.content",
     "Report": "uuvkit.report.document",
-    "Verdict": "uuvkit.report.document",
-    "View": "uuvkit.report.document",
+    "Verdict": "uuvkit.report.content",
+    "View": "uuvkit.report.content",
     "environment_info": "uuvkit.report.environment",
     "ResultView": "uuvkit.report.results",
     "read_result": "uuvkit.report.results",

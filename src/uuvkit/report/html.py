@@ -18,12 +18,9 @@ import base64
 import html
 import json
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
 
+from uuvkit.report.content import Claim, Figure, Provenance, ReportContent, Verdict, View
 from uuvkit.report.tables import Cell, Table, exact_cell, format_cell, slug
-
-if TYPE_CHECKING:  # the renderers are called by Report's methods: no import cycle
-    from uuvkit.report.document import Claim, Figure, Provenance, Report, Verdict, View
 
 #: No network at all: only inline scripts/styles and data:/blob: images. plotly compiles its
 #: WebGL shaders with ``new Function`` (hence 'unsafe-eval').
@@ -278,7 +275,7 @@ def render_provenance(provenance: Provenance) -> str:
     )
 
 
-def _summary(report: Report) -> str:
+def _summary(report: ReportContent) -> str:
     if not report.claims:
         return ""
     counts = report.verdict_counts()
@@ -286,7 +283,7 @@ def _summary(report: Report) -> str:
     return f'<p id="claims-summary">{len(report.claims)} claims checked: {_e(parts)}.</p>'
 
 
-def render_html(report: Report) -> str:
+def render_html(report: ReportContent) -> str:
     """The whole page as text."""
     sections: list[tuple[str, str, str]] = []  # (id, heading, body)
     if report.claims:

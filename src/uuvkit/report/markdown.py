@@ -10,13 +10,10 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from uuvkit.io import atomic_write_bytes, atomic_write_text
+from uuvkit.report.content import Figure, ReportContent
 from uuvkit.report.tables import Cell, format_cell, slug
-
-if TYPE_CHECKING:  # the renderers are called by Report's methods: no import cycle
-    from uuvkit.report.document import Figure, Report
 
 #: Folder (beside the Markdown file) for figures that have no file of their own.
 FIGURE_FOLDER = "figures"
@@ -57,7 +54,7 @@ def _figure_link(figure: Figure, index: int, folder: Path) -> str:
     return f"![{_text(figure.title)}]({target.as_posix()})"
 
 
-def render_markdown(report: Report, folder: Path) -> str:
+def render_markdown(report: ReportContent, folder: Path) -> str:
     """The report as Markdown text, with figure links relative to ``folder``."""
     out = [f"# {report.title}", ""]
     if report.introduction:
@@ -113,7 +110,7 @@ def render_markdown(report: Report, folder: Path) -> str:
     return "\n".join(out)
 
 
-def write_markdown(report: Report, path: str | os.PathLike[str]) -> Path:
+def write_markdown(report: ReportContent, path: str | os.PathLike[str]) -> Path:
     """Write ``report`` as Markdown to ``path`` (atomic), and its in-memory figures beside it."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)

@@ -15,9 +15,9 @@ know its file format).
 
 from __future__ import annotations
 
-from uuvkit.scene.current import CurrentField
-from uuvkit.scene.obstacles import Box, Cylinder, Disk, Obstacle, Sphere
+from uuvkit.scene.current.field import CurrentField
 from uuvkit.scene.presets import ALIASES, preset, preset_names, presets, resolve_scene
+from uuvkit.scene.primitives.obstacles import Box, Cylinder, Disk, Obstacle, Sphere
 from uuvkit.scene.scene import MAX_OBSTACLES, PackedScene, Scene
 from uuvkit.scene.serialize import (
     load_scene,

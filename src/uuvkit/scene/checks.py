@@ -8,6 +8,7 @@ obstacle can say ``radius: must be > 0, got -1.0`` and the scene loader can put
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 from uuvkit import validation
@@ -77,4 +78,13 @@ def as_text(value: Any, field: str) -> str:
     """Any string (may be empty)."""
     if not isinstance(value, str):
         raise SceneError(f"must be a string, got {describe(value)}", field=field)
+    return value
+
+
+def as_path(value: Any, field: str) -> str:
+    """A file path (a ``Path`` or a non-empty one-line string) as ``str``."""
+    if isinstance(value, Path):
+        return str(value)
+    if not isinstance(value, str) or not value.strip() or "\n" in value:
+        raise SceneError("must be a file path (a non-empty string)", field=field)
     return value

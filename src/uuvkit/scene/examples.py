@@ -5,7 +5,7 @@
   of 2 x 10 pilings (0.6 m thick, one STL) and a moored hull (an OBJ). The route crosses the
   pier between its pilings and passes the hull.
 * ``tidal-channel`` and ``double-gyre``: current fields (issue 16), see
-  :mod:`uuvkit.scene.current_examples`.
+  :mod:`uuvkit.scene.current.examples`.
 * ``ridge-crossing``: a 200 m x 120 m ESRI ASCII grid (cell centres, ``xllcorner``) with a
   ridge rising from 30 m to 9 m deep across the route.
 
@@ -72,7 +72,7 @@ def write_harbour(folder: Path) -> Path:
     import trimesh
     import xarray as xr
 
-    from uuvkit.scene.geodesy import LocalFrame
+    from uuvkit.scene.geodesy.frame import LocalFrame
 
     frame = LocalFrame(latitude=ORIGIN[0], longitude=ORIGIN[1])
     # a lat/lon grid covering +-130 m around the origin, about 2.5 m spacing
@@ -172,6 +172,6 @@ def write_examples(folder: str | os.PathLike[str] = EXAMPLES_DIR) -> list[Path]:
     """Generate every example scene into ``folder``; returns the scene files."""
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
-    from uuvkit.scene.current_examples import write_channel, write_gyre
+    from uuvkit.scene.current.examples import write_channel, write_gyre
 
     return [write_harbour(out), write_ridge(out), write_channel(out), write_gyre(out)]

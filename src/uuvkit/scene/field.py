@@ -20,17 +20,16 @@ definition) and a compiled form, :meth:`~DistanceField.compiled`: plain arrays t
 kernels of :mod:`uuvkit.scene.kernels` read (:func:`uuvkit.scene.kernels.field_planes`). The
 compiled kernels are tested against the numpy definition.
 
-The fields here are the primitives' union (:class:`PrimitivesField`, exact), the operating box
-(:class:`BoxField`) and their minimum (:class:`SceneField`), which is what
-:meth:`uuvkit.scene.Scene.field` returns. New kinds of solid (a seabed grid, a mesh) are new
-fields with their own guarantee and compiled arrays; the planners do not change.
+A scene's own field, the primitives' union and the operating box with its solids, is
+:class:`uuvkit.scene.scene_field.SceneField` (what :meth:`uuvkit.scene.Scene.field` returns).
+New kinds of solid (a seabed grid, a mesh) are new fields with their own guarantee and compiled
+arrays; the planners do not change.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Literal, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
@@ -38,8 +37,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
-from uuvkit.scene.obstacles import PARAM_WIDTH, Obstacle, as_points
-from uuvkit.scene.primitive_index import INDEX_MIN, compile_primitives, split_indexable
 
 GuaranteeKind = Literal["exact", "lower_bound", "estimate"]
 
@@ -113,7 +110,8 @@ class CompiledField(NamedTuple):
     Attributes
     ----------
     codes
-        ``(m,)`` int64 obstacle type codes (:data:`uuvkit.scene.obstacles.SPHERE_CODE`, ...).
+        ``(m,)`` int64 obstacle type codes
+        (:data:`uuvkit.scene.primitives.obstacles.SPHERE_CODE`, ...).
     params
         ``(m, PARAM_WIDTH)`` float64 obstacle parameters (see :meth:`Obstacle.packed`).
     clearance
@@ -125,7 +123,7 @@ class CompiledField(NamedTuple):
         always a limit).
     solids
         The compiled forms of further solids (``CompiledTerrain``, ``CompiledMesh``, and
-        ``CompiledPrimitives`` when a scene has :data:`~uuvkit.scene.primitive_index.INDEX_MIN`
+        ``CompiledPrimitives`` when a scene has :data:`~uuvkit.scene.primitives.index.INDEX_MIN`
         primitives or more: those with a finite extent are then indexed there instead of
         ``codes``/``params``; each has a ``kind``), whose values minus ``clearance`` enter the
         minimum too. Each kind has its own
@@ -169,98 +167,6 @@ def box_gap(points: FloatArray, lower: ArrayLike, upper: ArrayLike) -> FloatArra
     low = np.asarray(lower, dtype=np.float64)
     high = np.asarray(upper, dtype=np.float64)
     return np.minimum(np.min(points - low, axis=-1), np.min(high - points, axis=-1))
-
-
-def _pack(obstacles: Sequence[Obstacle]) -> tuple[NDArray[np.int64], FloatArray]:
-    codes = np.array([o.packed()[0] for o in obstacles], dtype=np.int64)
-    params = np.array([o.packed()[1] for o in obstacles], dtype=np.float64)
-    return codes, params.reshape(len(obstacles), PARAM_WIDTH)
-
-
-@dataclass(frozen=True, kw_only=True, eq=False)
-class SceneField:
-    """``min(union of primitives - clearance, inside-box gap)``: the field of a scene.
-
-    Parameters
-    ----------
-    obstacles
-        Exact primitives (spheres, cylinders, disks, boxes).
-    clearance
-        Margin subtracted from the obstacles' distance, m (>= 0).
-    lower, upper
-        Corners of the operating box, m.
-    box
-        Whether the box is part of the field (default True). Without it the field is the
-        obstacles' distance alone (``+inf`` with no obstacle).
-    solids
-        Further distance fields (a seabed :class:`~uuvkit.scene.terrain.TerrainField`, a
-        :class:`~uuvkit.scene.mesh.MeshField`), each with its own guarantee and compiled
-        form; the clearance is subtracted from them too.
-    """
-
-    obstacles: tuple[Obstacle, ...]
-    clearance: float
-    lower: tuple[float, float, float]
-    upper: tuple[float, float, float]
-    box: bool = True
-    solids: tuple[Any, ...] = ()
-    _compiled: CompiledField = field(init=False, repr=False)
-
-    def __post_init__(self) -> None:
-        if math.isnan(self.clearance) or self.clearance < 0.0:
-            raise ParameterError(f"must be >= 0, got {self.clearance}", field="clearance")
-        codes, params = _pack(self.obstacles)
-        solids = tuple(solid.compiled() for solid in self.solids)
-        if codes.size >= INDEX_MIN:
-            # many primitives: those of finite extent go into a BVH (a solid of kind
-            # "primitives"), the rest (infinite cylinders) stay in the loop
-            finite, low, high = split_indexable(codes, params)
-            if np.count_nonzero(finite) >= INDEX_MIN:
-                solids = (compile_primitives(codes[finite], params[finite], low[finite],
-                                             high[finite]), *solids)
-                codes, params = codes[~finite], params[~finite]
-        object.__setattr__(self, "_compiled", CompiledField(
-            codes=codes, params=params, clearance=float(self.clearance),
-            lower=np.asarray(self.lower, dtype=np.float64),
-            upper=np.asarray(self.upper, dtype=np.float64), box=bool(self.box),
-            solids=solids))
-
-    @property
-    def guarantee(self) -> Guarantee:
-        """Exact for primitives and the box (every primitive's distance is exact, and so is
-        the inside-box gap); with solids, the union of their guarantees."""
-        guarantee = Guarantee.exact()
-        for solid in self.solids:
-            guarantee = guarantee.union(solid.guarantee)
-        return guarantee
-
-    def signed_distance(self, points: ArrayLike) -> FloatArray:
-        """The field (m) at points ``(..., 3)`` -> ``(...)`` (numpy; the readable definition)."""
-        array = as_points(points)
-        distance = np.full(array.shape[:-1], math.inf)
-        for obstacle in self.obstacles:
-            distance = np.minimum(distance, obstacle.signed_distance(array))
-        for solid in self.solids:
-            distance = np.minimum(distance, solid.signed_distance(array))
-        distance = distance - self.clearance
-        if self.box:
-            distance = np.minimum(distance, box_gap(array, self.lower, self.upper))
-        return distance
-
-    def __call__(self, points: ArrayLike) -> FloatArray:
-        """The field at points ``(..., 3)`` through the compiled kernel (same values)."""
-        from uuvkit.scene.kernels import field_distance
-
-        return field_distance(self._compiled, points)
-
-    def compiled(self) -> CompiledField:
-        """The arrays of :class:`CompiledField` (shared, read them only)."""
-        return self._compiled
-
-    def with_clearance(self, extra: float) -> SceneField:
-        """The same field with ``extra`` (m, >= 0) more margin around every obstacle."""
-        return SceneField(obstacles=self.obstacles, clearance=self.clearance + float(extra),
-                          lower=self.lower, upper=self.upper, box=self.box, solids=self.solids)
 
 
 #: Step of the central differences of :func:`value_and_gradient`, m.

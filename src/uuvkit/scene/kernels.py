@@ -1,8 +1,9 @@
 """Compiled (numba) signed distance and collision over a packed scene.
 
-The same geometry as :mod:`uuvkit.scene.obstacles` and :meth:`uuvkit.scene.Scene.collides`,
-written point by point over :class:`uuvkit.scene.scene.PackedScene` arrays so that the batched
-path cost (:mod:`uuvkit.planning.cost`) runs without Python in its loop. The tests compare every
+The same geometry as :mod:`uuvkit.scene.primitives.obstacles` and
+:meth:`uuvkit.scene.Scene.collides`, written point by point over
+:class:`uuvkit.scene.scene.PackedScene` arrays so that the batched path cost
+(:mod:`uuvkit.planning.cost`) runs without Python in its loop. The tests compare every
 function here with the numpy definition.
 
 The geometry is written once per primitive over scalars (:func:`sphere_gaps`, :func:`box_gaps`,
@@ -17,27 +18,24 @@ Importing this module imports numba; :mod:`uuvkit.scene` itself does not.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
-
-if TYPE_CHECKING:  # the field module calls these kernels, so they only name its types
-    from uuvkit.scene.field import CompiledField
-    from uuvkit.scene.scene import Scene
-from uuvkit.scene.gaps import (
+from uuvkit.scene.field import CompiledField
+from uuvkit.scene.primitives.gaps import (
     axisymmetric_gaps,
     box_gaps,
     gaps_signed_distance,
     gaps_within,
     sphere_gaps,
 )
-from uuvkit.scene.obstacles import BOX_CODE, SPHERE_CODE, as_points
+from uuvkit.scene.primitives.obstacles import BOX_CODE, SPHERE_CODE, as_points
 
-# Every primitive is written once, as its "gaps" (:mod:`uuvkit.scene.gaps`); the signed
+# Every primitive is written once, as its "gaps" (:mod:`uuvkit.scene.primitives.gaps`); the signed
 # distance and the collision test are two readings of the same gaps.
 
 
@@ -237,18 +235,18 @@ def polyline_length_and_collisions(
 def _solid_kernels(kind: str) -> tuple[Any, Any]:
     """The (min, mark) kernels of a compiled solid's kind."""
     if kind == "terrain":
-        from uuvkit.scene.terrain_kernels import terrain_mark, terrain_min
+        from uuvkit.scene.terrain.kernels import terrain_mark, terrain_min
 
         return terrain_min, terrain_mark
     if kind == "primitives":
-        from uuvkit.scene.primitive_kernels import primitives_mark, primitives_min
+        from uuvkit.scene.primitives.kernels import primitives_mark, primitives_min
 
         return primitives_min, primitives_mark
     if kind == "land":
-        from uuvkit.scene.land_kernels import land_mark, land_min
+        from uuvkit.scene.land.kernels import land_mark, land_min
 
         return land_min, land_mark
-    from uuvkit.scene.mesh_kernels import mesh_mark, mesh_min
+    from uuvkit.scene.mesh.kernels import mesh_mark, mesh_min
 
     return mesh_min, mesh_mark
 
@@ -328,19 +326,28 @@ def polyline_lengths(vertices: FloatArray) -> FloatArray:
     return lengths
 
 
-def _compiled(scene: Scene | CompiledField) -> CompiledField:
+class Packable(Protocol):
+    """What has a compiled field: a :class:`uuvkit.scene.Scene` (named by its one method, not
+    imported: the scene module calls these kernels)."""
+
+    def packed(self) -> CompiledField:
+        """The compiled field."""
+        ...
+
+
+def _compiled(scene: Packable | CompiledField) -> CompiledField:
     """A scene's compiled field, or the compiled field itself (it has no ``packed``)."""
     packed = getattr(scene, "packed", None)
     return packed() if packed is not None else scene  # type: ignore[return-value]
 
 
-def signed_distance(scene: Scene | CompiledField, points: ArrayLike) -> FloatArray:
+def signed_distance(scene: Packable | CompiledField, points: ArrayLike) -> FloatArray:
     """Compiled :meth:`Scene.signed_distance` (obstacles only): ``(..., 3)`` -> ``(...)``."""
     compiled = _compiled(scene)
     return field_distance(compiled._replace(box=False), points)
 
 
-def collides(scene: Scene | CompiledField, points: ArrayLike) -> NDArray[np.bool_]:
+def collides(scene: Packable | CompiledField, points: ArrayLike) -> NDArray[np.bool_]:
     """Compiled :meth:`Scene.collides`: points ``(..., 3)`` -> ``(...)`` booleans."""
     packed = _compiled(scene)
     array = as_points(points)

@@ -20,7 +20,7 @@ import os
 from pathlib import Path
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.obstacles import Cylinder, Disk
+from uuvkit.scene.primitives.obstacles import Cylinder, Disk
 from uuvkit.scene.scene import Scene
 
 #: Start of every preset (m), eq. 85.

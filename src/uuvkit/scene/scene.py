@@ -19,11 +19,13 @@ from numpy.typing import ArrayLike, NDArray
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.checks import Vector3, as_name, as_text, as_vector3, corners, non_negative
-from uuvkit.scene.current import CurrentField, check_current_covers
-from uuvkit.scene.field import CompiledField, SceneField
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.obstacles import Obstacle, as_points
-from uuvkit.scene.solids import MeshObstacle, Terrain
+from uuvkit.scene.current.field import CurrentField, check_current_covers
+from uuvkit.scene.field import CompiledField
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.mesh.solid import MeshObstacle
+from uuvkit.scene.primitives.obstacles import Obstacle, as_points
+from uuvkit.scene.scene_field import SceneField
+from uuvkit.scene.terrain.solid import Terrain
 
 #: Most obstacles a scene may hold (a guard against runaway files; the kernels loop over all).
 MAX_OBSTACLES = 10_000
@@ -93,7 +95,7 @@ class Scene:
         if self.terrain is not None:
             if not isinstance(self.terrain, Terrain):
                 raise SceneError("must be a Terrain", field="terrain")
-            from uuvkit.scene.terrain import check_covers
+            from uuvkit.scene.terrain.field import check_covers
 
             check_covers(self.terrain.data, self.origin, np.asarray(self.bounds_min),
                          np.asarray(self.bounds_max))
@@ -149,7 +151,7 @@ class Scene:
     def solids(self) -> tuple[Any, ...]:
         """The distance fields of the seabed, the meshes and the current grid's land (built
         once)."""
-        from uuvkit.scene.terrain import TerrainField
+        from uuvkit.scene.terrain.field import TerrainField
 
         out: list[Any] = []
         if self.terrain is not None:
@@ -157,7 +159,7 @@ class Scene:
                                     lower=self.bounds_min, upper=self.bounds_max))
         out.extend(m.distance_field for m in self.meshes)
         if self._has_land:
-            from uuvkit.scene.land import LandField
+            from uuvkit.scene.land.field import LandField
 
             assert self.current is not None
             out.append(LandField(current=self.current, lower=self.bounds_min,

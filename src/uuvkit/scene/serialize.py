@@ -19,11 +19,12 @@ from uuvkit import validation
 from uuvkit.errors import SceneError
 from uuvkit.io import atomic_write_text, load_with_source
 from uuvkit.scene.checks import describe
-from uuvkit.scene.current import CurrentField
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.obstacles import OBSTACLE_TYPES, REQUIRED, Obstacle, obstacle_fields
+from uuvkit.scene.current.field import CurrentField
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.mesh.solid import MeshObstacle
+from uuvkit.scene.primitives.obstacles import OBSTACLE_TYPES, REQUIRED, Obstacle, obstacle_fields
 from uuvkit.scene.scene import MAX_OBSTACLES, Scene
-from uuvkit.scene.solids import MeshObstacle, Terrain
+from uuvkit.scene.terrain.solid import Terrain
 
 _SCENE_REQUIRED = ("name", "start", "goal", "bounds")
 _SCENE_OPTIONAL = ("description", "clearance", "obstacles", "origin", "terrain", "current")
@@ -173,7 +174,7 @@ def current_from_mapping(data: Any, base: Path | None, origin: LocalFrame | None
                          field="current")
     if "velocity" in raw:
         return CurrentField.constant(raw["velocity"])
-    from uuvkit.scene.current_readers import read_current
+    from uuvkit.scene.current.reader import read_current
 
     return read_current(_resolve(raw["file"], base, "current.file"), frame=origin)
 
@@ -231,7 +232,7 @@ def current_to_mapping(current: CurrentField, base: Path | None) -> dict[str, An
         return {"file": _written_path(current.file, base)}
     if not current.is_constant:
         raise SceneError("a gridded current built in memory has no file to name: write it "
-                         "with uuvkit.scene.current_readers.write_current first",
+                         "with uuvkit.scene.current.reader.write_current first",
                          field="current")
     return {"velocity": [float(c) for c in current.values[0, 0, 0, 0]]}
 

@@ -5,7 +5,7 @@ Disturbances (issue 8), all off by default:
 * ocean current: ``simulate(..., current=...)``, a (3,) constant or (N, 3) table of world
   velocities (m/s) at the control instants, held over each sample
   (:class:`uuvkit.vehicle.current.CurrentModel` samples one); and/or
-  ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.CurrentField` (a
+  ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.field.CurrentField` (a
   scene's ``[current]``) evaluated inside the compiled loop at the vehicle's position and
   time at every control step and held over it; the two add;
 * model error: pass a perturbed ``model`` (:mod:`uuvkit.vehicle.uncertainty`) and the nominal one
@@ -37,7 +37,7 @@ from uuvkit.control.params import ControllerParams
 from uuvkit.errors import ParameterError, SimulationDiverged
 from uuvkit.frames import STATE_NAMES
 from uuvkit.guidance.reference import Reference
-from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current.field import CurrentField
 from uuvkit.simulation.weights import CostWeights
 from uuvkit.vehicle.integrate import Envelope
 from uuvkit.vehicle.interface import Vehicle

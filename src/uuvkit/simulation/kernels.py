@@ -30,7 +30,7 @@ from numba import njit
 
 from uuvkit.control import layout
 from uuvkit.control.kernels import controller_output, tracking_error
-from uuvkit.scene.current_kernels import current_at
+from uuvkit.scene.current.kernels import current_at
 from uuvkit.vehicle.allocation_kernels import allocate_into
 from uuvkit.vehicle.kernels import RK4_WORK_ROWS, outside_envelope, rk4_into
 
@@ -62,7 +62,7 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     lower, upper : (n_thrusters,) thrust range of the simulated vehicle's jets, N.
     lag_factor : (n_thrusters,) 1 - exp(-T_c / T_lag) of each thruster's lag (1: none).
     current : (N, 3) world current, m/s, held over sample k.
-    current_field : a :class:`~uuvkit.scene.current.CurrentPack`, evaluated at the vehicle's
+    current_field : a :class:`~uuvkit.scene.current.field.CurrentPack`, evaluated at the vehicle's
         position and time ``time0 + k T_c`` (s in the field's time) at each sample and added
         to ``current[k]`` (a still field packs as one zero node).
     noise : (N, 6) added to the pose [x, y, z, roll, pitch, yaw] measured at sample k, m, rad.

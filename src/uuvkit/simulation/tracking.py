@@ -21,7 +21,7 @@ from uuvkit.simulation.weights import CostWeights
 
 if TYPE_CHECKING:
     from uuvkit.planning.result import PlanResult
-    from uuvkit.scene.current import CurrentField
+    from uuvkit.scene.current.field import CurrentField
     from uuvkit.vehicle import VehicleModel
 
 

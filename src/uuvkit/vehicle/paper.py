@@ -24,15 +24,38 @@ check it with an independent symbolic derivation.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.frames import cross, euler_rate_matrix, rotation_matrix, to_paper_q
 
-if TYPE_CHECKING:
-    from uuvkit.vehicle.model import VehicleModel
+
+class BodyTerms(Protocol):
+    """The body-frame terms eq. 30 is built from: what :class:`uuvkit.vehicle.VehicleModel`
+    has (named by its members, not imported: the model calls :func:`paper_form`)."""
+
+    @property
+    def mass_matrix(self) -> FloatArray:
+        """M_b (6, 6): rigid body plus added mass."""
+        ...
+
+    def coriolis(self, nu: FloatArray) -> FloatArray:
+        """C(nu) nu (6,), N and N m."""
+        ...
+
+    def damping(self, nu: FloatArray) -> FloatArray:
+        """D(nu) nu (6,), N and N m."""
+        ...
+
+    def restoring(self, state: FloatArray) -> FloatArray:
+        """g(eta) (6,), N and N m."""
+        ...
+
+    def configuration_matrix(self) -> FloatArray:
+        """B (6, n)."""
+        ...
 
 
 #: Pose order: ours [x, y, z, roll, pitch, yaw] <-> the paper's [x, y, z, yaw, pitch, roll].
@@ -81,7 +104,7 @@ def jacobian_rate_term(state: FloatArray) -> FloatArray:
 
 
 def paper_form(
-    model: VehicleModel, state: FloatArray
+    model: BodyTerms, state: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
     """M (6, 6), C (6,), G (6,), H (6, n) of eq. 30 at ``state`` (module docstring).
 

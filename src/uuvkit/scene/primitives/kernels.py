@@ -2,8 +2,8 @@
 
 The plain definition is the loop over every obstacle of :mod:`uuvkit.scene.kernels`
 (:func:`~uuvkit.scene.kernels.field_planes`, :func:`~uuvkit.scene.kernels.mark_collisions`);
-the tests compare both. The tree is :func:`uuvkit.scene.mesh_kernels.build_bvh` over the
-primitives' bounding boxes (:mod:`uuvkit.scene.primitive_index`).
+the tests compare both. The tree is :func:`uuvkit.scene.mesh.kernels.build_bvh` over the
+primitives' bounding boxes (:mod:`uuvkit.scene.primitives.index`).
 
 **Pruning bound.** For a primitive q inside a box B (and so inside every node box N above it),
 the *signed box distance* ``b_N(p)`` (the distance to N outside it, minus the distance to its
@@ -26,15 +26,15 @@ from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.gaps import (
+from uuvkit.scene.mesh.kernels import STACK
+from uuvkit.scene.primitives.gaps import (
     axisymmetric_gaps,
     box_gaps,
     gaps_signed_distance,
     gaps_within,
     sphere_gaps,
 )
-from uuvkit.scene.mesh_kernels import STACK
-from uuvkit.scene.obstacles import BOX_CODE, SPHERE_CODE
+from uuvkit.scene.primitives.obstacles import BOX_CODE, SPHERE_CODE
 
 IntArray = NDArray[np.int64]
 
@@ -50,7 +50,7 @@ def packed_gaps(code: int, c0: float, c1: float, c2: float, c3: float, c4: float
                 c6: float, c7: float, c8: float, x: float, y: float, z: float
                 ) -> tuple[float, float, float]:
     """Gaps of one packed obstacle given as scalars (the parameters of
-    :meth:`~uuvkit.scene.obstacles.Obstacle.packed`)."""
+    :meth:`~uuvkit.scene.primitives.obstacles.Obstacle.packed`)."""
     if code == SPHERE_CODE:
         return sphere_gaps(x, y, z, c0, c1, c2, c3)
     if code == BOX_CODE:

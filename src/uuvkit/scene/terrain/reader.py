@@ -1,9 +1,9 @@
-"""Readers of seabed grids (CF NetCDF, GeoTIFF, ESRI ASCII, XYZ) and mesh files (STL, OBJ, PLY).
+"""Readers of seabed grids (CF NetCDF, GeoTIFF, ESRI ASCII, XYZ).
 
 Every problem raises one :class:`~uuvkit.errors.SceneError` line naming the file (the scene
-loader puts the scene file and the field in front). Files larger than :data:`MAX_FILE_BYTES`
-are refused before they are read. The heavy libraries (xarray, rioxarray, trimesh) are imported
-on first use.
+loader puts the scene file and the field in front). Files larger than
+:data:`uuvkit.scene.files.MAX_FILE_BYTES` are refused before they are read. The heavy libraries
+(xarray, rioxarray) are imported on first use.
 """
 
 from __future__ import annotations
@@ -15,42 +15,12 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.mesh import Mesh
-from uuvkit.scene.terrain import TerrainGrid
+from uuvkit.scene.files import check_file, one_line, open_netcdf
+from uuvkit.scene.terrain.field import TerrainGrid
 
-#: Largest terrain or mesh file read, bytes (512 MiB).
-MAX_FILE_BYTES = 512 * 1024 * 1024
 #: File name endings of each terrain format.
 TERRAIN_FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".cdf": "netcdf", ".tif": "geotiff",
                    ".tiff": "geotiff", ".asc": "esri-ascii", ".xyz": "xyz"}
-#: File name endings of mesh formats (read by trimesh).
-MESH_FORMATS = (".stl", ".obj", ".ply")
-
-
-def _check_file(path: Path, field: str) -> None:
-    try:
-        size = path.stat().st_size
-    except OSError as exc:
-        raise SceneError(f"cannot read {str(path)!r}: {exc.strerror or exc}", field=field) \
-            from None
-    if not path.is_file():
-        raise SceneError(f"{str(path)!r} is not a file", field=field)
-    if size > MAX_FILE_BYTES:
-        raise SceneError(f"{str(path)!r} is {size} bytes, over the limit of {MAX_FILE_BYTES}",
-                         field=field)
-    if not os.access(path, os.R_OK):
-        raise SceneError(f"cannot read {str(path)!r}: permission denied", field=field)
-
-
-def _one_line(exc: BaseException) -> str:
-    text = " ".join(str(exc).split())
-    return text[:300] or type(exc).__name__
-
-
-#: The file checks and the one-line wording, shared with :mod:`uuvkit.scene.current_readers`.
-check_file = _check_file
-one_line = _one_line
-
 
 def _ascending(u: np.ndarray, v: np.ndarray, values: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -66,7 +36,7 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
                  field: str = "terrain.file") -> TerrainGrid:
     """Read an elevation grid; the format follows the file name's ending."""
     path = Path(path)
-    _check_file(path, field)
+    check_file(path, field)
     kind = TERRAIN_FORMATS.get(path.suffix.lower())
     if kind is None:
         known = ", ".join(TERRAIN_FORMATS)
@@ -87,18 +57,8 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
             exc.args = (exc.message,)
         raise
     except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
-        raise SceneError(f"cannot read {path.name!r} as {kind}: {_one_line(exc)}",
+        raise SceneError(f"cannot read {path.name!r} as {kind}: {one_line(exc)}",
                          field=field) from None
-
-
-def open_netcdf(path: Path) -> Any:
-    """The file as an ``xarray.Dataset`` (netCDF4, else h5netcdf); use it as a context."""
-    import xarray as xr
-
-    try:
-        return xr.open_dataset(path, engine="netcdf4")
-    except Exception:  # noqa: BLE001 - no netCDF4 library: HDF5-based files through h5netcdf
-        return xr.open_dataset(path, engine="h5netcdf")
 
 
 def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
@@ -192,24 +152,3 @@ def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
     values = np.full((y.size, x.size), np.nan)
     values[iy, ix] = rows[:, 2]
     return x, y, values, False
-
-
-def read_mesh(path: str | os.PathLike[str], field: str = "file") -> Mesh:
-    """Read the triangles of an STL (ASCII or binary), OBJ or PLY file (vertices merged)."""
-    path = Path(path)
-    _check_file(path, field)
-    if path.suffix.lower() not in MESH_FORMATS:
-        raise SceneError(f"unknown mesh format {path.suffix!r}; known: "
-                         f"{', '.join(MESH_FORMATS)}", field=field)
-    try:
-        import trimesh
-
-        loaded: Any = trimesh.load(str(path), force="mesh", process=True)
-        vertices = np.asarray(loaded.vertices, dtype=np.float64)
-        faces = np.asarray(loaded.faces, dtype=np.int64)
-    except Exception as exc:  # noqa: BLE001 - trimesh raises many kinds on a malformed file
-        raise SceneError(f"cannot read {path.name!r} as a mesh: {_one_line(exc)}",
-                         field=field) from None
-    if faces.size == 0:
-        raise SceneError(f"{path.name!r} holds no triangles", field=field)
-    return Mesh(vertices=vertices, triangles=faces, name=path.name)

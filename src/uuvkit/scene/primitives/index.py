@@ -2,8 +2,8 @@
 
 Without it every field value and collision test loops over every obstacle (30 us a point among
 10,000 spheres). :class:`CompiledPrimitives` is the primitives of a scene in the leaf order of a
-median-split BVH (:func:`uuvkit.scene.mesh_kernels.build_bvh`, the meshes' own builder) over
-their axis-aligned bounding boxes; :mod:`uuvkit.scene.primitive_kernels` answers a point by a
+median-split BVH (:func:`uuvkit.scene.mesh.kernels.build_bvh`, the meshes' own builder) over
+their axis-aligned bounding boxes; :mod:`uuvkit.scene.primitives.kernels` answers a point by a
 nearest-first descent that skips every node whose signed box distance cannot beat the best
 value so far. The values and the collision decisions are the loop's (tested against it), so a
 scene keeps ``Guarantee.exact()``.
@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.obstacles import AXISYMMETRIC_CODE, BOX_CODE, SPHERE_CODE
+from uuvkit.scene.primitives.obstacles import AXISYMMETRIC_CODE, BOX_CODE, SPHERE_CODE
 
 #: Fewest primitives with a finite bounding box for which a scene is indexed (below, the loop
 #: is as fast: see docs/scenes.md).
@@ -31,7 +31,7 @@ LEAF_SIZE = 4
 
 
 class CompiledPrimitives(NamedTuple):
-    """Indexed primitives as arguments of :func:`uuvkit.scene.primitive_kernels.primitives_min`.
+    """Indexed primitives as arguments of :func:`uuvkit.scene.primitives.kernels.primitives_min`.
 
     Attributes
     ----------
@@ -90,7 +90,7 @@ def split_indexable(codes: NDArray[np.int64], params: FloatArray
 def compile_primitives(codes: NDArray[np.int64], params: FloatArray, lower: FloatArray,
                        upper: FloatArray) -> CompiledPrimitives:
     """The BVH over the boxes ``lower, upper (m, 3)`` of the primitives ``codes, params``."""
-    from uuvkit.scene.mesh_kernels import build_bvh
+    from uuvkit.scene.mesh.kernels import build_bvh
 
     build: Any = build_bvh  # a numba dispatcher: mypy cannot see its signature
     order, lo, hi, left, right, start, count = build(

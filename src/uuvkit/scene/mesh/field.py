@@ -6,7 +6,7 @@ indices), made of one or more closed bodies, each consistently oriented with out
 
 :class:`MeshField` is the exact signed distance to that solid (a
 :class:`~uuvkit.scene.field.DistanceField`, ``Guarantee.exact()``), evaluated by the compiled BVH
-of :mod:`uuvkit.scene.mesh_kernels`. :func:`brute_signed_distance` is the plain numpy
+of :mod:`uuvkit.scene.mesh.kernels`. :func:`brute_signed_distance` is the plain numpy
 definition (every triangle; the sign from the generalised winding number, an independent
 inside test), against which the tests check the compiled one.
 
@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.field import Guarantee
-from uuvkit.scene.obstacles import as_points
+from uuvkit.scene.primitives.obstacles import as_points
 
 IntArray = NDArray[np.int64]
 
@@ -48,7 +48,7 @@ DEGENERATE_RATIO = 1e-12
 
 
 class CompiledMesh(NamedTuple):
-    """A mesh as arrays for :mod:`uuvkit.scene.mesh_kernels` (BVH order).
+    """A mesh as arrays for :mod:`uuvkit.scene.mesh.kernels` (BVH order).
 
     Attributes
     ----------
@@ -66,7 +66,7 @@ class CompiledMesh(NamedTuple):
         over its points (:func:`voxel_bounds`).
     bricks
         ``(bx, by, bz)`` the smallest lower bound over each brick of
-        :data:`~uuvkit.scene.mesh_kernels.BRICK` ^ 3 voxels (``+inf`` past the grid's edge).
+        :data:`~uuvkit.scene.mesh.kernels.BRICK` ^ 3 voxels (``+inf`` past the grid's edge).
     """
 
     tri: FloatArray
@@ -219,7 +219,7 @@ def pseudonormals(vertices: FloatArray, triangles: IntArray) -> FloatArray:
 
 def compile_mesh(mesh: Mesh) -> CompiledMesh:
     """The BVH, pseudonormals and voxel bounds of a closed mesh (:class:`CompiledMesh`)."""
-    from uuvkit.scene.mesh_kernels import LEAF_SIZE, build_bvh
+    from uuvkit.scene.mesh.kernels import LEAF_SIZE, build_bvh
 
     corners = mesh.corners
     normals = pseudonormals(mesh.vertices, mesh.triangles)
@@ -236,7 +236,7 @@ def compile_mesh(mesh: Mesh) -> CompiledMesh:
 
 def brick_bounds(low: FloatArray) -> FloatArray:
     """The smallest of ``low (nx, ny, nz)`` over each brick of ``BRICK^3`` voxels."""
-    from uuvkit.scene.mesh_kernels import BRICK
+    from uuvkit.scene.mesh.kernels import BRICK
 
     shape = tuple(-(-n // BRICK) * BRICK for n in low.shape)
     padded = np.full(shape, math.inf)
@@ -267,7 +267,7 @@ def voxel_bounds(tri: FloatArray, normals: FloatArray, bvh: tuple[Any, ...],
     """
     from scipy import ndimage
 
-    from uuvkit.scene.mesh_kernels import centre_bounds, touch_voxels
+    from uuvkit.scene.mesh.kernels import centre_bounds, touch_voxels
 
     lo, hi = bvh[0], bvh[1]
     lower, upper = lo[0], hi[0]
@@ -296,7 +296,7 @@ def voxel_bounds(tri: FloatArray, normals: FloatArray, bvh: tuple[Any, ...],
 
 def mesh_distance(compiled: CompiledMesh, points: ArrayLike) -> FloatArray:
     """Compiled signed distance (m) to a compiled mesh at points ``(..., 3)`` -> ``(...)``."""
-    from uuvkit.scene.mesh_kernels import mesh_min
+    from uuvkit.scene.mesh.kernels import mesh_min
 
     array = as_points(points)
     xyz = np.ascontiguousarray(array.reshape(-1, 3).T)

@@ -56,7 +56,7 @@ def write_channel(folder: Path) -> Path:
     """Write tidal-channel.toml and tidal-channel.nc into ``folder``."""
     import xarray as xr
 
-    from uuvkit.scene.geodesy import LocalFrame
+    from uuvkit.scene.geodesy.frame import LocalFrame
 
     frame = LocalFrame(latitude=CHANNEL_ORIGIN[0], longitude=CHANNEL_ORIGIN[1])
     lat0, lon0, _ = frame.to_geodetic(0.0, 0.0, 0.0)

@@ -6,7 +6,7 @@ The velocity components are found by name (``uo``, ``vo``, optional ``wo``; HYCO
 ``upward_sea_water_velocity``). Their dimensions are, in any order:
 
 * ``time`` (optional): decoded by xarray to dates; the field's times are seconds since the
-  first one, which becomes :attr:`~uuvkit.scene.current.CurrentField.time_origin`;
+  first one, which becomes :attr:`~uuvkit.scene.current.field.CurrentField.time_origin`;
 * ``depth`` (optional, also ``deptht``, ``lev``): metres, positive down (``positive = "up"``
   files are turned over);
 * ``latitude, longitude`` (``lat, lon``), degrees, which need the scene's ``[origin]``; or
@@ -27,9 +27,9 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField, horizontal_basis
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.readers import check_file, one_line, open_netcdf
+from uuvkit.scene.current.field import MAX_CURRENT_NODES, CurrentField, horizontal_basis
+from uuvkit.scene.files import check_file, one_line, open_netcdf
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 #: Names of each component (first match wins), then its CF standard name.
 COMPONENTS = {

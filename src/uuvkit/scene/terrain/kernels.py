@@ -1,7 +1,7 @@
 """Compiled (numba) seabed: bilinear elevation, local -> geodetic, and the terrain field.
 
-The plain numpy definition is :meth:`uuvkit.scene.terrain.TerrainField.signed_distance` (with
-:class:`uuvkit.scene.geodesy.LocalFrame` for lat/lon grids); the tests compare both.
+The plain numpy definition is :meth:`uuvkit.scene.terrain.field.TerrainField.signed_distance` (with
+:class:`uuvkit.scene.geodesy.frame.LocalFrame` for lat/lon grids); the tests compare both.
 Importing this module imports numba.
 """
 
@@ -14,7 +14,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray, IntArray
-from uuvkit.scene.geodesy import ITERATIONS, WGS84_A, WGS84_E2
+from uuvkit.scene.geodesy.frame import ITERATIONS, WGS84_A, WGS84_E2
 
 
 @njit(cache=True)

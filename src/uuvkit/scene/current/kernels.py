@@ -1,6 +1,6 @@
 """Compiled (numba) current field: the water velocity at a point and time.
 
-The plain numpy definition is :meth:`uuvkit.scene.current.CurrentField.velocity`; the tests
+The plain numpy definition is :meth:`uuvkit.scene.current.field.CurrentField.velocity`; the tests
 compare both (and scipy's ``RegularGridInterpolator``). Importing this module imports numba.
 """
 
@@ -11,7 +11,7 @@ from typing import Any
 from numba import njit
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.terrain_kernels import local_to_geodetic
+from uuvkit.scene.terrain.kernels import local_to_geodetic
 
 
 @njit(cache=True)
@@ -40,7 +40,8 @@ def current_at(pack: Any, x: float, y: float, z: float, t: float
     """Water velocity (m/s, local frame) at the local point (x, y, z) (m) and time t (s).
 
     Quadrilinear over the 16 corners of (time, depth, v, u), clamped at the grid's edges
-    (:mod:`uuvkit.scene.current`); ``pack`` is a :class:`~uuvkit.scene.current.CurrentPack`.
+    (:mod:`uuvkit.scene.current.field`); ``pack`` is a
+    :class:`~uuvkit.scene.current.field.CurrentPack`.
     """
     if pack.geographic:
         u, v = local_to_geodetic(x, y, pack.rotation, pack.ecef0)

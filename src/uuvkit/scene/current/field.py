@@ -15,14 +15,14 @@ The value at a point is the **trilinear** interpolation in (depth, v, u) of the 
 outside the grid on any axis the value is that of the nearest edge (clamped), so a
 constant field is a grid with one node on every axis and the callers never branch on the
 kind. Land nodes (NaN or the fill value in the file) hold zero velocity, so the flow falls to
-zero towards a coast over one cell; their solid is :class:`uuvkit.scene.land.LandField`.
+zero towards a coast over one cell; their solid is :class:`uuvkit.scene.land.field.LandField`.
 
 For a lat/lon grid the file's eastward/northward components at each node are turned into local
 x, y once, at load, along the node's own east and north directions (:func:`horizontal_basis`;
 the meridians converge: at 60 degrees N, 10 km east of the origin, east differs from x by 0.16
 degrees); the upward component is z.
 
-:meth:`CurrentField.velocity` is the numpy definition; :func:`uuvkit.scene.current_kernels.
+:meth:`CurrentField.velocity` is the numpy definition; :func:`uuvkit.scene.current.kernels.
 current_at` compiles the same formula over :meth:`CurrentField.packed` arrays, and the tests
 compare both with scipy's ``RegularGridInterpolator``.
 """
@@ -40,8 +40,8 @@ from numpy.typing import ArrayLike
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.checks import as_vector3
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.obstacles import as_points
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.primitives.obstacles import as_points
 
 #: Most grid nodes of a current field (times x depths x rows x columns).
 MAX_CURRENT_NODES = 20_000_000
@@ -50,7 +50,7 @@ MAX_CURRENT_SPEED = 20.0
 
 
 class CurrentPack(NamedTuple):
-    """A current field as arrays for :func:`uuvkit.scene.current_kernels.current_at`.
+    """A current field as arrays for :func:`uuvkit.scene.current.kernels.current_at`.
 
     Attributes
     ----------
@@ -125,7 +125,7 @@ class CurrentField:
     """Water velocity in the local frame (x east, y north, z up), m/s (module docstring).
 
     Build one with :meth:`constant`, :meth:`from_grid` or
-    :func:`uuvkit.scene.current_readers.read_current`.
+    :func:`uuvkit.scene.current.reader.read_current`.
 
     Parameters
     ----------
@@ -366,7 +366,7 @@ class CurrentField:
 
     def compiled_velocity(self, points: ArrayLike, t: float | ArrayLike = 0.0) -> FloatArray:
         """:meth:`velocity` through the compiled kernel (same numbers): ``(..., 3)``."""
-        from uuvkit.scene.current_kernels import current_many
+        from uuvkit.scene.current.kernels import current_many
 
         array = as_points(points)
         xyz = np.ascontiguousarray(array.reshape(-1, 3))

@@ -1,6 +1,6 @@
 """Compiled (numba) bounding-volume hierarchy and exact signed distance to a closed triangle mesh.
 
-The plain numpy definition is :func:`uuvkit.scene.mesh.brute_signed_distance` (every triangle,
+The plain numpy definition is :func:`uuvkit.scene.mesh.field.brute_signed_distance` (every triangle,
 sign by the generalised winding number); the tests compare both.
 
 * **BVH.** A binary tree of axis-aligned boxes over the triangles, built by median splits of the
@@ -297,7 +297,7 @@ def mesh_min(
 ) -> None:
     """``out[i] = min(out[i], sd(p_i) - clearance)``.
 
-    ``voxels (nx, ny, nz, 2)`` (see :func:`uuvkit.scene.mesh.voxel_bounds`) holds, per voxel
+    ``voxels (nx, ny, nz, 2)`` (see :func:`uuvkit.scene.mesh.field.voxel_bounds`) holds, per voxel
     of edge ``size`` from ``origin``, a lower and an upper bound of sd over the voxel, and
     ``bricks`` the smallest lower bound over each brick of ``BRICK^3`` voxels (read first:
     most points stop there, without touching the big array). Outside the voxel grid (so

@@ -2,7 +2,7 @@
 
 A :class:`TerrainGrid` holds elevations (m, negative below the sea surface, GEBCO's
 convention) at the nodes of a regular grid in its own coordinates: local metres (u = x east,
-v = y north) or degrees (u = longitude, v = latitude) with a :class:`~uuvkit.scene.geodesy.
+v = y north) or degrees (u = longitude, v = latitude) with a :class:`~uuvkit.scene.geodesy.frame.
 LocalFrame` tying the scene to the Earth. The seabed surface is ``z = h(x, y)``, h the bilinear
 interpolation of the grid at (u, v) (for a lat/lon grid: local (x, y, 0) -> (lat, lon) through
 the ENU plane, then bilinear in lat/lon). Everything below is solid.
@@ -32,8 +32,8 @@ from numpy.typing import ArrayLike
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.field import Guarantee
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.obstacles import as_points
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.primitives.obstacles import as_points
 
 #: Most nodes of a terrain grid (5000 x 5000; 200 MB as float64).
 MAX_GRID_NODES = 25_000_000
@@ -51,7 +51,7 @@ JACOBIAN_MARGIN = 1e-4
 
 
 class CompiledTerrain(NamedTuple):
-    """A terrain field as arguments of :func:`uuvkit.scene.terrain_kernels.terrain_min`.
+    """A terrain field as arguments of :func:`uuvkit.scene.terrain.kernels.terrain_min`.
 
     ``top`` is the grid's highest elevation (m); ``blocks (nby, nbx, 2)`` the elevation range
     (m, widened by :data:`BLOCK_TOLERANCE`) over each square block of edge ``bsize`` (m) of
@@ -235,7 +235,7 @@ def block_ranges(grid: TerrainGrid, frame: LocalFrame | None, lower: FloatArray,
     i1 = np.clip(np.ceil((corners_u.max(axis=0) + pad_u - grid.u[0]) / grid.du), 0, nu - 1)
     j0 = np.clip(np.floor((corners_v.min(axis=0) - pad_v - grid.v[0]) / grid.dv), 0, nv - 1)
     j1 = np.clip(np.ceil((corners_v.max(axis=0) + pad_v - grid.v[0]) / grid.dv), 0, nv - 1)
-    from uuvkit.scene.terrain_kernels import node_ranges
+    from uuvkit.scene.terrain.kernels import node_ranges
 
     blocks = node_ranges(grid.elevation, j0.astype(np.int64), j1.astype(np.int64),
                          i0.astype(np.int64), i1.astype(np.int64))
@@ -338,7 +338,7 @@ class TerrainField:
             return grid.du, grid.dv
         assert frame is not None
         lat = math.radians(frame.latitude)
-        from uuvkit.scene.geodesy import WGS84_A, WGS84_E2
+        from uuvkit.scene.geodesy.frame import WGS84_A, WGS84_E2
 
         w = math.sqrt(1.0 - WGS84_E2 * math.sin(lat) ** 2)
         meridian = WGS84_A * (1.0 - WGS84_E2) / w**3
@@ -367,7 +367,7 @@ class TerrainField:
 
     def __call__(self, points: ArrayLike) -> FloatArray:
         """The compiled value: ``(..., 3)`` -> ``(...)``."""
-        from uuvkit.scene.terrain_kernels import terrain_min
+        from uuvkit.scene.terrain.kernels import terrain_min
 
         array = as_points(points)
         xyz = np.ascontiguousarray(array.reshape(-1, 3).T)

@@ -1,5 +1,5 @@
 """The primitives' geometry as "gaps", compiled (numba): one definition for the loop kernels
-of :mod:`uuvkit.scene.kernels` and the indexed ones of :mod:`uuvkit.scene.primitive_kernels`.
+of :mod:`uuvkit.scene.kernels` and the indexed ones of :mod:`uuvkit.scene.primitives.kernels`.
 
 Importing this module imports numba.
 """

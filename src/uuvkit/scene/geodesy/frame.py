@@ -3,7 +3,7 @@
 x east, y north, z up, metres, origin on the ellipsoid (the sea surface, z = 0) at the given
 latitude and longitude. :class:`LocalFrame` converts both ways with plain numpy formulas
 (ENU -> ECEF is a rotation and a shift; ECEF -> geodetic by Bowring's iteration, converged to
-below 1e-12 degrees at sea level), the same ones :mod:`uuvkit.scene.terrain_kernels` compiles;
+below 1e-12 degrees at sea level), the same ones :mod:`uuvkit.scene.terrain.kernels` compiles;
 :meth:`LocalFrame.to_geodetic_pyproj` does the same through pyproj's ``topocentric``
 conversion, against which the tests check them.
 """

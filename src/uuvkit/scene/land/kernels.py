@@ -1,6 +1,6 @@
 """Compiled (numba) land of a current grid: the distance to the land boxes near a point.
 
-The plain numpy definition is :meth:`uuvkit.scene.land.LandField.signed_distance` (every box);
+The plain numpy definition is :meth:`uuvkit.scene.land.field.LandField.signed_distance` (every box);
 here only the columns within the reach are visited. The tests compare both.
 Importing this module imports numba.
 """
@@ -14,7 +14,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.terrain_kernels import local_to_geodetic
+from uuvkit.scene.terrain.kernels import local_to_geodetic
 
 
 @njit(cache=True)

@@ -18,7 +18,7 @@ R M) / M`` with d' the boxes' distance in phi and M >= |D phi| over the bounds p
 *Lower bound*: for the nearest land point q of p, either |p - q| >= R >= f, or the segment
 p q lies in the padded region, so ``|phi(p) - phi(q)| <= M |p - q|`` and ``d'(phi(p)) <= M
 |p - q|``. *1-Lipschitz*: d' is, and phi stretches by at most M. So the guarantee is
-``Guarantee.lower_bound(1.0)`` as for the seabed (:mod:`uuvkit.scene.terrain`); the tests
+``Guarantee.lower_bound(1.0)`` as for the seabed (:mod:`uuvkit.scene.terrain.field`); the tests
 sample it against brute force.
 """
 
@@ -32,15 +32,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current.field import CurrentField
 from uuvkit.scene.field import Guarantee
-from uuvkit.scene.geodesy import WGS84_A, WGS84_E2
-from uuvkit.scene.obstacles import as_points
-from uuvkit.scene.terrain import JACOBIAN_MARGIN, MIN_REACH
+from uuvkit.scene.geodesy.frame import WGS84_A, WGS84_E2
+from uuvkit.scene.primitives.obstacles import as_points
+from uuvkit.scene.terrain.field import JACOBIAN_MARGIN, MIN_REACH
 
 
 class CompiledLand(NamedTuple):
-    """A land field as arguments of :func:`uuvkit.scene.land_kernels.land_min`."""
+    """A land field as arguments of :func:`uuvkit.scene.land.kernels.land_min`."""
 
     u_edges: FloatArray
     v_edges: FloatArray
@@ -81,7 +81,7 @@ class LandField:
     lower, upper
         The scene's bounds (m): M is taken over them padded by ``reach``.
     reach
-        R, m (default: the larger of :data:`~uuvkit.scene.terrain.MIN_REACH` and two cells).
+        R, m (default: the larger of :data:`~uuvkit.scene.terrain.field.MIN_REACH` and two cells).
     """
 
     current: CurrentField
@@ -227,7 +227,7 @@ class LandField:
 
     def __call__(self, points: ArrayLike) -> FloatArray:
         """The compiled value: ``(..., 3)`` -> ``(...)``."""
-        from uuvkit.scene.land_kernels import land_min
+        from uuvkit.scene.land.kernels import land_min
 
         array = as_points(points)
         xyz = np.ascontiguousarray(array.reshape(-1, 3).T)

@@ -1,0 +1,1 @@
+"""Current fields: definition, CF NetCDF reader, examples, compiled kernel."""

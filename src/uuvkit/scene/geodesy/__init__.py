@@ -1,0 +1,1 @@
+"""Geodesy: the local tangent frame and WGS84 constants."""

@@ -1,0 +1,1 @@
+"""Land (the shore as a solid): field and compiled kernel."""

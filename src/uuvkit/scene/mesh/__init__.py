@@ -1,0 +1,1 @@
+"""Closed triangle meshes: definition, field, compiled kernel (BVH)."""

@@ -1,0 +1,1 @@
+"""Exact primitives (sphere, cylinder, disk, box): definition, gaps, compiled kernels, index."""

@@ -1,0 +1,1 @@
+"""Seabed grids: definition, field, compiled kernel."""
