@@ -139,7 +139,8 @@ def test_qgc_plan_has_every_field_qgroundcontrol_requires(exported):
     for n, item in enumerate(mission["items"], start=1):
         assert item["type"] == "SimpleItem" and item["doJumpId"] == n
         assert item["autoContinue"] is True and len(item["params"]) == 7
-        assert item["frame"] == 3
+        # waypoints in MAV_FRAME_GLOBAL_RELATIVE_ALT, speed items in MAV_FRAME_MISSION (as QGC)
+        assert item["frame"] == (3 if item["command"] == 16 else 2)
     # read back: the same waypoints in the local frame, to well below a millimetre
     back = read_mission(done.path).local(LocalFrame(latitude=ORIGIN[0], longitude=ORIGIN[1]))
     np.testing.assert_allclose(back, done.waypoints.points, atol=1e-6)
@@ -205,7 +206,8 @@ def test_geodesy_agrees_with_pyproj_at_the_origin_and_a_kilometre_away():
                        [700.0, -700.0, -50.0]])
     mission = Mission(points=points, frame=frame, speed=0.5)
     lat, lon = mission.geodetic()
-    ref_lat, ref_lon, _ = frame.to_geodetic_pyproj(points[:, 0], points[:, 1], points[:, 2])
+    # the datum convention: latitude and longitude of (x, y, 0), the surface above the point
+    ref_lat, ref_lon, _ = frame.to_geodetic_pyproj(points[:, 0], points[:, 1], 0.0 * points[:, 2])
     metres_per_degree = 111_320.0
     assert np.max(np.abs(lat - ref_lat)) * metres_per_degree < 1e-3
     assert np.max(np.abs(lon - ref_lon)) * metres_per_degree * math.cos(math.radians(54.33)) \
@@ -221,7 +223,7 @@ def test_export_then_check_mission_exits_zero(env3_plan, tmp_path, capsys):
     code, out, err = cli(capsys, "export", path, "--format", "qgc-plan", "--origin",
                          "54.33,10.15", "--out", tmp_path / "mission")
     assert code == 0, err
-    assert "every leg certified at 0.1 m" in out
+    assert "every leg certified at 0.1 m from every solid (scene clearance 0 m + 0.1 m)" in out
     code, out, err = cli(capsys, "check-mission", tmp_path / "mission" / "mission.plan",
                          "--scene", "holed-wall", "--clearance", "0.1", "--origin",
                          "54.33,10.15", "--out", tmp_path / "check")
@@ -244,7 +246,8 @@ def test_check_mission_finds_the_leg_through_env3s_wall(tmp_path, capsys):
     code, out, _ = cli(capsys, "check-mission", file, "--scene", "holed-wall",
                        "--origin", "54.33,10.15", "--out", tmp_path / "check")
     assert code == 1
-    assert "leg 1: UNSAFE" in out and "leg 0: safe" in out
+    assert "leg 1 (waypoint 1 -> 2): UNSAFE" in out and "leg 0 (waypoint 0 -> 1): safe" in out
+    assert "unsafe: leg 1 (waypoint 1 -> 2)" in out
     findings = json.loads((tmp_path / "check" / "findings.json").read_text())
     assert [leg["safe"] for leg in findings["legs"]] == [True, False, True]
     assert findings["legs"][1]["min_clearance_m"] < 0

@@ -9,9 +9,7 @@ import click
 
 from uuvkit.cli.options import force_option
 from uuvkit.errors import InvalidInputError
-
-#: The formats of uuvkit.export.formats.FORMATS (kept here so that --help imports no numerics).
-FORMAT_NAMES = ("qgc-plan", "qgc-wpl", "geojson", "csv", "rosbag2")
+from uuvkit.export.registry import export_format, format_names
 
 
 def parse_origin(text: str | None) -> tuple[float, float] | None:
@@ -36,41 +34,46 @@ def parse_origin(text: str | None) -> tuple[float, float] | None:
 @click.command("export")
 @click.argument("path_json", type=click.Path(dir_okay=False, path_type=Path),
                 metavar="PATH_JSON")
-@click.option("--format", "fmt", type=click.Choice(FORMAT_NAMES), required=True,
-              help="qgc-plan, qgc-wpl (QGroundControl / ArduSub), geojson, csv or rosbag2.")
+@click.option("--format", "fmt", required=True, metavar="FORMAT",
+              help=f"One of {', '.join(format_names())} (uuvkit.export.registry).")
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path),
               default=Path("results/export"), show_default=True)
 @click.option("--origin", default=None, metavar="LAT,LON",
               help="Latitude and longitude of the local origin, degrees [default: the scene's "
                    "[origin]].")
 @click.option("--clearance", type=float, default=None,
-              help="Clearance every leg is certified at, m [default: the path's].")
+              help="Clearance beyond the scene's every leg is certified at, m [default: the "
+                   "path's].")
 @click.option("--tolerance", type=float, default=0.5, show_default=True,
               help="Largest distance of a leg from the planned spline, m.")
 @click.option("--speed", type=float, default=None,
-              help="Planned speed, m/s [default: the plan's cruise speed].")
+              help="Speed through the water, m/s [default: the plan's, or its vehicle's].")
 @click.option("--altitude-frame", type=click.Choice(["relative", "terrain"]),
               default="relative", show_default=True,
               help="relative: altitude = z (negative = depth); terrain: above the seabed.")
+@click.option("--ros-distro", type=click.Choice(["humble", "jazzy"]), default="jazzy",
+              show_default=True,
+              help="rosbag2: the ROS 2 distribution whose bag version to write (5 or 8).")
 @force_option()
 def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: float | None,
-           tolerance: float, speed: float | None, altitude_frame: str, force: bool) -> None:
-    """Write the path of PATH_JSON as a mission whose straight legs are certified clear."""
+           tolerance: float, speed: float | None, altitude_frame: str, ros_distro: str,
+           force: bool) -> None:
+    """Write the path of PATH_JSON as a mission whose straight legs are certified clear,
+    each with the ground speed the plan assumed on it."""
     from uuvkit.export.mission import plan_mission
     from uuvkit.io import check_output_dir, prepare_output_dir, read_json
     from uuvkit.planning.result import PlanResult
 
+    export_format(fmt)  # an unknown format: one line naming the known ones
     latlon = parse_origin(origin)
     plan = PlanResult.from_json(read_json(path_json), source=str(path_json))
     check_output_dir(out, "export", force=force)
     found = plan_mission(plan, fmt, origin=latlon, clearance=clearance, tolerance=tolerance,
-                         speed=speed, altitude_frame=altitude_frame)  # type: ignore[arg-type]
+                         speed=speed, altitude_frame=altitude_frame,  # type: ignore[arg-type]
+                         ros_distro=ros_distro)
     prepare_output_dir(out, "export", force)  # only once everything is known to work
     done = found.write(out)
-    w = done.waypoints
-    click.echo(f"{w.count} waypoints; every leg certified at {w.clearance:g} m clearance "
-               f"(smallest proven clearance {w.min_leg_clearance:.4f} m); largest distance "
-               f"from the path {w.max_deviation:.3f} m (tolerance {w.tolerance:g} m)")
+    click.echo(done.summary())
     click.echo(f"written: {done.path}")
 
 
@@ -78,7 +81,7 @@ def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: 
 @click.argument("mission", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--scene", "scene_ref", required=True, help="Preset name or scene TOML.")
 @click.option("--clearance", type=float, default=0.0, show_default=True,
-              help="Clearance each leg must keep, m.")
+              help="Clearance each leg must keep beyond the scene's, m.")
 @click.option("--origin", default=None, metavar="LAT,LON",
               help="Latitude and longitude of the local origin [default: the scene's].")
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
@@ -97,16 +100,21 @@ def check_mission(mission: Path, scene_ref: str, clearance: float, origin: str |
         from uuvkit.io import check_output_dir
 
         check_output_dir(out, "check-mission", force=force)
+    from uuvkit.export.mission import certified_distance
+
     points, legs = run_check(mission, scene, clearance=clearance, origin=latlon)
     for leg in legs:
         verdict = "safe" if leg.safe else "UNSAFE"
-        click.echo(f"leg {leg.index}: {verdict}, smallest clearance {leg.min_clearance:.4f} m "
-                   f"at ({', '.join(f'{v:.3f}' for v in leg.where)})")
-    unsafe = [leg.index for leg in legs if not leg.safe]
+        where = ", ".join(f"{v:.3f}" for v in leg.where)
+        note = " (leaves the scene's bounds)" if leg.outside else ""
+        click.echo(f"{leg.name}: {verdict}{note}, smallest distance beyond the scene's "
+                   f"clearance {leg.min_clearance:.4f} m at ({where})")
+    unsafe = [leg.name for leg in legs if not leg.safe]
     if out is not None:
         _write_findings(out, mission, scene, points, legs, clearance, force)
-    click.echo(f"{len(legs) - len(unsafe)} of {len(legs)} legs safe at {clearance:g} m"
-               + (f"; unsafe: {', '.join(map(str, unsafe))}" if unsafe else ""))
+    click.echo(f"{len(legs) - len(unsafe)} of {len(legs)} legs certified safe at "
+               f"{certified_distance(scene, clearance)}"
+               + (f"; unsafe: {', '.join(unsafe)}" if unsafe else ""))
     raise click.exceptions.Exit(1 if unsafe else 0)
 
 
@@ -121,7 +129,9 @@ def _write_findings(out: Path, mission: Path, scene: object, points: object, leg
     prepare_output_dir(out, "check-mission", force)
     atomic_write_json(out / "findings.json", {
         "format": "uuvkit.mission-check", "version": 1, "mission": str(mission),
-        "clearance_m": clearance, "safe": all(leg.safe for leg in legs),
+        "clearance_m": clearance, "scene_clearance_m": scene.clearance,  # type: ignore[attr-defined]
+        "certified_distance_m": scene.clearance + clearance,  # type: ignore[attr-defined]
+        "safe": all(leg.safe for leg in legs),
         "waypoints": np.asarray(points).tolist(), "legs": [leg.to_json() for leg in legs]})
     paths = {"mission": np.asarray(points)}
     for leg in legs:

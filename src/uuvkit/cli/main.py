@@ -33,6 +33,8 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
                "Export a path as a mission (QGC, ArduSub, GeoJSON, CSV, ROS 2 bag)."),
     "check-mission": ("uuvkit.cli.export", "check_mission",
                       "Certify the legs of a mission made elsewhere against a scene."),
+    "fly": ("uuvkit.cli.fly", "fly",
+            "Fly a mission in a scene's current with LOS guidance in closed loop."),
 }
 
 

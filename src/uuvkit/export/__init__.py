@@ -17,9 +17,16 @@ _EXPORTS = {
     "certified_waypoints": "uuvkit.export.waypoints",
     "certify_leg": "uuvkit.export.waypoints",
     "Mission": "uuvkit.export.formats",
-    "FORMATS": "uuvkit.export.formats",
     "read_mission": "uuvkit.export.formats",
+    "FORMATS": "uuvkit.export.registry",
+    "ExportFormat": "uuvkit.export.registry",
+    "register_format": "uuvkit.export.registry",
+    "export_format": "uuvkit.export.registry",
+    "LegSpeeds": "uuvkit.export.speeds",
+    "leg_speeds": "uuvkit.export.speeds",
+    "Export": "uuvkit.export.mission",
     "export_mission": "uuvkit.export.mission",
+    "plan_mission": "uuvkit.export.mission",
     "check_mission": "uuvkit.export.mission",
 }
 

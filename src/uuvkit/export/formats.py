@@ -5,14 +5,24 @@ z up, m) and the WGS 84 tangent plane (:class:`uuvkit.scene.geodesy.LocalFrame`)
 to the Earth. The MAVLink numbers come from pymavlink's ArduPilot dialect (not typed in by
 hand): ``MAV_CMD_NAV_WAYPOINT`` (16), ``MAV_CMD_DO_CHANGE_SPEED`` (178),
 ``MAV_FRAME_GLOBAL_RELATIVE_ALT`` (3), ``MAV_FRAME_GLOBAL_TERRAIN_ALT`` (10),
+``MAV_FRAME_MISSION`` (2, the frame of the speed items),
 ``MAV_AUTOPILOT_ARDUPILOTMEGA`` (3, QGroundControl's ``firmwareType``) and
 ``MAV_TYPE_SUBMARINE`` (12, its ``vehicleType``).
 
 Altitudes: in the relative frame (3) a waypoint's altitude is its z, negative below the surface,
 which is how ArduSub reads a depth; in the terrain frame (10) it is the height above the seabed,
-positive. The ROS 2 bag holds one ``nav_msgs/msg/Path`` in frame ``map`` (ENU, the local frame)
-with poses along the spline at a fixed spacing, each oriented along the tangent (yaw from the
-horizontal tangent, pitch from its climb, no roll), written with the pure-Python ``rosbags``.
+positive. **Datum**: latitude and longitude are always those of (x, y, 0), the point on the
+surface above the waypoint (the convention of the terrain and current files too); z travels
+separately, as the altitude (GeoJSON's third coordinate is z, not RFC 7946's ellipsoidal height:
+:data:`GEOJSON_Z`).
+
+Speeds: every leg carries the ground speed the plan assumed on it (:mod:`uuvkit.export.speeds`),
+a ``DO_CHANGE_SPEED`` item (ground speed, frame 2) where it changes; ``cruiseSpeed`` of a
+``.plan`` is the vehicle's speed through the water.
+
+The ROS 2 bag holds one ``nav_msgs/msg/Path`` in frame ``map`` (ENU, the local frame) with poses
+along the spline at a fixed spacing, each oriented along the tangent (yaw from the horizontal
+tangent, pitch from its climb, no roll), written with the pure-Python ``rosbags``.
 """
 
 from __future__ import annotations
@@ -30,9 +40,6 @@ from uuvkit.errors import InvalidInputError, ParameterError
 from uuvkit.scene.geodesy import LocalFrame
 
 AltitudeFrame = Literal["relative", "terrain"]
-#: The formats ``uuvkit export`` writes, and the file each writes.
-FORMATS = {"qgc-plan": "mission.plan", "qgc-wpl": "mission.waypoints",
-           "geojson": "path.geojson", "csv": "waypoints.csv", "rosbag2": "rosbag2"}
 #: The ROS 2 topic of the path.
 PATH_TOPIC = "/uuvkit/path"
 
@@ -47,6 +54,17 @@ def mavlink() -> Any:
     return ardupilotmega
 
 
+#: QGroundControl's altitude modes (``QGroundControlQmlGlobal::AltMode``,
+#: src/QmlControls/QGroundControlQmlGlobal.h): a plan item's ``AltitudeMode`` and the mission's
+#: ``globalPlanAltitudeMode``. Mixed 0, Relative 1, Absolute 2, CalcAboveTerrain 3 (QGC turns
+#: the item into an absolute altitude from its land terrain tiles), TerrainFrame 4 (the item is
+#: sent in MAV_FRAME_GLOBAL_TERRAIN_ALT), None 5.
+QGC_ALTITUDE_MODE_RELATIVE = 1
+QGC_ALTITUDE_MODE_TERRAIN_FRAME = 4
+#: ``DO_CHANGE_SPEED`` param 1: the speed is a ground speed (0 would be air/water speed).
+SPEED_TYPE_GROUND = 1.0
+
+
 @dataclass(frozen=True, kw_only=True)
 class Mission:
     """Waypoints to fly, in the local frame, with the frame's tie to the Earth.
@@ -58,11 +76,14 @@ class Mission:
     frame
         The local frame's WGS 84 tangent plane.
     speed
-        Planned speed through the water, m/s (> 0).
+        The vehicle's speed through the water, m/s (> 0): QGroundControl's ``cruiseSpeed``.
     altitude_frame
         ``"relative"`` (altitude = z, negative below the surface) or ``"terrain"``.
     terrain_height
         ``(m,)`` the waypoints' height above the seabed, m (for the terrain frame).
+    leg_speeds
+        ``(m - 1,)`` the ground speed commanded on each leg, m/s (> 0); default ``speed`` on
+        every leg (still water).
     """
 
     points: FloatArray
@@ -70,6 +91,7 @@ class Mission:
     speed: float
     altitude_frame: AltitudeFrame = "relative"
     terrain_height: FloatArray | None = None
+    leg_speeds: FloatArray | None = None
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64)
@@ -81,12 +103,27 @@ class Mission:
         if self.altitude_frame == "terrain" and self.terrain_height is None:
             raise ParameterError("the terrain frame needs a seabed in the scene",
                                  field="altitude_frame")
+        legs = np.full(points.shape[0] - 1, float(self.speed)) if self.leg_speeds is None \
+            else np.asarray(self.leg_speeds, dtype=np.float64)
+        if legs.shape != (points.shape[0] - 1,) or not np.all(np.isfinite(legs)) \
+                or np.any(legs <= 0.0):
+            raise ParameterError(f"must be {points.shape[0] - 1} ground speeds > 0 m/s (one a "
+                                 "leg)", field="leg_speeds")
         object.__setattr__(self, "points", points)
+        object.__setattr__(self, "leg_speeds", legs)
+
+    @property
+    def ground_speeds(self) -> FloatArray:
+        """``(m - 1,)`` the ground speed commanded on each leg, m/s."""
+        assert self.leg_speeds is not None
+        return self.leg_speeds
 
     def geodetic(self) -> tuple[FloatArray, FloatArray]:
-        """``(latitude, longitude)`` of the waypoints, degrees."""
-        lat, lon, _ = self.frame.to_geodetic(self.points[:, 0], self.points[:, 1],
-                                             self.points[:, 2])
+        """``(latitude, longitude)`` of the waypoints, degrees: of (x, y, 0), the datum
+        convention of every uuvkit file (the terrain and the currents use it too); z is
+        carried separately as the altitude."""
+        zero = np.zeros(self.points.shape[0])
+        lat, lon, _ = self.frame.to_geodetic(self.points[:, 0], self.points[:, 1], zero)
         return np.asarray(lat), np.asarray(lon)
 
     def altitudes(self) -> FloatArray:
@@ -101,20 +138,43 @@ class Mission:
         return int(mav.MAV_FRAME_GLOBAL_TERRAIN_ALT if self.altitude_frame == "terrain"
                    else mav.MAV_FRAME_GLOBAL_RELATIVE_ALT)
 
+    def qgc_altitude_mode(self) -> int:
+        """QGroundControl's ``AltitudeMode`` of the waypoint items (the table above)."""
+        return QGC_ALTITUDE_MODE_TERRAIN_FRAME if self.altitude_frame == "terrain" \
+            else QGC_ALTITUDE_MODE_RELATIVE
+
     def leg_lengths(self) -> FloatArray:
         """``(m - 1,)`` leg lengths, m."""
         return np.linalg.norm(np.diff(self.points, axis=0), axis=1)
 
+    def arrival_times(self) -> FloatArray:
+        """``(m,)`` time of each waypoint from the start at the commanded ground speeds, s."""
+        return np.concatenate([[0.0], np.cumsum(self.leg_lengths() / self.ground_speeds)])
+
+
+def _speed_item(speed: float) -> tuple[int, int, list[float]]:
+    """A ``DO_CHANGE_SPEED`` of a ground speed (frame 2, MAV_FRAME_MISSION, as QGC writes it;
+    throttle -1: unchanged)."""
+    mav = mavlink()
+    return (int(mav.MAV_CMD_DO_CHANGE_SPEED), int(mav.MAV_FRAME_MISSION),
+            [SPEED_TYPE_GROUND, float(speed), -1.0, 0.0, 0.0, 0.0, 0.0])
+
 
 def _items(mission: Mission) -> list[tuple[int, int, list[float]]]:
-    """(command, frame, params[7]) of every mission item: a speed item, then the waypoints."""
+    """(command, frame, params[7]) of every mission item: the first leg's speed, the start
+    waypoint, then each waypoint, preceded by a speed item where the leg's speed changes.
+
+    ArduPilot runs the DO items between waypoint k and waypoint k + 1 when it reaches waypoint
+    k (AP_Mission::advance_current_nav_cmd), so a speed item placed there holds on leg k.
+    """
     mav = mavlink()
     lat, lon = mission.geodetic()
     alt = mission.altitudes()
-    # ground-speed type (1) per MAV_CMD_DO_CHANGE_SPEED; throttle -1: unchanged
-    items = [(int(mav.MAV_CMD_DO_CHANGE_SPEED), mission.mav_frame(),
-              [1.0, float(mission.speed), -1.0, 0.0, 0.0, 0.0, 0.0])]
+    speeds = mission.ground_speeds
+    items = [_speed_item(speeds[0])]
     for k in range(mission.points.shape[0]):
+        if 1 <= k < speeds.size and speeds[k] != speeds[k - 1]:
+            items.append(_speed_item(speeds[k]))
         items.append((int(mav.MAV_CMD_NAV_WAYPOINT), mission.mav_frame(),
                       [0.0, 0.0, 0.0, 0.0, float(lat[k]), float(lon[k]), float(alt[k])]))
     return items
@@ -124,14 +184,14 @@ def qgc_plan(mission: Mission) -> dict[str, Any]:
     """QGroundControl's JSON plan (``fileType`` "Plan", version 1; mission version 2)."""
     mav = mavlink()
     items = []
+    mode = mission.qgc_altitude_mode()
     for n, (command, frame, params) in enumerate(_items(mission), start=1):
-        is_waypoint = command == mav.MAV_CMD_NAV_WAYPOINT
-        items.append({
-            "AMSLAltAboveTerrain": None, "Altitude": params[6] if is_waypoint else 0.0,
-            "AltitudeMode": 3 if frame == mav.MAV_FRAME_GLOBAL_TERRAIN_ALT else 1,
-            "autoContinue": True, "command": command, "doJumpId": n, "frame": frame,
-            # QGC writes unused trailing params as 0 for non-navigation items
-            "params": params, "type": "SimpleItem"})
+        item: dict[str, Any] = {"autoContinue": True, "command": command, "doJumpId": n,
+                                "frame": frame, "params": params, "type": "SimpleItem"}
+        if command == mav.MAV_CMD_NAV_WAYPOINT:  # QGC saves these three for coordinate items
+            item.update({"AMSLAltAboveTerrain": None, "Altitude": params[6],
+                         "AltitudeMode": mode})
+        items.append(item)
     return {
         "fileType": "Plan", "version": 1, "groundStation": "uuvkit",
         "geoFence": {"circles": [], "polygons": [], "version": 2},
@@ -140,7 +200,7 @@ def qgc_plan(mission: Mission) -> dict[str, Any]:
             "cruiseSpeed": float(mission.speed), "hoverSpeed": float(mission.speed),
             "firmwareType": int(mav.MAV_AUTOPILOT_ARDUPILOTMEGA),
             "vehicleType": int(mav.MAV_TYPE_SUBMARINE), "version": 2,
-            "globalPlanAltitudeMode": 1,
+            "globalPlanAltitudeMode": mode,  # every item shares it: not Mixed (0)
             "plannedHomePosition": [mission.frame.latitude, mission.frame.longitude, 0.0],
             "items": items,
         },
@@ -160,18 +220,35 @@ def qgc_wpl(mission: Mission) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _arriving(mission: Mission) -> tuple[FloatArray, FloatArray]:
+    """``(m,)`` length and ground speed of the leg arriving at each waypoint (0 at the start)."""
+    return (np.concatenate([[0.0], mission.leg_lengths()]),
+            np.concatenate([[0.0], mission.ground_speeds]))
+
+
+#: GeoJSON's third coordinate in uuvkit's files (a foreign member of the FeatureCollection):
+#: RFC 7946 means an ellipsoidal height, ours is z of the local frame.
+GEOJSON_Z = ("z of the local frame, m, up from the sea surface (negative: depth); not the "
+             "ellipsoidal height of RFC 7946 section 3.1.1; latitude and longitude are those "
+             "of (x, y, 0)")
+
+
 def geojson(mission: Mission, samples: FloatArray) -> dict[str, Any]:
     """A FeatureCollection: the path as a LineString of (lon, lat, z) and each waypoint as a
-    Point with its index, depth, leg length and speed (RFC 7946: longitude first)."""
-    lat, lon, _ = mission.frame.to_geodetic(samples[:, 0], samples[:, 1], samples[:, 2])
+    Point with its index, depth, and the length, commanded ground speed and arrival time of
+    the leg arriving there (RFC 7946: longitude first; z as :data:`GEOJSON_Z` says)."""
+    zero = np.zeros(samples.shape[0])
+    lat, lon, _ = mission.frame.to_geodetic(samples[:, 0], samples[:, 1], zero)
     wlat, wlon = mission.geodetic()
-    legs = np.concatenate([[0.0], mission.leg_lengths()])
+    legs, speeds = _arriving(mission)
+    times = mission.arrival_times()
     features: list[dict[str, Any]] = [{
         "type": "Feature",
         "geometry": {"type": "LineString",
                      "coordinates": [[float(a), float(b), float(z)]
                                      for a, b, z in zip(lon, lat, samples[:, 2], strict=True)]},
-        "properties": {"name": "planned path", "speed_m_s": float(mission.speed)}}]
+        "properties": {"name": "planned path",
+                       "speed_through_water_m_s": float(mission.speed)}}]
     for k, point in enumerate(mission.points):
         features.append({
             "type": "Feature",
@@ -179,18 +256,26 @@ def geojson(mission: Mission, samples: FloatArray) -> dict[str, Any]:
                          "coordinates": [float(wlon[k]), float(wlat[k]), float(point[2])]},
             "properties": {"index": k, "x_m": float(point[0]), "y_m": float(point[1]),
                            "z_m": float(point[2]), "depth_m": float(-point[2]),
-                           "leg_length_m": float(legs[k]), "speed_m_s": float(mission.speed)}})
-    return {"type": "FeatureCollection", "features": features}
+                           "leg_length_m": float(legs[k]),
+                           "leg_ground_speed_m_s": float(speeds[k]),
+                           "time_s": float(times[k])}})
+    return {"type": "FeatureCollection", "uuvkit_z": GEOJSON_Z, "features": features}
+
+
+#: The CSV's columns; the leg of a row is the one arriving at its waypoint (none at row 0).
+CSV_COLUMNS = ("index", "x_m", "y_m", "z_m", "latitude_deg", "longitude_deg", "depth_m",
+               "leg_length_m", "leg_ground_speed_m_s", "time_s")
 
 
 def waypoints_csv(mission: Mission) -> str:
-    """index, x, y, z, latitude, longitude, depth, leg length, speed; one row a waypoint."""
+    """:data:`CSV_COLUMNS`, one row a waypoint."""
     lat, lon = mission.geodetic()
-    legs = np.concatenate([[0.0], mission.leg_lengths()])
-    rows = ["index,x_m,y_m,z_m,latitude_deg,longitude_deg,depth_m,leg_length_m,speed_m_s"]
+    legs, speeds = _arriving(mission)
+    times = mission.arrival_times()
+    rows = [",".join(CSV_COLUMNS)]
     for k, (x, y, z) in enumerate(mission.points):
-        rows.append(",".join([str(k), *(repr(float(v)) for v in (x, y, z, lat[k], lon[k], -z,
-                                                               legs[k], mission.speed))]))
+        rows.append(",".join([str(k), *(repr(float(v)) for v in (
+            x, y, z, lat[k], lon[k], -z, legs[k], speeds[k], times[k]))]))
     return "\n".join(rows) + "\n"
 
 
@@ -205,16 +290,32 @@ def path_poses(samples: FloatArray, tangents: FloatArray) -> tuple[FloatArray, F
     return samples, quaternions
 
 
+#: The rosbag2 metadata version (``metadata.yaml``'s ``version``) each ROS 2 distribution's
+#: rosbag2 writes and reads: Humble's is 5, Jazzy's 8 (a Humble install refuses a newer one).
+ROS_DISTROS = {"humble": 5, "jazzy": 8}
+#: Metadata keys a version-5 (Humble) bag does not have: custom_data (v6), ros_distro (v7) and
+#: the topics' type_description_hash (v8).
+_NEWER_THAN_HUMBLE = ("custom_data", "ros_distro")
+
+
 def write_rosbag2(folder: Path, samples: FloatArray, tangents: FloatArray, *,
-                  stamp_ns: int = 0) -> None:
-    """A ROS 2 bag (sqlite3, version 8) with one ``nav_msgs/msg/Path`` on :data:`PATH_TOPIC`."""
+                  stamp_ns: int = 0, distro: str = "jazzy") -> None:
+    """A ROS 2 bag (sqlite3) with one ``nav_msgs/msg/Path`` on :data:`PATH_TOPIC`, whose
+    metadata is the version ``distro`` (:data:`ROS_DISTROS`) reads.
+
+    rosbags writes version 8; for Humble the metadata is rewritten as version 5 (the newer
+    keys dropped; the sqlite3 tables Humble reads are the same).
+    """
+    from uuvkit import validation
+
+    validation.choice(distro, tuple(ROS_DISTROS), "ros_distro", ParameterError)
     try:
         from rosbags.rosbag2 import Writer
         from rosbags.typesys import Stores, get_typestore
     except ImportError as exc:  # pragma: no cover - installed with the export extra
         raise ParameterError("the rosbag2 format needs rosbags: pip install 'uuvkit[export]'",
                              field="format") from exc
-    store = get_typestore(Stores.ROS2_HUMBLE)
+    store = get_typestore(Stores.ROS2_HUMBLE if distro == "humble" else Stores.ROS2_JAZZY)
     types = store.types
     stamp = types["builtin_interfaces/msg/Time"](sec=stamp_ns // 10**9,
                                                   nanosec=stamp_ns % 10**9)
@@ -232,6 +333,30 @@ def write_rosbag2(folder: Path, samples: FloatArray, tangents: FloatArray, *,
     with Writer(folder, version=8) as writer:
         connection = writer.add_connection(PATH_TOPIC, "nav_msgs/msg/Path", typestore=store)
         writer.write(connection, stamp_ns, store.serialize_cdr(message, "nav_msgs/msg/Path"))
+    if ROS_DISTROS[distro] < 8:
+        _downgrade_metadata(Path(folder) / "metadata.yaml", ROS_DISTROS[distro])
+
+
+def _downgrade_metadata(path: Path, version: int) -> None:
+    """Rewrite a version-8 ``metadata.yaml`` as ``version`` (5: Humble)."""
+    import io
+
+    from ruamel.yaml import YAML
+
+    from uuvkit.io import atomic_write_text
+
+    yaml = YAML(typ="safe")
+    document = yaml.load(path.read_text())
+    info = document["rosbag2_bagfile_information"]
+    info["version"] = version
+    for key in _NEWER_THAN_HUMBLE:
+        info.pop(key, None)
+    for topic in info.get("topics_with_message_count", []):
+        topic["topic_metadata"].pop("type_description_hash", None)
+    buffer = io.StringIO()
+    yaml.default_flow_style = False
+    yaml.dump(document, buffer)
+    atomic_write_text(path, buffer.getvalue())
 
 
 # --------------------------------------------------------------------------- reading back
@@ -249,23 +374,38 @@ class ForeignMission:
         ``(m,)`` m, in ``frame``'s sense.
     frame
         The MAVLink frame of the waypoints (3: relative, 10: terrain), or 3 for GeoJSON z.
+    ground_speeds
+        ``(m - 1,)`` the ground speed commanded on each leg, m/s, NaN where the file sets
+        none (``DO_CHANGE_SPEED`` items, or GeoJSON's ``leg_ground_speed_m_s``).
+    cruise_speed
+        A ``.plan``'s ``cruiseSpeed``, m/s (None: not given).
     """
 
     latitude: FloatArray
     longitude: FloatArray
     altitude: FloatArray
     frame: int
+    ground_speeds: FloatArray | None = None
+    cruise_speed: float | None = None
 
     def local(self, frame: LocalFrame) -> FloatArray:
         """``(m, 3)`` waypoints in the local frame; z is the relative altitude (the inverse of
-        :meth:`Mission.geodetic`, which converts each waypoint at its own height)."""
-        height = self.altitude if self.frame == 3 else 0.0
-        x, y, _ = frame.from_geodetic(self.latitude, self.longitude, height)
+        :meth:`Mission.geodetic`: latitude and longitude are those of (x, y, 0))."""
+        x, y, _ = frame.from_geodetic(self.latitude, self.longitude, 0.0)
         return np.column_stack([x, y, self.altitude])
+
+    def leg_speeds(self, default: float) -> FloatArray:
+        """``(m - 1,)`` each leg's commanded ground speed, m/s: the file's, else
+        ``cruise_speed``, else ``default``."""
+        fallback = default if self.cruise_speed is None else self.cruise_speed
+        legs = self.latitude.size - 1
+        given = np.full(legs, np.nan) if self.ground_speeds is None else self.ground_speeds
+        return np.where(np.isfinite(given), given, fallback)
 
 
 def _checked(source: str, lat: list[float], lon: list[float], alt: list[float],
-             frames: list[int]) -> ForeignMission:
+             frames: list[int], speeds: list[float] | None = None,
+             cruise: float | None = None) -> ForeignMission:
     mav = mavlink()
     if len(lat) < 2:
         raise InvalidInputError(f"a mission needs at least two waypoints, got {len(lat)}",
@@ -285,13 +425,37 @@ def _checked(source: str, lat: list[float], lon: list[float], alt: list[float],
                 source=source, field=f"items[{k}].frame")
     if len(set(frames)) > 1:
         raise InvalidInputError("mixes altitude frames", source=source, field="items")
+    legs = None if speeds is None else np.array(speeds[1:len(lat)], dtype=np.float64)
+    for k, value in enumerate([] if legs is None else legs):
+        if not (math.isnan(value) or (math.isfinite(value) and value > 0.0)):
+            raise InvalidInputError(f"the ground speed of leg {k} must be > 0 m/s, got {value}",
+                                    source=source, field="speed")
     return ForeignMission(latitude=np.array(lat), longitude=np.array(lon),
-                          altitude=np.array(alt, dtype=np.float64), frame=frames[0])
+                          altitude=np.array(alt, dtype=np.float64), frame=frames[0],
+                          ground_speeds=legs, cruise_speed=cruise)
+
+
+class _SpeedTracker:
+    """The commanded speed in force at each waypoint of an item list (ArduPilot's order: a
+    speed item after waypoint k holds from waypoint k on, so it is the speed of leg k,
+    recorded when waypoint k + 1 is reached)."""
+
+    def __init__(self) -> None:
+        self.current = math.nan
+        self.arriving: list[float] = []
+
+    def speed_item(self, params: list[float]) -> None:
+        # param 1: 0 air (water) speed or 1 ground speed; 2, 3 are climb and descent rates
+        if int(params[0]) in (0, 1) and params[1] > 0:
+            self.current = float(params[1])
+
+    def waypoint(self) -> None:
+        self.arriving.append(self.current)
 
 
 def read_mission(path: Path) -> ForeignMission:
-    """The waypoints of a ``.plan``, ``.waypoints`` or GeoJSON file (speed and other items are
-    skipped)."""
+    """The waypoints and leg speeds of a ``.plan``, ``.waypoints`` or GeoJSON file (other
+    items are skipped)."""
     from uuvkit.io import read_json, read_text
 
     source = str(path)
@@ -302,6 +466,8 @@ def read_mission(path: Path) -> ForeignMission:
     alt: list[float] = []
     frames: list[int] = []
     suffix = path.suffix.lower()
+    speeds = _SpeedTracker()
+    change_speed = int(mav.MAV_CMD_DO_CHANGE_SPEED)
     if suffix == ".waypoints" or suffix == ".txt":
         lines = read_text(path).splitlines()
         if not lines or not lines[0].startswith("QGC WPL"):
@@ -314,16 +480,19 @@ def read_mission(path: Path) -> ForeignMission:
                                         f"{len(cells)}", source=source, field="items")
             try:
                 frame, command = int(cells[2]), int(cells[3])
-                values = [float(c) for c in cells[8:11]]
+                values = [float(c) for c in cells[4:11]]
             except ValueError:
                 raise InvalidInputError(f"line {number}: not a number", source=source,
                                         field="items") from None
+            if command == change_speed:
+                speeds.speed_item(values)
             if command == waypoint:
-                lat.append(values[0])
-                lon.append(values[1])
-                alt.append(values[2])
+                lat.append(values[4])
+                lon.append(values[5])
+                alt.append(values[6])
                 frames.append(frame)
-        return _checked(source, lat, lon, alt, frames)
+                speeds.waypoint()
+        return _checked(source, lat, lon, alt, frames, speeds.arriving)
     data = read_json(path)
     if isinstance(data, dict) and data.get("fileType") == "Plan":
         items = data.get("mission", {}).get("items") if isinstance(data.get("mission"),
@@ -335,6 +504,9 @@ def read_mission(path: Path) -> ForeignMission:
             if not isinstance(item, dict) or item.get("type") != "SimpleItem":
                 continue
             params = item.get("params")
+            if item.get("command") == change_speed and isinstance(params, list) \
+                    and len(params) == 7 and all(isinstance(v, int | float) for v in params[:2]):
+                speeds.speed_item([float(v) for v in params[:2]])
             if item.get("command") != waypoint:
                 continue
             if not isinstance(params, list) or len(params) != 7 or not all(
@@ -345,7 +517,10 @@ def read_mission(path: Path) -> ForeignMission:
             lon.append(float(params[5]))
             alt.append(float(params[6]))
             frames.append(int(item.get("frame", -1)))
-        return _checked(source, lat, lon, alt, frames)
+            speeds.waypoint()
+        cruise = data["mission"].get("cruiseSpeed")
+        cruise = float(cruise) if isinstance(cruise, int | float) and cruise > 0 else None
+        return _checked(source, lat, lon, alt, frames, speeds.arriving, cruise)
     if isinstance(data, dict) and data.get("type") == "FeatureCollection":
         relative = int(mav.MAV_FRAME_GLOBAL_RELATIVE_ALT)
         for feature in data.get("features", []):
@@ -359,7 +534,10 @@ def read_mission(path: Path) -> ForeignMission:
                 lat.append(float(coords[1]))
                 alt.append(float(coords[2]))
                 frames.append(relative)
-        return _checked(source, lat, lon, alt, frames)
+                speed = (feature.get("properties") or {}).get("leg_ground_speed_m_s")
+                speeds.arriving.append(float(speed) if isinstance(speed, int | float)
+                                       and speed > 0 else math.nan)
+        return _checked(source, lat, lon, alt, frames, speeds.arriving)
     raise InvalidInputError("not a mission: expected a QGroundControl .plan, a QGC WPL "
                             ".waypoints or a GeoJSON FeatureCollection", source=source,
                             field="format")

@@ -29,12 +29,12 @@ where.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from uuvkit import validation
-from uuvkit.arrays import FloatArray
+from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.planning.certify import certify_curve
 from uuvkit.planning.result import DENSE_SPACING
@@ -63,7 +63,10 @@ class Waypoints:
         (beyond ``clearance``: the field the legs were certified against includes it), m.
     deviations
         ``(m - 1,)`` the largest distance of the spline's dense samples between a leg's ends
-        from the leg, m.
+        from the leg, m (a leg split in pieces: of the whole leg, for each piece).
+    arc_lengths
+        ``(m,)`` the spline arc length each waypoint stands for (the dense sample it was
+        chosen at, or pushed off), m; None when unknown.
     """
 
     points: FloatArray
@@ -71,6 +74,7 @@ class Waypoints:
     tolerance: float
     leg_clearances: FloatArray
     deviations: FloatArray
+    arc_lengths: FloatArray | None = None
 
     @property
     def count(self) -> int:
@@ -91,6 +95,16 @@ class Waypoints:
     def max_deviation(self) -> float:
         """The largest distance of the spline from its legs, m."""
         return float(np.max(self.deviations))
+
+    def split(self, points: FloatArray, arc_lengths: FloatArray, parents: IntArray
+              ) -> Waypoints:
+        """The same polyline with legs cut in pieces: ``points`` ``(m', 3)`` lie on the legs,
+        ``parents`` ``(m' - 1,)`` names each piece's leg. A piece of a certified straight leg
+        is certified with the leg's bound (a sub-segment keeps the segment's clearance)."""
+        return replace(self, points=np.asarray(points, dtype=np.float64),
+                       arc_lengths=np.asarray(arc_lengths, dtype=np.float64),
+                       leg_clearances=self.leg_clearances[parents],
+                       deviations=self.deviations[parents])
 
 
 def segment_distances(points: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
@@ -149,6 +163,7 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
     normals = _normals(field, samples)
     last = samples.shape[0] - 1
     points = [samples[0]]
+    chosen = [0]
     clears: list[float] = []
     deviations: list[float] = []
     i = 0
@@ -170,11 +185,15 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
                 f"{tolerance:g} m of the path: the path bends closer than that allows; "
                 "raise the tolerance or plan with more clearance", field="tolerance")
         i, point, bound, deviation = best
+        chosen.append(i)
         points.append(point)
         clears.append(bound)
         deviations.append(deviation)
+    # the dense samples are equally spaced by arc length (SplinePath.resample)
+    arc = np.array(chosen, dtype=np.float64) * (float(path.length) / max(last, 1))
     return Waypoints(points=np.array(points), clearance=clearance, tolerance=tolerance,
-                     leg_clearances=np.array(clears), deviations=np.array(deviations))
+                     leg_clearances=np.array(clears), deviations=np.array(deviations),
+                     arc_lengths=arc)
 
 
 def _leg_to(start: FloatArray, samples: FloatArray, normals: FloatArray, i: int, j: int,

@@ -36,6 +36,7 @@ from uuvkit.arrays import FloatArray
 from uuvkit.control.params import ControllerParams
 from uuvkit.errors import ParameterError, SimulationDiverged
 from uuvkit.frames import STATE_NAMES
+from uuvkit.guidance.los import MEMORY_DONE, WaypointGuidance
 from uuvkit.guidance.reference import Reference
 from uuvkit.scene.current import CurrentField
 from uuvkit.simulation.weights import CostWeights
@@ -137,6 +138,7 @@ class ClosedLoopResult:
     wall_time_s : wall time of the compiled loop, s.
     weights : J's weights.
     thrust_lower, thrust_upper : (n,) the thrust range the run was held to, N.
+    legs : (N,) the active leg of each sample of a run with waypoint guidance, else None.
     """
 
     t: FloatArray
@@ -148,6 +150,7 @@ class ClosedLoopResult:
     weights: CostWeights = field(default_factory=CostWeights)
     thrust_lower: FloatArray | None = None
     thrust_upper: FloatArray | None = None
+    legs: NDArray[np.int64] | None = None
 
     @property
     def J(self) -> float:  # noqa: N802 - the paper's name
@@ -203,6 +206,10 @@ class ClosedLoopResult:
         }
 
 
+#: The closed loop's waypoint-guidance arguments when it tracks a given reference (off).
+_NO_ROUTE = (np.zeros((0, 3)), np.zeros(0), np.zeros(2), np.zeros(4), np.zeros(0, dtype=np.int64))
+
+
 def thrust_limits(model: Vehicle, options: SimulationOptions) -> tuple[FloatArray, FloatArray]:
     """(lower, upper), each (n,): the thrust range of each jet, N, tightened to
     ``+-options.thrust_limit``."""
@@ -248,6 +255,7 @@ def simulate(
     nominal_model: Vehicle | None = None,
     current_field: CurrentField | None = None,
     start_time: float = 0.0,
+    guidance: WaypointGuidance | None = None,
 ) -> ClosedLoopResult:
     """Track ``reference`` with ``controller`` on ``model`` (compiled loop).
 
@@ -280,6 +288,11 @@ def simulate(
         The model the controllers were designed on: the allocator is built from it (default
         ``model``), with ``options.saturation`` and ``options.thrust_limit``. ``model`` is the
         simulated, possibly perturbed, vehicle, whose thrust range limits the applied thrusts.
+    guidance
+        Waypoint legs flown by LOS guidance (:mod:`uuvkit.guidance.los`): each reference row
+        is then computed in the loop from the measured position (``reference`` only sets the
+        sample time and the longest run), the run stops once the last waypoint is reached,
+        and the result holds the reference flown and ``legs``, the active leg of each sample.
 
     Raises
     ------
@@ -317,14 +330,16 @@ def simulate(
     lag = np.array([1.0 if t == 0 else 1.0 - math.exp(-sample_time / t) for t in lags])
     env = options.envelope
     envelope = np.array([env.max_speed, env.max_rate, env.max_distance, env.max_pitch])
+    stacked = reference.stacked()
+    route = _NO_ROUTE if guidance is None else (*guidance.packed(), np.zeros(n, dtype=np.int64))
     start = time.perf_counter()
     status = closed_loop(
-        state0, reference.stacked(), sample_time, options.substeps, model.packed(),
+        state0, stacked, sample_time, options.substeps, model.packed(),
         controller.kind_code, np.ascontiguousarray(controller.packed(), dtype=float),
         allocator.kind, allocator.matrix, allocator.lower, allocator.upper,
         weights.p_diagonal(), weights.q_diagonal(n_thr), lower, upper, lag,
         current_table, field_pack, float(start_time), noise_table, options.measurement_delay,
-        envelope, states, thrusts, cost,
+        envelope, states, thrusts, cost, *route,
     )
     wall = time.perf_counter() - start
     if status >= 0:
@@ -335,9 +350,17 @@ def simulate(
             f"the closed loop diverged at t = {reference.t[status]:.2f} s: "
             f"{env.violation(bad) or 'the state left the envelope'} (state {described})",
             field="simulation", time=float(reference.t[status]), state=np.array(bad))
+    legs = None
+    if guidance is not None:
+        done = int(route[3][MEMORY_DONE])
+        end = done if done > 0 else n
+        reference = Reference(t=reference.t[:end], position=stacked[:end, :3],
+                              attitude=stacked[:end, 3:6], velocity=stacked[:end, 6:9],
+                              attitude_rate=stacked[:end, 9:])
+        states, thrusts, cost, legs = states[:end], thrusts[:end], cost[:end], route[4][:end]
     return ClosedLoopResult(t=reference.t, states=states, reference=reference, thrusts=thrusts,
                             cost=cost, wall_time_s=wall, weights=weights, thrust_lower=lower,
-                            thrust_upper=upper)
+                            thrust_upper=upper, legs=legs)
 
 
 def tracking_cost(

@@ -30,9 +30,13 @@ from numba import njit
 
 from uuvkit.control import layout
 from uuvkit.control.kernels import controller_output, tracking_error
+from uuvkit.guidance import los as _los
 from uuvkit.scene.current_kernels import current_at
 from uuvkit.vehicle.allocation_kernels import allocate_into
 from uuvkit.vehicle.kernels import RK4_WORK_ROWS, outside_envelope, rk4_into
+
+#: Compiled :func:`uuvkit.guidance.los.los_row` (the same source).
+los_row = njit(cache=True)(_los.los_row)
 
 
 @njit(cache=True)
@@ -45,7 +49,8 @@ def _wrap(angle):  # type: ignore[no-untyped-def]
 def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, packed_control,
                 alloc_kind, alloc_matrix, alloc_lower, alloc_upper, p_diag, q_diag,
                 lower, upper, lag_factor, current, current_field, time0, noise, delay, envelope,
-                states, thrusts, cost):  # type: ignore[no-untyped-def]
+                states, thrusts, cost, route, route_speeds, guidance, memory,
+                legs):  # type: ignore[no-untyped-def]
     """Run the loop over every reference row; write states, thrusts and running J in place.
 
     Parameters
@@ -69,6 +74,13 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     delay : measurement delay, whole samples (>= 0).
     envelope : (4,) max speed (m/s), max rate (rad/s), max distance (m), max |pitch| (rad).
     states : (N, 12) out; thrusts : (N, n_thrusters) out; cost : (N,) out, J up to row k.
+    route, route_speeds, guidance, memory, legs : waypoint guidance
+        (:mod:`uuvkit.guidance.los`), off when ``route`` has fewer than two rows: else row k of
+        ``reference`` is overwritten at step k by the LOS row for the measured position
+        (waypoints ``route`` (m, 3), leg ground speeds ``route_speeds`` (m - 1,), ``guidance``
+        = [lookahead, acceptance radius] m, the guidance ``memory`` in/out), ``legs[k]`` is the
+        active leg, and the run stops after the step at which the last waypoint is reached
+        (``memory[MEMORY_DONE]`` then holds that step + 1).
 
     Returns
     -------
@@ -95,6 +107,8 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     water = np.empty(3)
     h = sample_time / substeps
     total = 0.0
+    guided = route.shape[0] >= 2
+    arrived = False
     for k in range(n):
         states[k] = state
         if outside_envelope(state, envelope[0], envelope[1], envelope[2], envelope[3]):
@@ -103,6 +117,10 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
         measured[:] = states[seen]
         for c in range(6):
             measured[c] += noise[seen, c]
+        if guided:
+            arrived = los_row(measured, route, route_speeds, guidance[0], guidance[1],
+                              sample_time, memory, reference[k])
+            legs[k] = int(memory[_los.MEMORY_LEG])
         error, rate = tracking_error(measured, reference[k])
         for c in range(6):
             integral[c] += error[c] * sample_time
@@ -145,4 +163,7 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
         for _ in range(substeps):
             rk4_into(state, applied, water, h, packed_model, work, following)
             state, following = following, state
+        if arrived:
+            memory[_los.MEMORY_DONE] = k + 1.0
+            return -1
     return -1

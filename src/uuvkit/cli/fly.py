@@ -1,0 +1,76 @@
+"""``uuvkit fly``: a mission flown by the closed loop with LOS guidance in a scene's current
+(the dynamic check; ``check-mission`` is the geometric one)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from uuvkit.cli.export import parse_origin
+from uuvkit.cli.options import force_option, vehicle_option
+
+
+@click.command("fly")
+@click.argument("mission", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--scene", "scene_ref", required=True, help="Preset name or scene TOML.")
+@vehicle_option()
+@click.option("--controller", type=click.Choice(["pid", "t1", "it2"]), default="it2",
+              show_default=True, help="The vehicle's shipped controller of this family.")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path),
+              default=Path("results/fly"), show_default=True,
+              help="Folder for flight.json.")
+@click.option("--origin", default=None, metavar="LAT,LON",
+              help="Latitude and longitude of the local origin [default: the scene's].")
+@click.option("--clearance", type=float, default=0.0, show_default=True,
+              help="Clearance the flown track must keep beyond the scene's, m.")
+@click.option("--start-time", type=float, default=0.0, show_default=True,
+              help="Field time of the start in a time-varying current, s.")
+@click.option("--plan", "plan_json", type=click.Path(dir_okay=False, path_type=Path),
+              default=None, help="The path.json the mission came from: compare the arrival "
+                                 "with its travel time and start at its start time.")
+@click.option("--acceptance", type=float, default=None,
+              help="Radius of the circle of acceptance, m [default: 2].")
+@click.option("--lookahead", type=float, default=None,
+              help="LOS lookahead distance, m [default: 2].")
+@force_option()
+def fly(mission: Path, scene_ref: str, vehicle_ref: str, controller: str, out: Path,
+        origin: str | None, clearance: float, start_time: float, plan_json: Path | None,
+        acceptance: float | None, lookahead: float | None, force: bool) -> None:
+    """Fly MISSION (.plan, .waypoints or GeoJSON) in SCENE: straight legs at each leg's
+    ground speed, LOS guidance, the scene's current, thrust limits. Exit 0 when the vehicle
+    arrives and the flown track keeps the clearance, 1 when not, 2 for bad input."""
+    from uuvkit.experiments.flight import fly as run_fly
+    from uuvkit.guidance.los import DEFAULT_ACCEPTANCE, DEFAULT_LOOKAHEAD
+    from uuvkit.io import atomic_write_json, check_output_dir, prepare_output_dir
+
+    latlon = parse_origin(origin)
+    planned_time = None
+    if plan_json is not None:
+        from uuvkit.export.mission import plan_start_time
+        from uuvkit.io import read_json
+        from uuvkit.planning.result import PlanResult
+
+        plan = PlanResult.from_json(read_json(plan_json), source=str(plan_json))
+        planned_time = plan.travel_time_s
+        start_time = plan_start_time(plan) if start_time == 0.0 else start_time
+    check_output_dir(out, "fly", force=force)
+    result = run_fly(mission, scene=scene_ref, vehicle=vehicle_ref, controller=controller,
+                     origin=latlon, clearance=clearance, start_time=start_time,
+                     planned_time=planned_time,
+                     acceptance=DEFAULT_ACCEPTANCE if acceptance is None else acceptance,
+                     lookahead=DEFAULT_LOOKAHEAD if lookahead is None else lookahead)
+    prepare_output_dir(out, "fly", force)
+    atomic_write_json(out / "flight.json", result.to_json())
+    click.echo(f"{result.vehicle}, {controller}: {result.message}")
+    click.echo(f"cross-track error RMS {result.cross_track_rms_m:.3f} m, max "
+               f"{result.cross_track_max_m:.3f} m; thrusters saturated "
+               f"{100 * result.saturated_fraction:.1f} % of the time")
+    slow = result.legs_not_held
+    if slow:
+        names = ", ".join(f"leg {k} (waypoint {k} -> {k + 1})" for k in slow)
+        click.echo(f"commanded ground speed not held on: {names}")
+    else:
+        click.echo("every leg's commanded ground speed held")
+    click.echo(f"written: {out / 'flight.json'}")
+    raise click.exceptions.Exit(0 if result.success else 1)

@@ -1,0 +1,96 @@
+"""``uuvkit.fly``: a mission (a file, ours or made elsewhere, or an exported one) flown in a
+scene by the closed loop with LOS guidance (:mod:`uuvkit.simulation.flight`).
+
+This is where a mission file meets the simulation: :mod:`uuvkit.export` reads it and puts it in
+the scene's frame, :mod:`uuvkit.simulation.flight` flies it. ``check-mission`` is the geometric
+check of the same legs; this is the dynamic one.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any
+
+from uuvkit.export.formats import ForeignMission, Mission, read_mission
+from uuvkit.export.mission import Export, mission_points
+from uuvkit.guidance.los import DEFAULT_ACCEPTANCE, DEFAULT_LOOKAHEAD, WaypointGuidance
+from uuvkit.guidance.path import DEFAULT_SAMPLE_TIME
+from uuvkit.scene import Scene, resolve_scene
+from uuvkit.simulation.closed_loop import SimulationOptions
+from uuvkit.simulation.flight import FlightResult, fly_route
+
+MissionLike = str | os.PathLike[str] | Mission | Export | ForeignMission
+
+
+def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
+        controller: Any = "it2", origin: tuple[float, float] | None = None,
+        clearance: float = 0.0, start_time: float = 0.0, planned_time: float | None = None,
+        lookahead: float = DEFAULT_LOOKAHEAD, acceptance: float = DEFAULT_ACCEPTANCE,
+        sample_time: float = DEFAULT_SAMPLE_TIME,
+        options: SimulationOptions | None = None) -> FlightResult:
+    """Fly ``mission`` in ``scene`` the way an autopilot flies it.
+
+    Parameters
+    ----------
+    mission
+        A ``.plan``, ``.waypoints`` or GeoJSON file; a :class:`uuvkit.export.Mission` or an
+        :class:`uuvkit.export.mission.Export` (waypoints already in the scene's frame); or a
+        :class:`~uuvkit.export.formats.ForeignMission` read back.
+    scene
+        A :class:`uuvkit.scene.Scene`, a preset name or a scene TOML.
+    vehicle
+        A vehicle preset name, TOML file or model (default mUUV-WJ-1).
+    controller
+        ``"pid"``, ``"t1"``, ``"it2"`` (the vehicle's shipped parameters) or parameters.
+    origin
+        (latitude, longitude) of the local origin for a mission file, degrees; default the
+        scene's ``[origin]``.
+    clearance
+        Extra clearance beyond the scene's the flown track must keep, m.
+    start_time
+        Field time of the start in a time-varying current, s since its first time.
+    planned_time
+        The plan's travel time to compare the arrival with, s (default the mission's
+        commanded time).
+    lookahead, acceptance, sample_time, options
+        The LOS lookahead and acceptance radius (m), the controller's sample time (s) and how
+        the loop is run (:class:`~uuvkit.simulation.SimulationOptions`).
+
+    Returns
+    -------
+    FlightResult
+        ``success`` (arrived and the track kept the clearance), ``message``, the arrival time,
+        the track's clearance (certified or sampled), cross-track error, saturation and the
+        legs whose speed was not held; ``to_json()`` is ``flight.json``.
+
+    Raises
+    ------
+    InvalidInputError
+        For a mission file that cannot be read, or waypoints all outside the scene's bounds.
+    """
+    from uuvkit.vehicle import resolve_vehicle
+
+    world = resolve_scene(scene)
+    model = resolve_vehicle(vehicle)
+    points, speeds = _legs(mission, world, origin, float(model.params.cruise_speed))
+    guidance = WaypointGuidance(points=points, ground_speeds=speeds, lookahead=lookahead,
+                                acceptance=acceptance)
+    return fly_route(guidance, scene=world, vehicle=model, controller=controller,
+                     start_time=start_time, sample_time=sample_time, clearance=clearance,
+                     planned_time=planned_time, options=options)
+
+
+def _legs(mission: MissionLike, scene: Scene, origin: tuple[float, float] | None,
+          cruise: float) -> tuple[Any, Any]:
+    """Waypoints ``(m, 3)`` in the scene's frame and each leg's ground speed ``(m - 1,)``."""
+    if isinstance(mission, Export):
+        mission = mission.mission
+    if isinstance(mission, Mission):
+        return mission.points, mission.ground_speeds
+    source = "mission"
+    if isinstance(mission, str | os.PathLike):
+        source = str(mission)
+        mission = read_mission(Path(mission))
+    points = mission_points(mission, scene, origin, source)
+    return points, mission.leg_speeds(cruise)
