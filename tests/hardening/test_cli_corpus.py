@@ -239,11 +239,17 @@ OPTION_CASES: dict[str, tuple[list[str], str]] = {
     "check-mission unknown scene": (["check-mission", "{path}", "--scene", "env9"],
                                     "unknown scene 'env9'"),
     "export unknown format": (["export", "{path}", "--format", "kml"], "--format"),
+    "fly missing file": (["fly", "nothing.plan", "--scene", "env3", "--origin", "54,10"],
+                         "nothing.plan: file not found"),
+    "fly bad origin": (["fly", "{path}", "--scene", "env3", "--origin", "54"],
+                       "--origin: must be LATITUDE,LONGITUDE"),
+    "fly unknown controller": (["fly", "{path}", "--scene", "env3", "--controller", "lqr"],
+                               "--controller"),
     "view empty folder": (["view", "{empty}"], "no path.json or track.json"),
     "scenes extra argument": (["scenes", "extra"], "unexpected extra argument"),
     "scene check unknown preset": (["scene", "check", "env9"], "unknown scene 'env9'"),
     "scene check a folder": (["scene", "check", "{empty}/x.toml"], "is a folder"),
-    "unknown command": (["fly"], "No such command 'fly'"),
+    "unknown command": (["swim"], "No such command 'swim'"),
 }
 
 

@@ -9,7 +9,7 @@ import click
 
 from uuvkit.cli.options import force_option
 from uuvkit.errors import InvalidInputError
-from uuvkit.export.registry import export_format, format_names
+from uuvkit.export.registry import format_names
 
 
 def parse_origin(text: str | None) -> tuple[float, float] | None:
@@ -64,7 +64,9 @@ def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: 
     from uuvkit.io import check_output_dir, prepare_output_dir, read_json
     from uuvkit.planning.result import PlanResult
 
-    export_format(fmt)  # an unknown format: one line naming the known ones
+    if fmt not in format_names():  # one line naming the known ones
+        raise InvalidInputError(f"unknown format {fmt!r}: one of {', '.join(format_names())}",
+                                field="--format")
     latlon = parse_origin(origin)
     plan = PlanResult.from_json(read_json(path_json), source=str(path_json))
     check_output_dir(out, "export", force=force)

@@ -338,25 +338,27 @@ def write_rosbag2(folder: Path, samples: FloatArray, tangents: FloatArray, *,
 
 
 def _downgrade_metadata(path: Path, version: int) -> None:
-    """Rewrite a version-8 ``metadata.yaml`` as ``version`` (5: Humble)."""
-    import io
-
-    from ruamel.yaml import YAML
-
+    """Rewrite the version-8 ``metadata.yaml`` rosbags writes as ``version`` (5: Humble): the
+    newer keys and their continuation lines dropped, the version replaced (the block layout
+    of rosbags' writer is kept, so no YAML library is needed)."""
     from uuvkit.io import atomic_write_text
 
-    yaml = YAML(typ="safe")
-    document = yaml.load(path.read_text())
-    info = document["rosbag2_bagfile_information"]
-    info["version"] = version
-    for key in _NEWER_THAN_HUMBLE:
-        info.pop(key, None)
-    for topic in info.get("topics_with_message_count", []):
-        topic["topic_metadata"].pop("type_description_hash", None)
-    buffer = io.StringIO()
-    yaml.default_flow_style = False
-    yaml.dump(document, buffer)
-    atomic_write_text(path, buffer.getvalue())
+    newer = (*_NEWER_THAN_HUMBLE, "type_description_hash")
+    kept: list[str] = []
+    skipping: int | None = None  # the indentation of a dropped key
+    for line in path.read_text().splitlines():
+        indent = len(line) - len(line.lstrip(" "))
+        if skipping is not None and indent > skipping:
+            continue  # the dropped key's value, folded onto further lines
+        skipping = None
+        key = line.strip().split(":", 1)[0]
+        if key in newer:
+            skipping = indent
+            continue
+        if key == "version" and indent == 2:
+            line = f"  version: {version}"
+        kept.append(line)
+    atomic_write_text(path, "\n".join(kept) + "\n")
 
 
 # --------------------------------------------------------------------------- reading back

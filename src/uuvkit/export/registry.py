@@ -9,7 +9,6 @@ the known ones. This module imports nothing heavy, so the command's ``--help`` s
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,7 +30,7 @@ class ExportFormat:
     filename
         The file (or folder) written into the output folder.
     writer
-        ``write(export, target)``, or ``"module:function"`` naming it (loaded on first use).
+        ``write(export, target)``.
     needs_earth
         True when the format carries latitude and longitude (so needs an origin).
     description
@@ -40,33 +39,42 @@ class ExportFormat:
 
     name: str
     filename: str
-    writer: Writer | str
+    writer: Writer
     needs_earth: bool = True
     description: str = ""
 
     def write(self, export: Any, target: Path) -> None:
         """Write ``export`` to ``target`` with this format's writer."""
-        writer = self.writer
-        if isinstance(writer, str):
-            module, _, function = writer.partition(":")
-            writer = getattr(importlib.import_module(module), function)
-        writer(export, target)
+        self.writer(export, target)
+
+
+def builtin_writer(name: str) -> Writer:
+    """The writer ``name`` of :mod:`uuvkit.export.writers`, imported when it first writes (so
+    that this module, and ``uuvkit export --help``, import no numerics)."""
+
+    def write(export: Any, target: Path) -> None:
+        from uuvkit.export import writers
+
+        getattr(writers, name)(export, target)
+
+    write.__name__ = name
+    return write
 
 
 #: The formats uuvkit ships, one line each.
 BUILTIN = (
     ExportFormat(name="qgc-plan", filename="mission.plan",
-                 writer="uuvkit.export.writers:write_qgc_plan",
+                 writer=builtin_writer("write_qgc_plan"),
                  description="QGroundControl plan (ArduSub)"),
     ExportFormat(name="qgc-wpl", filename="mission.waypoints",
-                 writer="uuvkit.export.writers:write_qgc_wpl",
+                 writer=builtin_writer("write_qgc_wpl"),
                  description="QGC WPL 110 text (ArduSub, Mission Planner)"),
     ExportFormat(name="geojson", filename="path.geojson",
-                 writer="uuvkit.export.writers:write_geojson", description="GeoJSON (GIS)"),
+                 writer=builtin_writer("write_geojson"), description="GeoJSON (GIS)"),
     ExportFormat(name="csv", filename="waypoints.csv",
-                 writer="uuvkit.export.writers:write_csv", description="CSV, one row a waypoint"),
+                 writer=builtin_writer("write_csv"), description="CSV, one row a waypoint"),
     ExportFormat(name="rosbag2", filename="rosbag2",
-                 writer="uuvkit.export.writers:write_rosbag2", needs_earth=False,
+                 writer=builtin_writer("write_rosbag2"), needs_earth=False,
                  description="ROS 2 bag with a nav_msgs/Path (local frame)"),
 )
 #: Name -> format: every format ``uuvkit export`` knows.
