@@ -42,6 +42,7 @@ from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.optimize import AlgorithmOptions, Budget, lookup
 from uuvkit.planning.result import DENSE_SPACING, PlanResult
 from uuvkit.planning.seeding import RoadmapOptions
+from uuvkit.planning.time_search import TimeSearchOptions, time_seeds
 from uuvkit.planning.travel import SEARCH_SWEEPS, TravelModel
 from uuvkit.scene import Scene, scene_to_mapping
 
@@ -97,6 +98,9 @@ class RobustOptions:
         Times a candidate that fails the certificate is polished again, margin doubled.
     roadmap
         Resolution of the topology roadmap.
+    time_search
+        The time objective's lattice search for the fastest corridors
+        (:mod:`uuvkit.planning.time_search`).
     """
 
     internal_margin: float = 0.01
@@ -110,6 +114,7 @@ class RobustOptions:
     polish_iterations: int = 40
     tighten: int = 3
     roadmap: RoadmapOptions = field(default_factory=RoadmapOptions)
+    time_search: TimeSearchOptions = field(default_factory=TimeSearchOptions)
 
     def __post_init__(self) -> None:
         margin = self.internal_margin
@@ -346,7 +351,7 @@ def plan_robust(
     timings: dict[str, float] = {}
 
     tick = time.perf_counter()
-    roadmap = roadmap_search(field_, robust.roadmap, timed)
+    roadmap = roadmap_search(field_, robust.roadmap)
     route = roadmap.route
     timings["roadmap_s"] = time.perf_counter() - tick
     counts = (control_points, *(control_points + k for k in robust.extra_control_points))
@@ -355,10 +360,10 @@ def plan_robust(
         for n in counts:
             seeds.append((f"roadmap, {n} control points", fit_control_points(route, n)))
     fast_seeds: list[tuple[str, FloatArray]] = []
-    if roadmap.fastest is not None:
-        for n in counts:
-            fast_seeds.append((f"fastest roadmap route, {n} control points",
-                               fit_control_points(roadmap.fastest, n)))
+    if timed is not None:
+        tick = time.perf_counter()
+        fast_seeds = time_seeds(field_, timed, counts, robust.time_search)
+        timings["time_search_s"] = time.perf_counter() - tick
 
     tick = time.perf_counter()
     cost = GradedCost(field_, n_control_points=control_points, samples=samples,
