@@ -6,8 +6,10 @@ steady double gyre in local metres) at the BlueROV2-like V = 0.5 m/s through the
 * the time saved by ``--objective time`` against the shortest path in the same field
   (target >= 15 %);
 * our travel time against a **fine lattice time-optimal search** run here as the baseline
-  (target: within 5 %);
-* the planning time of one run (target <= 5 s; the better of two runs after a warm-up).
+  (target: within 1 %, issue 23; it was 5 % in issue 16);
+* the planning time of one run (target <= 5 s; the better of two runs after a warm-up), and
+  how much of it the time objective's own lattice search takes
+  (:mod:`uuvkit.planning.time_search`, a coarser lattice in time that seeds the polish).
 
 **The baseline.** Dijkstra on a 3-D lattice over the scene's bounds (horizontal spacing
 ``LATTICE_SPACING``, vertical ``LATTICE_LAYER``): from each node to its 16 horizontal neighbours
@@ -19,6 +21,8 @@ cannot hold are left out, and so are edges leaving the water (the scene's field,
 the ends and midpoint). The lattice route is then timed like our path (the time-varying field
 marched along it), so both figures are the same integral. A lattice path is a real path, so
 its time bounds the continuous optimum from above; with 16 headings its detour is ~1-3 %.
+Its nodes on the bounds are outside the water (the field is 0 there), so its top layer is 2 m
+below the surface bound: the planner's corridors and curves may ride higher.
 """
 
 from __future__ import annotations
@@ -104,7 +108,7 @@ def timed_route(scene: Any, route: np.ndarray, speed: float, start_time: float =
     return float(model.chords(dense).travel_time()[0])
 
 
-def measure(name: str) -> dict[str, float]:
+def measure(name: str) -> dict[str, Any]:
     """Plan one example on time (timed) and run the lattice; the figures of its rows."""
     from uuvkit.planning import plan
     from uuvkit.scene import resolve_scene
@@ -125,6 +129,8 @@ def measure(name: str) -> dict[str, float]:
         "lattice_edges": float(edges),
         "wall": wall,
         "certified": float(result.collision_free),
+        "search": float(result.extra["timings"].get("time_search_s", 0.0)),
+        "winner": result.extra["winner"],
         "length": result.length,
     }
 
@@ -132,7 +138,7 @@ def measure(name: str) -> dict[str, float]:
 def run() -> list[Row]:
     rows: list[Row] = []
     for name in ("tidal-channel", "double-gyre"):
-        m = measure(name)
+        m: dict[str, Any] = measure(name)
         saved = 1.0 - m["travel_time"] / m["shortest_time"]
         rows.append(Row("currents", f"{name}: time saved vs the shortest path", 100.0 * saved,
                         "%", target=">= 15 %", met=saved >= 0.15,
@@ -141,12 +147,14 @@ def run() -> list[Row]:
         over = m["travel_time"] / m["lattice_time"] - 1.0
         rows.append(Row("currents", f"{name}: travel time vs fine-lattice optimum",
                         m["travel_time"], "s", peer=f"lattice {LATTICE_SPACING:g} m, 16 headings",
-                        peer_value=m["lattice_time"], target="within 5 %", met=over <= 0.05,
+                        peer_value=m["lattice_time"], target="within 1 %", met=over <= 0.01,
                         higher_is_better=False,
-                        note=f"{100 * over:+.1f} %; {int(m['lattice_edges'])} lattice edges"))
+                        note=f"{100 * over:+.2f} %; {int(m['lattice_edges'])} lattice edges; "
+                             f"winner: {m['winner']}"))
         rows.append(Row("currents", f"{name}: planning time per run (--objective time)",
                         m["wall"], "s", target="<= 5 s", met=m["wall"] <= 5.0,
-                        higher_is_better=False))
+                        higher_is_better=False,
+                        note=f"of which the lattice search in time {m['search']:.2f} s"))
     return rows
 
 

@@ -10,8 +10,10 @@ from uuvkit.scene import resolve_scene
 from uuvkit.scene.current_examples import channel_velocity, gyre_velocity
 
 #: docs/currents.md, "Examples and benchmarks": (time-optimal s, shortest path s) at 0.5 m/s,
-#: measured; the lattice optimum of the benchmark is 621.3 s and 562.8 s.
-STATED = {"tidal-channel": (620.5, 1087.9), "double-gyre": (556.3, 988.0)}
+#: measured.
+STATED = {"tidal-channel": (603.8, 1087.9), "double-gyre": (556.3, 988.0)}
+#: The benchmark's lattice optimum (4 m, 16 headings; benchmarks/bench_currents.py), s.
+LATTICE = {"tidal-channel": 621.3, "double-gyre": 562.8}
 
 
 def _polyline_time(points: np.ndarray, current, speed: float, start: float = 0.0) -> float:
@@ -57,6 +59,7 @@ def test_an_example_plans_within_its_stated_figures(name: str) -> None:
     assert result.travel_time_s == pytest.approx(fastest, rel=0.01)  # docs/currents.md
     assert result.shortest_path_travel_time_s == pytest.approx(shortest, rel=0.01)
     assert 1.0 - ours / theirs >= 0.15  # issue 16's target, on the recomputed times
+    assert ours <= 1.01 * LATTICE[name]  # issue 23's target
 
 
 def test_the_example_files_hold_the_documented_flows() -> None:

@@ -17,8 +17,9 @@
 5. The shortest certified candidate wins; its smoothness is reported in ``PlanResult.extra``.
 
 **The time objective** (``objective="time"``, issue 16): the vehicle moves at ``speed`` through
-the water in the scene's current (:mod:`uuvkit.planning.travel`). The roadmap is also searched
-for the route of least time, the global search minimises ``V x T`` plus the same collision
+the water in the scene's current (:mod:`uuvkit.planning.travel`). A time-dependent lattice
+search over the depth layers (:mod:`uuvkit.planning.time_search`) gives up to three distinct
+fastest corridors, the global search minimises ``V x T`` plus the same collision
 penalty, and the candidates are polished on ``V x T`` (the length-polished ones as well: the
 shortest path is reported for comparison, with its travel time in the same field). The fastest
 certified, feasible candidate wins, length-polished ones included (never slower than the
@@ -51,7 +52,7 @@ CRUISE_SPEED = 0.2
 #: The global optimiser's best curve is polished when its cost is below this many times the
 #: shortest certified roadmap curve (a detour costing 1.5 x is not worth the polish time).
 GLOBAL_CANDIDATE_RATIO = 1.25
-#: The same for the time objective (on V x T): there the fastest roadmap route already brings
+#: The same for the time objective (on V x T): there the lattice corridors already bring
 #: the topology, and a polish on time costs 10-20 times one on length.
 GLOBAL_TIME_RATIO = 1.1
 #: Chords on which each candidate's travel time is measured.
@@ -389,7 +390,7 @@ def plan_robust(
         def score(c: Candidate) -> float:
             return c.length
     else:
-        # the fastest roadmap routes are polished on time (else the length-polished curves)
+        # the lattice corridors are polished on time (else the length-polished curves)
         candidates += [_polish_and_certify(field_, source, points, robust, timed)
                        for source, points in fast_seeds] or [
             _polish_and_certify(field_, f"{c.source}, then polished for time", c.knots[1:-1],
@@ -397,7 +398,7 @@ def plan_robust(
         fastest = min((c.travel_time for c in candidates if c.certified), default=math.inf)
         # the shortest path polished on time too, when it is nearly as fast already (in a
         # gentle current the fastest path is near the shortest, another local optimum than
-        # the fastest roadmap route's)
+        # the lattice corridors')
         if shortest_candidate is not None and \
                 shortest_candidate.travel_time < GLOBAL_TIME_RATIO * fastest:
             candidates.append(_polish_and_certify(

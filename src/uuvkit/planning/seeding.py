@@ -17,11 +17,9 @@ shortest path on a coarse graph of free space finds the right topology directly,
    each kept vertex, jump to the farthest later vertex whose segment is free (checked every
    ``check_spacing``). The result is a nearly taut polyline hugging the obstacles.
 
-**Time.** With a :class:`~uuvkit.planning.travel.TravelModel` (the time objective, issue 16)
-the same graph is searched a second time, directed, each edge weighted by ``ds sigma`` (its
-still-water-equivalent length: the optimiser's slowness of :mod:`uuvkit.planning.ground_speed`
-in the mean current of the edge's ends, at the start time for a time-varying field: a seed,
-not the answer); that route is not string-pulled (a straight shortcut is rarely faster).
+The time objective's corridors come from a lattice search in time of their own
+(:mod:`uuvkit.planning.time_search`): this roadmap's cubic cells are too coarse in depth to see
+a shallow jet.
 
 :func:`fit_control_points` turns a polyline into the n control points of the spline (eq. 59-61)
 by least squares against the polyline resampled by arc length.
@@ -30,7 +28,7 @@ by least squares against the polyline resampled by arc length.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -39,9 +37,6 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 from uuvkit.planning.graded import PlanningField
 from uuvkit.planning.spline import spline_matrix
-
-if TYPE_CHECKING:
-    from uuvkit.planning.travel import TravelModel
 
 #: The 13 lattice offsets of one half of the 26-neighbourhood (the other half are their negatives).
 _OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
@@ -261,16 +256,12 @@ class RoadmapResult:
         Cells of that roadmap.
     attempts
         Roadmaps built (each with 8 times the cells of the one before).
-    fastest
-        With a travel model: the route of least time on the same roadmap (not string-pulled),
-        else None.
     """
 
     route: FloatArray | None
     cell_size: float
     cells: int
     attempts: int
-    fastest: FloatArray | None = None
 
     @property
     def message(self) -> str:
@@ -283,18 +274,17 @@ class RoadmapResult:
                 "curve was used")
 
 
-def roadmap_search(field: PlanningField, options: RoadmapOptions | None = None,
-                   travel: TravelModel | None = None) -> RoadmapResult:
-    """:func:`roadmap_route` with the cell size adapted to the scene (``max_cells``); with
-    ``travel`` also the route of least time (module docstring)."""
+def roadmap_search(field: PlanningField, options: RoadmapOptions | None = None
+                   ) -> RoadmapResult:
+    """:func:`roadmap_route` with the cell size adapted to the scene (``max_cells``)."""
     options = options if options is not None else RoadmapOptions()
     cells = options.cells
     attempts = 0
     while True:
         attempts += 1
-        route, size, built, fastest = _roadmap_once(field, options, cells, travel)
+        route, size, built = _roadmap_once(field, options, cells)
         if route is not None or cells * 8 > options.max_cells:
-            return RoadmapResult(route, size, built, attempts, fastest)
+            return RoadmapResult(route, size, built, attempts)
         cells *= 8
 
 
@@ -312,11 +302,10 @@ def _segment_samples(length: float, spacing: float) -> int:
     return max(2, int(min(length / spacing, 20_000)))
 
 
-def _roadmap_once(field: PlanningField, options: RoadmapOptions, cells: int,
-                  travel: TravelModel | None = None
-                  ) -> tuple[FloatArray | None, float, int, FloatArray | None]:
-    """One roadmap of about ``cells`` cells: the route (or None), the cell size, the cells and
-    (with ``travel``) the route of least time."""
+def _roadmap_once(field: PlanningField, options: RoadmapOptions, cells: int
+                  ) -> tuple[FloatArray | None, float, int]:
+    """One roadmap of about ``cells`` cells: the route (or None), the cell size and the
+    cells."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import dijkstra
 
@@ -328,8 +317,8 @@ def _roadmap_once(field: PlanningField, options: RoadmapOptions, cells: int,
     straight = _segments_free(field, start[None], goal[None],
                               _segment_samples(float(np.linalg.norm(goal - start)),
                                                options.check_spacing), 0.0)[0]
-    if straight and travel is None:
-        return np.vstack([start, goal]), 0.0, 0, None
+    if straight:
+        return np.vstack([start, goal]), 0.0, 0
     grid, counts = _lattice(lower, upper, cells)
     size = float(np.max((upper - lower) / counts))
     nodes, values = _project(field, grid, 1.5 * options.offset, reach=1.5 * size)
@@ -345,36 +334,16 @@ def _roadmap_once(field: PlanningField, options: RoadmapOptions, cells: int,
         weights.append(lengths)
     heads_all, tails_all = np.concatenate(heads), np.concatenate(tails)
     everything = np.vstack([nodes, start, goal])
-
-    def shortest(weight: FloatArray, head: NDArray[Any], tail: NDArray[Any], directed: bool
-                 ) -> FloatArray | None:
-        graph = coo_matrix((weight + 1e-12, (head, tail)), shape=(n + 2, n + 2))
-        distances, predecessors = dijkstra(graph.tocsr(), directed=directed, indices=n,
-                                           return_predecessors=True)
-        if not np.isfinite(distances[n + 1]):
-            return None
-        order = [n + 1]
-        while order[-1] != n:
-            order.append(int(predecessors[order[-1]]))
-        return everything[order[::-1]]
-
-    fastest = None
-    if travel is not None:
-        # an edge's current: the mean of its ends' (linear interpolation, error O(cell^2) for
-        # a seed), so the field is evaluated at the nodes only, not at every edge
-        water = travel.snapshot(everything)
-        forward, backward = travel.segment_costs(
-            everything[heads_all], everything[tails_all],
-            0.5 * (water[heads_all] + water[tails_all]))
-        fastest = shortest(np.concatenate([forward, backward]),
-                           np.concatenate([heads_all, tails_all]),
-                           np.concatenate([tails_all, heads_all]), True)
-    if straight:
-        return np.vstack([start, goal]), size, n, fastest
-    points = shortest(np.concatenate(weights), heads_all, tails_all, False)
-    if points is None:
-        return None, size, n, fastest
-    return _string_pull(field, points, options.check_spacing), size, n, fastest
+    graph = coo_matrix((np.concatenate(weights) + 1e-12, (heads_all, tails_all)),
+                       shape=(n + 2, n + 2))
+    distances, predecessors = dijkstra(graph.tocsr(), directed=False, indices=n,
+                                       return_predecessors=True)
+    if not np.isfinite(distances[n + 1]):
+        return None, size, n
+    order = [n + 1]
+    while order[-1] != n:
+        order.append(int(predecessors[order[-1]]))
+    return _string_pull(field, everything[order[::-1]], options.check_spacing), size, n
 
 
 def fit_control_points(polyline: FloatArray, n_control_points: int,

@@ -204,23 +204,6 @@ class TravelModel:
         """The current ``(n, 3)`` (m/s) at points ``(n, 3)`` at the start time."""
         return self._velocity(np.asarray(points, dtype=np.float64), self.start_time)
 
-    def segment_costs(self, a: ArrayLike, b: ArrayLike, currents: ArrayLike | None = None
-                      ) -> tuple[FloatArray, FloatArray]:
-        """``ds sigma`` (m) of the segments ``a -> b`` and ``b -> a`` (each ``(n, 3)``), in
-        ``currents (n, 3)`` (default: the current at their midpoints at the start time)."""
-        from uuvkit.planning.ground_speed_kernels import chord_slowness
-
-        head = np.asarray(a, dtype=np.float64)
-        tail = np.asarray(b, dtype=np.float64)
-        water = self.snapshot(0.5 * (head + tail)) if currents is None else currents
-        currents = np.ascontiguousarray(np.asarray(water, dtype=np.float64)[:, None, :])
-        out = []
-        for polylines in (np.stack([head, tail], axis=1), np.stack([tail, head], axis=1)):
-            lengths, sigma, _, _ = chord_slowness(np.ascontiguousarray(polylines), currents,
-                                                  self.speed, self.floor, self.weight)
-            out.append((lengths * sigma)[:, 0])
-        return out[0], out[1]
-
 
 @dataclass(frozen=True, kw_only=True)
 class TravelReport:
