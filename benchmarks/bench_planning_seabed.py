@@ -92,9 +92,9 @@ def run_robust(name: str, seeds: int) -> list[dict[str, Any]]:
             "seed": seed, "length": float(result.length),
             "certified": bool(result.collision_free),
             "clearance": float(scene.clearance),
-            "lower_bound": result.extra.get("clearance_lower_bound"),
-            "winner": result.extra.get("winner"),
-            "control_points": int(result.extra.get("control_points_used", 0)),
+            "lower_bound": result.certification.proven_min_margin_m,
+            "winner": result.robust.winner if result.robust else None,
+            "control_points": result.robust.control_points_used if result.robust else 0,
             "cpu_time": time.process_time() - cpu, "wall_time": time.perf_counter() - wall,
             "knots": np.asarray(result.knots).tolist()})
         print(f"   {name} robust seed {seed}: {result.length:.4f} m, certified "

@@ -38,11 +38,14 @@ def test_a_linear_profile_gives_the_exponential_motion() -> None:
 
 
 def test_a_plan_carries_its_profile_and_bad_profiles_are_refused() -> None:
-    class Plan:
-        extra = {"ground_speed_profile": {"arc_length_m": [0.0, 5.0, 10.0],
-                                          "ground_speed_m_s": [0.4, 0.6, 0.4]}}
+    from types import SimpleNamespace
 
-    at, v_g = planned_ground_speed(Plan())
+    from uuvkit.planning.records import GroundSpeedProfile
+
+    profile = GroundSpeedProfile(arc_length_m=np.array([0.0, 5.0, 10.0]),
+                                 ground_speed_m_s=np.array([0.4, 0.6, 0.4]))
+    at, v_g = planned_ground_speed(SimpleNamespace(
+        travel=SimpleNamespace(ground_speed_profile=profile)))
     np.testing.assert_array_equal(v_g, [0.4, 0.6, 0.4])
     assert planned_ground_speed(object()) is None
     with pytest.raises(ParameterError, match="ground speeds must be > 0"):

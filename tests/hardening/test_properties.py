@@ -69,7 +69,7 @@ def test_random_valid_scenes_always_give_a_result(scene, algorithm, control_poin
     assert result.length >= np.linalg.norm(goal - start) * (1 - 1e-9)
     assert np.all(np.isfinite(result.samples))
     if result.collision_free:
-        assert result.min_clearance >= -1e-9
+        assert result.certification.measured_min_margin_m >= -1e-9
 
 
 @pytest.fixture(scope="module")

@@ -47,9 +47,9 @@ def test_an_example_plans_within_its_stated_figures(name: str) -> None:
     result = plan(name, mode="robust", objective="time", speed=0.5, vehicle="BlueROV2")
     assert result.collision_free
     current = resolve_scene(name).current
-    start = float(result.extra["start_time_s"] or 0.0)
+    start = result.travel.start_time_s
     ours = _polyline_time(result.samples, current, 0.5, start)
-    knots = np.asarray(result.extra["shortest_path"]["knots"], dtype=float)
+    knots = result.robust.shortest_path.knots
     line = SplinePath(knots).position(np.linspace(0.0, 1.0, 20001))
     theirs = _polyline_time(line, current, 0.5, start)
     assert result.travel_time_s == pytest.approx(ours, rel=1e-5)

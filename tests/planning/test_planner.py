@@ -26,9 +26,10 @@ def test_open_water_gives_the_straight_line(algorithm, tolerance):
     np.testing.assert_allclose(result.samples[-1], [10.0, 0.5, -10.5])
     doc = result.to_json()
     for key in ("scene", "algorithm", "seed", "iterations", "nfev", "cost", "length",
-                "collision_free", "min_clearance", "control_points", "samples", "history",
-                "wall_time_s"):
+                "certification", "control_points", "samples", "history", "wall_time_s",
+                "vehicle"):
         assert key in doc
+    assert doc["certification"]["certified"] is True
     assert len(doc["history"]) == result.iterations + 1
     assert doc["history"][-1] == pytest.approx(result.cost)
 
@@ -46,13 +47,15 @@ def test_a_path_that_cuts_a_cylinder_between_samples_is_not_collision_free():
     assert not scene.collides(samples).any()
     assert PaperCost(scene=scene, n_control_points=5)(controls.reshape(-1)) == pytest.approx(9.9)
     checked = check_path(scene, np.vstack([start, controls, goal]))
-    assert not checked["collision_free"]
-    assert checked["min_clearance"] == pytest.approx(-0.02, abs=1e-3)
+    assert not checked.collision_free and checked.certification.proven_min_margin_m is None
+    assert checked.certification.measured_min_margin_m == pytest.approx(-0.02, abs=1e-3)
     # moved 3 cm off the line, the piling is proven clear (by 1 cm)
     clear = Scene(name="piling", start=start, goal=goal, bounds_min=(-1, -2, -10),
                   bounds_max=(11, 2, 0), obstacles=(Cylinder(center=(4.95, 0.03, -5.0),
                                                              radius=0.02),))
-    assert check_path(clear, np.vstack([start, controls, goal]))["collision_free"]
+    proven = check_path(clear, np.vstack([start, controls, goal])).certification
+    assert proven.certified and 0.0 < proven.proven_min_margin_m <= 0.01 + 1e-9
+    assert proven.proven_min_margin_m <= proven.measured_min_margin_m
 
 
 def test_same_seed_same_plan_and_other_seed_differs():

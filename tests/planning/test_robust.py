@@ -75,12 +75,13 @@ def holed_wall_shortest(start, goal, disk: Disk) -> float:
 def check_certified(result, scene: Scene, clearance: float) -> None:
     """The result says certified, and an independent dense check agrees."""
     assert result.collision_free
-    assert result.extra["clearance_lower_bound"] >= clearance
+    assert result.certification.proven_min_margin_m >= clearance
     path = SplinePath(result.knots)
     points = path.position(np.linspace(0.0, 1.0, 40001))
     assert np.min(scene.signed_distance(points)) > clearance
     assert np.all(scene.inside_bounds(points))
-    assert result.min_clearance > 0.0
+    assert result.certification.measured_min_margin_m > 0.0
+    assert result.success and result.certification.certified_distance_m == clearance
 
 
 def forest() -> Scene:
@@ -153,8 +154,8 @@ def test_clearance_is_certified_and_respected(clearance):
         scene = preset(name)
         result = plan(scene, mode="robust", clearance=clearance)
         check_certified(result, scene, clearance)
-        assert result.min_clearance > clearance
-        assert result.extra["certified_margin"] == clearance
+        assert result.certification.measured_min_margin_m > clearance
+        assert result.certification.extra_clearance_m == clearance
 
 
 def test_user_scene_forest_of_cylinders_is_near_its_planar_shortest_path():
@@ -186,23 +187,23 @@ def test_user_scenes_with_several_obstacle_types_are_certified(make, clearance):
 
 def test_smoothness_report():
     result = plan(preset("env3"), mode="robust")
-    extra = result.extra
+    report = result.robust.smoothness
     path = result.path()
     k = np.linspace(0, 1, 100001)
-    assert extra["max_curvature"] == pytest.approx(np.max(path.curvature(k)), rel=1e-3)
-    assert extra["max_turn_rate"] == pytest.approx(0.2 * extra["max_curvature"])
-    assert extra["cruise_speed"] == 0.2
-    assert extra["max_curvature"] < 2.0  # no near-cusp at the hole's rim
+    assert report.max_curvature == pytest.approx(np.max(path.curvature(k)), rel=1e-3)
+    assert report.max_turn_rate == pytest.approx(0.2 * report.max_curvature)
+    assert report.turn_speed_m_s == 0.2
+    assert report.max_curvature < 2.0  # no near-cusp at the hole's rim
     # a parabola y = x^2 / 2 run at constant speed in x (three knots: the spline is exactly it)
     # has its largest curvature, 1, at the vertex
     parabola = np.array([[-1.0, 0.5, 0.0], [0.0, 0.0, 0.0], [1.0, 0.5, 0.0]])
     report = smoothness(parabola)
-    assert report["max_curvature"] == pytest.approx(1.0, rel=1e-12)
-    assert report["max_curvature_parameter"] == pytest.approx(0.5)
-    assert report["min_turn_radius"] == pytest.approx(1.0)
+    assert report.max_curvature == pytest.approx(1.0, rel=1e-12)
+    assert report.max_curvature_parameter == pytest.approx(0.5)
+    assert report.min_turn_radius == pytest.approx(1.0)
     line = np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [2.0, 2.0, 2.0]])
-    assert smoothness(line)["max_curvature"] == 0.0
-    assert smoothness(line)["min_turn_radius"] is None
+    assert smoothness(line).max_curvature == 0.0
+    assert smoothness(line).min_turn_radius is None
 
 
 def test_robust_result_is_reproducible_and_json_ready():
@@ -245,7 +246,8 @@ def test_plan_says_it_certified_at_the_scene_clearance_plus_the_option(capsys, t
                  str(out), "--no-figures"]) == 0
     line = capsys.readouterr().out.splitlines()[0]
     assert ("collision-free (certified) at 0.5 m from every obstacle (scene clearance 0.3 m + "
-            "--clearance 0.2 m)") in line
+            "extra clearance (--clearance) 0.2 m); proven margin >= ") in line
+    assert "measured margin" in line and "beyond the scene clearance 0.3 m" in line
     samples = np.asarray(json.loads((out / "path.json").read_text())["samples"])
     gap = np.linalg.norm(samples - [5.0, 0.0, -5.0], axis=1) - 1.0
     assert gap.min() >= 0.5

@@ -84,7 +84,7 @@ def test_example_scenes_plan_and_certify(name):
 
     scene = resolve_scene(name)
     result = plan_robust(scene, seed=0)
-    assert result.collision_free and result.extra["roadmap"]["found"]
+    assert result.collision_free and result.robust.roadmap.found
     field = PlanningField(scene, 0.0)
     assert certify_curve(result.knots, field).clear  # checked again from scratch
     straight = float(np.linalg.norm(np.subtract(scene.goal, scene.start)))

@@ -118,10 +118,10 @@ def test_a_time_path_round_trips_through_path_json(zermelo) -> None:
     for name in ("objective", "speed_through_water_m_s", "travel_time_s", "energy_J",
                  "shortest_path_travel_time_s", "cost", "length"):
         assert getattr(back, name) == getattr(result, name), name
-    profile = back.extra["ground_speed_profile"]
-    assert len(profile["arc_length_m"]) == len(profile["ground_speed_m_s"]) > 100
+    profile = back.travel.ground_speed_profile
+    assert len(profile.arc_length_m) == len(profile.ground_speed_m_s) > 100
     # the time along the profile is the travel time (the guidance follows it)
-    s, v = np.asarray(profile["arc_length_m"]), np.asarray(profile["ground_speed_m_s"])
+    s, v = profile.arc_length_m, profile.ground_speed_m_s
     edges = np.concatenate([[0.0], 0.5 * (s[1:] + s[:-1]), [result.length]])
     assert float(np.sum(np.diff(edges) / v)) == pytest.approx(result.travel_time_s, rel=1e-3)
     assert back.to_json() == doc
@@ -169,11 +169,10 @@ def test_tracking_the_planned_profile_keeps_v_through_the_water(zermelo) -> None
     """The reference follows the plan's ground-speed profile, so in the field the tracked
     vehicle moves at V relative to the water while its ground speed varies."""
     from uuvkit.frames import rotation_matrix
-    from uuvkit.scene import scene_from_mapping
     from uuvkit.simulation.tracking import track_path
 
     result = zermelo[0]
-    scene = scene_from_mapping(result.scene)
+    scene = result.scene
     run = track_path(result, "it2", model="BlueROV2", current=scene.current)
     states, t = run.states, run.t
     moving = (t > 10.0) & (t < result.travel_time_s - 5.0)
@@ -260,7 +259,7 @@ def test_a_plan_goes_around_a_head_current_it_cannot_stem(tmp_path) -> None:
     scene = load_scene(write_scene(tmp_path, current='file = "blob.nc"'))
     result = plan(scene, mode="robust", objective="time", speed=SPEED)
     assert result.travel_time_s is not None and result.collision_free
-    assert result.extra["feasible_in_current"]
+    assert result.travel.feasible and result.travel.infeasible_length_m == 0.0
     # it keeps out of the blob's infeasible core (|u| >= V within 6.9 m of (30, 0))
     gap = np.hypot(result.samples[:, 0] - 30.0, result.samples[:, 1])
     assert float(np.min(gap)) > 10.0 * np.sqrt(np.log(1.6))

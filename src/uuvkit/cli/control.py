@@ -18,7 +18,7 @@ from uuvkit.cli.options import (
     vehicle_option,
 )
 from uuvkit.errors import ParameterError
-from uuvkit.scene import scene_from_mapping, scene_to_mapping
+from uuvkit.scene import scene_to_mapping
 
 CONTROLLERS = ("pid", "t1", "it2")
 
@@ -95,7 +95,7 @@ def load_plan(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any]:
         from uuvkit.planning.result import PlanResult
 
         result = PlanResult.from_json(read_json(path), source=ref)
-        return scene_from_mapping(result.scene), result
+        return result.scene, result
     from uuvkit.optimize import Budget
     from uuvkit.planning import plan
 
@@ -159,7 +159,8 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     # every controller runs before anything is written: a diverging one leaves no output
     results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed,
                                 current=scene.current, ground_speed=profile,
-                                start_time=float(planned.extra.get("start_time_s") or 0.0))
+                                start_time=(0.0 if planned.travel is None
+                                            else planned.travel.start_time_s))
                for name in names}
     tracked = TrackResult.from_runs(
         scene=scene_to_mapping(scene), knots=planned.knots, speed=speed, results=results,

@@ -70,7 +70,7 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
     )
     from uuvkit.optimize import Budget
     from uuvkit.planning import plan as run_plan
-    from uuvkit.scene import resolve_scene
+    from uuvkit.scene import resolve_scene, scene_to_mapping
 
     for name, value in (("--iterations", iterations), ("--evaluations", evaluations),
                         ("--population", population), ("--control-points", control_points),
@@ -106,24 +106,32 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
     if figures:
         from uuvkit.report.figures import path_figure
 
-        written.append(path_figure(result.scene, {f"{algorithm} path": result.samples},
-                                   out / "path.png",
+        written.append(path_figure(scene_to_mapping(result.scene),
+                                   {f"{algorithm} path": result.samples}, out / "path.png",
                                    title=f"{scene.name}: {algorithm}, length "
                                          f"{result.length:.3f} m"))
-    verdict = "collision-free (certified)" if result.collision_free else "NOT collision-free"
-    added = clearance if mode == "robust" else 0.0  # the scene's clearance is in its field
-    if scene.clearance + added > 0.0:
-        verdict += (f" at {scene.clearance + added:g} m from every obstacle (scene clearance "
-                    f"{scene.clearance:g} m + --clearance {added:g} m)")
-    beyond = f" beyond the scene's {scene.clearance:g} m" if scene.clearance > 0.0 else ""
     click.echo(f"{scene.name}: {algorithm} seed {seed}: cost {result.cost:.6g}, length "
-               f"{result.length:.4f} m, {verdict}, min clearance {result.min_clearance:.4f} m"
-               f"{beyond}, "
+               f"{result.length:.4f} m, {certification_line(result.certification)}, "
                f"{result.nfev} evaluations, {result.wall_time_s:.2f} s")
     if result.speed_through_water_m_s is not None:
         click.echo(travel_line(result))
     click.echo(f"control points: {np.round(result.control_points, 3).tolist()}")
     click.echo(f"written: {', '.join(map(str, written))}")
+
+
+def certification_line(cert: Any) -> str:
+    """The verdict with the three clearances named apart: the certified distance (the scene's
+    clearance + the extra ``--clearance``), the proven and the measured margin beyond the
+    scene's clearance (:class:`uuvkit.planning.records.Certification`)."""
+    verdict = "collision-free (certified)" if cert.certified else "NOT collision-free"
+    verdict += (f" at {cert.certified_distance_m:g} m from every obstacle (scene clearance "
+                f"{cert.scene_clearance_m:g} m + extra clearance (--clearance) "
+                f"{cert.extra_clearance_m:g} m)")
+    beyond = (f" beyond the scene clearance {cert.scene_clearance_m:g} m"
+              if cert.scene_clearance_m > 0.0 else "")
+    if cert.proven_min_margin_m is not None:
+        verdict += f"; proven margin >= {cert.proven_min_margin_m:.4f} m"
+    return f"{verdict}; measured margin {cert.measured_min_margin_m:.4f} m{beyond}"
 
 
 def travel_line(result: Any) -> str:
@@ -132,7 +140,7 @@ def travel_line(result: Any) -> str:
     if result.travel_time_s is None:
         return f"at {speed:g} m/s through the water the current beats the vehicle on this path"
     line = (f"at {speed:g} m/s through the water: travel time {result.travel_time_s:.2f} s, "
-            f"energy {result.energy_J:.4g} J ({result.extra.get('vehicle')} drag)")
+            f"energy {result.energy_J:.4g} J ({result.vehicle.name} drag)")
     shortest = result.shortest_path_travel_time_s
     if result.objective == "time" and shortest is not None:
         line += (f"; the shortest path takes {shortest:.2f} s "

@@ -553,7 +553,7 @@ def evaluation_run(params: Mapping[str, Any], seed: int, index: int) -> dict[str
         nfev, x = at[b]
         knots = np.vstack([scene.start, np.asarray(x).reshape(-1, 3), scene.goal])
         per_budget.append({"budget": b, "cost": float(fun(np.asarray(x)[None])[0]),
-                           "collision_free": bool(check_path(scene, knots)["collision_free"]),
+                           "collision_free": check_path(scene, knots).collision_free,
                            "nfev": int(nfev)})
     curve = st.best_so_far_at(result.nfev_history, result.history, grid(budgets))
     return {"budgets": per_budget, "grid": grid(budgets), "curve": curve.tolist(),

@@ -87,7 +87,7 @@ def table6_run(params: Mapping[str, Any], seed: int, index: int) -> dict[str, An
         "cost": result.cost,
         "length": result.length,
         "collision_free": result.collision_free,
-        "min_clearance": result.min_clearance,
+        "measured_min_margin_m": result.certification.measured_min_margin_m,
         "nfev": result.nfev,
         "nit": result.iterations,
         "wall_time_s": result.wall_time_s,

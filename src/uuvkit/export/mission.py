@@ -33,7 +33,7 @@ from uuvkit.export.formats import (
 from uuvkit.export.waypoints import Waypoints, certified_waypoints, certify_leg
 from uuvkit.planning.result import PlanResult
 from uuvkit.planning.spline import SplinePath
-from uuvkit.scene import Scene, scene_from_mapping
+from uuvkit.scene import Scene
 from uuvkit.scene.field import evaluate
 from uuvkit.scene.geodesy import LocalFrame
 
@@ -54,9 +54,9 @@ def scene_origin(scene: Scene, origin: tuple[float, float] | None) -> LocalFrame
 
 
 def path_clearance(plan: PlanResult) -> float:
-    """The clearance a path was planned with, m (robust mode records it; paper mode: 0)."""
-    value = plan.extra.get("clearance", 0.0)
-    return float(value) if isinstance(value, int | float) and math.isfinite(value) else 0.0
+    """The extra clearance a path was planned with, m (robust mode's; paper mode: 0)."""
+    value = plan.certification.extra_clearance_m
+    return float(value) if math.isfinite(value) else 0.0
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -126,18 +126,20 @@ def plan_mission(plan: PlanResult, format: str, *,
     tolerance
         Largest distance of a leg from the planned spline, m.
     speed
-        Planned speed, m/s; default the plan's cruise speed (0.2 m/s without one).
+        Planned speed, m/s; default the speed through the water the plan is for (its
+        ``vehicle`` record: the planner's speed, else the vehicle's cruise speed; 0.2 m/s for a
+        path.json without one).
     altitude_frame
         ``"relative"`` (altitude = z) or ``"terrain"`` (height above the seabed).
     """
     validation.choice(format, tuple(FORMATS), "format", ParameterError)
     validation.choice(altitude_frame, ("relative", "terrain"), "altitude_frame", ParameterError)
-    scene = scene_from_mapping(plan.scene)
+    scene = plan.scene
     needs_earth = format in ("qgc-plan", "qgc-wpl", "geojson", "csv")
     frame = scene_origin(scene, origin) if needs_earth or origin is not None else None
     clearance = path_clearance(plan) if clearance is None else validation.real(
         clearance, "clearance", ParameterError, low=0.0)
-    cruise = plan.extra.get("cruise_speed", 0.2)
+    cruise = plan.vehicle.speed_through_water_m_s if plan.vehicle is not None else 0.2
     speed = float(cruise if speed is None else speed)
     waypoints = certified_waypoints(plan.knots, scene.field(clearance=clearance),
                                     clearance=clearance, tolerance=tolerance)

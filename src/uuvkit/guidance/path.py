@@ -250,13 +250,10 @@ def path_reference(
 
 
 def planned_ground_speed(plan: Any) -> tuple[FloatArray, FloatArray] | None:
-    """The ground-speed profile a plan was made for (``extra["ground_speed_profile"]`` of a
+    """The ground-speed profile a plan was made for (``travel.ground_speed_profile`` of a
     :class:`uuvkit.planning.PlanResult` planned with a speed through the water), or None."""
-    extra = getattr(plan, "extra", None) or {}
-    profile = extra.get("ground_speed_profile")
-    if not profile:
+    travel = getattr(plan, "travel", None)
+    profile = None if travel is None else travel.ground_speed_profile
+    if profile is None or np.size(profile.arc_length_m) == 0:
         return None
-    if not isinstance(profile, dict) or not {"arc_length_m", "ground_speed_m_s"} <= set(profile):
-        raise ParameterError("must have arc_length_m and ground_speed_m_s",
-                             field="ground_speed_profile")
-    return _profile((profile["arc_length_m"], profile["ground_speed_m_s"]))
+    return _profile((profile.arc_length_m, profile.ground_speed_m_s))

@@ -18,9 +18,10 @@ from uuvkit import validation
 from uuvkit.errors import ParameterError
 from uuvkit.optimize import ALGORITHMS as REGISTRY
 from uuvkit.optimize import AlgorithmOptions, Budget, lookup
+from uuvkit.planning.records import Mode as PlanMode
 from uuvkit.planning.result import PlanResult, check_path
 from uuvkit.planning.travel import start_seconds, with_travel
-from uuvkit.scene import Scene, scene_to_mapping
+from uuvkit.scene import Scene
 
 Mode = Literal["paper", "robust"]
 Objective = Literal["length", "time"]
@@ -92,7 +93,6 @@ def plan(
         Whose surge damping gives the energy (a preset name, a vehicle TOML file or a model;
         default the package's default vehicle, mUUV-WJ-1).
     """
-    from uuvkit.optimize.task import as_budget
     from uuvkit.scene import resolve_scene
 
     for name, value, limit in (("control_points", control_points, MAX_CONTROL_POINTS),
@@ -123,12 +123,46 @@ def plan(
     if mode == "robust":
         from uuvkit.planning.robust import plan_robust
 
-        robust = plan_robust(scene, algorithm=algorithm, budget=budget, population=population,
-                             control_points=control_points, samples=samples, seed=seed,
-                             clearance=clearance, options=options, callback=callback,
-                             travel=travel, objective=objective)
-        return robust if travel is None else with_travel(robust, travel, objective, vehicle)
+        planned = plan_robust(scene, algorithm=algorithm, budget=budget, population=population,
+                              control_points=control_points, samples=samples, seed=seed,
+                              clearance=clearance, options=options, callback=callback,
+                              travel=travel, objective=objective)
+    else:
+        planned = _plan_paper(scene, algorithm=algorithm, budget=budget, population=population,
+                              control_points=control_points, samples=samples, seed=seed,
+                              options=options, callback=callback)
+    return finish(planned, travel, objective, vehicle)
+
+
+def finish(planned: PlanResult, travel: Any, objective: str, vehicle: Any) -> PlanResult:
+    """The travel figures (with a speed), the vehicle record and a message saying when the
+    path is not proven collision-free (``success`` is then False)."""
+    import dataclasses
+
+    from uuvkit.planning.records import PlannedVehicle
+    from uuvkit.vehicle import resolve_vehicle
+
+    model = resolve_vehicle(vehicle)
+    if travel is not None:
+        planned = with_travel(planned, travel, objective, model)
+    cruise = float(model.params.cruise_speed)
+    record = PlannedVehicle(name=model.params.name, cruise_speed_m_s=cruise,
+                            speed_through_water_m_s=cruise if travel is None else travel.speed)
+    message = planned.message
+    if not planned.collision_free:
+        note = (f"the path is NOT proven collision-free at "
+                f"{planned.certification.certified_distance_m:g} m from every obstacle "
+                f"(measured margin {planned.certification.measured_min_margin_m:.4g} m)")
+        message = f"{message}; {note}" if message else note
+    return dataclasses.replace(planned, vehicle=record, message=message)
+
+
+def _plan_paper(scene: Scene, *, algorithm: str, budget: Budget | None, population: int | None,
+                control_points: int, samples: int, seed: int, options: AlgorithmOptions | None,
+                callback: Callable[[Any], Any] | None) -> PlanResult:
+    """Paper mode: eq. 63-67 minimised exactly, then the whole curve checked."""
     from uuvkit.optimize import minimize
+    from uuvkit.optimize.task import as_budget
     from uuvkit.planning.cost import PaperCost
 
     budget = as_budget(budget)
@@ -139,24 +173,22 @@ def plan(
                       budget=budget, seed=seed, callback=callback)
     knots = cost.knots(result.x)
     checked = check_path(scene, knots, margin=0.0)
-    planned = PlanResult(
-        scene=scene_to_mapping(scene),
+    return PlanResult(
+        scene=scene,
         algorithm=algorithm,
         seed=int(seed),
-        mode="paper",
+        mode=PlanMode.PAPER,
         iterations=int(result.nit),
         nfev=int(result.nfev),
         cost=float(result.fun),
-        length=checked["length"],
-        collision_free=checked["collision_free"],
-        min_clearance=checked["min_clearance"],
+        length=checked.length,
+        certification=checked.certification,
         control_points=knots[1:-1],
         knots=knots,
-        samples=checked["samples"],
+        samples=checked.samples,
         history=np.asarray(result.history, dtype=float),
         wall_time_s=time.perf_counter() - start,
         status=result.status,
         message=result.message,
         empires_history=result.empires_history,
     )
-    return planned if travel is None else with_travel(planned, travel, objective, vehicle)

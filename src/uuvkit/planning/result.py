@@ -8,43 +8,46 @@ obstacle between them).
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
+from uuvkit.planning.records import Certification, Mode, PlannedVehicle, RobustReport, Travel
 from uuvkit.planning.spline import SplinePath
-from uuvkit.scene import Scene, scene_from_mapping, scene_to_mapping
+from uuvkit.scene import Scene, scene_to_mapping
 
 #: Largest spacing between the dense samples written with a path, m (at most 5 cm).
 DENSE_SPACING = 0.02
 #: Most dense samples written with a path (24 MB): a longer path than 20 km is sampled coarser.
 MAX_DENSE_SAMPLES = 1_000_000
+#: The ``path.json`` layout written (1: figures at the top level and an untyped ``extra``).
+PATH_VERSION = 2
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True, repr=False)
 class PlanResult:
-    """A planned path and how it was found (the fields of ``path.json``).
+    """A planned path and how it was found (``path.json``: :meth:`to_json`, :meth:`from_json`).
 
     Attributes
     ----------
     scene
-        The scene, as its mapping (TOML schema).
+        The scene planned in (the live :class:`uuvkit.scene.Scene`; its mapping is written).
     algorithm, seed, mode
-        How it was planned.
+        How it was planned (``mode`` a :class:`~uuvkit.planning.records.Mode`).
+    objective
+        What the path minimises: ``"length"`` or ``"time"`` (issue 16).
     iterations, nfev
         Iterations run and objective evaluations used.
     cost
-        Best cost of the objective (paper mode: eq. 67).
+        Best cost of the objective (paper mode: eq. 67; the time objective: the travel time, s).
     length
         Arc length of the curve, m (from the dense samples).
-    collision_free
-        True when the whole curve is proven clear of every obstacle and inside the bounds.
-    min_clearance
-        Smallest signed distance along the dense path, m (negative: inside an obstacle).
+    certification
+        What the whole-curve check proved (:class:`~uuvkit.planning.records.Certification`:
+        the scene's clearance, the extra clearance, the proven and the measured margin).
     control_points
         (n, 3) optimised control points, m.
     knots
@@ -55,54 +58,52 @@ class PlanResult:
         Best cost after each iteration.
     wall_time_s
         Planning time, s.
-    extra
-        Mode-specific figures (robust mode: curvature, turn rate, ...).
     status, message
-        The optimiser's (:class:`uuvkit.optimize.OptimizeResult`); ``success`` is derived.
+        The optimiser's (:class:`uuvkit.optimize.OptimizeResult`), the message extended with
+        what the planner found (no current, a path not proven clear).
     empires_history
         ICA: number of empires after each decade (the optimiser's), else None.
-    objective
-        ``"length"`` or ``"time"`` (issue 16): what the path minimises.
-    speed_through_water_m_s
-        V, the vehicle's speed through the water the travel figures assume, m/s (None: no
-        speed was given).
-    travel_time_s
-        Travel time of the path at that speed in the scene's current, s (None: no speed, or the
-        current beats the vehicle somewhere on the path).
-    energy_J
-        Drag energy of that travel, J (:func:`uuvkit.planning.travel.energy`).
-    shortest_path_travel_time_s
-        Travel time of the shortest path (the length objective's) in the same field, s, for
-        comparison (None when not planned or infeasible).
+    travel
+        With a speed through the water: the travel figures
+        (:class:`~uuvkit.planning.records.Travel`), else None.
+    vehicle
+        Whose plan it is and the speed through the water it is for
+        (:class:`~uuvkit.planning.records.PlannedVehicle`; None only in files that predate it).
+    robust
+        Robust mode's report (:class:`~uuvkit.planning.records.RobustReport`), else None.
 
     ``fun``, ``nit`` and ``x`` are the optimiser result's names for ``cost``, ``iterations``
-    and the flattened ``control_points``.
+    and the flattened ``control_points``; ``collision_free`` is ``certification.certified``.
     """
 
-    scene: dict[str, Any]
+    scene: Scene
     algorithm: str
     seed: int
-    mode: str
+    mode: Mode
     iterations: int
     nfev: int
     cost: float
     length: float
-    collision_free: bool
-    min_clearance: float
+    certification: Certification
     control_points: FloatArray
     knots: FloatArray
     samples: FloatArray
     history: FloatArray
     wall_time_s: float
-    extra: dict[str, Any] = field(default_factory=dict)
     status: int = 0
     message: str = ""
     empires_history: NDArray[np.int64] | None = None
     objective: str = "length"
-    speed_through_water_m_s: float | None = None
-    travel_time_s: float | None = None
-    energy_J: float | None = None  # noqa: N815 - the unit's symbol
-    shortest_path_travel_time_s: float | None = None
+    travel: Travel | None = None
+    vehicle: PlannedVehicle | None = None
+    robust: RobustReport | None = None
+
+    def __repr__(self) -> str:
+        verdict = "certified" if self.collision_free else "NOT certified"
+        return (f"PlanResult(scene={self.scene.name!r}, mode={str(self.mode)!r}, "
+                f"algorithm={self.algorithm!r}, objective={self.objective!r}, "
+                f"cost={self.cost:.6g}, length={self.length:.4f} m, {verdict}, "
+                f"success={self.success})")
 
     @property
     def fun(self) -> float:
@@ -120,163 +121,125 @@ class PlanResult:
         return np.asarray(self.control_points, dtype=np.float64).reshape(-1)
 
     @property
+    def collision_free(self) -> bool:
+        """True when the whole curve is proven clear (``certification.certified``)."""
+        return self.certification.certified
+
+    @property
     def success(self) -> bool:
-        """False when a callback stopped the optimiser (as ``OptimizeResult.success``)."""
+        """True when the path is proven collision-free and no callback stopped the optimiser
+        (``message`` says which failed)."""
         from uuvkit.optimize import STATUS_CALLBACK
 
-        return self.status != STATUS_CALLBACK
+        return self.collision_free and self.status != STATUS_CALLBACK
+
+    @property
+    def speed_through_water_m_s(self) -> float | None:
+        """V of the travel figures, m/s (None: planned without a speed)."""
+        return None if self.travel is None else self.travel.speed_through_water_m_s
+
+    @property
+    def travel_time_s(self) -> float | None:
+        """The path's travel time at V in the scene's current, s (None: no speed, or the
+        current beats the vehicle somewhere on the path)."""
+        return None if self.travel is None else self.travel.travel_time_s
+
+    @property
+    def energy_J(self) -> float | None:  # noqa: N802 - the unit's symbol
+        """Drag energy of that travel, J (None: no speed, or infeasible)."""
+        return None if self.travel is None else self.travel.energy_J
+
+    @property
+    def shortest_path_travel_time_s(self) -> float | None:
+        """Travel time of the shortest path in the same field, s (None: not planned)."""
+        return None if self.travel is None else self.travel.shortest_path_travel_time_s
 
     def to_json(self) -> dict[str, Any]:
-        """The ``path.json`` document."""
+        """The ``path.json`` document (version 2, docs/robust.md: every key typed)."""
+        from uuvkit.planning.records import record_to_json
+
+        def optional(record: Any) -> dict[str, Any] | None:
+            return None if record is None else record_to_json(record)
+
+        certification = record_to_json(self.certification)
+        certification["certified_distance_m"] = self.certification.certified_distance_m
         return {
             "format": "uuvkit.path",
-            "version": 1,
-            "scene": self.scene,
+            "version": PATH_VERSION,
+            "scene": scene_to_mapping(self.scene),
             "algorithm": self.algorithm,
-            "mode": self.mode,
+            "mode": str(self.mode),
+            "objective": self.objective,
             "seed": self.seed,
             "iterations": self.iterations,
             "nfev": self.nfev,
+            "status": self.status,
+            "message": self.message,
             "cost": self.cost,
             "length": self.length,
-            "collision_free": self.collision_free,
-            "min_clearance": self.min_clearance,
+            "certification": certification,
             "control_points": self.control_points.tolist(),
             "knots": self.knots.tolist(),
             "samples": self.samples.tolist(),
             "history": self.history.tolist(),
+            "empires_history": (None if self.empires_history is None
+                                else np.asarray(self.empires_history).tolist()),
             "wall_time_s": self.wall_time_s,
-            "objective": self.objective,
-            "speed_through_water_m_s": self.speed_through_water_m_s,
-            "travel_time_s": self.travel_time_s,
-            "energy_J": self.energy_J,
-            "shortest_path_travel_time_s": self.shortest_path_travel_time_s,
-            **self.extra,
+            "travel": optional(self.travel),
+            "vehicle": optional(self.vehicle),
+            "robust": optional(self.robust),
         }
 
     @classmethod
     def from_json(cls, data: Any, *, source: str | None = None) -> PlanResult:
         """Read a ``path.json`` document back (inverse of :meth:`to_json`).
 
+        Version 2 (this one) refuses a key of no field; version 1 (before the typed records:
+        figures at the top level) is read into the records and its other keys are ignored.
         Only ``format``, ``scene`` and ``knots`` are required, so a trimmed or hand-written
-        path can be tracked: missing figures read as NaN (``cost``, ``length``,
-        ``min_clearance``, ``wall_time_s``), 0 (``seed``, ``iterations``, ``nfev``), False
-        (``collision_free``: not proven), ``knots[1:-1]`` (``control_points``) and empty arrays
-        (``samples``, ``history``). Keys of no field go to ``extra``.
+        path can be tracked: missing figures read as NaN (``cost``, ``length``, the measured
+        margin, ``wall_time_s``), 0 (``seed``, ``iterations``, ``nfev``), not certified,
+        ``knots[1:-1]`` (``control_points``) and empty arrays (``samples``, ``history``).
 
         Raises
         ------
         InvalidInputError
             Naming ``source`` (the file, if given) and the field: not a ``uuvkit.path``
-            document, a missing or invalid scene (``scene.<field>``), or malformed knots.
+            document, a missing or invalid scene (``scene.<field>``), malformed knots, a
+            mistyped or unknown field.
         """
-        from uuvkit.errors import InvalidInputError, UuvkitError
+        from uuvkit.planning.path_json import read_plan
 
-        def bad(problem: str, name: str) -> InvalidInputError:
-            return InvalidInputError(problem, source=source, field=name)
-
-        if not isinstance(data, dict) or data.get("format") != "uuvkit.path":
-            raise bad("not a uuvkit path.json (format must be 'uuvkit.path')", "format")
-        if "scene" not in data:
-            raise bad("missing", "scene")
-        try:
-            scene = scene_from_mapping(data["scene"])
-        except UuvkitError as exc:
-            if source is not None:
-                exc.with_source(source)
-            raise exc.with_prefix("scene") from None
-
-        def points(name: str, minimum: int) -> FloatArray | None:
-            if name not in data and minimum:
-                raise bad("missing", name)
-            if data.get(name) is None and not minimum:
-                return None
-            try:
-                array = np.asarray(data[name], dtype=float)
-            except (TypeError, ValueError) as exc:
-                raise bad(f"malformed: {exc}", name) from None
-            if array.size == 0 and minimum == 0:
-                return np.zeros((0, 3))
-            if array.ndim != 2 or array.shape[1] != 3 or array.shape[0] < minimum or not np.all(
-                    np.isfinite(array)):
-                least = "at least two " if minimum == 2 else ""
-                raise bad(f"must be a list of {least}finite [x, y, z]", name)
-            return array
-
-        knots = points("knots", 2)
-        assert knots is not None
-        control = points("control_points", 0)
-        samples = points("samples", 0)
-
-        def number(name: str, default: float) -> float:
-            value = data.get(name)
-            if value is None:
-                return default
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise bad(f"must be a number, got {value!r}", name)
-            return float(value)
-
-        def integer(name: str) -> int:
-            value = data.get(name, 0)
-            if isinstance(value, bool) or not isinstance(value, int):
-                raise bad(f"must be an integer, got {value!r}", name)
-            return value
-
-        def text(name: str, default: str) -> str:
-            value = data.get(name, default)
-            if not isinstance(value, str):
-                raise bad(f"must be a string, got {value!r}", name)
-            return value
-
-        history = data.get("history") or []
-        try:
-            history_array = np.asarray([np.nan if v is None else v for v in history],
-                                       dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise bad(f"must be a list of numbers ({exc})", "history") from None
-        def optional(name: str) -> float | None:
-            return None if data.get(name) is None else number(name, math.nan)
-
-        objective = text("objective", "length")
-        if objective not in ("length", "time"):
-            raise bad(f"must be 'length' or 'time', got {objective!r}", "objective")
-        collision_free = data.get("collision_free", False)
-        if not isinstance(collision_free, bool):
-            raise bad(f"must be true or false, got {collision_free!r}", "collision_free")
-        known = {f.name for f in fields(cls)} | {"format", "version"}
-        return cls(
-            scene=scene_to_mapping(scene),
-            algorithm=text("algorithm", ""),
-            seed=integer("seed"),
-            mode=text("mode", "paper"),
-            iterations=integer("iterations"),
-            nfev=integer("nfev"),
-            cost=number("cost", math.nan),
-            length=number("length", math.nan),
-            collision_free=collision_free,
-            min_clearance=number("min_clearance", math.nan),
-            control_points=knots[1:-1] if control is None else control,
-            knots=knots,
-            samples=np.zeros((0, 3)) if samples is None else samples,
-            history=history_array,
-            wall_time_s=number("wall_time_s", math.nan),
-            extra={k: v for k, v in data.items() if k not in known},
-            objective=objective,
-            speed_through_water_m_s=optional("speed_through_water_m_s"),
-            travel_time_s=optional("travel_time_s"),
-            energy_J=optional("energy_J"),
-            shortest_path_travel_time_s=optional("shortest_path_travel_time_s"),
-        )
+        return read_plan(cls, data, source)
 
     def path(self) -> SplinePath:
         """The curve as a :class:`uuvkit.planning.spline.SplinePath`."""
         return SplinePath(self.knots)
 
 
-def check_path(scene: Scene, knots: FloatArray, *, margin: float = 0.0) -> dict[str, Any]:
-    """Dense samples, length, smallest clearance and a certified collision check of a curve.
+@dataclass(frozen=True, kw_only=True)
+class CheckedPath:
+    """A curve checked over its whole length (:func:`check_path`).
 
-    The clearance is the scene's :meth:`~uuvkit.scene.Scene.field` (obstacles and bounds).
+    ``samples`` ``(m, 3)`` m (spacing at most ``DENSE_SPACING``), ``length`` m, and the
+    ``certification`` (its ``extra_clearance_m`` the margin that was checked).
+    """
+
+    samples: FloatArray
+    length: float
+    certification: Certification
+
+    @property
+    def collision_free(self) -> bool:
+        """True when the whole curve is proven clear."""
+        return self.certification.certified
+
+
+def check_path(scene: Scene, knots: FloatArray, *, margin: float = 0.0) -> CheckedPath:
+    """Dense samples, length, the smallest margin and a certified collision check of a curve.
+
+    The margin is the scene's :meth:`~uuvkit.scene.Scene.field` (obstacles grown by the scene's
+    clearance, and the bounds); the curve is certified to keep ``margin`` (m) beyond it.
     """
     from uuvkit.planning.certify import certify_curve
 
@@ -285,9 +248,8 @@ def check_path(scene: Scene, knots: FloatArray, *, margin: float = 0.0) -> dict[
     field_ = scene.field()
     distances = field_(samples)
     certificate = certify_curve(knots, field_, margin=margin)
-    return {
-        "samples": samples,
-        "length": float(path.length),
-        "min_clearance": float(min(np.min(distances), certificate.min_sampled)),
-        "collision_free": bool(certificate.clear),
-    }
+    return CheckedPath(samples=samples, length=float(path.length), certification=Certification(
+        certified=bool(certificate.clear), scene_clearance_m=float(scene.clearance),
+        extra_clearance_m=float(margin),
+        proven_min_margin_m=float(certificate.lower_bound) if certificate.clear else None,
+        measured_min_margin_m=float(min(np.min(distances), certificate.min_sampled))))

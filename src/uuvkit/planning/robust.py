@@ -14,7 +14,7 @@
 4. **Certificate.** :func:`uuvkit.planning.certify.certify_curve` proves the whole curve keeps
    ``d > 0`` in the planning field (obstacles grown by ``clearance``, and the bounds). A candidate
    that does not certify is polished again with the internal margin doubled (``tighten`` times).
-5. The shortest certified candidate wins; its smoothness is reported in ``PlanResult.extra``.
+5. The shortest certified candidate wins; its smoothness is reported in ``PlanResult.robust``.
 
 **The time objective** (``objective="time"``, issue 16): the vehicle moves at ``speed`` through
 the water in the scene's current (:mod:`uuvkit.planning.travel`). The roadmap is also searched
@@ -40,10 +40,20 @@ from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.optimize import AlgorithmOptions, Budget, lookup
+from uuvkit.planning.records import (
+    CandidateSummary,
+    Certification,
+    Mode,
+    RoadmapSummary,
+    RobustReport,
+    ShortestPath,
+    Smoothness,
+    Timings,
+)
 from uuvkit.planning.result import DENSE_SPACING, PlanResult
 from uuvkit.planning.seeding import RoadmapOptions
 from uuvkit.planning.travel import SEARCH_SWEEPS, TravelModel
-from uuvkit.scene import Scene, scene_to_mapping
+from uuvkit.scene import Scene
 
 #: Cruise speed V_d of the paper (section 5), m/s: the turn rate reported is V_d x curvature.
 CRUISE_SPEED = 0.2
@@ -163,12 +173,17 @@ class Candidate:
     objective: str = "length"
 
 
-def smoothness(knots: FloatArray, speed: float = CRUISE_SPEED) -> dict[str, float | None]:
+def smoothness(knots: FloatArray, speed: float = CRUISE_SPEED) -> Smoothness:
     """Maximum curvature (1/m) of the spline through ``knots`` and the turn rate at ``speed``.
 
     The curvature ``|f' x f''| / |f'|^3`` is sampled at :data:`CURVATURE_SAMPLES_PER_KNOT`
     parameters per knot interval (knots included, where f''' jumps but f'' is continuous);
     a vehicle moving at ``speed`` along the curve turns at ``speed x curvature`` rad/s.
+
+    Returns
+    -------
+    Smoothness
+        The peak curvature, where it is, the smallest turn radius and the turn rate.
     """
     from uuvkit.planning.spline import SplinePath
 
@@ -177,13 +192,18 @@ def smoothness(knots: FloatArray, speed: float = CRUISE_SPEED) -> dict[str, floa
     curvature = path.curvature(k)
     worst = int(np.argmax(curvature))
     peak = float(curvature[worst])
-    return {
-        "max_curvature": peak,
-        "max_curvature_parameter": float(k[worst]),
-        "min_turn_radius": 1.0 / peak if peak > 0 else None,
-        "cruise_speed": float(speed),
-        "max_turn_rate": float(speed) * peak,
-    }
+    return Smoothness(max_curvature=peak, max_curvature_parameter=float(k[worst]),
+                      min_turn_radius=1.0 / peak if peak > 0 else None,
+                      turn_speed_m_s=float(speed), max_turn_rate=float(speed) * peak)
+
+
+def _summary(c: Candidate) -> CandidateSummary:
+    return CandidateSummary(
+        source=c.source, objective=c.objective, length=c.length,
+        travel_time_s=c.travel_time if math.isfinite(c.travel_time) else None,
+        certified=c.certified, proven_min_margin_m=c.lower_bound if c.certified else None,
+        internal_margin_m=c.margin, max_curvature_limit=c.max_curvature,
+        polish_iterations=c.polish_iterations)
 
 
 def _check_clearance(clearance: Any) -> float:
@@ -305,10 +325,10 @@ def plan_robust(
     Returns
     -------
     PlanResult
-        ``mode = "robust"``; ``collision_free`` is the certificate; ``extra`` holds the
-        smoothness report (``max_curvature`` 1/m, ``max_turn_rate`` rad/s at ``cruise_speed``),
-        ``clearance_lower_bound`` (proven lower bound of the distance to obstacles along the
-        curve, m), the candidates tried and the timings. With ``objective="time"`` ``cost`` is
+        ``mode = "robust"``; ``certification`` is the certificate (``proven_min_margin_m``:
+        a proven lower bound of the margin beyond the scene's clearance, m); ``robust`` holds
+        the smoothness (``max_curvature`` 1/m, ``max_turn_rate`` rad/s at ``turn_speed_m_s``),
+        the roadmap, the candidates tried and the timings. With ``objective="time"`` ``cost`` is
         the travel time (s).
 
     Raises
@@ -429,55 +449,43 @@ def plan_robust(
     dense = path.resample(DENSE_SPACING)
     report = smoothness(best.knots, travel.speed if travel is not None else CRUISE_SPEED)
     wall = time.perf_counter() - began
-    extra: dict[str, Any] = {
-        **report,
-        "clearance": clearance,
-        "certified_margin": clearance,
-        "clearance_lower_bound": (clearance + best.lower_bound) if best.certified else None,
-        "internal_margin": best.margin,
-        "winner": best.source,
-        "control_points_used": int(best.knots.shape[0] - 2),
-        "roadmap_found": route is not None,
-        "roadmap": {"found": route is not None, "cell_size": roadmap.cell_size,
-                    "cells": roadmap.cells, "attempts": roadmap.attempts,
-                    "message": roadmap.message},
-        "roadmap_length": (float(np.sum(np.linalg.norm(np.diff(route, axis=0), axis=1)))
-                           if route is not None else None),
-        "global_search_cost": float(search.fun),
-        "candidates": [{"source": c.source, "objective": c.objective, "length": c.length,
-                        "travel_time_s": c.travel_time if math.isfinite(c.travel_time) else None,
-                        "certified": c.certified,
-                        "lower_bound": c.lower_bound if c.certified else None,
-                        "internal_margin": c.margin, "max_curvature_limit": c.max_curvature,
-                        "polish_iterations": c.polish_iterations}
-                       for c in candidates],
-        "restarts": len(candidates),
-        "timings": {**timings, "total_s": wall},
-    }
-    if travel is not None and shortest_candidate is not None:
-        extra["shortest_path"] = {
-            "length_m": float(SplinePath(shortest_candidate.knots).length),
-            "travel_time_s": (shortest_candidate.travel_time
-                              if math.isfinite(shortest_candidate.travel_time) else None),
-            "knots": shortest_candidate.knots.tolist(),
-        }
+    robust_report = RobustReport(
+        winner=best.source, internal_margin_m=best.margin,
+        control_points_used=int(best.knots.shape[0] - 2), smoothness=report,
+        roadmap=RoadmapSummary(
+            found=route is not None, cell_size=roadmap.cell_size, cells=roadmap.cells,
+            attempts=roadmap.attempts, message=roadmap.message,
+            length=(float(np.sum(np.linalg.norm(np.diff(route, axis=0), axis=1)))
+                    if route is not None else None)),
+        global_search_cost=float(search.fun),
+        candidates=tuple(_summary(c) for c in candidates),
+        timings=Timings(**timings, total_s=wall),
+        shortest_path=None if travel is None or shortest_candidate is None else ShortestPath(
+            length_m=float(SplinePath(shortest_candidate.knots).length),
+            travel_time_s=(shortest_candidate.travel_time
+                           if math.isfinite(shortest_candidate.travel_time) else None),
+            knots=shortest_candidate.knots))
+    certification = Certification(
+        certified=bool(best.certified), scene_clearance_m=float(scene.clearance),
+        extra_clearance_m=clearance,
+        proven_min_margin_m=(clearance + best.lower_bound) if best.certified else None,
+        measured_min_margin_m=float(np.min(scene.field()(dense))))
     return PlanResult(
-        scene=scene_to_mapping(scene),
+        scene=scene,
         algorithm=algorithm,
         seed=int(seed),
-        mode="robust",
+        mode=Mode.ROBUST,
         iterations=int(search.nit),
         nfev=int(search.nfev),
         cost=float(best.travel_time if timed is not None else best.length),
         length=float(path.length),
-        collision_free=bool(best.certified),
-        min_clearance=float(np.min(scene.field()(dense))),
+        certification=certification,
         control_points=best.knots[1:-1],
         knots=best.knots,
         samples=dense,
         history=np.asarray(search.history, dtype=float),
         wall_time_s=wall,
-        extra=extra,
+        robust=robust_report,
         status=search.status,
         message=search.message if route is not None else f"{search.message}; {roadmap.message}",
         empires_history=search.empires_history,

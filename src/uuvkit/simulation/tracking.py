@@ -10,7 +10,6 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 from uuvkit.guidance import path_reference
 from uuvkit.guidance.path import DEFAULT_SAMPLE_TIME
-from uuvkit.scene import scene_from_mapping
 from uuvkit.simulation.closed_loop import (
     ClosedLoopResult,
     ControllerParams,
@@ -93,8 +92,8 @@ def track_path(
                                  field="current")
         current = _scene_current(knots)
     if start_time is None:
-        extra = getattr(knots, "extra", None) or {}
-        start_time = float(extra.get("start_time_s") or 0.0)
+        travel = getattr(knots, "travel", None)
+        start_time = 0.0 if travel is None else float(travel.start_time_s)
     if ground_speed is None and speed is None:
         ground_speed = planned_ground_speed(knots)
     reference = path_reference(SplinePath(np.asarray(points, dtype=float)),
@@ -106,8 +105,7 @@ def track_path(
 
 
 def _scene_current(plan: object) -> CurrentField | None:
-    """The current of a plan's scene (None for bare knots or a scene without one)."""
-    mapping = getattr(plan, "scene", None)
-    if not mapping:
-        return None
-    return scene_from_mapping(mapping).current
+    """The current of a plan's live scene (None for bare knots or a scene without one): the
+    plan keeps its :class:`~uuvkit.scene.Scene`, so no seabed or mesh file is read again."""
+    scene = getattr(plan, "scene", None)
+    return None if scene is None else scene.current
