@@ -129,8 +129,8 @@ def measure(name: str) -> dict[str, Any]:
         "lattice_edges": float(edges),
         "wall": wall,
         "certified": float(result.collision_free),
-        "search": float(result.extra["timings"].get("time_search_s", 0.0)),
-        "winner": result.extra["winner"],
+        "search": float(result.robust.timings.time_search_s or 0.0),
+        "winner": result.robust.winner,
         "length": result.length,
     }
 

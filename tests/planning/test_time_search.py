@@ -84,40 +84,54 @@ def polyline_time(points: np.ndarray, current: CurrentField) -> float:
     return float(np.sum(ds / v_g))
 
 
-def lattice_optimum(scene: Scene, spacing: float = 4.0, layer: float = 2.0) -> float:
-    """The test's own Dijkstra: a lattice at ``spacing`` (m) horizontally and ``layer`` (m) in
-    depth, 16 headings ((1, 0), (1, 1), (2, 1) and their turns) in the layer and to the layers
-    above and below, plus straight up and down; each edge at the ground speed in the current at
-    its midpoint; the best route timed densely. Scenes without obstacles: every node is free."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
-
-    lower, upper = np.array(scene.bounds_min), np.array(scene.bounds_max)
-    axes = [np.arange(lower[a] + 0.5, upper[a] - 0.5 + 1e-9, step)
-            for a, step in enumerate((spacing, spacing, layer))]
-    shape = tuple(len(a) for a in axes)
-    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    index = np.arange(grid.shape[0]).reshape(shape)
-    half = [(1, 0), (0, 1), (1, 1), (1, -1), (2, 1), (1, 2), (2, -1), (1, -2)]
-    flat = half + [(-i, -j) for i, j in half]
-    moves = [(i, j, 0) for i, j in flat] + [(i, j, k) for k in (-1, 1)
-                                            for i, j in [(0, 0), *flat]]
+def lattice_edges(shape: tuple[int, ...], moves: list[tuple[int, int, int]]
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Flat (C order) node pairs (a, b) of a lattice of ``shape`` with b = a + move."""
+    index = np.arange(int(np.prod(shape))).reshape(shape)
     heads, tails = [], []
     for move in moves:
         ranges = [slice(max(0, -m), n - max(0, m)) for m, n in zip(move, shape, strict=True)]
         moved = [slice(max(0, m), n - max(0, -m)) for m, n in zip(move, shape, strict=True)]
         heads.append(index[tuple(ranges)].ravel())
         tails.append(index[tuple(moved)].ravel())
-    a, b = np.concatenate(heads), np.concatenate(tails)
-    chord = grid[b] - grid[a]
-    length = np.linalg.norm(chord, axis=1)
-    assert scene.current is not None
-    v_g = _ground_speed(chord / length[:, None], scene.current.velocity(0.5 * (grid[a] + grid[b])))
+    return np.concatenate(heads), np.concatenate(tails)
+
+
+def static_dijkstra(scene: Scene, grid: np.ndarray, a: np.ndarray, b: np.ndarray,
+                    length: np.ndarray, v_g: np.ndarray) -> tuple[np.ndarray, ...]:
+    """scipy's Dijkstra over the edges a -> b of time length / V_g (those the vehicle can
+    hold), from the node nearest the start: the times, the predecessors, source and target."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
     ok = v_g > 0.0
     graph = coo_matrix((length[ok] / v_g[ok], (a[ok], b[ok])), shape=(grid.shape[0],) * 2)
     source = int(np.argmin(np.linalg.norm(grid - np.array(scene.start), axis=1)))
     target = int(np.argmin(np.linalg.norm(grid - np.array(scene.goal), axis=1)))
-    _, previous = dijkstra(graph.tocsr(), indices=source, return_predecessors=True)
+    times, previous = dijkstra(graph.tocsr(), indices=source, return_predecessors=True)
+    return times, previous, source, target
+
+
+def lattice_optimum(scene: Scene, spacing: float = 4.0, layer: float = 2.0) -> float:
+    """The test's own Dijkstra: a lattice at ``spacing`` (m) horizontally and ``layer`` (m) in
+    depth, 16 headings ((1, 0), (1, 1), (2, 1) and their turns) in the layer and to the layers
+    above and below, plus straight up and down; each edge at the ground speed in the current at
+    its midpoint; the best route timed densely. Scenes without obstacles: every node is free."""
+    lower, upper = np.array(scene.bounds_min), np.array(scene.bounds_max)
+    axes = [np.arange(lower[a] + 0.5, upper[a] - 0.5 + 1e-9, step)
+            for a, step in enumerate((spacing, spacing, layer))]
+    shape = tuple(len(a) for a in axes)
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    half = [(1, 0), (0, 1), (1, 1), (1, -1), (2, 1), (1, 2), (2, -1), (1, -2)]
+    flat = half + [(-i, -j) for i, j in half]
+    moves = [(i, j, 0) for i, j in flat] + [(i, j, k) for k in (-1, 1)
+                                            for i, j in [(0, 0), *flat]]
+    a, b = lattice_edges(shape, moves)
+    chord = grid[b] - grid[a]
+    length = np.linalg.norm(chord, axis=1)
+    assert scene.current is not None
+    v_g = _ground_speed(chord / length[:, None], scene.current.velocity(0.5 * (grid[a] + grid[b])))
+    _, previous, source, target = static_dijkstra(scene, grid, a, b, length, v_g)
     order = [target]
     while order[-1] != source:
         order.append(int(previous[order[-1]]))
@@ -155,9 +169,6 @@ def _search(scene: Scene, **options: object) -> object:
 def test_in_a_steady_field_the_search_is_the_static_dijkstra_of_its_edges(tmp_path) -> None:
     """The kernel's least time equals scipy's Dijkstra over the same edges and weights (the
     mean current of the ends, the issue's ground speed), node for node along the route."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import dijkstra
-
     from uuvkit.planning.time_search import OFFSETS
 
     scene = jet_scene(tmp_path, "crossing")
@@ -166,23 +177,12 @@ def test_in_a_steady_field_the_search_is_the_static_dijkstra_of_its_edges(tmp_pa
     axes = lattice_axes(np.array(scene.bounds_min), np.array(scene.bounds_max), 3000, 7)
     shape = tuple(len(a) for a in axes)
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
-    index = np.arange(grid.shape[0]).reshape(shape)
-    heads, tails = [], []
-    for move in OFFSETS:
-        ranges = [slice(max(0, -m), n - max(0, m)) for m, n in zip(move, shape, strict=True)]
-        moved = [slice(max(0, m), n - max(0, -m)) for m, n in zip(move, shape, strict=True)]
-        heads.append(index[tuple(ranges)].ravel())
-        tails.append(index[tuple(moved)].ravel())
-    a, b = np.concatenate(heads), np.concatenate(tails)
+    a, b = lattice_edges(shape, [tuple(int(m) for m in move) for move in OFFSETS])
     water = scene.current.velocity(grid)
     chord = grid[b] - grid[a]
     length = np.linalg.norm(chord, axis=1)
     v_g = _ground_speed(chord / length[:, None], 0.5 * (water[a] + water[b]))
-    ok = v_g > 0.0
-    graph = coo_matrix((length[ok] / v_g[ok], (a[ok], b[ok])), shape=(grid.shape[0],) * 2)
-    source = int(np.argmin(np.linalg.norm(grid - np.array(scene.start), axis=1)))
-    target = int(np.argmin(np.linalg.norm(grid - np.array(scene.goal), axis=1)))
-    times = dijkstra(graph.tocsr(), indices=source)
+    times, _, source, target = static_dijkstra(scene, grid, a, b, length, v_g)
     assert route.lattice_time == pytest.approx(times[target], rel=1e-9)
     assert np.array_equal(route.points[1], grid[source])
     assert np.array_equal(route.points[-2], grid[target])

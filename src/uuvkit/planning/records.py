@@ -212,12 +212,14 @@ class CandidateSummary:
 
 @dataclass(frozen=True, kw_only=True)
 class Timings:
-    """Wall time of robust mode's steps, s."""
+    """Wall time of robust mode's steps, s (``time_search_s``: the time objective's lattice
+    search in time, :mod:`uuvkit.planning.time_search`; None with the length objective)."""
 
     roadmap_s: float
     global_search_s: float
     polish_and_certify_s: float
     total_s: float
+    time_search_s: float | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
