@@ -173,7 +173,7 @@ def test_tracking_the_planned_profile_keeps_v_through_the_water(zermelo) -> None
 
     result = zermelo[0]
     scene = result.scene
-    run = track_path(result, "it2", model="BlueROV2", current=scene.current)
+    run = track_path(result, "it2", vehicle="BlueROV2", current=scene.current)
     states, t = run.states, run.t
     moving = (t > 10.0) & (t < result.travel_time_s - 5.0)
     world = np.einsum("nij,nj->ni", np.array([rotation_matrix(*x[3:6]) for x in states[moving]]),

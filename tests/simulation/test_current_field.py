@@ -78,8 +78,8 @@ def test_tracking_a_path_in_a_field_stays_within_5_cm():
     knots = np.array([[0.0, 0.0, -5.0], [6.0, 3.0, -6.0], [12.0, 4.0, -5.0],
                       [18.0, 10.0, -4.0]])
     field = _shear_field()
-    run = track_path(knots, "it2", model="BlueROV2", speed=0.5, current=field)
-    still = track_path(knots, "it2", model="BlueROV2", speed=0.5)
+    run = track_path(knots, "it2", vehicle="BlueROV2", speed=0.5, current=field)
+    still = track_path(knots, "it2", vehicle="BlueROV2", speed=0.5)
     moved = run.summary()["rms_position_error_m"]
     assert moved < 0.05
     assert not np.allclose(run.thrusts, still.thrusts)
@@ -106,11 +106,11 @@ def test_tracking_a_plan_flies_in_its_scenes_current_unless_told_otherwise():
     plan = uuvkit.plan("double-gyre", mode="robust", objective="time", speed=0.5, seed=0,
                        budget=Budget.iterations(20))
     scene = resolve_scene("double-gyre")
-    default = uuvkit.track(plan, "it2", model="BlueROV2")
-    explicit = uuvkit.track(plan.knots, "it2", model="BlueROV2", current=scene.current,
+    default = uuvkit.track(plan, "it2", vehicle="BlueROV2")
+    explicit = uuvkit.track(plan.knots, "it2", vehicle="BlueROV2", current=scene.current,
                             ground_speed=planned_ground_speed(plan), start_time=0.0)
     np.testing.assert_array_equal(default.states, explicit.states)
-    still = uuvkit.track(plan, "it2", model="BlueROV2", current=None)
+    still = uuvkit.track(plan, "it2", vehicle="BlueROV2", current=None)
     assert np.max(np.abs(still.states - default.states)) > 1e-3
     with pytest.raises(ParameterError) as caught:
         uuvkit.track(plan, "it2", current="sea")

@@ -111,6 +111,14 @@ def load_path_knots(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any, 
     return scene, result.knots, result.to_json()
 
 
+def _planned_vehicle(planned: Any) -> str:
+    """The preset a plan was made for (its ``vehicle`` record), else the default vehicle."""
+    from uuvkit.vehicle import preset_names
+
+    record = planned.vehicle
+    return record.name if record is not None and record.name in preset_names() else "mUUV-WJ-1"
+
+
 @click.command("track")
 @click.argument("source", metavar="SCENE|path.json")
 @click.option("--controller", default="all", show_default=True,
@@ -121,15 +129,18 @@ def load_path_knots(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any, 
               help="ICA iterations when SOURCE is a scene.")
 @click.option("--speed", type=float, default=None,
               help="V_d, m/s (default: the vehicle's cruise_speed).")
-@vehicle_option()
+@vehicle_option(default=None)
 @seed_option()
 @out_option("results/track")
 @figures_option()
 @force_option()
 def track(source: str, controller: str, params_file: Path | None, iterations: int,
-          speed: float | None, vehicle_ref: str, seed: int, out: Path, figures: bool,
+          speed: float | None, vehicle_ref: str | None, seed: int, out: Path, figures: bool,
           force: bool) -> None:
-    """Track a planned path (or plan one first) in closed loop and write the results."""
+    """Track a planned path (or plan one first) in closed loop and write the results.
+
+    Without --vehicle: the vehicle the path was planned for (its path.json records it, when
+    it is a preset), else mUUV-WJ-1."""
     import numpy as np
 
     from uuvkit.io import atomic_write_json, atomic_write_text, check_output_dir, prepare_output_dir
@@ -143,11 +154,13 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
         raise ParameterError("--params needs exactly one --controller", field="--params")
     if speed is not None and not (np.isfinite(speed) and speed > 0):
         raise ParameterError(f"must be > 0 m/s, got {speed}", field="--speed")
-    model = load_vehicle_model(vehicle_ref)
-    given_speed = speed
-    speed = model.params.cruise_speed if speed is None else speed
+    if vehicle_ref is not None:
+        load_vehicle_model(vehicle_ref)  # a bad --vehicle fails before any planning
     check_output_dir(out, "track", force=force)
     scene, planned = load_plan(source, seed=seed, iterations=iterations)
+    model = load_vehicle_model(vehicle_ref or _planned_vehicle(planned))
+    given_speed = speed
+    speed = model.params.cruise_speed if speed is None else speed
     # a plan made for a speed through the water is flown at its ground-speed profile (issue 16)
     from uuvkit.guidance.path import planned_ground_speed
 
@@ -157,7 +170,7 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     params_of = {name: load_params(params_file, name, vehicle=model.params.name) if params_file
                  else shipped_params(name, model) for name in names}
     # every controller runs before anything is written: a diverging one leaves no output
-    results = {name: track_path(planned.knots, params_of[name], model=model, speed=speed,
+    results = {name: track_path(planned.knots, params_of[name], vehicle=model, speed=speed,
                                 current=scene.current, ground_speed=profile,
                                 start_time=(0.0 if planned.travel is None
                                             else planned.travel.start_time_s))

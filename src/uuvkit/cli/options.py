@@ -49,9 +49,11 @@ def load_vehicle_model(ref: str) -> Any:
     return vehicle.VehicleModel(vehicle.load_vehicle(path))
 
 
-def vehicle_option(default: str = "mUUV-WJ-1") -> Any:
-    """``--vehicle NAME|FILE``: a preset (mUUV-WJ-1, BlueROV2-Heavy, BlueROV2) or a TOML file."""
-    return click.option("--vehicle", "vehicle_ref", default=default, show_default=True,
+def vehicle_option(default: str | None = "mUUV-WJ-1") -> Any:
+    """``--vehicle NAME|FILE``: a preset (mUUV-WJ-1, BlueROV2-Heavy, BlueROV2) or a TOML file
+    (``default`` None: the command chooses, e.g. the plan's vehicle)."""
+    return click.option("--vehicle", "vehicle_ref", default=default,
+                        show_default=default is not None,
                         metavar="NAME|FILE",
                         help="Vehicle preset (mUUV-WJ-1, BlueROV2-Heavy, BlueROV2) or TOML file.")
 

@@ -90,8 +90,26 @@ def plan(
         When the vehicle leaves the start in a time-varying field: seconds since the field's
         first time, or an ISO 8601 date and time (``"2026-03-01T06:00"``). Steady fields ignore it.
     vehicle
-        Whose surge damping gives the energy (a preset name, a vehicle TOML file or a model;
-        default the package's default vehicle, mUUV-WJ-1).
+        Whose plan it is (a preset name, a vehicle TOML file or a model; default the package's
+        default vehicle, mUUV-WJ-1): recorded in ``PlanResult.vehicle`` with the speed through
+        the water (``speed``, else its cruise speed), which export and tracking default to; its
+        surge damping gives the energy.
+
+    Returns
+    -------
+    PlanResult
+        The path, its certificate (``certification``), its travel figures (``travel``, with a
+        speed), the vehicle record and, in robust mode, the planner's report (``robust``).
+        ``success`` is False when the path is not proven collision-free (``message`` says so)
+        or a callback stopped the optimiser.
+
+    Raises
+    ------
+    ParameterError
+        A bad argument (the field named).
+    InfeasibleError
+        Robust mode: the start or goal inside the clearance, or, with the time objective, no
+        path the vehicle can hold against the current.
     """
     from uuvkit.scene import resolve_scene
 

@@ -125,7 +125,14 @@ class SensorNoise:
         return np.asarray(rng.standard_normal((n, 6)) * scale, dtype=np.float64)
 
 
-@dataclass(frozen=True, kw_only=True)
+#: A run succeeds when the vehicle ends within this distance of the reference's end (the goal,
+#: where the reference holds), m: uuvkit's choice, ten times the 5 cm RMS error the shipped
+#: controllers keep on the presets (tests/simulation/test_tracking_targets.py), far below a
+#: scene's size.
+GOAL_TOLERANCE = 0.5
+
+
+@dataclass(frozen=True, kw_only=True, repr=False)
 class ClosedLoopResult:
     """One closed-loop run.
 
@@ -153,6 +160,25 @@ class ClosedLoopResult:
     def J(self) -> float:  # noqa: N802 - the paper's name
         """J of eq. 48 over the whole run."""
         return float(self.cost[-1])
+
+    @property
+    def success(self) -> bool:
+        """True when the vehicle ends within :data:`GOAL_TOLERANCE` of the reference's end
+        (a run that diverges raises instead of returning)."""
+        return bool(self.position_error()[-1] <= GOAL_TOLERANCE)
+
+    @property
+    def message(self) -> str:
+        """One line: whether it reached the goal, its final error and the thrust saturation."""
+        final = float(self.position_error()[-1])
+        saturated = float(np.mean(self.saturated()))
+        verdict = "reached the goal" if self.success else "did NOT reach the goal"
+        return (f"{verdict}: final position error {final:.3g} m (tolerance {GOAL_TOLERANCE:g} "
+                f"m); thrusters at a limit {100.0 * saturated:.1f} % of the time")
+
+    def __repr__(self) -> str:
+        return (f"ClosedLoopResult({self.t.size} samples over {float(self.t[-1]):.1f} s, "
+                f"J={self.J:.5g}, success={self.success})")
 
     def position_error(self) -> FloatArray:
         """(N,) distance between the desired and the actual position, m."""
@@ -280,6 +306,12 @@ def simulate(
         The model the controllers were designed on: the allocator is built from it (default
         ``model``), with ``options.saturation`` and ``options.thrust_limit``. ``model`` is the
         simulated, possibly perturbed, vehicle, whose thrust range limits the applied thrusts.
+
+    Returns
+    -------
+    ClosedLoopResult
+        Time ``(N,)`` s, states ``(N, 12)``, thrusts ``(N, n)`` N, the running J, and
+        ``success``/``message`` (whether the vehicle ended at the reference's end).
 
     Raises
     ------

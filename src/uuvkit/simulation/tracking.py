@@ -32,7 +32,7 @@ def track_path(
     knots: FloatArray | PlanResult,
     controller: ControllerParams | str,
     *,
-    model: VehicleModel | str | None = None,
+    vehicle: VehicleModel | str | None = None,
     speed: float | None = None,
     sample_time: float = DEFAULT_SAMPLE_TIME,
     hold: float = DEFAULT_HOLD,
@@ -41,6 +41,7 @@ def track_path(
     current: CurrentField | Literal["scene"] | None = "scene",
     start_time: float | None = None,
     ground_speed: tuple[FloatArray, FloatArray] | None = None,
+    model: VehicleModel | str | None = None,
 ) -> ClosedLoopResult:
     """Follow the spline through ``knots`` with ``controller`` (eq. 68-70 reference).
 
@@ -53,8 +54,10 @@ def track_path(
     controller
         Controller parameters (PID, T1 or IT2), or ``"pid"``, ``"t1"``, ``"it2"`` for the
         ones shipped for the vehicle (:func:`uuvkit.simulation.tuning.shipped_params`).
-    model
-        The vehicle: a model, a preset name or a vehicle TOML file (default mUUV-WJ-1).
+    vehicle
+        The vehicle: a model, a preset name or a vehicle TOML file (the same keyword as
+        :func:`uuvkit.plan`). Default: the plan's vehicle (its ``vehicle`` record, when that is
+        a preset), else mUUV-WJ-1.
     speed, sample_time, hold
         Cruise speed (m/s; default the vehicle's ``cruise_speed``), controller sample time (s)
         and time held at the goal (s). On an axis without authority the reference holds still
@@ -72,12 +75,32 @@ def track_path(
         ``speed`` (:func:`uuvkit.guidance.path.path_reference`). A plan made with a speed
         through the water carries one (:func:`uuvkit.guidance.path.planned_ground_speed`),
         used when neither ``speed`` nor ``ground_speed`` is given.
+    model
+        Deprecated name of ``vehicle`` (a :class:`DeprecationWarning`).
+
+    Returns
+    -------
+    ClosedLoopResult
+        The run: time, states, thrusts, J, and ``success`` / ``message`` (did it reach the goal).
+
+    Raises
+    ------
+    SimulationDiverged
+        When the closed loop leaves the vehicle's envelope.
     """
-    from uuvkit import vehicle
     from uuvkit.planning.spline import SplinePath
     from uuvkit.simulation.tuning import reference_for, shipped_params
 
-    vehicle_model = vehicle.resolve_vehicle(model)
+    if model is not None:
+        import warnings
+
+        warnings.warn("track_path(model=) is deprecated: use vehicle= (as uuvkit.plan does)",
+                      DeprecationWarning, stacklevel=2)
+        if vehicle is not None:
+            raise ParameterError("give vehicle= only (model= is its deprecated name)",
+                                 field="model")
+        vehicle = model
+    vehicle_model = _plan_vehicle(knots, vehicle)
     params: ControllerParams
     if isinstance(controller, str):
         params = shipped_params(controller, vehicle_model)
@@ -102,6 +125,18 @@ def track_path(
     return simulate(vehicle_model, params, reference_for(reference, vehicle_model),
                     weights=weights, options=options, current_field=current,
                     start_time=start_time)
+
+
+def _plan_vehicle(plan: object, vehicle: VehicleModel | str | None) -> VehicleModel:
+    """``vehicle`` resolved; None: the plan's recorded vehicle when it is a preset (issue 22),
+    else the default vehicle."""
+    from uuvkit.vehicle import preset_names, resolve_vehicle
+
+    if vehicle is None:
+        record = getattr(plan, "vehicle", None)
+        if record is not None and record.name in preset_names():
+            vehicle = record.name
+    return resolve_vehicle(vehicle)
 
 
 def _scene_current(plan: object) -> CurrentField | None:

@@ -217,6 +217,11 @@ def tune(
         The vehicle: a model, a preset name or a vehicle TOML file (default mUUV-WJ-1).
     start
         Start parameters (default the family's ``hand_tuned(model)``).
+
+    Returns
+    -------
+    TuningResult
+        The tuned parameters, their J and the history of the search.
     """
     from scipy.optimize import minimize
 
