@@ -37,7 +37,7 @@ from uuvkit.export.registry import export_format
 from uuvkit.export.speeds import MARGIN, LegSpeeds, Schedule, leg_speeds
 from uuvkit.export.waypoints import Waypoints, certified_waypoints, certify_leg
 from uuvkit.planning.result import PlanResult
-from uuvkit.scene import Scene, scene_from_mapping
+from uuvkit.scene import Scene
 from uuvkit.scene.field import evaluate
 from uuvkit.scene.geodesy import LocalFrame
 
@@ -80,36 +80,16 @@ def scene_origin(scene: Scene, origin: tuple[float, float] | None) -> LocalFrame
 
 
 def path_clearance(plan: PlanResult) -> float:
-    """The clearance a path was planned with beyond the scene's, m (robust mode records it;
+    """The extra clearance a path was planned with beyond the scene's, m (robust mode's;
     paper mode: 0)."""
-    value = plan.extra.get("clearance", 0.0)
-    return float(value) if isinstance(value, int | float) and math.isfinite(value) else 0.0
-
-
-def plan_vehicle(plan: PlanResult) -> str | None:
-    """The name (or file) of the vehicle a plan was made for, when it records one."""
-    record = getattr(plan, "vehicle", None)
-    name = getattr(record, "name", record)
-    if not isinstance(name, str):
-        name = plan.extra.get("vehicle")
-    return name if isinstance(name, str) and name else None
+    value = plan.certification.extra_clearance_m
+    return float(value) if math.isfinite(value) else 0.0
 
 
 def plan_speed(plan: PlanResult) -> float | None:
-    """The speed through the water a plan was made for (m/s), or its vehicle's cruise speed,
-    or None when it records neither."""
-    speed = plan.speed_through_water_m_s
-    if speed is not None and math.isfinite(speed) and speed > 0:
-        return float(speed)
-    name = plan_vehicle(plan)
-    if name is None:
-        return None
-    from uuvkit.vehicle import resolve_vehicle
-
-    try:
-        return float(resolve_vehicle(name).params.cruise_speed)
-    except (ParameterError, OSError):
-        return None
+    """The speed through the water a plan is for (its ``vehicle`` record: the planner's
+    speed, else the vehicle's cruise speed), m/s; None for a path.json without one."""
+    return None if plan.vehicle is None else float(plan.vehicle.speed_through_water_m_s)
 
 
 def certified_distance(scene: Scene, clearance: float) -> str:
@@ -211,7 +191,7 @@ def plan_mission(plan: PlanResult, format: str, *,
     validation.choice(altitude_frame, ("relative", "terrain"), "altitude_frame", ParameterError)
     validation.choice(ros_distro, tuple(ROS_DISTROS), "ros_distro", ParameterError)
     margin = validation.real(margin, "margin", ParameterError, low=0.0)
-    scene = scene_from_mapping(plan.scene)
+    scene = plan.scene
     frame = scene_origin(scene, origin) if spec.needs_earth or origin is not None else None
     clearance = path_clearance(plan) if clearance is None else validation.real(
         clearance, "clearance", ParameterError, low=0.0)
@@ -243,17 +223,16 @@ def _arc_lengths(waypoints: Waypoints) -> FloatArray:
 def plan_profile(plan: PlanResult) -> tuple[FloatArray, FloatArray] | None:
     """The ground-speed profile ``(arc length (k,) m, V_g (k,) m/s)`` a plan was made for, or
     None (planned without a speed through the water)."""
-    profile = plan.extra.get("ground_speed_profile")
-    if not isinstance(profile, dict) or not profile.get("arc_length_m"):
+    profile = None if plan.travel is None else plan.travel.ground_speed_profile
+    if profile is None or np.size(profile.arc_length_m) == 0:
         return None
-    return (np.asarray(profile["arc_length_m"], dtype=np.float64),
-            np.asarray(profile["ground_speed_m_s"], dtype=np.float64))
+    return (np.asarray(profile.arc_length_m, dtype=np.float64),
+            np.asarray(profile.ground_speed_m_s, dtype=np.float64))
 
 
 def plan_start_time(plan: PlanResult) -> float:
     """The field time (s) a plan starts at (0 when it records none)."""
-    value = plan.extra.get("start_time_s")
-    return float(value) if isinstance(value, int | float) and math.isfinite(value) else 0.0
+    return 0.0 if plan.travel is None else float(plan.travel.start_time_s)
 
 
 def _schedule(plan: PlanResult, scene: Scene, speed: float) -> Schedule:
