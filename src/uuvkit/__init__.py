@@ -12,6 +12,7 @@ stays cheap (no numba, scipy or plotting)::
     uuvkit.track(path, "it2", ...)   # uuvkit.simulation.track_path: follow it in closed loop
     uuvkit.simulate(model, ...)      # uuvkit.simulation.simulate: one closed loop
     uuvkit.tune("it2", ...)          # uuvkit.simulation.tune: Nelder-Mead tuning (Table 4)
+    uuvkit.survey(scene, area, ...)  # uuvkit.planning.survey: certified coverage of an area
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ _SHORTCUTS = {
     "track": ("uuvkit.simulation.tracking", "track_path"),
     "simulate": ("uuvkit.simulation.closed_loop", "simulate"),
     "tune": ("uuvkit.simulation.tuning", "tune"),
+    "survey": ("uuvkit.planning.survey.plan", "survey"),
     "STATE_NAMES": ("uuvkit.frames", "STATE_NAMES"),
     "THRUST_NAMES": ("uuvkit.frames", "THRUST_NAMES"),
 }

@@ -86,6 +86,33 @@ def moment_matrix(n_knots: int) -> FloatArray:
     return moments
 
 
+#: Above this many knots the moments are solved as a banded system (a survey path has 10^3-10^4
+#: knots: the dense (N, N) inverse of :func:`moment_matrix` would take O(N^3) time and N^2 memory).
+BANDED_KNOTS = 256
+
+
+def _knot_moments(knots: FloatArray) -> FloatArray:
+    """Moments ``(N, 3)`` of the not-a-knot spline through ``knots (N, 3)``.
+
+    The same equations as :func:`moment_matrix` (module docstring); for N > :data:`BANDED_KNOTS`
+    solved as the banded system they are (2 sub- and 2 super-diagonals: the not-a-knot rows
+    reach two neighbours), O(N), with scipy.
+    """
+    n = knots.shape[0]
+    if n <= BANDED_KNOTS:
+        return moment_matrix(n) @ knots
+    from scipy.linalg import solve_banded
+
+    h = 1.0 / (n - 1)
+    bands = np.zeros((5, n))  # row 2 + i - j holds lhs[i, j]
+    bands[2, 1:-1], bands[1, 2:], bands[3, :-2] = 4.0, 1.0, 1.0
+    bands[2, 0], bands[1, 1], bands[0, 2] = 1.0, -2.0, 1.0  # lhs[0, :3]
+    bands[2, -1], bands[3, -2], bands[4, -3] = 1.0, -2.0, 1.0  # lhs[-1, -3:]
+    rhs = np.zeros_like(knots)
+    rhs[1:-1] = (knots[:-2] - 2.0 * knots[1:-1] + knots[2:]) * (6.0 / h**2)
+    return np.asarray(solve_banded((2, 2), bands, rhs), dtype=np.float64)
+
+
 def spline_matrix(n_knots: int, params: ArrayLike, order: int = 0) -> FloatArray:
     """Matrix ``B (len(params), n_knots)`` with ``f^(order)(params) = B @ knot_values``.
 
@@ -214,7 +241,7 @@ class SplinePath:
         if not np.all(np.isfinite(knots)):
             raise ParameterError("must be finite", field="knots")
         knots.setflags(write=False)
-        moments = moment_matrix(knots.shape[0]) @ knots
+        moments = _knot_moments(knots)
         moments.setflags(write=False)
         object.__setattr__(self, "knots", knots)
         object.__setattr__(self, "_moments", moments)

@@ -1,0 +1,111 @@
+"""The last step of a survey: the spline through the knots, its certificate, its coverage, and
+the :class:`~uuvkit.planning.result.PlanResult` (``mode = "survey"``) and
+:class:`~uuvkit.planning.survey.result.SurveyResult` made of them."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from uuvkit.arrays import FloatArray
+from uuvkit.planning.result import DENSE_SPACING, MAX_DENSE_SAMPLES, PlanResult
+from uuvkit.planning.survey.coverage import coverage_map
+from uuvkit.planning.survey.lines import swath_width
+from uuvkit.planning.survey.profile import Gap
+from uuvkit.planning.survey.result import SurveyResult
+from uuvkit.scene import scene_to_mapping
+
+
+def _lines(line: Any) -> list[dict[str, Any]]:
+    """Each survey line's first and last point (3-D, m), flying order: the camera triggers."""
+    out = []
+    for index in np.unique(line.line[line.line >= 0]):
+        where = np.flatnonzero(line.line == index)
+        out.append({"line": int(index), "start": line.xyz[where[0]].tolist(),
+                    "end": line.xyz[where[-1]].tolist(),
+                    "length_m": float(line.s[where[-1]] - line.s[where[0]])})
+    return out
+
+
+def parameter_samples(path: Any, spacing: float, most: int) -> FloatArray:
+    """Points of ``path`` at uniform parameters, consecutive ones at most ``spacing`` apart
+    (unless that needs more than ``most`` points).
+
+    The survey's knots are equally spaced by arc length, so uniform parameters are nearly so
+    too: this is the arc-length resampling of :meth:`SplinePath.resample` without its
+    Gauss-Legendre inversion (10^6 speed evaluations on a 10 km survey).
+    """
+    count = min(most, max(2, path.knots.shape[0] * 4))
+    for _ in range(4):
+        points = path.position(np.linspace(0.0, 1.0, count))
+        chord = float(np.max(np.linalg.norm(np.diff(points, axis=0), axis=1)))
+        if chord <= spacing or count >= most:
+            return points
+        count = min(most, int(np.ceil(count * chord / spacing * 1.01)) + 1)
+    return points
+
+
+def _message(certified: bool, coverage: float, gaps: tuple[Gap, ...], connectors: dict) -> str:
+    words = [f"coverage {coverage:.2%}",
+             "certified" if certified else "NOT certified at the clearance"]
+    if gaps:
+        words.append(f"{len(gaps)} gap(s) outside the altitude band "
+                     f"({sum(g.length for g in gaps):.1f} m of line)")
+    if connectors.get("blocked"):
+        words.append(f"{connectors['blocked']} transition(s) found no free track")
+    return "; ".join(words)
+
+
+def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveyable: Any,
+           area_m2: float, angle: float, times: list[tuple[float, float]], clearance: float,
+           seed: int, began: float, connectors: dict[str, int], knots: FloatArray
+           ) -> SurveyResult:
+    """Spline, certificate, coverage and the results (see the module docstring)."""
+    from uuvkit.planning.certify import certify_curve
+    from uuvkit.planning.spline import SplinePath
+    from uuvkit.planning.travel import travel_report
+
+    scene, sensor = setting.scene, setting.sensor
+    path = SplinePath(knots)
+    dense = parameter_samples(path, DENSE_SPACING, MAX_DENSE_SAMPLES)
+    length = float(np.sum(np.linalg.norm(np.diff(dense, axis=0), axis=1)))
+    certificate = certify_curve(knots, scene.field(clearance=clearance), margin=0.0)
+    min_clearance = float(np.min(scene.field()(dense)))
+    grid_step = setting.spacing / 4.0  # the definition: at most a quarter of the spacing
+    samples = parameter_samples(path, grid_step / 2.0, MAX_DENSE_SAMPLES)
+    grid = coverage_map(surveyable, samples, setting.height, altitude=sensor.altitude,
+                        tolerance=sensor.band, fov_deg=sensor.fov_deg, step=grid_step)
+    seconds = float(travel_report(setting.travel, samples).travel_time_s)
+    certified = bool(certificate.clear)
+    message = _message(certified, grid.coverage, gaps, connectors)
+    wall = time.perf_counter() - began
+    extra = {"clearance": clearance, "certified_margin": clearance,
+             "clearance_lower_bound": (clearance + certificate.lower_bound)
+             if certified else None,
+             "cruise_speed": setting.travel.speed,
+             "survey": {"altitude_m": sensor.altitude, "altitude_tolerance_m": sensor.band,
+                        "depth_m": setting.depth, "fov_deg": sensor.fov_deg,
+                        "overlap": sensor.overlap, "spacing_m": setting.spacing,
+                        "angle_deg": angle, "coverage": grid.coverage,
+                        "lines": _lines(line)}}
+    planned = PlanResult(
+        scene=scene_to_mapping(scene), algorithm="boustrophedon", seed=int(seed),
+        mode="survey", iterations=0, nfev=0, cost=seconds, length=length,
+        collision_free=certified, min_clearance=min_clearance, control_points=knots[1:-1],
+        knots=knots, samples=dense, history=np.zeros(0), wall_time_s=wall, extra=extra,
+        message=message, objective="time", speed_through_water_m_s=setting.travel.speed,
+        travel_time_s=seconds)
+    return SurveyResult(
+        success=certified, message=message, coverage=grid.coverage,
+        surveyable_area_m2=float(surveyable.area), area_m2=area_m2,
+        covered_area_m2=grid.covered_area_m2, altitude=sensor.altitude,
+        altitude_tolerance=sensor.band, depth=setting.depth, fov_deg=sensor.fov_deg,
+        overlap=sensor.overlap,
+        swath_m=swath_width(sensor.altitude, sensor.fov_deg),
+        spacing_m=setting.spacing, angle_deg=angle, angle_times_s=tuple(times),
+        cells=plan.cells, lines=plan.lines, connectors=connectors, length=length,
+        travel_time_s=seconds, speed_m_s=setting.travel.speed, gaps=gaps,
+        certified=certified, min_clearance=min_clearance, clearance=clearance,
+        climb_gradient=setting.gradient, coverage_map=grid, path=planned, wall_time_s=wall)
