@@ -52,9 +52,12 @@ def parse_origin(text: str | None) -> tuple[float, float] | None:
 @click.option("--altitude-frame", type=click.Choice(["relative", "terrain"]),
               default="relative", show_default=True,
               help="relative: altitude = z (negative = depth); terrain: above the seabed.")
+@click.option("--max-items", type=int, default=700, show_default=True,
+              help="Most mission items a QGC plan or WPL may hold (ArduSub stores about 700).")
 @force_option()
 def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: float | None,
-           tolerance: float, speed: float | None, altitude_frame: str, force: bool) -> None:
+           tolerance: float, speed: float | None, altitude_frame: str, max_items: int,
+           force: bool) -> None:
     """Write the path of PATH_JSON as a mission whose straight legs are certified clear."""
     from uuvkit.export.mission import plan_mission
     from uuvkit.io import check_output_dir, prepare_output_dir, read_json
@@ -64,13 +67,17 @@ def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: 
     plan = PlanResult.from_json(read_json(path_json), source=str(path_json))
     check_output_dir(out, "export", force=force)
     found = plan_mission(plan, fmt, origin=latlon, clearance=clearance, tolerance=tolerance,
-                         speed=speed, altitude_frame=altitude_frame)  # type: ignore[arg-type]
+                         speed=speed, altitude_frame=altitude_frame,  # type: ignore[arg-type]
+                         max_items=max_items)
     prepare_output_dir(out, "export", force)  # only once everything is known to work
     done = found.write(out)
     w = done.waypoints
     click.echo(f"{w.count} waypoints; every leg certified at {w.clearance:g} m clearance "
                f"(smallest proven clearance {w.min_leg_clearance:.4f} m); largest distance "
                f"from the path {w.max_deviation:.3f} m (tolerance {w.tolerance:g} m)")
+    if done.mission.triggers:
+        click.echo(f"camera: {len(done.mission.triggers) // 2} survey lines triggered "
+                   f"(MAV_CMD_DO_SET_CAM_TRIGG_DIST)")
     click.echo(f"written: {done.path}")
 
 

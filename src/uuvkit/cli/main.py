@@ -24,6 +24,8 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "scene": ("uuvkit.cli.scenes", "scene", "Show or check a scene (preset name or TOML file)."),
     "vehicle": ("uuvkit.cli.vehicle", "vehicle", "Show a vehicle or simulate it open loop."),
     "plan": ("uuvkit.cli.plan", "plan", "Plan a collision-free spline path through a scene."),
+    "survey": ("uuvkit.cli.survey", "survey",
+               "Plan a certified terrain-following coverage survey of an area."),
     "tune": ("uuvkit.cli.control", "tune", "Tune a controller with Nelder-Mead (Table 4)."),
     "track": ("uuvkit.cli.control", "track", "Track a planned path in closed loop."),
     "experiment": ("uuvkit.cli.experiment", "experiment", "Run one of the paper's experiments."),

@@ -63,6 +63,9 @@ class Mission:
         ``"relative"`` (altitude = z, negative below the surface) or ``"terrain"``.
     terrain_height
         ``(m,)`` the waypoints' height above the seabed, m (for the terrain frame).
+    triggers
+        ``((waypoint index, distance m), ...)``: a ``MAV_CMD_DO_SET_CAM_TRIGG_DIST`` item after
+        that waypoint (distance 0 stops the camera), in order.
     """
 
     points: FloatArray
@@ -70,6 +73,7 @@ class Mission:
     speed: float
     altitude_frame: AltitudeFrame = "relative"
     terrain_height: FloatArray | None = None
+    triggers: tuple[tuple[int, float], ...] = ()
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64)
@@ -114,10 +118,22 @@ def _items(mission: Mission) -> list[tuple[int, int, list[float]]]:
     # ground-speed type (1) per MAV_CMD_DO_CHANGE_SPEED; throttle -1: unchanged
     items = [(int(mav.MAV_CMD_DO_CHANGE_SPEED), mission.mav_frame(),
               [1.0, float(mission.speed), -1.0, 0.0, 0.0, 0.0, 0.0])]
+    after: dict[int, list[float]] = {}
+    for k, distance in mission.triggers:
+        after.setdefault(int(k), []).append(float(distance))
     for k in range(mission.points.shape[0]):
         items.append((int(mav.MAV_CMD_NAV_WAYPOINT), mission.mav_frame(),
                       [0.0, 0.0, 0.0, 0.0, float(lat[k]), float(lon[k]), float(alt[k])]))
+        # camera: trigger every `distance` m from here on (0: stop); shutter 0, trigger once
+        # at once (param 3 = 1), as QGroundControl's survey writes it
+        items += [(int(mav.MAV_CMD_DO_SET_CAM_TRIGG_DIST), int(mav.MAV_FRAME_MISSION),
+                   [d, 0.0, 1.0 if d > 0 else 0.0, 0.0, 0.0, 0.0, 0.0]) for d in after.get(k, [])]
     return items
+
+
+def item_count(mission: Mission) -> int:
+    """Number of mission items a flight controller stores (speed, waypoints, camera items)."""
+    return 1 + int(mission.points.shape[0]) + len(mission.triggers)
 
 
 def qgc_plan(mission: Mission) -> dict[str, Any]:

@@ -24,6 +24,7 @@ from uuvkit.export.formats import (
     Mission,
     dump_json,
     geojson,
+    item_count,
     qgc_plan,
     qgc_wpl,
     read_mission,
@@ -39,6 +40,8 @@ from uuvkit.scene.geodesy import LocalFrame
 
 #: Spacing of the poses of the ROS 2 path, m.
 POSE_SPACING = 0.1
+#: Most mission items exported by default: about what an ArduSub flight controller stores.
+MAX_ITEMS = 700
 
 
 def scene_origin(scene: Scene, origin: tuple[float, float] | None) -> LocalFrame:
@@ -114,7 +117,8 @@ def export_mission(plan: PlanResult, format: str, out: Path, **options: Any) -> 
 def plan_mission(plan: PlanResult, format: str, *,
                  origin: tuple[float, float] | None = None, clearance: float | None = None,
                  tolerance: float = 0.5, speed: float | None = None,
-                 altitude_frame: AltitudeFrame = "relative") -> Export:
+                 altitude_frame: AltitudeFrame = "relative",
+                 max_items: int = MAX_ITEMS) -> Export:
     """``plan`` as a mission of ``format``: certified waypoints, nothing written yet.
 
     Parameters
@@ -129,6 +133,13 @@ def plan_mission(plan: PlanResult, format: str, *,
         Planned speed, m/s; default the plan's cruise speed (0.2 m/s without one).
     altitude_frame
         ``"relative"`` (altitude = z) or ``"terrain"`` (height above the seabed).
+    max_items
+        Most mission items a QGC plan or WPL may hold (default :data:`MAX_ITEMS`); more is an
+        error, not a file the vehicle would truncate.
+
+    A survey path (``mode = "survey"``) gets a waypoint at each line's ends and camera
+    triggering: ``MAV_CMD_DO_SET_CAM_TRIGG_DIST`` at the line's start (the distance is the line
+    spacing: the same overlap along the track as across it), 0 at its end (docs/survey.md).
     """
     validation.choice(format, tuple(FORMATS), "format", ParameterError)
     validation.choice(altitude_frame, ("relative", "terrain"), "altitude_frame", ParameterError)
@@ -139,8 +150,12 @@ def plan_mission(plan: PlanResult, format: str, *,
         clearance, "clearance", ParameterError, low=0.0)
     cruise = plan.extra.get("cruise_speed", 0.2)
     speed = float(cruise if speed is None else speed)
+    max_items = validation.integer(max_items, "max_items", ParameterError, low=2)
+    stops, distances = survey_stops(plan)
     waypoints = certified_waypoints(plan.knots, scene.field(clearance=clearance),
-                                    clearance=clearance, tolerance=tolerance)
+                                    clearance=clearance, tolerance=tolerance,
+                                    stops=stops if distances else None)
+    triggers = tuple((k, d) for k, d in zip(waypoints.stops, distances, strict=True))
     terrain_height = None
     if altitude_frame == "terrain":
         terrain_height = seabed_height(scene, waypoints.points)
@@ -148,8 +163,29 @@ def plan_mission(plan: PlanResult, format: str, *,
     mission = Mission(points=waypoints.points, frame=frame or LocalFrame(latitude=0.0,
                                                                         longitude=0.0),
                       speed=speed, altitude_frame=altitude_frame,
-                      terrain_height=terrain_height)
+                      terrain_height=terrain_height, triggers=triggers)
+    items = item_count(mission)
+    if format in ("qgc-plan", "qgc-wpl") and items > max_items:
+        raise ParameterError(f"the mission has {items} items, more than {max_items} (about what "
+                             "an ArduSub flight controller stores): survey a smaller area, or "
+                             "raise the limit if the vehicle stores more", field="max_items")
     return Export(format=format, plan=plan, waypoints=waypoints, mission=mission)
+
+
+def survey_stops(plan: PlanResult) -> tuple[FloatArray, list[float]]:
+    """A survey path's line ends ``(2 k, 3)`` in flying order and the camera trigger distance
+    at each (the spacing at a start, 0 at an end); nothing for other paths."""
+    survey = plan.extra.get("survey") if plan.mode == "survey" else None
+    lines = survey.get("lines") if isinstance(survey, dict) else None
+    if not lines:
+        return np.zeros((0, 3)), []
+    spacing = float(survey.get("spacing_m", 0.0))  # type: ignore[union-attr]
+    try:
+        stops = np.array([[line["start"], line["end"]] for line in lines],
+                         dtype=np.float64).reshape(-1, 3)
+    except (KeyError, TypeError, ValueError) as exc:
+        raise InvalidInputError(f"malformed survey lines: {exc}", field="survey.lines") from None
+    return stops, [spacing, 0.0] * len(lines)
 
 
 def seabed_elevation(scene: Scene, points: FloatArray, field: str = "altitude_frame"

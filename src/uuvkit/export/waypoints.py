@@ -64,6 +64,9 @@ class Waypoints:
     deviations
         ``(m - 1,)`` the largest distance of the spline's dense samples between a leg's ends
         from the leg, m.
+    stops
+        ``(k,)`` the waypoint index of each of the ``stops`` asked for, in their order (empty
+        when none was asked).
     """
 
     points: FloatArray
@@ -71,6 +74,7 @@ class Waypoints:
     tolerance: float
     leg_clearances: FloatArray
     deviations: FloatArray
+    stops: tuple[int, ...] = ()
 
     @property
     def count(self) -> int:
@@ -121,7 +125,7 @@ def _normals(field: DistanceField, points: FloatArray) -> FloatArray:
 
 
 def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: float,
-                        tolerance: float = 0.5) -> Waypoints:
+                        tolerance: float = 0.5, stops: FloatArray | None = None) -> Waypoints:
     """The fewest waypoints (greedy, module docstring) whose legs are certified and tolerant.
 
     Parameters
@@ -135,6 +139,10 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
         The clearance ``field`` includes, m (recorded; legs are certified at it).
     tolerance
         Largest distance of a leg from the spline, m (> 0).
+    stops
+        ``(k, 3)`` points of the path, in the order flown, that must be waypoints (a survey
+        line's ends, where the camera is switched): the dense sample nearest each (searched
+        from the previous one on) ends a leg.
 
     Raises
     ------
@@ -148,13 +156,16 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
     samples = path.resample(max(DENSE_SPACING, float(path.length) / 100_000))
     normals = _normals(field, samples)
     last = samples.shape[0] - 1
+    forced = _stop_samples(samples, stops)
     points = [samples[0]]
     clears: list[float] = []
     deviations: list[float] = []
+    reached: dict[int, int] = {0: 0}
     i = 0
     while i < last:
         best: tuple[int, FloatArray, float, float] | None = None
-        low, high = i + 1, last
+        ahead = forced[forced > i]
+        low, high = i + 1, int(ahead[0]) if ahead.size else last
         while low <= high:  # bisection on the farthest reachable sample
             j = (low + high) // 2
             found = _leg_to(points[-1], samples, normals, i, j, last, field, tolerance)
@@ -173,8 +184,24 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
         points.append(point)
         clears.append(bound)
         deviations.append(deviation)
+        reached[i] = len(points) - 1
     return Waypoints(points=np.array(points), clearance=clearance, tolerance=tolerance,
-                     leg_clearances=np.array(clears), deviations=np.array(deviations))
+                     leg_clearances=np.array(clears), deviations=np.array(deviations),
+                     stops=tuple(reached[int(k)] for k in forced))
+
+
+def _stop_samples(samples: FloatArray, stops: FloatArray | None) -> np.ndarray:
+    """``(k,)`` non-decreasing indices of the samples nearest each stop, in order."""
+    if stops is None or len(stops) == 0:
+        return np.zeros(0, dtype=np.int64)
+    out = []
+    begin = 0
+    for stop in np.asarray(stops, dtype=np.float64).reshape(-1, 3):
+        # the nearest sample from the previous stop on (a line's ends come in flying order)
+        k = begin + int(np.argmin(np.linalg.norm(samples[begin:] - stop, axis=1)))
+        out.append(k)
+        begin = k
+    return np.asarray(out, dtype=np.int64)
 
 
 def _leg_to(start: FloatArray, samples: FloatArray, normals: FloatArray, i: int, j: int,

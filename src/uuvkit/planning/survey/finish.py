@@ -17,6 +17,11 @@ from uuvkit.planning.survey.profile import Gap
 from uuvkit.planning.survey.result import SurveyResult
 from uuvkit.scene import scene_to_mapping
 
+#: Spacing of the samples written with a survey path, m (``path.json`` stays under the 16 MB
+#: a reader accepts: a 5 km survey at the planner's 2 cm would be 30 MB; the certificate is
+#: of the spline itself, and the smallest clearance is measured at 2 cm all the same).
+SAMPLE_SPACING = 0.25
+
 
 def _lines(line: Any) -> list[dict[str, Any]]:
     """Each survey line's first and last point (3-D, m), flying order: the camera triggers."""
@@ -94,7 +99,8 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         scene=scene_to_mapping(scene), algorithm="boustrophedon", seed=int(seed),
         mode="survey", iterations=0, nfev=0, cost=seconds, length=length,
         collision_free=certified, min_clearance=min_clearance, control_points=knots[1:-1],
-        knots=knots, samples=dense, history=np.zeros(0), wall_time_s=wall, extra=extra,
+        knots=knots, samples=parameter_samples(path, max(SAMPLE_SPACING, length / 50_000),
+                                               MAX_DENSE_SAMPLES), history=np.zeros(0), wall_time_s=wall, extra=extra,
         message=message, objective="time", speed_through_water_m_s=setting.travel.speed,
         travel_time_s=seconds)
     return SurveyResult(
