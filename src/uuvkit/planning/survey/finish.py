@@ -100,7 +100,8 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         mode="survey", iterations=0, nfev=0, cost=seconds, length=length,
         collision_free=certified, min_clearance=min_clearance, control_points=knots[1:-1],
         knots=knots, samples=parameter_samples(path, max(SAMPLE_SPACING, length / 50_000),
-                                               MAX_DENSE_SAMPLES), history=np.zeros(0), wall_time_s=wall, extra=extra,
+                                               MAX_DENSE_SAMPLES),
+        history=np.zeros(0), wall_time_s=wall, extra=extra,
         message=message, objective="time", speed_through_water_m_s=setting.travel.speed,
         travel_time_s=seconds)
     return SurveyResult(
