@@ -3,9 +3,10 @@
 A seabed point p of the surveyable area is covered when some path point q has altitude
 ``a(q) = q_z - h(q_x, q_y)`` in ``[A - T, A + T]`` and ``|p - (q_x, q_y)| <= a(q) tan(fov / 2)``.
 The estimator tests the centres of a square grid (step at most a quarter of the line spacing)
-that fall inside the area against path samples at most half a grid step apart: each sample in
-the band marks the centres within its radius (a k-d tree ball query). Coverage is the covered
-centres over the centres inside; each centre stands for ``step^2`` of area.
+that fall inside the area against path samples close enough that their discs miss under a tenth
+of a step of the swath's edge (:func:`uuvkit.planning.survey.finish.sample_spacing`): each
+sample in the band marks the centres within its radius (a k-d tree ball query). Coverage is the
+covered centres over the centres inside; each centre stands for ``step^2`` of area.
 
 The error of the path's sampling: between two samples s apart the union of their discs misses
 at most ``r - sqrt(r^2 - s^2 / 4) ~ s^2 / 8 r`` of the swath's edge (under a millimetre at the
@@ -101,7 +102,7 @@ def coverage_map(region: object, samples: FloatArray,
                  tolerance: float, fov_deg: float, step: float) -> CoverageMap:
     """The coverage grid of the path ``samples (m, 3)`` over ``region`` (module docstring).
 
-    ``samples`` must be at most ``step / 2`` apart (the caller resamples the path).
+    ``samples`` must be close enough for the accuracy wanted (module docstring).
     """
     from scipy.spatial import cKDTree
 

@@ -34,6 +34,19 @@ def _lines(line: Any) -> list[dict[str, Any]]:
     return out
 
 
+def sample_spacing(step: float, sensor: Any) -> float:
+    """Spacing of the path samples the coverage is measured with, m.
+
+    Two discs of radius r whose centres are s apart miss at most ``s^2 / (8 r)`` of the
+    swath's edge between them (:mod:`.coverage`); with r at least ``(A - T) tan(fov / 2)``
+    the spacing ``sqrt(0.8 step r)`` keeps that under a tenth of the grid step, and half the
+    radius or step / 2, whichever is larger, bounds it.
+    """
+    radius = (sensor.altitude - sensor.band) * float(np.tan(np.radians(sensor.fov_deg) / 2.0))
+    return float(min(max(step / 2.0, np.sqrt(0.8 * step * radius)), max(step / 2.0,
+                                                                          radius / 2.0)))
+
+
 def parameter_samples(path: Any, spacing: float, most: int) -> FloatArray:
     """Points of ``path`` at uniform parameters, consecutive ones at most ``spacing`` apart
     (unless that needs more than ``most`` points).
@@ -78,8 +91,8 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     length = float(np.sum(np.linalg.norm(np.diff(dense, axis=0), axis=1)))
     certificate = certify_curve(knots, scene.field(clearance=clearance), margin=0.0)
     min_clearance = float(np.min(scene.field()(dense)))
-    grid_step = setting.spacing / 4.0  # the definition: at most a quarter of the spacing
-    samples = parameter_samples(path, grid_step / 2.0, MAX_DENSE_SAMPLES)
+    grid_step = setting.grid_step  # the definition: at most a quarter of the spacing
+    samples = parameter_samples(path, sample_spacing(grid_step, sensor), MAX_DENSE_SAMPLES)
     grid = coverage_map(surveyable, samples, setting.height, altitude=sensor.altitude,
                         tolerance=sensor.band, fov_deg=sensor.fov_deg, step=grid_step)
     seconds = float(travel_report(setting.travel, samples).travel_time_s)

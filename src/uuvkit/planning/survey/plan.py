@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 from uuvkit.planning.survey.checks import Sensor, check_angle, check_clearance, check_depth
@@ -55,6 +56,7 @@ class _Setting:
     gradient: float
     depth: float | None
     travel: Any
+    grid_step: float
 
 
 def _terrain_height(scene: Scene) -> Any:
@@ -115,9 +117,22 @@ def _gaps(setting: _Setting, line: Polyline) -> tuple[Gap, ...]:
     return tuple(gaps)
 
 
+def _grid_step(spacing: float, given: Any) -> float:
+    """The coverage grid's step: an eighth of the spacing (the definition asks for at most a
+    quarter; the midpoint rule's error is O(step x the covered set's perimeter), and halving
+    the step costs four times the cells of a grid that is small anyway), or one given (m)."""
+    if given is None:
+        return spacing / 8.0
+    step = validation.real(given, "grid_step", ParameterError, low=0.0, low_open=True)
+    if step > spacing / 4.0:
+        raise ParameterError(f"must be at most a quarter of the line spacing "
+                             f"({spacing / 4.0:.6g} m), got {step:g}", field="grid_step")
+    return step
+
+
 def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
              depth: float | None, speed: float, vehicle: Any, start_time: Any,
-             origin: Any) -> tuple[_Setting, Any, Any]:
+             origin: Any, grid_step: Any) -> tuple[_Setting, Any, Any]:
     from uuvkit.planning.survey.area import check_inside, read_area
     from uuvkit.planning.survey.footprints import footprints
     from uuvkit.planning.travel import TravelModel, start_seconds
@@ -141,7 +156,8 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
     setting = _Setting(scene=scene, sensor=sensor, region=polygon.intersection(plane.free),
                        plane=plane, spacing=spacing, step=step, height=height,
                        ceiling=float(scene.bounds_max[2]) - SURFACE_MARGIN,
-                       gradient=climb_gradient(vehicle, speed), depth=depth, travel=travel)
+                       gradient=climb_gradient(vehicle, speed), depth=depth, travel=travel,
+                       grid_step=_grid_step(spacing, grid_step))
     return setting, polygon, surveyable
 
 
@@ -161,6 +177,7 @@ def survey(
     angle: float | None = None,
     origin: tuple[float, float] | None = None,
     start_time: float | str = 0.0,
+    grid_step: float | None = None,
 ) -> SurveyResult:
     """Plan a certified survey of ``area`` at ``altitude`` above the seabed.
 
@@ -198,6 +215,8 @@ def survey(
         (latitude, longitude) of the local origin for a lon/lat area (default the scene's).
     start_time
         When the survey starts in a time-varying current (as :func:`uuvkit.plan`).
+    grid_step
+        Step of the coverage grid, m (default an eighth of the line spacing; at most a quarter).
 
     Returns
     -------
@@ -215,11 +234,9 @@ def survey(
     given = check_angle(angle)
     model = resolve_vehicle(vehicle)
     speed = float(model.params.cruise_speed) if speed is None else speed
-    from uuvkit import validation
-
     speed = validation.real(speed, "speed", ParameterError, low=0.0, low_open=True)
     setting, polygon, surveyable = _setting(scene, area, sensor, extra, constant, speed, model,
-                                            start_time, origin)
+                                            start_time, origin, grid_step)
     best, times = _best_angle(setting, _angles(polygon, given))
     robust = robust_connector(scene, extra, setting.height, sensor.altitude, setting.ceiling)
     plan = layout(setting.region, setting.plane, best, setting.spacing, robust)
