@@ -10,7 +10,6 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 from uuvkit.guidance import path_reference
 from uuvkit.guidance.path import DEFAULT_SAMPLE_TIME
-from uuvkit.scene import scene_from_mapping
 from uuvkit.simulation.closed_loop import (
     ClosedLoopResult,
     ControllerParams,
@@ -33,7 +32,7 @@ def track_path(
     knots: FloatArray | PlanResult,
     controller: ControllerParams | str,
     *,
-    model: VehicleModel | str | None = None,
+    vehicle: VehicleModel | str | None = None,
     speed: float | None = None,
     sample_time: float = DEFAULT_SAMPLE_TIME,
     hold: float = DEFAULT_HOLD,
@@ -42,6 +41,7 @@ def track_path(
     current: CurrentField | Literal["scene"] | None = "scene",
     start_time: float | None = None,
     ground_speed: tuple[FloatArray, FloatArray] | None = None,
+    model: VehicleModel | str | None = None,
 ) -> ClosedLoopResult:
     """Follow the spline through ``knots`` with ``controller`` (eq. 68-70 reference).
 
@@ -54,8 +54,10 @@ def track_path(
     controller
         Controller parameters (PID, T1 or IT2), or ``"pid"``, ``"t1"``, ``"it2"`` for the
         ones shipped for the vehicle (:func:`uuvkit.simulation.tuning.shipped_params`).
-    model
-        The vehicle: a model, a preset name or a vehicle TOML file (default mUUV-WJ-1).
+    vehicle
+        The vehicle: a model, a preset name or a vehicle TOML file (the same keyword as
+        :func:`uuvkit.plan`). Default: the plan's vehicle (its ``vehicle`` record, when that is
+        a preset), else mUUV-WJ-1.
     speed, sample_time, hold
         Cruise speed (m/s; default the vehicle's ``cruise_speed``), controller sample time (s)
         and time held at the goal (s). On an axis without authority the reference holds still
@@ -73,12 +75,32 @@ def track_path(
         ``speed`` (:func:`uuvkit.guidance.path.path_reference`). A plan made with a speed
         through the water carries one (:func:`uuvkit.guidance.path.planned_ground_speed`),
         used when neither ``speed`` nor ``ground_speed`` is given.
+    model
+        Deprecated name of ``vehicle`` (a :class:`DeprecationWarning`).
+
+    Returns
+    -------
+    ClosedLoopResult
+        The run: time, states, thrusts, J, and ``success`` / ``message`` (did it reach the goal).
+
+    Raises
+    ------
+    SimulationDiverged
+        When the closed loop leaves the vehicle's envelope.
     """
-    from uuvkit import vehicle
     from uuvkit.planning.spline import SplinePath
     from uuvkit.simulation.tuning import reference_for, shipped_params
 
-    vehicle_model = vehicle.resolve_vehicle(model)
+    if model is not None:
+        import warnings
+
+        warnings.warn("track_path(model=) is deprecated: use vehicle= (as uuvkit.plan does)",
+                      DeprecationWarning, stacklevel=2)
+        if vehicle is not None:
+            raise ParameterError("give vehicle= only (model= is its deprecated name)",
+                                 field="model")
+        vehicle = model
+    vehicle_model = _plan_vehicle(knots, vehicle)
     params: ControllerParams
     if isinstance(controller, str):
         params = shipped_params(controller, vehicle_model)
@@ -93,8 +115,8 @@ def track_path(
                                  field="current")
         current = _scene_current(knots)
     if start_time is None:
-        extra = getattr(knots, "extra", None) or {}
-        start_time = float(extra.get("start_time_s") or 0.0)
+        travel = getattr(knots, "travel", None)
+        start_time = 0.0 if travel is None else float(travel.start_time_s)
     if ground_speed is None and speed is None:
         ground_speed = planned_ground_speed(knots)
     reference = path_reference(SplinePath(np.asarray(points, dtype=float)),
@@ -105,9 +127,20 @@ def track_path(
                     start_time=start_time)
 
 
+def _plan_vehicle(plan: object, vehicle: VehicleModel | str | None) -> VehicleModel:
+    """``vehicle`` resolved; None: the plan's recorded vehicle when it is a preset (issue 22),
+    else the default vehicle."""
+    from uuvkit.vehicle import preset_names, resolve_vehicle
+
+    if vehicle is None:
+        record = getattr(plan, "vehicle", None)
+        if record is not None and record.name in preset_names():
+            vehicle = record.name
+    return resolve_vehicle(vehicle)
+
+
 def _scene_current(plan: object) -> CurrentField | None:
-    """The current of a plan's scene (None for bare knots or a scene without one)."""
-    mapping = getattr(plan, "scene", None)
-    if not mapping:
-        return None
-    return scene_from_mapping(mapping).current
+    """The current of a plan's live scene (None for bare knots or a scene without one): the
+    plan keeps its :class:`~uuvkit.scene.Scene`, so no seabed or mesh file is read again."""
+    scene = getattr(plan, "scene", None)
+    return None if scene is None else scene.current
