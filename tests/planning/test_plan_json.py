@@ -135,7 +135,7 @@ def test_records_round_trip_and_refuse_a_mistyped_field() -> None:
     ({"samples": [[0, 0]]}, "samples", "finite [x, y, z]"),
     ({"seed": 1.5}, "seed", "must be an integer"),
     ({"version": 7}, "version", "must be 1 or 2"),
-    ({"mode": "fast"}, "mode", "'paper' or 'robust'"),
+    ({"mode": "fast"}, "mode", "'paper', 'robust', 'survey'"),
 ])
 def test_a_bad_document_names_the_field_and_the_file(planned, change, field, problem) -> None:
     doc = {**planned.to_json(), **change}

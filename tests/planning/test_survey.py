@@ -91,7 +91,7 @@ def test_constant_depth_over_a_slope_loses_what_the_geometry_predicts(tmp_path):
     area = "0,0 60,0 60,40 0,40"
     base = uuvkit.survey(scene, area, altitude=4.0, fov=70.0, overlap=0.5, depth=13.0,
                          angle=90, grid_step=0.1)
-    xs = np.array([line["start"][0] for line in base.path.extra["survey"]["lines"]])
+    xs = np.array([line.start[0] for line in base.path.survey.lines])
     a = 7.0 - 0.1 * xs
     seen = (a >= 3.0) & (a <= 5.0)
     r = a[seen] * math.tan(math.radians(35.0))

@@ -176,18 +176,12 @@ def plan_mission(plan: PlanResult, format: str, *,
 
 def survey_stops(plan: PlanResult) -> tuple[FloatArray, list[float]]:
     """A survey path's line ends ``(2 k, 3)`` in flying order and the camera trigger distance
-    at each (the spacing at a start, 0 at an end); nothing for other paths."""
-    survey = plan.extra.get("survey") if plan.mode == "survey" else None
-    lines = survey.get("lines") if isinstance(survey, dict) else None
-    if not lines:
+    at each (the report's trigger distance at a start, 0 at an end); nothing for other paths."""
+    if plan.survey is None or not plan.survey.lines:
         return np.zeros((0, 3)), []
-    spacing = float(survey.get("spacing_m", 0.0))  # type: ignore[union-attr]
-    try:
-        stops = np.array([[line["start"], line["end"]] for line in lines],
-                         dtype=np.float64).reshape(-1, 3)
-    except (KeyError, TypeError, ValueError) as exc:
-        raise InvalidInputError(f"malformed survey lines: {exc}", field="survey.lines") from None
-    return stops, [spacing, 0.0] * len(lines)
+    lines = plan.survey.lines
+    stops = np.array([[line.start, line.end] for line in lines], dtype=np.float64)
+    return stops.reshape(-1, 3), [plan.survey.trigger_distance_m, 0.0] * len(lines)
 
 
 def seabed_elevation(scene: Scene, points: FloatArray, field: str = "altitude_frame"

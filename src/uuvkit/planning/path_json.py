@@ -29,13 +29,14 @@ from uuvkit.planning.records import (
     Travel,
     record_from_json,
 )
+from uuvkit.planning.survey.records import SurveyReport
 from uuvkit.scene import Scene, scene_from_mapping
 
 #: The top-level keys of version 2 (``format`` and ``version`` besides).
 TOP_LEVEL = ("scene", "algorithm", "mode", "objective", "seed", "iterations", "nfev", "status",
              "message", "cost", "length", "certification", "control_points", "knots",
              "samples", "history", "empires_history", "wall_time_s", "travel", "vehicle",
-             "robust")
+             "robust", "survey")
 
 
 class _Reader:
@@ -135,7 +136,8 @@ def read_plan(cls: type[Any], data: Any, source: str | None) -> Any:
     samples = read.points("samples", 0)
     mode = read.text("mode", "paper")
     if mode not in tuple(Mode):
-        raise read.bad(f"must be 'paper' or 'robust', got {mode!r}", "mode")
+        raise read.bad(f"must be one of {', '.join(map(repr, map(str, Mode)))}, got {mode!r}",
+                       "mode")
     objective = read.text("objective", "length")
     if objective not in ("length", "time"):
         raise read.bad(f"must be 'length' or 'time', got {objective!r}", "objective")
@@ -147,7 +149,8 @@ def read_plan(cls: type[Any], data: Any, source: str | None) -> Any:
                                                 derived=("certified_distance_m",)),
                    "travel": read.record(Travel, "travel"),
                    "vehicle": read.record(PlannedVehicle, "vehicle"),
-                   "robust": read.record(RobustReport, "robust")}
+                   "robust": read.record(RobustReport, "robust"),
+                   "survey": read.record(SurveyReport, "survey")}
     else:
         records = _version1_records(read, scene)
     if records["certification"] is None:

@@ -34,10 +34,12 @@ R = TypeVar("R")
 
 
 class Mode(StrEnum):
-    """How a path is planned: ``paper`` (eq. 63-67 exactly) or ``robust`` (certified)."""
+    """How a path is planned: ``paper`` (eq. 63-67 exactly), ``robust`` (certified) or
+    ``survey`` (a certified coverage path, :func:`uuvkit.survey`)."""
 
     PAPER = "paper"
     ROBUST = "robust"
+    SURVEY = "survey"
 
 
 @dataclass(frozen=True, kw_only=True)

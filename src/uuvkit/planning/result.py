@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from uuvkit.arrays import FloatArray
 from uuvkit.planning.records import Certification, Mode, PlannedVehicle, RobustReport, Travel
 from uuvkit.planning.spline import SplinePath
+from uuvkit.planning.survey.records import SurveyReport
 from uuvkit.scene import Scene, scene_to_mapping
 
 #: Largest spacing between the dense samples written with a path, m (at most 5 cm).
@@ -71,6 +72,9 @@ class PlanResult:
         (:class:`~uuvkit.planning.records.PlannedVehicle`; None only in files that predate it).
     robust
         Robust mode's report (:class:`~uuvkit.planning.records.RobustReport`), else None.
+    survey
+        A survey's lines and figures (:class:`~uuvkit.planning.survey.records.SurveyReport`),
+        else None.
 
     ``fun``, ``nit`` and ``x`` are the optimiser result's names for ``cost``, ``iterations``
     and the flattened ``control_points``; ``collision_free`` is ``certification.certified``.
@@ -97,6 +101,7 @@ class PlanResult:
     travel: Travel | None = None
     vehicle: PlannedVehicle | None = None
     robust: RobustReport | None = None
+    survey: SurveyReport | None = None
 
     def __repr__(self) -> str:
         verdict = "certified" if self.collision_free else "NOT certified"
@@ -188,6 +193,7 @@ class PlanResult:
             "travel": optional(self.travel),
             "vehicle": optional(self.vehicle),
             "robust": optional(self.robust),
+            "survey": optional(self.survey),
         }
 
     @classmethod

@@ -10,12 +10,13 @@ from typing import Any
 import numpy as np
 
 from uuvkit.arrays import FloatArray
+from uuvkit.planning.records import Certification, Mode, PlannedVehicle
 from uuvkit.planning.result import DENSE_SPACING, MAX_DENSE_SAMPLES, PlanResult
 from uuvkit.planning.survey.coverage import coverage_map
 from uuvkit.planning.survey.lines import swath_width
 from uuvkit.planning.survey.profile import Gap
+from uuvkit.planning.survey.records import SurveyLine, SurveyReport
 from uuvkit.planning.survey.result import SurveyResult
-from uuvkit.scene import scene_to_mapping
 
 #: Spacing of the samples written with a survey path, m (``path.json`` stays under the 16 MB
 #: a reader accepts: a 5 km survey at the planner's 2 cm would be 30 MB; the certificate is
@@ -23,15 +24,15 @@ from uuvkit.scene import scene_to_mapping
 SAMPLE_SPACING = 0.25
 
 
-def _lines(line: Any) -> list[dict[str, Any]]:
+def _lines(line: Any) -> tuple[SurveyLine, ...]:
     """Each survey line's first and last point (3-D, m), flying order: the camera triggers."""
     out = []
     for index in np.unique(line.line[line.line >= 0]):
         where = np.flatnonzero(line.line == index)
-        out.append({"line": int(index), "start": line.xyz[where[0]].tolist(),
-                    "end": line.xyz[where[-1]].tolist(),
-                    "length_m": float(line.s[where[-1]] - line.s[where[0]])})
-    return out
+        out.append(SurveyLine(line=int(index), start=line.xyz[where[0]].copy(),
+                              end=line.xyz[where[-1]].copy(),
+                              length_m=float(line.s[where[-1]] - line.s[where[0]])))
+    return tuple(out)
 
 
 def sample_spacing(step: float, sensor: Any) -> float:
@@ -83,7 +84,7 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     """Spline, certificate, coverage and the results (see the module docstring)."""
     from uuvkit.planning.certify import certify_curve
     from uuvkit.planning.spline import SplinePath
-    from uuvkit.planning.travel import travel_report
+    from uuvkit.planning.travel import travel_report, with_travel
 
     scene, sensor = setting.scene, setting.sensor
     path = SplinePath(knots)
@@ -99,24 +100,28 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     certified = bool(certificate.clear)
     message = _message(certified, grid.coverage, gaps, connectors)
     wall = time.perf_counter() - began
-    extra = {"clearance": clearance, "certified_margin": clearance,
-             "clearance_lower_bound": (clearance + certificate.lower_bound)
-             if certified else None,
-             "cruise_speed": setting.travel.speed,
-             "survey": {"altitude_m": sensor.altitude, "altitude_tolerance_m": sensor.band,
-                        "depth_m": setting.depth, "fov_deg": sensor.fov_deg,
-                        "overlap": sensor.overlap, "spacing_m": setting.spacing,
-                        "angle_deg": angle, "coverage": grid.coverage,
-                        "lines": _lines(line)}}
-    planned = PlanResult(
-        scene=scene_to_mapping(scene), algorithm="boustrophedon", seed=int(seed),
-        mode="survey", iterations=0, nfev=0, cost=seconds, length=length,
-        collision_free=certified, min_clearance=min_clearance, control_points=knots[1:-1],
-        knots=knots, samples=parameter_samples(path, max(SAMPLE_SPACING, length / 50_000),
-                                               MAX_DENSE_SAMPLES),
-        history=np.zeros(0), wall_time_s=wall, extra=extra,
-        message=message, objective="time", speed_through_water_m_s=setting.travel.speed,
-        travel_time_s=seconds)
+    report = SurveyReport(
+        altitude_m=sensor.altitude, altitude_tolerance_m=sensor.band, depth_m=setting.depth,
+        fov_deg=sensor.fov_deg, overlap=sensor.overlap, spacing_m=setting.spacing,
+        trigger_distance_m=setting.spacing, angle_deg=angle, coverage=grid.coverage,
+        surveyable_area_m2=float(surveyable.area), lines=_lines(line))
+    certification = Certification(
+        certified=certified, scene_clearance_m=float(scene.clearance),
+        extra_clearance_m=clearance,
+        proven_min_margin_m=clearance + float(certificate.lower_bound) if certified else None,
+        measured_min_margin_m=min_clearance)
+    model = setting.vehicle
+    planned = with_travel(PlanResult(
+        scene=scene, algorithm="boustrophedon", seed=int(seed), mode=Mode.SURVEY,
+        iterations=0, nfev=0, cost=seconds, length=length, certification=certification,
+        control_points=knots[1:-1], knots=knots,
+        samples=parameter_samples(path, max(SAMPLE_SPACING, length / 50_000),
+                                  MAX_DENSE_SAMPLES),
+        history=np.zeros(0), wall_time_s=wall, message=message, objective="time",
+        vehicle=PlannedVehicle(name=str(model.params.name),
+                               cruise_speed_m_s=float(model.params.cruise_speed),
+                               speed_through_water_m_s=setting.travel.speed),
+        survey=report), setting.travel, "time", model)
     return SurveyResult(
         success=certified, message=message, coverage=grid.coverage,
         surveyable_area_m2=float(surveyable.area), area_m2=area_m2,

@@ -57,6 +57,7 @@ class _Setting:
     depth: float | None
     travel: Any
     grid_step: float
+    vehicle: Any
 
 
 def _terrain_height(scene: Scene) -> Any:
@@ -157,7 +158,7 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
                        plane=plane, spacing=spacing, step=step, height=height,
                        ceiling=float(scene.bounds_max[2]) - SURFACE_MARGIN,
                        gradient=climb_gradient(vehicle, speed), depth=depth, travel=travel,
-                       grid_step=_grid_step(spacing, grid_step))
+                       grid_step=_grid_step(spacing, grid_step), vehicle=vehicle)
     return setting, polygon, surveyable
 
 
