@@ -257,13 +257,46 @@ def time_seeds(field: PlanningField, travel: TravelModel, counts: tuple[int, ...
     The fastest corridor is fitted with each count of ``counts``; the further corridors with
     the largest only (a polish on time costs 10-20 times one on length).
     """
-    from uuvkit.planning.seeding import fit_control_points
-
     found = time_search(field, travel, options)
+    lower = np.asarray(field.scene.bounds_min, dtype=np.float64)
+    upper = np.asarray(field.scene.bounds_max, dtype=np.float64)
     seeds: list[tuple[str, FloatArray]] = []
     for rank, route in enumerate(found.routes):
         label = "fastest lattice corridor" if rank == 0 else f"lattice corridor {rank + 1}"
         for n in counts if rank == 0 else counts[-1:]:
             seeds.append((f"{label} ({route.lattice_time:.1f} s on the lattice), "
-                          f"{n} control points", fit_control_points(route.points, n)))
+                          f"{n} control points", fit_inside(route.points, n, lower, upper)))
     return seeds
+
+
+#: The fitted seed keeps this far inside the bounds, m.
+SEED_INSET = 0.05
+
+
+def fit_inside(route: FloatArray, n: int, lower: FloatArray, upper: FloatArray,
+               tries: int = 4) -> FloatArray:
+    """Control points ``(n, 3)`` fitted to ``route`` whose spline stays inside the bounds.
+
+    A route along the surface or the bottom layer is fitted by a spline that overshoots it
+    (0.2-0.5 m in the tidal channel), which would start the polish outside the box (an
+    infeasible start costs it a penalty descent first): the route is squeezed away from each
+    bound by the overshoot measured and fitted again, at most ``tries`` times.
+    """
+    from uuvkit.planning.seeding import fit_control_points
+    from uuvkit.planning.spline import SplinePath
+
+    start, goal = route[0], route[-1]
+    limit_low, limit_high = lower + SEED_INSET, upper - SEED_INSET
+    low, high = limit_low, limit_high  # where the route is clipped before the fit
+    points = fit_control_points(route, n)
+    k = np.linspace(0.0, 1.0, 16 * (n + 1) + 1)
+    middle = 0.5 * (lower + upper)
+    for _ in range(tries):
+        curve = SplinePath(np.vstack([start, points, goal])).position(k)
+        below = np.maximum(0.0, limit_low - curve.min(axis=0))
+        above = np.maximum(0.0, curve.max(axis=0) - limit_high)
+        if not (below.any() or above.any()):
+            break
+        low, high = np.minimum(low + below, middle), np.maximum(high - above, middle)
+        points = fit_control_points(np.vstack([start, np.clip(route[1:-1], low, high), goal]), n)
+    return points
