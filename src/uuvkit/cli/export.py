@@ -54,10 +54,12 @@ def parse_origin(text: str | None) -> tuple[float, float] | None:
 @click.option("--ros-distro", type=click.Choice(["humble", "jazzy"]), default="jazzy",
               show_default=True,
               help="rosbag2: the ROS 2 distribution whose bag version to write (5 or 8).")
+@click.option("--max-items", type=int, default=700, show_default=True,
+              help="Most mission items a QGC plan or WPL may hold (ArduSub stores about 700).")
 @force_option()
 def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: float | None,
            tolerance: float, speed: float | None, altitude_frame: str, ros_distro: str,
-           force: bool) -> None:
+           max_items: int, force: bool) -> None:
     """Write the path of PATH_JSON as a mission whose straight legs are certified clear,
     each with the ground speed the plan assumed on it."""
     from uuvkit.export.mission import plan_mission
@@ -72,10 +74,13 @@ def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: 
     check_output_dir(out, "export", force=force)
     found = plan_mission(plan, fmt, origin=latlon, clearance=clearance, tolerance=tolerance,
                          speed=speed, altitude_frame=altitude_frame,  # type: ignore[arg-type]
-                         ros_distro=ros_distro)
+                         ros_distro=ros_distro, max_items=max_items)
     prepare_output_dir(out, "export", force)  # only once everything is known to work
     done = found.write(out)
     click.echo(done.summary())
+    if done.mission.triggers:
+        click.echo(f"camera: {len(done.mission.triggers) // 2} survey lines triggered "
+                   f"(MAV_CMD_DO_SET_CAM_TRIGG_DIST)")
     click.echo(f"written: {done.path}")
 
 

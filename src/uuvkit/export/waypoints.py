@@ -67,6 +67,9 @@ class Waypoints:
     arc_lengths
         ``(m,)`` the spline arc length each waypoint stands for (the dense sample it was
         chosen at, or pushed off), m; None when unknown.
+    stops
+        ``(k,)`` the waypoint index of each of the ``stops`` asked for, in their order (empty
+        when none was asked).
     """
 
     points: FloatArray
@@ -75,6 +78,7 @@ class Waypoints:
     leg_clearances: FloatArray
     deviations: FloatArray
     arc_lengths: FloatArray | None = None
+    stops: tuple[int, ...] = ()
 
     @property
     def count(self) -> int:
@@ -101,10 +105,14 @@ class Waypoints:
         """The same polyline with legs cut in pieces: ``points`` ``(m', 3)`` lie on the legs,
         ``parents`` ``(m' - 1,)`` names each piece's leg. A piece of a certified straight leg
         is certified with the leg's bound (a sub-segment keeps the segment's clearance)."""
+        last = self.points.shape[0] - 1
+        # a stop at the start of leg k is now the start of that leg's first piece
+        stops = tuple(int(np.searchsorted(parents, k)) if k < last else len(points) - 1
+                      for k in self.stops)
         return replace(self, points=np.asarray(points, dtype=np.float64),
                        arc_lengths=np.asarray(arc_lengths, dtype=np.float64),
                        leg_clearances=self.leg_clearances[parents],
-                       deviations=self.deviations[parents])
+                       deviations=self.deviations[parents], stops=stops)
 
 
 def segment_distances(points: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
@@ -135,7 +143,7 @@ def _normals(field: DistanceField, points: FloatArray) -> FloatArray:
 
 
 def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: float,
-                        tolerance: float = 0.5) -> Waypoints:
+                        tolerance: float = 0.5, stops: FloatArray | None = None) -> Waypoints:
     """The fewest waypoints (greedy, module docstring) whose legs are certified and tolerant.
 
     Parameters
@@ -149,6 +157,10 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
         The clearance ``field`` includes, m (recorded; legs are certified at it).
     tolerance
         Largest distance of a leg from the spline, m (> 0).
+    stops
+        ``(k, 3)`` points of the path, in the order flown, that must be waypoints (a survey
+        line's ends, where the camera is switched): the dense sample nearest each (searched
+        from the previous one on) ends a leg.
 
     Raises
     ------
@@ -162,14 +174,17 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
     samples = path.resample(max(DENSE_SPACING, float(path.length) / 100_000))
     normals = _normals(field, samples)
     last = samples.shape[0] - 1
+    forced = _stop_samples(samples, stops)
     points = [samples[0]]
     chosen = [0]
     clears: list[float] = []
     deviations: list[float] = []
+    reached: dict[int, int] = {0: 0}
     i = 0
     while i < last:
         best: tuple[int, FloatArray, float, float] | None = None
-        low, high = i + 1, last
+        ahead = forced[forced > i]
+        low, high = i + 1, int(ahead[0]) if ahead.size else last
         while low <= high:  # bisection on the farthest reachable sample
             j = (low + high) // 2
             found = _leg_to(points[-1], samples, normals, i, j, last, field, tolerance)
@@ -189,11 +204,26 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
         points.append(point)
         clears.append(bound)
         deviations.append(deviation)
+        reached[i] = len(points) - 1
     # the dense samples are equally spaced by arc length (SplinePath.resample)
     arc = np.array(chosen, dtype=np.float64) * (float(path.length) / max(last, 1))
     return Waypoints(points=np.array(points), clearance=clearance, tolerance=tolerance,
                      leg_clearances=np.array(clears), deviations=np.array(deviations),
-                     arc_lengths=arc)
+                     arc_lengths=arc, stops=tuple(reached[int(k)] for k in forced))
+
+
+def _stop_samples(samples: FloatArray, stops: FloatArray | None) -> np.ndarray:
+    """``(k,)`` non-decreasing indices of the samples nearest each stop, in order."""
+    if stops is None or len(stops) == 0:
+        return np.zeros(0, dtype=np.int64)
+    out = []
+    begin = 0
+    for stop in np.asarray(stops, dtype=np.float64).reshape(-1, 3):
+        # the nearest sample from the previous stop on (a line's ends come in flying order)
+        k = begin + int(np.argmin(np.linalg.norm(samples[begin:] - stop, axis=1)))
+        out.append(k)
+        begin = k
+    return np.asarray(out, dtype=np.int64)
 
 
 def _leg_to(start: FloatArray, samples: FloatArray, normals: FloatArray, i: int, j: int,
