@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import InvalidInputError
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 #: Most vertices an area may have (a guard against runaway files).
 MAX_VERTICES = 100_000

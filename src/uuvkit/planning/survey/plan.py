@@ -61,7 +61,7 @@ class _Setting:
 
 
 def _terrain_height(scene: Scene) -> Any:
-    from uuvkit.scene.terrain import TerrainField
+    from uuvkit.scene.terrain.field import TerrainField
 
     terrain = next((s for s in scene.solids if isinstance(s, TerrainField)), None)
     if terrain is None:
@@ -137,7 +137,7 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
     from uuvkit.planning.survey.area import check_inside, read_area
     from uuvkit.planning.survey.footprints import footprints
     from uuvkit.planning.travel import TravelModel, start_seconds
-    from uuvkit.scene.geodesy import LocalFrame
+    from uuvkit.scene.geodesy.frame import LocalFrame
 
     height = _terrain_height(scene)
     frame = LocalFrame(latitude=origin[0], longitude=origin[1]) if origin is not None \
