@@ -1,15 +1,17 @@
-"""The pipeline runs one way: no import cycles between modules, no import from a lower stage to a
-higher one (the order of docs/DEVELOPING.md).
+"""The pipeline runs one way: no import ring between modules, no import from a lower stage to a
+higher one, no import between sibling stages (the partial order of docs/DEVELOPING.md)::
+
+    vehicle | scene | optimize | guidance  <  control | planning  <  export | simulation
+        <  experiments  <  report  <  cli
 
 Every module of ``src/uuvkit`` is parsed with :mod:`ast` (nothing is imported). Which imports
 count, and why:
 
-* An import at module level or **inside a function** counts for both checks: a lazy import is
-  still a dependency (it only moves the cost), and two modules that lazily import each other
-  are as tangled as two that do so at the top.
-* An import inside ``if TYPE_CHECKING:`` counts for the stage order (a lower stage that names
-  a higher stage's type knows about that stage) but not for cycles: it never runs, and naming
-  a sibling's type without importing it at run time is exactly how a cycle is broken.
+* Every import counts for both checks: at module level, **inside a function** (a lazy import is
+  still a dependency, it only moves the cost) and under ``if TYPE_CHECKING:`` (a module that
+  names another's type knows about it; two modules that name each other's types are as tangled
+  as two that import each other, so a ring is broken by a protocol or by moving the shared
+  type down, not by hiding one side under ``TYPE_CHECKING``).
 * ``from package import name`` is an edge to ``package.name`` when that is a module, to the
   module a lazy package export (``_EXPORTS = {"name": "uuvkit.x.y"}``) names when it is one,
   and to the package's ``__init__`` otherwise.
@@ -18,8 +20,9 @@ count, and why:
   re-exporting it, a pattern Python supports).
 
 A stage is the first package under ``uuvkit`` (``uuvkit.planning.cost`` is in ``planning``);
-the top-level modules (``errors``, ``io``, ``validation``, ``frames``, ``_lazy`` and the root
-``__init__``, which only holds ``__version__`` and string-named lazy shortcuts) are the bottom.
+the top-level modules (``errors``, ``io``, ``validation``, ``frames``, ``arrays``, ``registry``,
+``_lazy`` and the root ``__init__``, which only holds ``__version__`` and string-named lazy
+shortcuts) are the bottom.
 """
 
 from __future__ import annotations
@@ -33,13 +36,18 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src"
 PACKAGE = "uuvkit"
 
-#: The stages, bottom first (docs/DEVELOPING.md); a module may import its own stage and lower.
-STAGES: tuple[str, ...] = (
-    "", "vehicle", "scene", "optimize", "planning", "export", "guidance", "control", "simulation",
-    "experiments", "report", "cli",
+#: The stages by level, bottom first (docs/DEVELOPING.md): a module may import its own stage
+#: and the stages of lower levels, never a sibling of its own level.
+LEVELS: tuple[tuple[str, ...], ...] = (
+    ("",), ("vehicle", "scene", "optimize", "guidance"), ("control", "planning"),
+    ("export", "simulation"), ("experiments",), ("report",), ("cli",),
 )
+#: The stages, bottom first, siblings in their documented order.
+STAGES: tuple[str, ...] = tuple(stage for level in LEVELS for stage in level)
 #: Top-level modules of the bottom stage ("" above).
-BOTTOM = frozenset({"errors", "io", "validation", "frames", "arrays", "_lazy"})
+BOTTOM = frozenset({"errors", "io", "validation", "frames", "arrays", "registry", "_lazy"})
+#: The partial order as docs/DEVELOPING.md writes it.
+ORDER_LINE = " < ".join(" | ".join(level) for level in LEVELS[1:])
 
 Graph = Mapping[str, set[str]]
 
@@ -147,9 +155,10 @@ def stage_of(module: str) -> str:
     return parts[1]
 
 
-def upward_imports(graph: Graph, stages: tuple[str, ...] = STAGES) -> list[str]:
-    """Every edge from a lower stage to a higher one, as ``"a -> b (stage x -> y)"``."""
-    rank = {stage: i for i, stage in enumerate(stages)}
+def upward_imports(graph: Graph, levels: tuple[tuple[str, ...], ...] = LEVELS) -> list[str]:
+    """Every edge from a lower stage to a higher one or between siblings of one level, as
+    ``"a -> b (stage x -> y)"`` (``"(siblings x -> y)"``)."""
+    rank = {stage: i for i, level in enumerate(levels) for stage in level}
     found = []
     for module, targets in sorted(graph.items()):
         for target in sorted(targets):
@@ -158,6 +167,8 @@ def upward_imports(graph: Graph, stages: tuple[str, ...] = STAGES) -> list[str]:
                 found.append(f"{module} -> {target} (stage not in the documented order)")
             elif rank[high] > rank[low]:
                 found.append(f"{module} -> {target} ({low or 'bottom'} -> {high})")
+            elif rank[high] == rank[low] and high != low:
+                found.append(f"{module} -> {target} (siblings {low} -> {high})")
     return found
 
 
@@ -218,11 +229,6 @@ def graph() -> dict[str, set[str]]:
     return import_graph()
 
 
-@pytest.fixture(scope="module")
-def runtime_graph() -> dict[str, set[str]]:
-    return import_graph(typing_imports=False)
-
-
 def test_every_stage_of_the_package_is_in_the_documented_order(graph) -> None:
     stages = {stage_of(m) for m in graph}
     assert stages <= set(STAGES), f"stages missing from the order: {stages - set(STAGES)}"
@@ -231,6 +237,7 @@ def test_every_stage_of_the_package_is_in_the_documented_order(graph) -> None:
 
 def test_the_order_is_the_one_docs_developing_documents() -> None:
     text = (SRC.parent / "docs" / "DEVELOPING.md").read_text(encoding="utf-8")
+    assert ORDER_LINE in " ".join(text.split()), ORDER_LINE
     layout = text.split("## Layout")[1].split("```")[1]  # the layout block, bottom first
     listed = [line.split()[0].rstrip("/") for line in layout.splitlines()[2:] if line.strip()]
     named = [s for s in listed if s in STAGES]
@@ -245,8 +252,8 @@ def test_no_import_goes_from_a_lower_stage_to_a_higher_one(graph) -> None:
     assert upward_imports(graph) == []
 
 
-def test_no_modules_import_each_other_in_a_cycle(runtime_graph) -> None:
-    assert cycles(runtime_graph) == []
+def test_no_import_ring_type_only_and_function_level_imports_included(graph) -> None:
+    assert cycles(graph) == []
 
 
 def test_the_walker_sees_lazy_type_only_and_relative_imports(tmp_path: Path) -> None:
@@ -288,10 +295,16 @@ def test_the_checks_fail_on_a_synthetic_cycle_and_upward_edge() -> None:
         "uuvkit.cli.main": {"uuvkit.report.figures"},     # downward: fine
         "uuvkit.report.figures": set(),
         "uuvkit.seabed.grid": set(),                      # a stage nobody placed in the order
+        "uuvkit.guidance.ref": {"uuvkit.scene.a"},        # siblings: guidance | scene
+        "uuvkit.planning.plan": {"uuvkit.scene.a",        # downward: fine
+                                 "uuvkit.control.pid"},   # siblings: control | planning
+        "uuvkit.control.pid": {"uuvkit.guidance.ref"},    # downward: fine
     }
     assert cycles(synthetic) == [["uuvkit.scene.a", "uuvkit.scene.b", "uuvkit.scene.c"],
                                  ["uuvkit.simulation.x", "uuvkit.vehicle.model"]]
     assert upward_imports(synthetic) == [
+        "uuvkit.guidance.ref -> uuvkit.scene.a (siblings guidance -> scene)",
+        "uuvkit.planning.plan -> uuvkit.control.pid (siblings planning -> control)",
         "uuvkit.vehicle.model -> uuvkit.simulation.x (vehicle -> simulation)"]
     assert cycles({"uuvkit.a": {"uuvkit.b"}, "uuvkit.b": set()}) == []
     assert upward_imports({"uuvkit.seabed.grid": {"uuvkit.errors"}}) == [

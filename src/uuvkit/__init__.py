@@ -24,8 +24,8 @@ from typing import Any
 __version__ = "0.1.0"
 
 _SUBMODULES = {
-    "errors", "frames", "io", "validation", "vehicle", "scene", "planning", "optimize",
-    "guidance", "control", "simulation", "experiments", "report", "cli",
+    "errors", "frames", "io", "validation", "registry", "vehicle", "scene", "planning",
+    "optimize", "guidance", "control", "export", "simulation", "experiments", "report", "cli",
 }
 #: Top-level name -> (module, attribute), imported on first access.
 _SHORTCUTS = {

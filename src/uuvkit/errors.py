@@ -80,6 +80,11 @@ class ParameterError(InvalidInputError):
     """Invalid algorithm, controller or experiment parameters, or CLI options."""
 
 
+class UnknownKindError(InvalidInputError):
+    """A kind no registry knows (of solid, controller or allocator): the message lists the
+    known ones (:class:`uuvkit.registry.Registry`)."""
+
+
 class InfeasibleError(UuvkitError):
     """A well-formed request that cannot be met (start inside an obstacle, a zero budget)."""
 

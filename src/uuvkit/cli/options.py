@@ -36,26 +36,36 @@ def force_option() -> Any:
 
 
 def load_vehicle_model(ref: str) -> Any:
-    """A vehicle preset name or a TOML file -> VehicleModel (errors name ``--vehicle``)."""
+    """A vehicle preset name or a TOML file -> VehicleModel: :func:`uuvkit.vehicle.resolve_vehicle`
+    with its errors naming ``--vehicle``."""
     from uuvkit import vehicle
 
-    if ref in vehicle.preset_names():
-        return vehicle.preset(ref)
-    path = Path(ref)
-    if path.suffix != ".toml":
-        raise ParameterError(f"unknown vehicle {ref!r}: not a preset "
-                             f"({', '.join(vehicle.preset_names())}) and not a .toml file",
-                             field="--vehicle")
-    return vehicle.VehicleModel(vehicle.load_vehicle(path))
+    try:
+        return vehicle.resolve_vehicle(ref)
+    except ParameterError as exc:
+        if exc.field == "vehicle":
+            raise ParameterError(exc.problem, field="--vehicle") from None
+        raise
+
+
+class _PresetHelp(click.Option):
+    """An option whose help ends with the vehicle presets, listed from ``uuvkit/data/*.toml``
+    only when the help is shown (a command's start-up does not import the vehicle package)."""
+
+    def get_help_record(self, ctx: click.Context) -> tuple[str, str] | None:
+        from uuvkit import vehicle
+
+        self.help = f"Vehicle preset ({', '.join(vehicle.preset_names())}) or TOML file."
+        return super().get_help_record(ctx)
 
 
 def vehicle_option(default: str | None = "mUUV-WJ-1") -> Any:
-    """``--vehicle NAME|FILE``: a preset (mUUV-WJ-1, BlueROV2-Heavy, BlueROV2) or a TOML file
+    """``--vehicle NAME|FILE``: a preset (any ``uuvkit/data/*.toml``) or a TOML file
     (``default`` None: the command chooses, e.g. the plan's vehicle)."""
     return click.option("--vehicle", "vehicle_ref", default=default,
                         show_default=default is not None,
-                        metavar="NAME|FILE",
-                        help="Vehicle preset (mUUV-WJ-1, BlueROV2-Heavy, BlueROV2) or TOML file.")
+                        metavar="NAME|FILE", cls=_PresetHelp,
+                        help="Vehicle preset or TOML file.")
 
 
 def off_channels_note(model: Any) -> str | None:

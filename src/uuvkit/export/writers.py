@@ -4,9 +4,10 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from uuvkit.export.formats import (
+    Mission,
     dump_json,
     geojson,
     qgc_plan,
@@ -15,9 +16,27 @@ from uuvkit.export.formats import (
 )
 from uuvkit.export.formats import write_rosbag2 as _rosbag2
 from uuvkit.io import atomic_write_text
+from uuvkit.planning.result import PlanResult
 
-if TYPE_CHECKING:
-    from uuvkit.export.mission import Export
+
+class Export(Protocol):
+    """What a writer reads of an :class:`uuvkit.export.mission.Export` (named by its members,
+    not imported: the mission module looks the writers up, so importing it would be a ring)."""
+
+    @property
+    def mission(self) -> Mission:
+        """The certified waypoints as a mission."""
+        ...
+
+    @property
+    def plan(self) -> PlanResult:
+        """The plan the mission flies."""
+        ...
+
+    @property
+    def ros_distro(self) -> str:
+        """The ROS 2 distribution of a bag."""
+        ...
 
 #: Spacing of the poses of the ROS 2 path and of GeoJSON's LineString, m.
 POSE_SPACING = 0.1

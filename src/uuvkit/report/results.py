@@ -66,8 +66,10 @@ class ResultView:
         return name if isinstance(name, str) and name else "scene"
 
 
-def resolve_scene(value: Any) -> dict[str, Any]:
-    """A scene mapping from a mapping, or from a preset name (``uuvkit.scene.preset``)."""
+def scene_mapping(value: Any) -> dict[str, Any]:
+    """A scene *mapping* (what a result file holds) from a mapping, or from a preset name
+    (``uuvkit.scene.preset``); :func:`uuvkit.scene.resolve_scene` is the one resolver of a
+    name or file to a :class:`~uuvkit.scene.Scene`."""
     if isinstance(value, str):
         from uuvkit.scene import preset
 
@@ -165,7 +167,7 @@ def read_result(path: str | os.PathLike[str]) -> ResultView:
                 "'path_samples' / 'trajectory')",
                 field="samples",
             )
-        scene = resolve_scene(fields.require(data, "scene", "scene", InvalidInputError))
+        scene = scene_mapping(fields.require(data, "scene", "scene", InvalidInputError))
         view = ResultView(scene=scene, summary=_summary(data, ""), sources=[str(p)])
         if kind == "path":
             fields.require(data, "samples", "samples", InvalidInputError)

@@ -21,14 +21,8 @@ from numpy.typing import ArrayLike
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, SceneError
 from uuvkit.report import fields
-from uuvkit.report.meshes import (
-    DEFAULT_SEGMENTS,
-    TriangleMesh,
-    annulus_slab_mesh,
-    box_mesh,
-    clip_line_to_box,
-    sphere_mesh,
-)
+from uuvkit.report.meshes import DEFAULT_SEGMENTS, TriangleMesh
+from uuvkit.report.obstacle_views import OBSTACLE_VIEWS
 
 #: Most vertices drawn per polyline; longer ones are thinned evenly (ends kept). A 100 Hz
 #: trajectory of 60 s has 6000 samples, more than a screen shows, and each costs page size.
@@ -61,10 +55,6 @@ def decimate(points: ArrayLike, max_points: int = MAX_POLYLINE_POINTS) -> FloatA
     return p[keep]
 
 
-def _error(problem: str, field: str) -> SceneError:
-    return SceneError(problem, field=field)
-
-
 def obstacle_mesh(
     obstacle: Mapping[str, Any],
     bounds_min: ArrayLike,
@@ -75,83 +65,21 @@ def obstacle_mesh(
     """The closed surface of one obstacle mapping; ``None`` if nothing of it is in the bounds.
 
     Only an infinite cylinder whose axis misses the bounds box gives ``None``; every other
-    obstacle is drawn whole, even where it reaches outside the bounds.
+    obstacle is drawn whole, even where it reaches outside the bounds. The drawing is the
+    type's :class:`~uuvkit.report.obstacle_views.ObstacleView`.
     """
-    err = SceneError
-    kind = fields.require(obstacle, "type", f"{field}.type", err)
+    kind = fields.require(obstacle, "type", f"{field}.type", SceneError)
 
     def get(key: str) -> Any:
-        return fields.require(obstacle, key, f"{field}.{key}", err)
+        return fields.require(obstacle, key, f"{field}.{key}", SceneError)
 
-    if kind == "sphere":
-        center = fields.vector3(get("center"), f"{field}.center", err)
-        radius = fields.number(get("radius"), f"{field}.radius", err, 0.0, strict=True)
-        return sphere_mesh(center, radius, segments)
-    if kind == "box":
-        lower = fields.vector3(get("min"), f"{field}.min", err)
-        upper = fields.vector3(get("max"), f"{field}.max", err)
-        if not np.all(upper > lower):
-            raise _error("must be > min in every coordinate", f"{field}.max")
-        return box_mesh(lower, upper)
-    if kind == "cylinder":
-        center = fields.vector3(get("center"), f"{field}.center", err)
-        radius = fields.number(get("radius"), f"{field}.radius", err, 0.0, strict=True)
-        axis = _axis(obstacle.get("axis", [0.0, 0.0, 1.0]), f"{field}.axis")
-        length = obstacle.get("length")
-        if length is not None:
-            half = 0.5 * fields.number(length, f"{field}.length", err, 0.0, strict=True)
-            return annulus_slab_mesh(center, axis, 0.0, radius, half, segments)
-        span = clip_line_to_box(center, axis, bounds_min, bounds_max)
-        if span is None:
-            return None
-        middle = center + 0.5 * (span[0] + span[1]) * axis / np.linalg.norm(axis)
-        return annulus_slab_mesh(middle, axis, 0.0, radius, 0.5 * (span[1] - span[0]), segments)
-    if kind == "disk":
-        center = fields.vector3(get("center"), f"{field}.center", err)
-        axis = _axis(get("axis"), f"{field}.axis")
-        thickness = fields.number(get("thickness"), f"{field}.thickness", err, 0.0, strict=True)
-        radius = fields.number(get("radius"), f"{field}.radius", err, 0.0, strict=True)
-        hole = fields.number(obstacle.get("hole_radius", 0.0), f"{field}.hole_radius", err, 0.0)
-        if hole >= radius:
-            raise _error(f"must be < radius ({radius:g}), got {hole:g}", f"{field}.hole_radius")
-        return annulus_slab_mesh(center, axis, hole, radius, 0.5 * thickness, 2 * segments)
-    raise _error(
-        f"unknown obstacle type {fields.describe(kind)}; types: sphere, cylinder, box, disk",
-        f"{field}.type",
-    )
-
-
-def _axis(value: Any, field: str) -> FloatArray:
-    axis = fields.vector3(value, field, SceneError)
-    if not np.any(axis != 0.0):
-        raise _error("must not be zero", field)
-    return axis
-
-
-def _fmt(v: ArrayLike) -> str:
-    return "(" + ", ".join(f"{x:.4g}" for x in np.asarray(v, dtype=float).ravel()) + ")"
+    view = OBSTACLE_VIEWS.get(kind, field=f"{field}.type")
+    return view.mesh(obstacle, get, bounds_min, bounds_max, field, segments)
 
 
 def obstacle_label(obstacle: Mapping[str, Any]) -> str:
     """One-line description of an (already checked) obstacle mapping, for hover text."""
-    kind = obstacle["type"]
-    if kind == "sphere":
-        return f"sphere, centre {_fmt(obstacle['center'])} m, radius {obstacle['radius']:.4g} m"
-    if kind == "box":
-        return f"box from {_fmt(obstacle['min'])} to {_fmt(obstacle['max'])} m"
-    if kind == "cylinder":
-        length = obstacle.get("length")
-        extent = "infinite" if length is None else f"length {length:.4g} m"
-        return (
-            f"cylinder, axis {_fmt(obstacle.get('axis', (0, 0, 1)))} through "
-            f"{_fmt(obstacle['center'])} m, radius {obstacle['radius']:.4g} m, {extent}"
-        )
-    hole = obstacle.get("hole_radius", 0.0)
-    return (
-        f"disk, centre {_fmt(obstacle['center'])} m, axis {_fmt(obstacle['axis'])}, "
-        f"radius {obstacle['radius']:.4g} m, thickness {obstacle['thickness']:.4g} m"
-        + (f", hole radius {hole:.4g} m" if hole else "")
-    )
+    return OBSTACLE_VIEWS.get(obstacle["type"]).label(obstacle)
 
 
 def read_scene(scene: Mapping[str, Any]) -> dict[str, Any]:

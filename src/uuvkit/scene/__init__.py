@@ -16,6 +16,7 @@ know its file format).
 from __future__ import annotations
 
 from uuvkit.scene.current.field import CurrentField
+from uuvkit.scene.field import DistanceField, Guarantee
 from uuvkit.scene.presets import ALIASES, preset, preset_names, presets, resolve_scene
 from uuvkit.scene.primitives.obstacles import Box, Cylinder, Disk, Obstacle, Sphere
 from uuvkit.scene.scene import MAX_OBSTACLES, PackedScene, Scene
@@ -34,6 +35,8 @@ __all__ = [
     "CurrentField",
     "Cylinder",
     "Disk",
+    "DistanceField",
+    "Guarantee",
     "Obstacle",
     "PackedScene",
     "Scene",

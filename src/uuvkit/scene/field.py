@@ -29,6 +29,7 @@ arrays; the planners do not change.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any, Literal, NamedTuple, Protocol, runtime_checkable
 
@@ -101,6 +102,20 @@ class Guarantee:
         return Guarantee.lower_bound(max(self.lipschitz, other.lipschitz))
 
 
+class CompiledSolid(Protocol):
+    """A solid's compiled arrays: a ``NamedTuple`` whose last field is its ``kind``, the name
+    under which :mod:`uuvkit.scene.solids` registers its kernels."""
+
+    @property
+    def kind(self) -> str:
+        """The registered kind (``"terrain"``, ``"mesh"``, ...)."""
+        ...
+
+    def __iter__(self) -> Iterator[Any]:
+        """The fields, ``kind`` last."""
+        ...
+
+
 class CompiledField(NamedTuple):
     """A field as plain arrays for the compiled kernels of :mod:`uuvkit.scene.kernels`.
 
@@ -137,7 +152,7 @@ class CompiledField(NamedTuple):
     lower: FloatArray
     upper: FloatArray
     box: bool = True
-    solids: tuple[Any, ...] = ()
+    solids: tuple[CompiledSolid, ...] = ()
 
 
 @runtime_checkable
@@ -155,6 +170,30 @@ class DistanceField(Protocol):
 
     def compiled(self) -> CompiledField:
         """The field as arrays for the compiled kernels."""
+        ...
+
+
+@runtime_checkable
+class SolidField(Protocol):
+    """One solid of a scene (a seabed, a mesh, land) as a distance field: a guarantee and a
+    numpy definition as a :class:`DistanceField` has, but compiled into one
+    :class:`CompiledSolid` (not a whole :class:`CompiledField`)."""
+
+    @property
+    def guarantee(self) -> Guarantee:
+        """What the value means."""
+        ...
+
+    def signed_distance(self, points: ArrayLike) -> FloatArray:
+        """Signed distance (m) at points ``(..., 3)`` -> ``(...)`` (numpy definition)."""
+        ...
+
+    def __call__(self, points: ArrayLike) -> FloatArray:
+        """The field at points ``(..., 3)`` through its compiled kernel (same values)."""
+        ...
+
+    def compiled(self) -> CompiledSolid:
+        """The solid's arrays for its kind's kernels."""
         ...
 
 

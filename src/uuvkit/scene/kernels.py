@@ -18,22 +18,24 @@ Importing this module imports numba; :mod:`uuvkit.scene` itself does not.
 from __future__ import annotations
 
 import math
-from typing import Any, Protocol
+from typing import Protocol
 
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.field import CompiledField
+from uuvkit.scene.field import CompiledField, CompiledSolid
 from uuvkit.scene.primitives.gaps import (
     axisymmetric_gaps,
     box_gaps,
     gaps_signed_distance,
     gaps_within,
+    packed_gaps,
     sphere_gaps,
 )
 from uuvkit.scene.primitives.obstacles import BOX_CODE, SPHERE_CODE, as_points
+from uuvkit.scene.solids import kernel_arguments, solid_kind
 
 # Every primitive is written once, as its "gaps" (:mod:`uuvkit.scene.primitives.gaps`); the signed
 # distance and the collision test are two readings of the same gaps.
@@ -44,11 +46,7 @@ def obstacle_gaps(
     code: int, p: FloatArray, x: float, y: float, z: float
 ) -> tuple[float, float, float]:
     """Gaps of one packed obstacle (type code, params row ``p``) at (x, y, z)."""
-    if code == SPHERE_CODE:
-        return sphere_gaps(x, y, z, p[0], p[1], p[2], p[3])
-    if code == BOX_CODE:
-        return box_gaps(x, y, z, p[0], p[1], p[2], p[3], p[4], p[5])
-    return axisymmetric_gaps(x, y, z, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8])
+    return packed_gaps(code, p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], x, y, z)
 
 
 @njit(cache=True)
@@ -232,44 +230,24 @@ def polyline_length_and_collisions(
     return lengths, counts
 
 
-def _solid_kernels(kind: str) -> tuple[Any, Any]:
-    """The (min, mark) kernels of a compiled solid's kind."""
-    if kind == "terrain":
-        from uuvkit.scene.terrain.kernels import terrain_mark, terrain_min
-
-        return terrain_min, terrain_mark
-    if kind == "primitives":
-        from uuvkit.scene.primitives.kernels import primitives_mark, primitives_min
-
-        return primitives_min, primitives_mark
-    if kind == "land":
-        from uuvkit.scene.land.kernels import land_mark, land_min
-
-        return land_min, land_mark
-    from uuvkit.scene.mesh.kernels import mesh_mark, mesh_min
-
-    return mesh_min, mesh_mark
-
-
-#: Order in which :func:`solids_mark` tests the kinds: cheapest first (points hit are skipped).
-_MARK_ORDER = {"terrain": 0, "land": 1, "primitives": 2, "mesh": 3}
-
-
-def solids_min(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z: FloatArray,
-               out: FloatArray) -> None:
+def solids_min(solids: tuple[CompiledSolid, ...], clearance: float, x: FloatArray,
+               y: FloatArray, z: FloatArray, out: FloatArray) -> None:
     """``out = min(out, solid value - clearance)`` for each compiled solid (terrain, land,
-    mesh, indexed primitives): one kernel call per solid for the whole batch of points (contiguous
-    rows x, y, z)."""
+    mesh, indexed primitives, or any kind of :mod:`uuvkit.scene.solids`): one kernel call per
+    solid for the whole batch of points (contiguous rows x, y, z)."""
     for solid in solids:
-        _solid_kernels(solid.kind)[0](x, y, z, *solid[:-1], clearance, out)
+        distance, _ = solid_kind(solid).kernels()
+        distance(x, y, z, *kernel_arguments(solid), clearance, out)
 
 
-def solids_mark(solids: tuple, clearance: float, x: FloatArray, y: FloatArray, z: FloatArray,
-                hit: NDArray[np.bool_]) -> None:
-    """``hit |= solid value < clearance`` for each compiled solid (points already hit are
-    skipped: the cheap tests run first)."""
-    for solid in sorted(solids, key=lambda s: _MARK_ORDER.get(s.kind, 4)):
-        _solid_kernels(solid.kind)[1](x, y, z, *solid[:-1], clearance, hit)
+def solids_mark(solids: tuple[CompiledSolid, ...], clearance: float, x: FloatArray,
+                y: FloatArray, z: FloatArray, hit: NDArray[np.bool_]) -> None:
+    """``hit |= solid value < clearance`` for each compiled solid, in the registered order of
+    their kinds (points already hit are skipped: the cheap tests run first)."""
+    kinds = [solid_kind(solid) for solid in solids]
+    for k in sorted(range(len(solids)), key=lambda k: kinds[k].order):
+        _, collision = kinds[k].kernels()
+        collision(x, y, z, *kernel_arguments(solids[k]), clearance, hit)
 
 
 def field_distance(field: CompiledField, points: ArrayLike) -> FloatArray:

@@ -20,7 +20,7 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.checks import Vector3, as_name, as_text, as_vector3, corners, non_negative
 from uuvkit.scene.current.field import CurrentField, check_current_covers
-from uuvkit.scene.field import CompiledField
+from uuvkit.scene.field import CompiledField, SolidField
 from uuvkit.scene.geodesy.frame import LocalFrame
 from uuvkit.scene.mesh.solid import MeshObstacle
 from uuvkit.scene.primitives.obstacles import Obstacle, as_points
@@ -148,12 +148,12 @@ class Scene:
         return self.current is not None and bool(np.any(self.current.land))
 
     @cached_property
-    def solids(self) -> tuple[Any, ...]:
+    def solids(self) -> tuple[SolidField, ...]:
         """The distance fields of the seabed, the meshes and the current grid's land (built
         once)."""
         from uuvkit.scene.terrain.field import TerrainField
 
-        out: list[Any] = []
+        out: list[SolidField] = []
         if self.terrain is not None:
             out.append(TerrainField(grid=self.terrain.data, frame=self.origin,
                                     lower=self.bounds_min, upper=self.bounds_max))

@@ -10,14 +10,13 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
-from uuvkit.scene.field import CompiledField, Guarantee, box_gap
+from uuvkit.scene.field import CompiledField, Guarantee, SolidField, box_gap
 from uuvkit.scene.primitives.index import INDEX_MIN, compile_primitives, split_indexable
 from uuvkit.scene.primitives.obstacles import PARAM_WIDTH, Obstacle, as_points
 
@@ -54,7 +53,7 @@ class SceneField:
     lower: tuple[float, float, float]
     upper: tuple[float, float, float]
     box: bool = True
-    solids: tuple[Any, ...] = ()
+    solids: tuple[SolidField, ...] = ()
     _compiled: CompiledField = field(init=False, repr=False)
 
     def __post_init__(self) -> None:

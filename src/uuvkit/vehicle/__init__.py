@@ -29,38 +29,50 @@ from uuvkit.vehicle.integrate import (
     rk4_step,
     simulate_open_loop,
 )
+from uuvkit.vehicle.interface import Vehicle
 from uuvkit.vehicle.model import PackedModel, VehicleModel
 from uuvkit.vehicle.params import Thruster, VehicleParams, load_vehicle, save_vehicle
 from uuvkit.vehicle.uncertainty import ParameterFactors, perturbed_params
 
-#: Preset name -> TOML file in uuvkit/data.
-_PRESETS = {"mUUV-WJ-1": "mUUV-WJ-1.toml", "BlueROV2-Heavy": "BlueROV2-Heavy.toml",
-            "BlueROV2": "BlueROV2.toml"}
+#: The package's default vehicle (the paper's).
+DEFAULT_VEHICLE = "mUUV-WJ-1"
+
+
+@cache
+def _preset_files() -> dict[str, str]:
+    """Preset name -> TOML file: every ``uuvkit/data/*.toml`` is a vehicle preset named by its
+    stem (the default first, then by name), so a new preset is one file and no list."""
+    names = sorted(entry.name for entry in resources.files("uuvkit").joinpath("data").iterdir()
+                   if entry.name.endswith(".toml"))
+    files = {name.removesuffix(".toml"): name for name in names}
+    return {DEFAULT_VEHICLE: files.pop(DEFAULT_VEHICLE),
+            **files}
 
 
 def presets() -> dict[str, VehicleModel]:
     """The shipped vehicle presets by name (as :func:`uuvkit.scene.presets` gives scenes)."""
-    return {name: preset(name) for name in _PRESETS}
+    return {name: preset(name) for name in _preset_files()}
 
 
 def preset_names() -> tuple[str, ...]:
     """Names of the shipped vehicle presets."""
-    return tuple(_PRESETS)
+    return tuple(_preset_files())
 
 
 @cache
-def preset_params(name: str = "mUUV-WJ-1") -> VehicleParams:
+def preset_params(name: str = DEFAULT_VEHICLE) -> VehicleParams:
     """The parameters of a shipped preset (read from ``uuvkit/data/<name>.toml``)."""
-    if name not in _PRESETS:
+    files = _preset_files()
+    if name not in files:
         raise ParameterError(
-            f"unknown vehicle preset {name!r}; known: {', '.join(_PRESETS)}", field="name"
+            f"unknown vehicle preset {name!r}; known: {', '.join(files)}", field="name"
         )
-    resource = resources.files("uuvkit").joinpath("data", _PRESETS[name])
+    resource = resources.files("uuvkit").joinpath("data", files[name])
     with resources.as_file(resource) as path:
         return load_vehicle(path)
 
 
-def preset(name: str = "mUUV-WJ-1") -> VehicleModel:
+def preset(name: str = DEFAULT_VEHICLE) -> VehicleModel:
     """The model of a shipped preset vehicle (Tables 2 and 3 of the paper for mUUV-WJ-1)."""
     return _preset_model(name)
 
@@ -82,16 +94,17 @@ def resolve_vehicle(ref: str | VehicleModel | None) -> VehicleModel:
         return preset()
     if isinstance(ref, VehicleModel):
         return ref
-    if isinstance(ref, str) and ref in _PRESETS:
+    if isinstance(ref, str) and ref in _preset_files():
         return preset(ref)
     if isinstance(ref, str | os.PathLike) and str(ref).endswith(".toml"):
         return VehicleModel(load_vehicle(ref))
-    raise ParameterError(f"unknown vehicle {ref!r}: not a preset ({', '.join(_PRESETS)}) and "
-                         "not a .toml file", field="vehicle")
+    raise ParameterError(f"unknown vehicle {ref!r}: not a preset ({', '.join(preset_names())}) "
+                         "and not a .toml file", field="vehicle")
 
 
 __all__ = [
     "DEFAULT_DT",
+    "DEFAULT_VEHICLE",
     "Allocation",
     "CurrentModel",
     "Envelope",
@@ -99,6 +112,7 @@ __all__ = [
     "PackedModel",
     "ParameterFactors",
     "Thruster",
+    "Vehicle",
     "VehicleModel",
     "VehicleParams",
     "load_vehicle",

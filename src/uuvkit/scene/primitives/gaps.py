@@ -10,6 +10,8 @@ import math
 
 from numba import njit
 
+from uuvkit.scene.primitives.obstacles import BOX_CODE, SPHERE_CODE
+
 # Every primitive is written once, as its "gaps": signed distances to the slabs whose
 # intersection it is (at most three; unused ones are -inf). The signed distance and the
 # collision test are then two readings of the same gaps:
@@ -85,3 +87,15 @@ def gaps_within(g1: float, g2: float, g3: float, clearance: float) -> bool:
     return inside | (o1 * o1 + o2 * o2 + o3 * o3 < clearance * clearance)
 
 
+@njit(cache=True)
+def packed_gaps(code: int, c0: float, c1: float, c2: float, c3: float, c4: float, c5: float,
+                c6: float, c7: float, c8: float, x: float, y: float, z: float
+                ) -> tuple[float, float, float]:
+    """Gaps of one packed obstacle given as scalars (the parameters of
+    :meth:`~uuvkit.scene.primitives.obstacles.Obstacle.packed`): the one switch on the
+    primitive type codes, read by the loop kernels and the indexed ones alike."""
+    if code == SPHERE_CODE:
+        return sphere_gaps(x, y, z, c0, c1, c2, c3)
+    if code == BOX_CODE:
+        return box_gaps(x, y, z, c0, c1, c2, c3, c4, c5)
+    return axisymmetric_gaps(x, y, z, c0, c1, c2, c3, c4, c5, c6, c7, c8)

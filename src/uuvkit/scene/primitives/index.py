@@ -15,6 +15,7 @@ loop, whose numbers (and so the paper environments' results) stay bit for bit as
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -54,6 +55,29 @@ class CompiledPrimitives(NamedTuple):
     kind: str = "primitives"
 
 
+def _sphere_half(params: FloatArray) -> FloatArray:
+    return params[:, 3:4]  # the radius along every axis
+
+
+def _box_half(params: FloatArray) -> FloatArray:
+    return params[:, 3:6]
+
+
+def _axisymmetric_half(params: FloatArray) -> FloatArray:
+    # outer radius R, half length H, unit axis u: |u_a| H + R sqrt(1 - u_a^2) along axis a
+    axis = params[:, 3:6]
+    radius, length = params[:, 7:8], params[:, 8:9]
+    with np.errstate(invalid="ignore"):  # 0 * inf: an infinite cylinder along a grid axis
+        along = np.where(axis == 0.0, 0.0, np.abs(axis) * length)
+    return along + radius * np.sqrt(np.maximum(0.0, 1.0 - axis * axis))  # type: ignore[no-any-return]
+
+
+#: Half extents ``(k, 3)`` (or ``(k, 1)``, the same along every axis) of ``k`` packed
+#: primitives of one type code, from their ``(k, PARAM_WIDTH)`` parameters (m).
+HALF_EXTENTS: dict[int, Callable[[FloatArray], FloatArray]] = {
+    SPHERE_CODE: _sphere_half, BOX_CODE: _box_half, AXISYMMETRIC_CODE: _axisymmetric_half}
+
+
 def bounding_boxes(codes: NDArray[np.int64], params: FloatArray
                    ) -> tuple[FloatArray, FloatArray]:
     """Axis-aligned boxes ``(m, 3)`` lower and upper (m) holding each packed primitive
@@ -65,16 +89,9 @@ def bounding_boxes(codes: NDArray[np.int64], params: FloatArray
     """
     centre = params[:, :3]
     half = np.zeros_like(centre)
-    sphere = codes == SPHERE_CODE
-    half[sphere] = params[sphere, 3:4]
-    box = codes == BOX_CODE
-    half[box] = params[box, 3:6]
-    turn = codes == AXISYMMETRIC_CODE
-    axis = params[turn, 3:6]
-    radius, length = params[turn, 7:8], params[turn, 8:9]
-    with np.errstate(invalid="ignore"):  # 0 * inf: an infinite cylinder along a grid axis
-        along = np.where(axis == 0.0, 0.0, np.abs(axis) * length)
-    half[turn] = along + radius * np.sqrt(np.maximum(0.0, 1.0 - axis * axis))
+    for code, half_extent in HALF_EXTENTS.items():
+        chosen = codes == code
+        half[chosen] = half_extent(params[chosen])
     half = half * (1.0 + 1e-12) + 1e-12 * (1.0 + np.abs(centre))
     return centre - half, centre + half
 

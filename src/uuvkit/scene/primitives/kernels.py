@@ -27,14 +27,7 @@ from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
 from uuvkit.scene.mesh.kernels import STACK
-from uuvkit.scene.primitives.gaps import (
-    axisymmetric_gaps,
-    box_gaps,
-    gaps_signed_distance,
-    gaps_within,
-    sphere_gaps,
-)
-from uuvkit.scene.primitives.obstacles import BOX_CODE, SPHERE_CODE
+from uuvkit.scene.primitives.gaps import gaps_signed_distance, gaps_within, packed_gaps
 
 IntArray = NDArray[np.int64]
 
@@ -43,19 +36,6 @@ IntArray = NDArray[np.int64]
 #: have changed the computed minimum.
 SLACK_RELATIVE = 1e-9
 SLACK_ABSOLUTE = 1e-12
-
-
-@njit(cache=True)
-def packed_gaps(code: int, c0: float, c1: float, c2: float, c3: float, c4: float, c5: float,
-                c6: float, c7: float, c8: float, x: float, y: float, z: float
-                ) -> tuple[float, float, float]:
-    """Gaps of one packed obstacle given as scalars (the parameters of
-    :meth:`~uuvkit.scene.primitives.obstacles.Obstacle.packed`)."""
-    if code == SPHERE_CODE:
-        return sphere_gaps(x, y, z, c0, c1, c2, c3)
-    if code == BOX_CODE:
-        return box_gaps(x, y, z, c0, c1, c2, c3, c4, c5)
-    return axisymmetric_gaps(x, y, z, c0, c1, c2, c3, c4, c5, c6, c7, c8)
 
 
 @njit(cache=True)

@@ -1,0 +1,108 @@
+"""The registry of solid kinds: what the compiled field does with each kind of solid.
+
+A solid (a seabed grid, a mesh, the land of a current grid, the indexed primitives of a large
+scene) is a distance field whose :meth:`compiled` form is a ``NamedTuple`` of arrays ending in
+its ``kind``. The compiled field (:mod:`uuvkit.scene.kernels`) looks the kind up here for its
+two kernels and the order of the collision pass; an unknown kind raises
+:class:`~uuvkit.errors.UnknownKindError` (it is never taken for another kind). A new kind is
+its own folder (definition, reader, compiled arrays, kernels; its 3-D view is looked up by kind
+in :mod:`uuvkit.report.solid_views`) plus one :func:`register_solid` line below or in its
+user's code (docs/DEVELOPING.md, "Adding a solid kind").
+
+Kernel signatures (numba, over contiguous coordinate rows of one batch of points)::
+
+    distance(x, y, z, *arrays, clearance, out)   # out[i] = min(out[i], value(p_i) - clearance)
+    collision(x, y, z, *arrays, clearance, hit)  # hit[i] |= value(p_i) < clearance (skip hits)
+
+where ``arrays`` are the compiled tuple's fields without ``kind``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from uuvkit.errors import UnknownKindError
+from uuvkit.registry import Registry, load
+from uuvkit.scene.field import CompiledSolid
+
+Kernel = Callable[..., None]
+
+
+@dataclass(frozen=True, kw_only=True)
+class SolidKind:
+    """One kind of solid for the compiled field.
+
+    Attributes
+    ----------
+    compiled
+        Its compiled ``NamedTuple`` class (last field ``kind``), or ``"module:Class"`` naming
+        it (imported on first use: the registry itself imports nothing).
+    distance, collision
+        Its distance and collision kernels (module docstring), or ``"module:function"``
+        strings naming them.
+    order
+        Its place in the collision pass, cheapest first (points already hit skip the later
+        kinds); ties keep the scene's order.
+    """
+
+    compiled: str | type
+    distance: str | Kernel
+    collision: str | Kernel
+    order: int
+
+    def compiled_type(self) -> type:
+        """The compiled ``NamedTuple`` class (imported on first use)."""
+        return _resolve(self.compiled)  # type: ignore[no-any-return]
+
+    def kernels(self) -> tuple[Kernel, Kernel]:
+        """The (distance, collision) kernels (imported, and so compiled, on first use)."""
+        return _resolve(self.distance), _resolve(self.collision)
+
+
+def _resolve(entry: Any) -> Any:
+    return load(entry) if isinstance(entry, str) else entry
+
+
+#: The solid kinds by name (``compiled.kind``).
+SOLIDS: Registry[SolidKind] = Registry("solid kind")
+
+
+def register_solid(name: str, kind: SolidKind, *, replace: bool = False) -> SolidKind:
+    """Add a solid kind under ``name`` (the ``kind`` its compiled tuple carries)."""
+    return SOLIDS.register(name, kind, replace=replace)
+
+
+register_solid("terrain", SolidKind(
+    compiled="uuvkit.scene.terrain.field:CompiledTerrain",
+    distance="uuvkit.scene.terrain.kernels:terrain_min",
+    collision="uuvkit.scene.terrain.kernels:terrain_mark", order=0))
+register_solid("land", SolidKind(
+    compiled="uuvkit.scene.land.field:CompiledLand",
+    distance="uuvkit.scene.land.kernels:land_min",
+    collision="uuvkit.scene.land.kernels:land_mark", order=1))
+register_solid("primitives", SolidKind(
+    compiled="uuvkit.scene.primitives.index:CompiledPrimitives",
+    distance="uuvkit.scene.primitives.kernels:primitives_min",
+    collision="uuvkit.scene.primitives.kernels:primitives_mark", order=2))
+register_solid("mesh", SolidKind(
+    compiled="uuvkit.scene.mesh.field:CompiledMesh",
+    distance="uuvkit.scene.mesh.kernels:mesh_min",
+    collision="uuvkit.scene.mesh.kernels:mesh_mark", order=3))
+
+
+def solid_kind(solid: CompiledSolid) -> SolidKind:
+    """The registered kind of a compiled solid; an ``UnknownKindError`` for an unknown kind or
+    for arrays of another kind's type."""
+    kind = SOLIDS.get(solid.kind)
+    if not isinstance(solid, kind.compiled_type()):
+        raise UnknownKindError(f"a compiled solid of kind {solid.kind!r} must be a "
+                               f"{kind.compiled_type().__name__}, got "
+                               f"{type(solid).__name__}", field="kind")
+    return kind
+
+
+def kernel_arguments(solid: CompiledSolid) -> tuple[Any, ...]:
+    """The arrays a kind's kernels take: the compiled tuple without its ``kind``."""
+    return tuple(solid)[:-1]
