@@ -12,6 +12,8 @@ stays cheap (no numba, scipy or plotting)::
     uuvkit.track(path, "it2", ...)   # uuvkit.simulation.track_path: follow it in closed loop
     uuvkit.simulate(model, ...)      # uuvkit.simulation.simulate: one closed loop
     uuvkit.tune("it2", ...)          # uuvkit.simulation.tune: Nelder-Mead tuning (Table 4)
+    uuvkit.survey(scene, area, ...)  # uuvkit.planning.survey: certified coverage of an area
+    uuvkit.fly(mission, scene=...)   # uuvkit.experiments.flight.fly: a mission flown (LOS)
 """
 
 from __future__ import annotations
@@ -22,8 +24,8 @@ from typing import Any
 __version__ = "0.1.0"
 
 _SUBMODULES = {
-    "errors", "frames", "io", "validation", "vehicle", "scene", "planning", "optimize",
-    "guidance", "control", "simulation", "experiments", "report", "cli",
+    "errors", "frames", "io", "validation", "registry", "vehicle", "scene", "planning",
+    "optimize", "guidance", "control", "export", "simulation", "experiments", "report", "cli",
 }
 #: Top-level name -> (module, attribute), imported on first access.
 _SHORTCUTS = {
@@ -31,6 +33,8 @@ _SHORTCUTS = {
     "track": ("uuvkit.simulation.tracking", "track_path"),
     "simulate": ("uuvkit.simulation.closed_loop", "simulate"),
     "tune": ("uuvkit.simulation.tuning", "tune"),
+    "survey": ("uuvkit.planning.survey.plan", "survey"),
+    "fly": ("uuvkit.experiments.flight", "fly"),
     "STATE_NAMES": ("uuvkit.frames", "STATE_NAMES"),
     "THRUST_NAMES": ("uuvkit.frames", "THRUST_NAMES"),
 }

@@ -25,7 +25,7 @@ def scenes(draw):
     """A valid scene: a box, start and goal inside it, and up to four obstacles (spheres and
     boxes) shrunk, where needed, so that neither start nor goal is inside one."""
     from uuvkit.scene import Scene
-    from uuvkit.scene.obstacles import Box, Sphere
+    from uuvkit.scene.primitives.obstacles import Box, Sphere
 
     low = np.array([draw(coordinate) for _ in range(3)])
     size = np.array([draw(st.floats(0.5, 30.0)) for _ in range(3)])
@@ -69,7 +69,7 @@ def test_random_valid_scenes_always_give_a_result(scene, algorithm, control_poin
     assert result.length >= np.linalg.norm(goal - start) * (1 - 1e-9)
     assert np.all(np.isfinite(result.samples))
     if result.collision_free:
-        assert result.min_clearance >= -1e-9
+        assert result.certification.measured_min_margin_m >= -1e-9
 
 
 @pytest.fixture(scope="module")

@@ -195,12 +195,12 @@ def test_verdicts_planted_and_null():
 
 
 def test_a_five_seed_cell_reads_underpowered_and_an_eight_seed_one_can_win():
+    # the exact two-sided Wilcoxon floor 2 / 2^n, checked against scipy at its extreme
+    from scipy import stats
+
     from uuvkit.experiments import statistics as st
     from uuvkit.report.document import Verdict
     from uuvkit.report.optimizer_study import explain_study_row, study_verdict
-
-    # the exact two-sided Wilcoxon floor 2 / 2^n, checked against scipy at its extreme
-    from scipy import stats
     for n in (3, 5, 8):
         diffs = np.arange(1.0, n + 1)
         assert st.smallest_wilcoxon_p(n) == pytest.approx(

@@ -112,8 +112,9 @@ class TravelModel:
         V, the speed through the water, m/s (> 0).
     current
         The water's velocity: an object with ``velocity(points (n, 3), t) -> (n, 3)`` (m/s;
-        ``t`` s, a float or ``(n,)``) and ``steady`` (:class:`uuvkit.scene.current.CurrentField`),
-        or None for still water (the travel time is then length / V).
+        ``t`` s, a float or ``(n,)``) and ``steady``
+        (:class:`uuvkit.scene.current.field.CurrentField`), or None for still water (the travel
+        time is then length / V).
     start_time
         Time of the start in the field's time, s since its first time (ignored when steady).
     floor, weight
@@ -204,23 +205,6 @@ class TravelModel:
         """The current ``(n, 3)`` (m/s) at points ``(n, 3)`` at the start time."""
         return self._velocity(np.asarray(points, dtype=np.float64), self.start_time)
 
-    def segment_costs(self, a: ArrayLike, b: ArrayLike, currents: ArrayLike | None = None
-                      ) -> tuple[FloatArray, FloatArray]:
-        """``ds sigma`` (m) of the segments ``a -> b`` and ``b -> a`` (each ``(n, 3)``), in
-        ``currents (n, 3)`` (default: the current at their midpoints at the start time)."""
-        from uuvkit.planning.ground_speed_kernels import chord_slowness
-
-        head = np.asarray(a, dtype=np.float64)
-        tail = np.asarray(b, dtype=np.float64)
-        water = self.snapshot(0.5 * (head + tail)) if currents is None else currents
-        currents = np.ascontiguousarray(np.asarray(water, dtype=np.float64)[:, None, :])
-        out = []
-        for polylines in (np.stack([head, tail], axis=1), np.stack([tail, head], axis=1)):
-            lengths, sigma, _, _ = chord_slowness(np.ascontiguousarray(polylines), currents,
-                                                  self.speed, self.floor, self.weight)
-            out.append((lengths * sigma)[:, 0])
-        return out[0], out[1]
-
 
 @dataclass(frozen=True, kw_only=True)
 class TravelReport:
@@ -302,7 +286,7 @@ def start_seconds(current: Any, start_time: float | str) -> float:
     """``start_time`` as seconds since the current's first time.
 
     A number is taken as seconds already; a string as an ISO 8601 date and time, converted by
-    :meth:`uuvkit.scene.current.CurrentField.field_time` (a field without dates refuses it).
+    :meth:`uuvkit.scene.current.field.CurrentField.field_time` (a field without dates refuses it).
     """
     if not isinstance(start_time, str):
         return validation.real(start_time, "start_time", ParameterError)
@@ -316,43 +300,39 @@ def with_travel(result: PlanResult, travel: TravelModel, objective: str,
                 vehicle: Any = None) -> PlanResult:
     """``result`` (a :class:`~uuvkit.planning.result.PlanResult`) with its travel figures.
 
-    Sets ``objective``, ``speed_through_water_m_s``, ``travel_time_s``, ``energy_J`` and
-    ``shortest_path_travel_time_s`` (robust mode records the shortest path in
-    ``extra["shortest_path"]``), and adds to ``extra`` the ground-speed profile along the path
-    (``ground_speed_profile``: arc length, m, and V_g, m/s, which the tracking reference
-    follows), the drag power and the vehicle. The message says when there is no current.
+    Sets ``objective`` and ``travel`` (:class:`~uuvkit.planning.records.Travel`: the travel time
+    along the dense samples, the energy of ``vehicle``'s surge drag, the shortest path's time,
+    from robust mode's ``robust.shortest_path`` or, for the length objective, the path's own,
+    and the ground-speed profile the tracking reference follows). The message says when there
+    is no current; with the time objective ``cost`` is the travel time, s.
     """
     import dataclasses
 
+    from uuvkit.planning.records import GroundSpeedProfile, Travel
     from uuvkit.vehicle import resolve_vehicle
 
     model = resolve_vehicle(vehicle)
     samples = result.samples if result.samples.size else result.path().resample(0.02)
     report = travel_report(travel, samples)
     time_s = report.travel_time_s if report.feasible else None
-    shortest = result.extra.get("shortest_path") or {}
-    shortest_time = shortest.get("travel_time_s") if shortest else (
+    shortest = result.robust.shortest_path if result.robust is not None else None
+    shortest_time = shortest.travel_time_s if shortest is not None else (
         time_s if objective == "length" else None)
     power = drag_power(model.params, travel.speed)
-    extra = dict(result.extra)
-    extra.update({
-        "ground_speed_profile": {"arc_length_m": report.arc_length.tolist(),
-                                 "ground_speed_m_s": report.ground_speed.tolist()},
-        "start_time_s": travel.start_time,
-        "drag_power_W": power,
-        "vehicle": model.params.name,
-        "feasible_in_current": report.feasible,
-    })
-    if not report.feasible:
-        extra["infeasible_length_m"] = report.infeasible_length_m
-    if shortest_time is not None and time_s is not None and shortest_time > 0:
-        extra["time_saved_fraction"] = 1.0 - time_s / shortest_time
+    saved = (1.0 - time_s / shortest_time
+             if shortest_time is not None and time_s is not None and shortest_time > 0 else None)
+    record = Travel(
+        speed_through_water_m_s=travel.speed, start_time_s=travel.start_time,
+        travel_time_s=time_s, feasible=report.feasible,
+        infeasible_length_m=report.infeasible_length_m, drag_power_W=power,
+        energy_J=None if time_s is None else power * time_s,
+        shortest_path_travel_time_s=shortest_time, time_saved_fraction=saved,
+        ground_speed_profile=GroundSpeedProfile(arc_length_m=report.arc_length,
+                                                ground_speed_m_s=report.ground_speed))
     message = result.message
     if travel.current is None:
         message = (f"{message}; the scene has no current: travel time = length / V"
                    if message else "the scene has no current: travel time = length / V")
     return dataclasses.replace(
-        result, objective=objective, speed_through_water_m_s=travel.speed,
-        travel_time_s=time_s, energy_J=None if time_s is None else power * time_s,
-        shortest_path_travel_time_s=shortest_time, extra=extra, message=message,
+        result, objective=objective, travel=record, message=message,
         cost=result.cost if objective == "length" or time_s is None else time_s)

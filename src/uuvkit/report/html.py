@@ -18,12 +18,9 @@ import base64
 import html
 import json
 from collections.abc import Iterable
-from typing import TYPE_CHECKING
 
+from uuvkit.report.content import Claim, Figure, Provenance, ReportContent, Verdict, View
 from uuvkit.report.tables import Cell, Table, exact_cell, format_cell, slug
-
-if TYPE_CHECKING:  # the renderers are called by Report's methods: no import cycle
-    from uuvkit.report.document import Claim, Figure, Provenance, Report, Verdict, View
 
 #: No network at all: only inline scripts/styles and data:/blob: images. plotly compiles its
 #: WebGL shaders with ``new Function`` (hence 'unsafe-eval').
@@ -305,7 +302,7 @@ def render_provenance(provenance: Provenance) -> str:
     )
 
 
-def _summary(report: Report) -> str:
+def _summary(report: ReportContent) -> str:
     if not report.claims:
         return ""
     counts = report.verdict_counts()
@@ -315,7 +312,7 @@ def _summary(report: Report) -> str:
     return f'<p id="claims-summary">{len(report.claims)} claims checked: {_e(parts)}.</p>'
 
 
-def _sections(report: Report) -> list[tuple[str, str, str]]:
+def _sections(report: ReportContent) -> list[tuple[str, str, str]]:
     """``(id, heading, body)`` of a page's sections, in the order of its layout."""
     sections: list[tuple[str, str, str]] = []
     if report.claims:
@@ -345,7 +342,7 @@ def _sections(report: Report) -> list[tuple[str, str, str]]:
     return sections
 
 
-def _lead(report: Report) -> str:
+def _lead(report: ReportContent) -> str:
     """What a review page opens on: the verdict banner, the pictures, the summary in words."""
     if report.layout != "review":
         return ""
@@ -362,7 +359,7 @@ def _lead(report: Report) -> str:
     return out + "".join(views[1:])
 
 
-def render_html(report: Report) -> str:
+def render_html(report: ReportContent) -> str:
     """The whole page as text: a table of contents and collapsible sections (``<details>``,
     open), after a review page's pictures and summary."""
     sections = _sections(report)

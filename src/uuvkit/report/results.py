@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +28,7 @@ import numpy as np
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, UuvkitError
 from uuvkit.report import fields
+from uuvkit.report.result_view import ResultView
 from uuvkit.report.tables import Cell, read_csv
 from uuvkit.scene import scene_to_mapping
 
@@ -36,49 +36,10 @@ from uuvkit.scene import scene_to_mapping
 TRAJECTORY_CSV = "trajectory.csv"
 
 
-@dataclass
-class ResultView:
-    """What one view shows: a scene and the paths, trajectories and points drawn in it.
-
-    Attributes
-    ----------
-    scene
-        Scene mapping (file schema).
-    paths, trajectories, points
-        Polylines / point sets by name, each (n, 3), m.
-    summary
-        ``(field, value)`` pairs of the scalar fields of the results, for a table.
-    sources
-        The result files read.
-    """
-
-    scene: dict[str, Any]
-    paths: dict[str, FloatArray] = field(default_factory=dict)
-    trajectories: dict[str, FloatArray] = field(default_factory=dict)
-    points: dict[str, FloatArray] = field(default_factory=dict)
-    summary: list[tuple[str, Cell]] = field(default_factory=list)
-    sources: list[str] = field(default_factory=list)
-    #: ``"path"``, ``"track"`` or ``"mission"``: which page module draws it
-    #: (:data:`uuvkit.report.pages.PAGE_MODULES`)
-    kind: str = "path"
-    #: The result document as read (for the page's summary in words).
-    data: dict[str, Any] = field(default_factory=dict)
-    #: Controller -> time series (``track.json`` ``series``, or from the trajectory CSVs).
-    series: dict[str, dict[str, Any]] = field(default_factory=dict)
-    #: ``(lower, upper)`` per thruster, N, or None.
-    thrust_limits: tuple[list[float], list[float]] | None = None
-    #: Named points drawn large at the scene's scale (closest approaches), (n, 3) m.
-    highlights: dict[str, FloatArray] = field(default_factory=dict)
-
-    @property
-    def name(self) -> str:
-        """The scene's name."""
-        name = self.scene.get("name")
-        return name if isinstance(name, str) and name else "scene"
-
-
-def resolve_scene(value: Any) -> dict[str, Any]:
-    """A scene mapping from a mapping, or from a preset name (``uuvkit.scene.preset``)."""
+def scene_mapping(value: Any) -> dict[str, Any]:
+    """A scene *mapping* (what a result file holds) from a mapping, or from a preset name
+    (``uuvkit.scene.preset``); :func:`uuvkit.scene.resolve_scene` is the one resolver of a
+    name or file to a :class:`~uuvkit.scene.Scene`."""
     if isinstance(value, str):
         from uuvkit.scene import preset
 
@@ -186,7 +147,7 @@ def read_result(path: str | os.PathLike[str]) -> ResultView:
                 "'path_samples' / 'trajectory')",
                 field="samples",
             )
-        scene = resolve_scene(fields.require(data, "scene", "scene", InvalidInputError))
+        scene = scene_mapping(fields.require(data, "scene", "scene", InvalidInputError))
         view = ResultView(scene=scene, summary=_summary(data, ""), sources=[str(p)], kind=kind,
                           data=dict(data))
         if kind == "path":

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
-    from uuvkit.report.results import ResultView
+    from uuvkit.report.result_view import ResultView
 
 #: Result kind -> the module that draws its page (``add_page(report, view)``).
 PAGE_MODULES = {

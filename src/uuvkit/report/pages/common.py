@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
-    from uuvkit.report.results import ResultView
+    from uuvkit.report.result_view import ResultView
 
 #: Units of result fields that do not end in a unit suffix.
 FIELD_UNITS = {

@@ -12,7 +12,7 @@ from uuvkit.report.pages.common import add_details, add_scene_views, words
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
-    from uuvkit.report.results import ResultView
+    from uuvkit.report.result_view import ResultView
 
 
 def verdict(legs: list[dict[str, Any]], clearance: float) -> tuple[str, str]:

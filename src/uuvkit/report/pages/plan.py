@@ -12,7 +12,7 @@ from uuvkit.report.pages.common import add_details, add_scene_views, scalar, wor
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
-    from uuvkit.report.results import ResultView
+    from uuvkit.report.result_view import ResultView
 
 
 def path_label(data: dict[str, Any], fallback: str) -> str:

@@ -1,0 +1,188 @@
+"""Compiled (numba) seabed: bilinear elevation, local -> geodetic, and the terrain field.
+
+The plain numpy definition is :meth:`uuvkit.scene.terrain.field.TerrainField.signed_distance` (with
+:class:`uuvkit.scene.geodesy.frame.LocalFrame` for lat/lon grids); the tests compare both.
+Importing this module imports numba.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from uuvkit.arrays import FloatArray, IntArray
+from uuvkit.scene.geodesy.frame import ITERATIONS, WGS84_A, WGS84_E2
+
+
+@njit(cache=True)
+def geodetic_of(x: float, y: float, r00: float, r01: float, r02: float, r10: float,
+                r11: float, r12: float, e0: float, e1: float, e2: float) -> tuple[float, float]:
+    """Longitude, latitude (degrees) of the local point (x, y, 0) (ENU of WGS 84): the first
+    two rows of the ENU -> ECEF rotation and the ECEF origin as scalars."""
+    ex = e0 + x * r00 + y * r10
+    ey = e1 + x * r01 + y * r11
+    ez = e2 + x * r02 + y * r12
+    p = math.hypot(ex, ey)
+    lon = math.atan2(ey, ex)
+    lat = math.atan2(ez, p * (1.0 - WGS84_E2))
+    for _ in range(ITERATIONS):
+        s = math.sin(lat)
+        n = WGS84_A / math.sqrt(1.0 - WGS84_E2 * s * s)
+        h = p / math.cos(lat) - n
+        lat = math.atan2(ez, p * (1.0 - WGS84_E2 * n / (n + h)))
+    return math.degrees(lon), math.degrees(lat)
+
+
+@njit(cache=True)
+def local_to_geodetic(x: float, y: float, rotation: FloatArray, ecef0: FloatArray
+                      ) -> tuple[float, float]:
+    """Longitude, latitude (degrees) of the local point (x, y, 0) (ENU of WGS 84)."""
+    return geodetic_of(x, y, rotation[0, 0], rotation[0, 1], rotation[0, 2], rotation[1, 0],
+                       rotation[1, 1], rotation[1, 2], ecef0[0], ecef0[1], ecef0[2])
+
+
+@njit(cache=True)
+def grid_position(u: float, u0: float, du: float, n: int) -> tuple[int, float]:
+    """Cell index and fraction of coordinate u on n nodes from u0 spaced du, clamped to the
+    grid's edge (the bilinear interpolation's lower node and weight)."""
+    f = min(max((u - u0) / du, 0.0), n - 1.0)
+    i = min(int(f), n - 2)
+    return i, f - i
+
+
+@njit(cache=True)
+def blend(s: float, t: float, e00: float, e01: float, e10: float, e11: float) -> float:
+    """The bilinear blend of the four nodes of a cell at fractions (s, t) (rows e0., e1.)."""
+    return (1.0 - t) * ((1.0 - s) * e00 + s * e01) + t * ((1.0 - s) * e10 + s * e11)
+
+
+@njit(cache=True)
+def cell_weights(x: float, y: float, geographic: bool, r00: float, r01: float, r02: float,
+                 r10: float, r11: float, r12: float, e0: float, e1: float, e2: float,
+                 u0: float, du: float, nu: int, v0: float, dv: float, nv: int
+                 ) -> tuple[int, int, float, float]:
+    """Grid cell (column i, row j) and bilinear fractions (s, t) of the local point (x, y):
+    through the geodetic conversion for a lat/lon grid (scalars only, see :func:`terrain_rows`)."""
+    if geographic:
+        u, v = geodetic_of(x, y, r00, r01, r02, r10, r11, r12, e0, e1, e2)
+    else:
+        u, v = x, y
+    i, s = grid_position(u, u0, du, nu)
+    j, t = grid_position(v, v0, dv, nv)
+    return i, j, s, t
+
+
+@njit(cache=True)
+def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.bool_],
+                 u0: float, du: float, v0: float, dv: float, elevation: FloatArray,
+                 geographic: bool, rotation: FloatArray, ecef0: FloatArray, inv_scale: float,
+                 reach: float, value: FloatArray) -> None:
+    """``value[k] = min((z - h(x, y)) / sqrt(1 + L^2), reach)`` (m) where ``need[k]``
+    (``inv_scale = 1 / sqrt(1 + L^2)``): the exact value, which the kernels below compute
+    where their blocks do not decide. The loops read the arrays themselves and call helpers
+    of scalars only: a compiled helper taking arrays, called per point, pays reference
+    counting at each call."""
+    nv, nu = elevation.shape
+    r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
+    r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
+    e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    for k in range(x.shape[0]):
+        if not need[k]:
+            continue
+        i, j, s, t = cell_weights(x[k], y[k], geographic, r00, r01, r02, r10, r11, r12, e0,
+                                  e1, e2, u0, du, nu, v0, dv, nv)
+        h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
+                  elevation[j + 1, i + 1])
+        value[k] = min((z[k] - h) * inv_scale, reach)
+
+
+@njit(cache=True)
+def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: float, v0: float,
+                dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
+                ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
+                by0: float, bsize: float, blocks: FloatArray, clearance: float,
+                out: FloatArray) -> None:
+    """``out[i] = min(out[i], terrain value - clearance)``; a point whose value cannot be below
+    ``out[i]`` (``(z - high) / sqrt(1 + L^2)`` already above it, ``high`` the highest elevation
+    of its block, or of the grid) is skipped without a look-up."""
+    nv, nu = elevation.shape
+    r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
+    r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
+    e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    nby, nbx = blocks.shape[0], blocks.shape[1]
+    for k in range(x.shape[0]):
+        limit = out[k] + clearance
+        if reach >= limit:
+            high = top
+            bi = int(math.floor((x[k] - bx0) / bsize))
+            bj = int(math.floor((y[k] - by0) / bsize))
+            if 0 <= bj < nby and 0 <= bi < nbx:
+                high = blocks[bj, bi, 1]
+            if (z[k] - high) * inv_scale >= limit:
+                continue
+        i, j, s, t = cell_weights(x[k], y[k], geographic, r00, r01, r02, r10, r11, r12, e0,
+                                  e1, e2, u0, du, nu, v0, dv, nv)
+        h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
+                  elevation[j + 1, i + 1])
+        d = min((z[k] - h) * inv_scale, reach) - clearance
+        if d < out[k]:
+            out[k] = d
+
+
+@njit(cache=True)
+def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: float, v0: float,
+                 dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
+                 ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
+                 by0: float, bsize: float, blocks: FloatArray, clearance: float,
+                 hit: NDArray[np.bool_]) -> None:
+    """``hit[i] |= terrain value < clearance``. Points already hit, or above their block's
+    highest elevation plus the margin, are skipped; points below the block's lowest elevation
+    are hit (the value is negative there); only the rest are looked up."""
+    nv, nu = elevation.shape
+    r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
+    r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
+    e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    above = top + clearance / inv_scale
+    nby, nbx = blocks.shape[0], blocks.shape[1]
+    for k in range(x.shape[0]):
+        if hit[k] or z[k] >= above:
+            continue
+        bi = int(math.floor((x[k] - bx0) / bsize))
+        bj = int(math.floor((y[k] - by0) / bsize))
+        if 0 <= bj < nby and 0 <= bi < nbx:
+            if z[k] < blocks[bj, bi, 0]:
+                hit[k] = True
+                continue
+            if (z[k] - blocks[bj, bi, 1]) * inv_scale >= clearance and reach >= clearance:
+                continue
+        i, j, s, t = cell_weights(x[k], y[k], geographic, r00, r01, r02, r10, r11, r12, e0,
+                                  e1, e2, u0, du, nu, v0, dv, nv)
+        h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
+                  elevation[j + 1, i + 1])
+        hit[k] = min((z[k] - h) * inv_scale, reach) < clearance
+
+
+@njit(cache=True)
+def node_ranges(elevation: FloatArray, j0: IntArray, j1: IntArray, i0: IntArray,
+                i1: IntArray) -> FloatArray:
+    """``(low, high)`` of ``elevation[j0:j1 + 1, i0:i1 + 1]`` for each block ``(nby, nbx)``
+    of the index ranges (NaN nodes make the range unbounded)."""
+    nby, nbx = j0.shape
+    out = np.empty((nby, nbx, 2))
+    for b in range(nby):
+        for a in range(nbx):
+            low, high = math.inf, -math.inf
+            for j in range(j0[b, a], j1[b, a] + 1):
+                for i in range(i0[b, a], i1[b, a] + 1):
+                    e = elevation[j, i]
+                    if math.isnan(e):
+                        low, high = -math.inf, math.inf
+                    else:
+                        low = min(low, e)
+                        high = max(high, e)
+            out[b, a, 0] = low
+            out[b, a, 1] = high
+    return out
