@@ -122,6 +122,8 @@ class Browser:
         os.close(reader)
         os.close(writer)
         self._buffer = b""
+        #: Most time one command may take (a busy renderer answers late while it draws).
+        self.call_timeout = PAGE_TIMEOUT
         self._next_id = 0
         self._events: list[dict[str, Any]] = []
 
@@ -149,10 +151,11 @@ class Browser:
         return json.loads(message)
 
     def call(self, method: str, params: dict[str, Any] | None = None,
-             session: str | None = None, timeout: float = PAGE_TIMEOUT) -> dict[str, Any]:
-        """Send a command and wait for its reply; events that arrive meanwhile are kept."""
+             session: str | None = None, timeout: float | None = None) -> dict[str, Any]:
+        """Send a command and wait for its reply (at most ``timeout`` s: default the page
+        timeout of the load under way); events that arrive meanwhile are kept."""
         wanted = self._send(method, params, session)
-        deadline = time.monotonic() + timeout
+        deadline = time.monotonic() + (self.call_timeout if timeout is None else timeout)
         while True:
             message = self._receive(deadline)
             if message.get("id") == wanted:
@@ -170,6 +173,7 @@ class Browser:
         ``PageLoad.probe``.
         """
         deadline = time.monotonic() + timeout
+        self.call_timeout = max(PAGE_TIMEOUT, timeout)
         target = self.call("Target.createTarget", {"url": "about:blank"})["targetId"]
         session = self.call("Target.attachToTarget", {"targetId": target, "flatten": True})[
             "sessionId"]

@@ -73,7 +73,9 @@ def assert_clean_load(load, page, views: int, webgl: int | None = None) -> None:
     assert load.status["views"] == views
     assert len(load.status["canvases"]) == views
     assert all(n > 0 for n in load.status["canvases"][:webgl])
-    assert load.html.count('class="gl-container"') == webgl
+    # and in the live DOM: plotly's WebGL canvas inside each 3-D view's .gl-container (a 2-D
+    # plot has an empty one)
+    assert sum(n > 0 for n in load.status["canvases"]) == webgl
 
 
 def assert_table_matches_csv(rows_on_page, csv_path) -> None:

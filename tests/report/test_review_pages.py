@@ -22,6 +22,9 @@ from uuvkit.report.view3d import GOAL_COLOR, START_COLOR
 from uuvkit.scene import resolve_scene, scene_to_mapping
 
 WIDTH, HEIGHT = 1400, 1000
+#: Most time a review page may take to draw (s): the harbour's seabed and meshes in software
+#: WebGL on a loaded 2-core machine take a minute; the limit catches a page that never ends.
+REVIEW_TIMEOUT = 240.0
 #: The page size limit of the issue: 5 MB (plotly.js alone is 4.8 MB of it).
 PAGE_LIMIT = 5 * 2 ** 20
 
@@ -61,9 +64,11 @@ def assert_legend_names(view: dict, layers: set[str]) -> None:
 
 
 def assert_start_and_goal_on_screen(image: np.ndarray) -> None:
-    """The start and goal markers are drawn (inside the camera's frustum, not hidden)."""
-    assert pixels_of(image, START_COLOR) >= 8, "start is not on screen"
-    assert pixels_of(image, GOAL_COLOR) >= 8, "goal is not on screen"
+    """The start and goal markers are drawn (inside the camera's frustum, not hidden). The
+    legend (top left, its markers in the same colours) is left out of the count."""
+    scene = image[:, int(0.25 * image.shape[1]):]
+    assert pixels_of(scene, START_COLOR) >= 8, "start is not on screen"
+    assert pixels_of(scene, GOAL_COLOR) >= 8, "goal is not on screen"
 
 
 def assert_every_controller(views: list[dict], controllers: list[str]) -> None:
@@ -156,7 +161,7 @@ def page_of(result: Path) -> Path:
 
 
 def load(browser, page: Path):
-    got = browser.load(page, width=WIDTH, height=HEIGHT, probe=PROBE)
+    got = browser.load(page, REVIEW_TIMEOUT, width=WIDTH, height=HEIGHT, probe=PROBE)
     assert got.errors == [] and got.status_state == "ready", got.status
     assert page.stat().st_size <= PAGE_LIMIT, f"{page}: {page.stat().st_size} bytes"
     return got
@@ -196,13 +201,14 @@ def test_the_checks_fail_on_pages_built_to_fail_them(tmp_path, browser):
             trace["showlegend"] = False  # plotly's default for surfaces and meshes
     old.add_view(spec, "harbour")
     away = json.loads(review.views[0].spec)
+    # from outside the box, looking away from it (the box behind the camera)
     away["layout"]["scene"]["camera"] = {"eye": {"x": 4.0, "y": 4.0, "z": 0.4},
-                                         "center": {"x": 3.0, "y": 3.0, "z": 0.0}}
+                                         "center": {"x": 6.0, "y": 6.0, "z": 0.4}}
     old.add_view(away, "looking away")
     page = old.write_html(tmp_path / "old.html")
-    got = browser.load(page, width=WIDTH, height=HEIGHT, probe=PROBE)
+    got = browser.load(page, REVIEW_TIMEOUT, width=WIDTH, height=HEIGHT, probe=PROBE)
     assert got.errors == []
-    with pytest.raises(AssertionError, match="top|bottom"):
+    with pytest.raises(AssertionError, match="top|bottom|window-sized"):
         assert_in_first_screen(got.probe[0])
     with pytest.raises(AssertionError, match="not in the legend.*harbour-seabed.*hull.*pier"):
         assert_legend_names(got.probe[0], {"harbour-seabed", "pier", "hull"})

@@ -61,7 +61,15 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str, controller: str, out: P
                      acceptance=DEFAULT_ACCEPTANCE if acceptance is None else acceptance,
                      lookahead=DEFAULT_LOOKAHEAD if lookahead is None else lookahead)
     prepare_output_dir(out, "fly", force)
-    atomic_write_json(out / "flight.json", result.to_json())
+    from uuvkit.scene import resolve_scene, scene_to_mapping
+
+    # the scene goes with the flight, so that `uuvkit view flight.json` can draw it
+    document = {**result.to_json(), "scene": scene_to_mapping(resolve_scene(scene_ref))}
+    atomic_write_json(out / "flight.json", document)
+    from uuvkit.report.results import read_result, view_report
+
+    view_report([read_result(out / "flight.json")],
+                title=f"uuvkit fly: {mission.name}").write_html(out / "view.html")
     click.echo(f"{result.vehicle}, {controller}: {result.message}")
     click.echo(f"cross-track error RMS {result.cross_track_rms_m:.3f} m, max "
                f"{result.cross_track_max_m:.3f} m; thrusters saturated "
@@ -72,5 +80,5 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str, controller: str, out: P
         click.echo(f"commanded ground speed not held on: {names}")
     else:
         click.echo("every leg's commanded ground speed held")
-    click.echo(f"written: {out / 'flight.json'}")
+    click.echo(f"written: {out / 'flight.json'}, {out / 'view.html'}")
     raise click.exceptions.Exit(0 if result.success else 1)

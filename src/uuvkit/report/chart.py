@@ -99,9 +99,9 @@ def obstacle_footprint_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
         from uuvkit.scene import scene_from_mapping
 
         names = layer_names(scene)
-        for j, mesh in enumerate(scene_from_mapping(scene).meshes):
-            traces.append(_footprint_trace(go, footprints(mesh.data.vertices,
-                                                          mesh.data.triangles),
+        for j, solid in enumerate(scene_from_mapping(scene).meshes):
+            traces.append(_footprint_trace(go, footprints(solid.data.vertices,
+                                                          solid.data.triangles),
                                            names.get(f"mesh {j}", f"mesh {j + 1}")))
     return traces
 
@@ -137,7 +137,7 @@ def _geo_ticks(scene: Mapping[str, Any], lower: FloatArray, upper: FloatArray
     origin = scene.get("origin")
     if not isinstance(origin, Mapping):
         return x_axis, y_axis
-    from uuvkit.scene.geodesy import LocalFrame
+    from uuvkit.scene.geodesy.frame import LocalFrame
 
     frame = LocalFrame(latitude=origin["latitude"], longitude=origin["longitude"])
     middle = 0.5 * (lower + upper)

@@ -43,6 +43,7 @@ body.review header { padding: 8px 20px 6px; }
 body.review header h1 { font-size: 19px; margin: 0 0 2px; }
 body.review main { padding: 4px 20px 40px; }
 .uuvkit-view.fill { height: calc(100vh - 110px); min-height: 420px; }
+body.has-banner .uuvkit-view.fill { height: calc(100vh - 180px); }
 details.section > summary { cursor: pointer; list-style: revert; }
 details.section > summary h2 { display: inline-block; margin: 28px 0 4px; font-size: 21px; }
 ul.summary { font-size: 16px; margin: 10px 0 4px; padding-left: 20px; }
@@ -378,7 +379,7 @@ def render_html(report: ReportContent) -> str:
         '<meta name="viewport" content="width=device-width, initial-scale=1">'
         f"<title>{_e(report.title)}</title><style>{_STYLE}</style>"
         f"<script>{_COLLECTOR}</script>{library}</head>\n"
-        f'<body class="{_e(report.layout)}">'
+        f'<body class="{_e(report.layout)}{" has-banner" if report.banner else ""}">'
         f'<header><h1>{_e(report.title)}</h1>{intro}<nav id="toc">{nav}</nav></header>'
         f"<main>{_lead(report)}{body}</main>"
         '<div id="uuvkit-status" hidden data-state="pending"></div>'

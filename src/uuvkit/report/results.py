@@ -63,7 +63,8 @@ def scene_mapping(value: Any) -> dict[str, Any]:
 
 
 #: ``format`` fields of the results a view reads (files without one are judged by content).
-FORMATS = {"uuvkit.path": "path", "uuvkit.track": "track", "uuvkit.mission-check": "mission"}
+FORMATS = {"uuvkit.path": "path", "uuvkit.track": "track", "uuvkit.mission-check": "mission",
+           "uuvkit.flight": "fly"}
 
 
 def _kind(data: Any) -> str | None:
@@ -160,6 +161,14 @@ def read_result(path: str | os.PathLike[str]) -> ResultView:
                 view.points[f"{label} control points"] = fields.points(
                     data["control_points"], "control_points", InvalidInputError, 1
                 )
+        elif kind == "fly":
+            view.paths["mission"] = fields.points(fields.require(
+                data, "waypoints", "waypoints", InvalidInputError), "waypoints",
+                InvalidInputError, 2)
+            track = fields.require(data, "track", "track", InvalidInputError)
+            view.trajectories["flown track"] = fields.points(fields.require(
+                track, "position", "track.position", InvalidInputError), "track.position",
+                InvalidInputError, 2)
         elif kind == "mission":
             view.paths["mission"] = fields.points(fields.require(
                 data, "waypoints", "waypoints", InvalidInputError), "waypoints",
@@ -202,7 +211,8 @@ def _read_track(view: ResultView, data: Mapping[str, Any], p: Path) -> None:
         track = TrackResult.from_json(dict(data), source=str(p))
         view.series, view.thrust_limits = track.series, track.thrust_limits
         return
-    runs = data.get("runs") if isinstance(data.get("runs"), Mapping) else {label: {}}
+    found = data.get("runs")
+    runs: Mapping[str, Any] = found if isinstance(found, Mapping) else {label: {}}
     for k, name in enumerate(runs):  # version 1: the CSVs the track command wrote beside it
         csv_path = p.with_name(TRAJECTORY_CSV if k == 0 else f"trajectory_{name}.csv")
         if csv_path.is_file():

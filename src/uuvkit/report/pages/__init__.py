@@ -2,7 +2,7 @@
 units what the result is, then gives the details (``docs/report.md``).
 
 A kind is one small module here with ``add_page(report, view)``, found through
-:data:`PAGE_MODULES` (result kind -> module). ``uuvkit view`` reads a result file into a
+:func:`page_modules` (result kind -> module). ``uuvkit view`` reads a result file into a
 :class:`~uuvkit.report.results.ResultView` whose ``kind`` picks the module; adding a kind
 (``fly``, ``survey``) is its reader's ``format`` in :data:`uuvkit.report.results.FORMATS` and
 one module here.
@@ -10,24 +10,25 @@ one module here.
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
     from uuvkit.report.result_view import ResultView
 
-#: Result kind -> the module that draws its page (``add_page(report, view)``).
-PAGE_MODULES = {
-    "path": "uuvkit.report.pages.plan",
-    "track": "uuvkit.report.pages.track",
-    "mission": "uuvkit.report.pages.mission",
-}
+def page_modules() -> dict[str, Any]:
+    """Result kind -> the module that draws its page (``add_page(report, view)``); the page
+    modules import nothing heavy at their top, so importing them all is cheap."""
+    from uuvkit.report.pages import fly, mission, plan, track
+
+    return {"path": plan, "track": track, "mission": mission, "fly": fly}
 
 
 def page_module(kind: str) -> Any:
     """The module drawing pages of ``kind`` (the generic one for a kind without its own)."""
-    return importlib.import_module(PAGE_MODULES.get(kind, "uuvkit.report.pages.common"))
+    from uuvkit.report.pages import common
+
+    return page_modules().get(kind, common)
 
 
 def build_review(views: list[ResultView], title: str | None = None) -> Report:

@@ -19,6 +19,8 @@ def path_label(data: dict[str, Any], fallback: str) -> str:
     """The legend name of a planned path: what planned it, not only the optimiser (a robust
     plan is the robust planner's, searched with ICA; a time plan is the fastest path)."""
     algorithm = str(data.get("algorithm", fallback))
+    if data.get("mode") == "survey":
+        return "survey path"
     if data.get("objective") == "time":
         return "fastest path"
     if data.get("mode") == "robust":
@@ -29,10 +31,12 @@ def path_label(data: dict[str, Any], fallback: str) -> str:
 def plan_facts(data: dict[str, Any]) -> dict[str, Any]:
     """The figures a plan page tells, flat, from a path.json of version 2 (typed records:
     ``certification``, ``travel``, ``robust``) or version 1 (flat keys)."""
-    cert = data.get("certification") if isinstance(data.get("certification"), dict) else {}
-    travel = data.get("travel") if isinstance(data.get("travel"), dict) else {}
-    robust = data.get("robust") if isinstance(data.get("robust"), dict) else {}
-    scene = data.get("scene") if isinstance(data.get("scene"), dict) else {}
+    def record(key: str) -> dict[str, Any]:
+        value = data.get(key)
+        return value if isinstance(value, dict) else {}
+
+    cert, travel, robust, scene = (record(k) for k in ("certification", "travel", "robust",
+                                                        "scene"))
     if cert:
         certified = bool(cert.get("certified"))
         distance = scalar(cert, "certified_distance_m")
@@ -69,6 +73,21 @@ def shortest_path_samples(data: dict[str, Any]) -> Any:
     return SplinePath(knots).resample(0.5)
 
 
+def survey_sentence(survey: dict[str, Any]) -> str:
+    """A survey's lines, spacing, altitude and coverage in words."""
+    lines = survey.get("lines") or []
+    parts = [f"Survey of {len(lines)} lines"]
+    for key, label, unit in (("spacing_m", "spaced", "m"), ("altitude_m", "at altitude", "m"),
+                             ("trigger_distance_m", "camera every", "m")):
+        value = scalar(survey, key)
+        if value is not None:
+            parts.append(f"{label} {words(value, unit)}")
+    coverage = scalar(survey, "coverage")
+    text = ", ".join(parts)
+    return text + (f"; covers {100 * coverage:.1f} % of the area." if coverage is not None
+                   else ".")
+
+
 def summary(data: dict[str, Any], scene: dict[str, Any]) -> list[str]:
     """The plan in sentences, with units."""
     facts = plan_facts({**data, "scene": scene})
@@ -101,6 +120,9 @@ def summary(data: dict[str, Any], scene: dict[str, Any]) -> list[str]:
             text += (f"; the shortest path takes {words(shortest, 's')}, so this one saves "
                      f"{100 * (1 - time_s / shortest):.1f} %")
         lines.append(text + ".")
+    survey = data.get("survey")
+    if isinstance(survey, dict):
+        lines.append(survey_sentence(survey))
     lines.append(f"Planned by {data.get('mode', 'paper')} mode with {data.get('algorithm')}, "
                  f"seed {data.get('seed')}, {data.get('nfev')} cost evaluations.")
     return lines

@@ -41,7 +41,8 @@ def add_page(report: Report, view: ResultView) -> None:
     from uuvkit.report.view3d import PALETTE
 
     data = view.data
-    runs = data.get("runs") if isinstance(data.get("runs"), dict) else {}
+    found = data.get("runs")
+    runs: dict[str, Any] = found if isinstance(found, dict) else {}
     speed = scalar(data, "speed_m_s")
     if speed is not None:
         report.summary.append(
