@@ -56,10 +56,16 @@ def test_guidance_switches_legs_at_the_circle_of_acceptance_and_steers_by_lookah
     np.testing.assert_allclose(row[6:9], [0.5, 0.0, 0.0])
     # the target moved V dt along the leg from its start
     np.testing.assert_allclose(row[:3], [0.005, 0.0, -5.0])
-    # inside the 1 m circle round waypoint 1: leg 1 is active, flown at its own speed
+    # inside the 1 m circle round waypoint 1: leg 1 is active; the target stays continuous,
+    # held at most Delta (along the legs) ahead of the vehicle's projection on leg 1
+    memory[los.MEMORY_TARGET] = 9.999
     los.los_row(np.array([9.5, 0.5, -5.0]), route, speeds, 2.0, 1.0, 0.01, memory, row)
-    assert memory[los.MEMORY_LEG] == 1
+    assert memory[los.MEMORY_LEG] == 1 and memory[los.MEMORY_TARGET_LEG] == 1
+    np.testing.assert_allclose(row[:3], [10.0, 0.004, -5.0], atol=1e-12)
     np.testing.assert_allclose(row[6:9], [0.0, 0.25, 0.0])
+    for _ in range(2000):  # the vehicle stalls at (9.5, 0.5): the target stops Delta ahead
+        los.los_row(np.array([9.5, 0.5, -5.0]), route, speeds, 2.0, 1.0, 0.01, memory, row)
+    np.testing.assert_allclose(row[:3], [10.0, 2.5, -5.0])
     done = los.los_row(np.array([10.2, 9.3, -5.0]), route, speeds, 2.0, 1.0, 0.01, memory, row)
     assert done
 

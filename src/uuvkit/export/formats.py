@@ -162,7 +162,7 @@ def _speed_item(speed: float) -> tuple[int, int, list[float]]:
 
 def _items(mission: Mission) -> list[tuple[int, int, list[float]]]:
     """(command, frame, params[7]) of every mission item: the first leg's speed, the start
-    waypoint, then each waypoint, preceded by a speed item where the leg's speed changes.
+    waypoint, then each waypoint, followed by a speed item where the next leg's speed changes.
 
     ArduPilot runs the DO items between waypoint k and waypoint k + 1 when it reaches waypoint
     k (AP_Mission::advance_current_nav_cmd), so a speed item placed there holds on leg k.
@@ -173,10 +173,10 @@ def _items(mission: Mission) -> list[tuple[int, int, list[float]]]:
     speeds = mission.ground_speeds
     items = [_speed_item(speeds[0])]
     for k in range(mission.points.shape[0]):
-        if 1 <= k < speeds.size and speeds[k] != speeds[k - 1]:
-            items.append(_speed_item(speeds[k]))
         items.append((int(mav.MAV_CMD_NAV_WAYPOINT), mission.mav_frame(),
                       [0.0, 0.0, 0.0, 0.0, float(lat[k]), float(lon[k]), float(alt[k])]))
+        if 1 <= k < speeds.size and speeds[k] != speeds[k - 1]:
+            items.append(_speed_item(speeds[k]))  # leg k, from waypoint k on
     return items
 
 

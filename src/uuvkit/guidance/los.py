@@ -9,11 +9,13 @@ for the pose controllers:
   Hydrodynamics and Motion Control*, sec. 10.3.2, eq. 10.60): the active leg k advances when
   p comes within the acceptance radius R of w_(k+1), or when its along-track coordinate
   passes the leg's end (so that a vehicle pushed off the circle does not loop back for it).
-* **Along-track target.** A target point on the leg moves at ``V_k`` from the leg's start,
-  but never more than the lookahead distance Delta ahead of the vehicle's projection on the
-  leg (path following: a vehicle that cannot keep up in a head current is not chased by a
-  runaway reference). Its position, ``V_k`` along the leg (world velocity), is the reference
-  position and velocity; on the last leg the target stops at the goal, at rest.
+* **Along-track target.** A target point moves along the polyline of legs at the commanded
+  speed of the leg it is on, but never more than the lookahead distance Delta (measured along
+  the legs) ahead of the vehicle's projection on its active leg (path following: a vehicle
+  that cannot keep up in a head current is not chased by a runaway reference). Its position
+  and its velocity ``V_k`` along its leg are the reference position and velocity: continuous
+  through the waypoints (the position controllers are never handed a step), at rest at the
+  goal.
 * **Heading: lookahead-based LOS steering** (Fossen 2011, eq. 10.73-10.75): the desired yaw
   is the heading from p to the point Delta ahead of p's projection on the leg,
   ``chi_d = alpha_k + atan(-e / Delta)`` with the leg's heading alpha_k and the cross-track
@@ -42,9 +44,12 @@ from uuvkit.errors import ParameterError
 DEFAULT_LOOKAHEAD = 2.0
 #: Default radius of the circle of acceptance R, m (ArduSub's WPNAV_RADIUS default is 2 m).
 DEFAULT_ACCEPTANCE = 2.0
-#: Layout of the guidance memory carried from step to step (a small float array).
-MEMORY_LEG, MEMORY_TARGET, MEMORY_YAW, MEMORY_DONE = 0, 1, 2, 3
-MEMORY_SIZE = 4
+#: Layout of the guidance memory carried from step to step (a small float array): the active
+#: leg and the arc length at its start, the target's leg, its arc length at that leg's start
+#: and its distance along it, the last desired yaw, and the done flag.
+MEMORY_LEG, MEMORY_LEG_ARC, MEMORY_TARGET_LEG, MEMORY_TARGET_ARC, MEMORY_TARGET = 0, 1, 2, 3, 4
+MEMORY_YAW, MEMORY_DONE = 5, 6
+MEMORY_SIZE = 7
 #: Below this horizontal share of the lookahead vector the heading is held (vertical legs).
 _VERTICAL = 0.05
 
@@ -54,6 +59,61 @@ def new_memory(initial_yaw: float) -> np.ndarray:
     memory = np.zeros(MEMORY_SIZE)
     memory[MEMORY_YAW] = initial_yaw
     return memory
+
+
+def _leg_length(route: np.ndarray, leg: int) -> float:
+    dx = route[leg + 1, 0] - route[leg, 0]
+    dy = route[leg + 1, 1] - route[leg, 1]
+    dz = route[leg + 1, 2] - route[leg, 2]
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
+def _switch_legs(position: np.ndarray, route: np.ndarray, acceptance: float,
+                 memory: np.ndarray) -> float:
+    """Advance the active leg by the circle of acceptance (eq. 10.60) or past its end; return
+    the vehicle's along-track coordinate on it (m) and set the done flag at the last waypoint."""
+    m = route.shape[0]
+    leg = int(memory[MEMORY_LEG])
+    while True:
+        length = _leg_length(route, leg)
+        along = 0.0
+        if length > 0.0:
+            for c in range(3):
+                along += (position[c] - route[leg, c]) * (route[leg + 1, c] - route[leg, c])
+            along /= length
+        to_end = 0.0
+        for c in range(3):
+            to_end += (position[c] - route[leg + 1, c]) ** 2
+        to_end = math.sqrt(to_end)
+        if leg < m - 2 and (to_end <= acceptance or along >= length):
+            memory[MEMORY_LEG_ARC] += length
+            leg += 1
+            memory[MEMORY_LEG] = leg
+            continue
+        if leg == m - 2 and to_end <= acceptance:
+            memory[MEMORY_DONE] = 1.0
+        return along
+
+
+def _advance_target(route: np.ndarray, speeds: np.ndarray, limit: float, sample_time: float,
+                    memory: np.ndarray) -> None:
+    """Move the target along the polyline at its leg's speed, to at most arc length ``limit``,
+    never backwards, stopping at the goal."""
+    m = route.shape[0]
+    leg = int(memory[MEMORY_TARGET_LEG])
+    here = memory[MEMORY_TARGET_ARC] + memory[MEMORY_TARGET]
+    step = min(speeds[leg] * sample_time, limit - here)
+    if step <= 0.0:
+        return
+    target = memory[MEMORY_TARGET] + step
+    length = _leg_length(route, leg)
+    while target > length and leg < m - 2:
+        target -= length
+        memory[MEMORY_TARGET_ARC] += length
+        leg += 1
+        length = _leg_length(route, leg)
+    memory[MEMORY_TARGET_LEG] = leg
+    memory[MEMORY_TARGET] = min(target, length)
 
 
 def los_row(position: np.ndarray, route: np.ndarray, speeds: np.ndarray, lookahead: float,
@@ -74,8 +134,7 @@ def los_row(position: np.ndarray, route: np.ndarray, speeds: np.ndarray, lookahe
     sample_time
         The control step, s.
     memory
-        ``(MEMORY_SIZE,)`` leg index, target along-track coordinate (m), last desired yaw (rad)
-        and a done flag, updated in place.
+        ``(MEMORY_SIZE,)`` the guidance's state (the layout above), updated in place.
     row
         ``(12,)`` out: [position, attitude, velocity, attitude rate] of the reference.
 
@@ -84,50 +143,32 @@ def los_row(position: np.ndarray, route: np.ndarray, speeds: np.ndarray, lookahe
     True once the vehicle is within R of the last waypoint (the mission is complete).
     """
     m = route.shape[0]
+    along = _switch_legs(position, route, acceptance, memory)
     leg = int(memory[MEMORY_LEG])
-    along = 0.0
-    length = 0.0
-    ux = uy = uz = 0.0
-    while True:
-        ax, ay, az = route[leg, 0], route[leg, 1], route[leg, 2]
-        dx, dy, dz = route[leg + 1, 0] - ax, route[leg + 1, 1] - ay, route[leg + 1, 2] - az
-        length = math.sqrt(dx * dx + dy * dy + dz * dz)
-        if length > 0.0:
-            ux, uy, uz = dx / length, dy / length, dz / length
-        along = ((position[0] - ax) * ux + (position[1] - ay) * uy + (position[2] - az) * uz)
-        ex, ey, ez = (position[0] - route[leg + 1, 0], position[1] - route[leg + 1, 1],
-                      position[2] - route[leg + 1, 2])
-        to_end = math.sqrt(ex * ex + ey * ey + ez * ez)
-        if leg < m - 2 and (to_end <= acceptance or along >= length):
-            leg += 1  # eq. 10.60: the circle of acceptance (or the leg's end passed)
-            memory[MEMORY_LEG] = leg
-            memory[MEMORY_TARGET] = 0.0
-            continue
-        if leg == m - 2 and to_end <= acceptance:
-            memory[MEMORY_DONE] = 1.0
-        break
-    speed = speeds[leg]
-    target = memory[MEMORY_TARGET] + speed * sample_time
-    target = min(target, along + lookahead)  # never more than Delta ahead of the vehicle
-    target = max(min(target, length), memory[MEMORY_TARGET])  # nor backwards, nor past the end
-    memory[MEMORY_TARGET] = target
-    ax, ay, az = route[leg, 0], route[leg, 1], route[leg, 2]
-    row[0] = ax + target * ux
-    row[1] = ay + target * uy
-    row[2] = az + target * uz
-    moving = target < length or leg < m - 2
-    row[6] = speed * ux if moving else 0.0
-    row[7] = speed * uy if moving else 0.0
-    row[8] = speed * uz if moving else 0.0
+    length = _leg_length(route, leg)
+    # the target never runs more than Delta ahead of the vehicle's projection (path following)
+    _advance_target(route, speeds, memory[MEMORY_LEG_ARC] + along + lookahead, sample_time,
+                    memory)
+    tleg = int(memory[MEMORY_TARGET_LEG])
+    tlength = _leg_length(route, tleg)
+    target = memory[MEMORY_TARGET]
+    at_goal = tleg == m - 2 and target >= tlength
+    for c in range(3):
+        u = (route[tleg + 1, c] - route[tleg, c]) / tlength if tlength > 0.0 else 0.0
+        row[c] = route[tleg, c] + target * u
+        row[6 + c] = 0.0 if at_goal else speeds[tleg] * u
     # eq. 10.73-10.75: the heading towards the point Delta ahead of the projection
-    ahead = min(max(along, 0.0) + lookahead, length) if leg == m - 2 else max(along, 0.0) \
-        + lookahead
-    hx = ax + ahead * ux - position[0]
-    hy = ay + ahead * uy - position[1]
-    hz = az + ahead * uz - position[2]
+    ahead = max(along, 0.0) + lookahead
+    if leg == m - 2:
+        ahead = min(ahead, length)
+    scale = ahead / length if length > 0.0 else 0.0
+    hx = route[leg, 0] + scale * (route[leg + 1, 0] - route[leg, 0]) - position[0]
+    hy = route[leg, 1] + scale * (route[leg + 1, 1] - route[leg, 1]) - position[1]
+    hz = route[leg, 2] + scale * (route[leg + 1, 2] - route[leg, 2]) - position[2]
     horizontal = math.sqrt(hx * hx + hy * hy)
     yaw = memory[MEMORY_YAW]
-    if horizontal > _VERTICAL * math.sqrt(hx * hx + hy * hy + hz * hz) and horizontal > 1e-9:
+    if horizontal > _VERTICAL * math.sqrt(horizontal * horizontal + hz * hz) \
+            and horizontal > 1e-9:
         heading = math.atan2(hy, hx)
         # continuous: the heading's branch nearest the last desired yaw
         yaw = yaw + ((heading - yaw + math.pi) % (2.0 * math.pi) - math.pi)

@@ -27,6 +27,7 @@ import math
 
 import numpy as np
 from numba import njit
+from numba.extending import register_jitable
 
 from uuvkit.control import layout
 from uuvkit.control.kernels import controller_output, tracking_error
@@ -35,6 +36,9 @@ from uuvkit.scene.current_kernels import current_at
 from uuvkit.vehicle.allocation_kernels import allocate_into
 from uuvkit.vehicle.kernels import RK4_WORK_ROWS, outside_envelope, rk4_into
 
+# the guidance step's helpers compile from the very same source
+for _helper in (_los._leg_length, _los._switch_legs, _los._advance_target):
+    register_jitable(_helper)
 #: Compiled :func:`uuvkit.guidance.los.los_row` (the same source).
 los_row = njit(cache=True)(_los.los_row)
 
