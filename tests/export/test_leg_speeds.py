@@ -14,7 +14,7 @@ import uuvkit
 from uuvkit.cli.main import main
 from uuvkit.errors import InvalidInputError, ParameterError
 from uuvkit.export.formats import Mission, qgc_plan, qgc_wpl
-from uuvkit.export.mission import check_mission, export_mission, plan_mission, scene_origin
+from uuvkit.export.mission import check_mission, export_mission, scene_origin
 from uuvkit.export.registry import ExportFormat, register_format, unregister_format
 from uuvkit.export.speeds import MARGIN, Schedule, leg_speeds
 from uuvkit.scene import Scene, preset

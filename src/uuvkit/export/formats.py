@@ -84,6 +84,9 @@ class Mission:
     leg_speeds
         ``(m - 1,)`` the ground speed commanded on each leg, m/s (> 0); default ``speed`` on
         every leg (still water).
+    triggers
+        ``((waypoint index, distance m), ...)``: a ``MAV_CMD_DO_SET_CAM_TRIGG_DIST`` item after
+        that waypoint (distance 0 stops the camera), in order.
     """
 
     points: FloatArray
@@ -92,6 +95,7 @@ class Mission:
     altitude_frame: AltitudeFrame = "relative"
     terrain_height: FloatArray | None = None
     leg_speeds: FloatArray | None = None
+    triggers: tuple[tuple[int, float], ...] = ()
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64)
@@ -172,12 +176,24 @@ def _items(mission: Mission) -> list[tuple[int, int, list[float]]]:
     alt = mission.altitudes()
     speeds = mission.ground_speeds
     items = [_speed_item(speeds[0])]
+    after: dict[int, list[float]] = {}
+    for k, distance in mission.triggers:
+        after.setdefault(int(k), []).append(float(distance))
     for k in range(mission.points.shape[0]):
         items.append((int(mav.MAV_CMD_NAV_WAYPOINT), mission.mav_frame(),
                       [0.0, 0.0, 0.0, 0.0, float(lat[k]), float(lon[k]), float(alt[k])]))
         if 1 <= k < speeds.size and speeds[k] != speeds[k - 1]:
             items.append(_speed_item(speeds[k]))  # leg k, from waypoint k on
+        # camera: trigger every `distance` m from here on (0: stop); shutter 0, trigger once
+        # at once (param 3 = 1), as QGroundControl's survey writes it
+        items += [(int(mav.MAV_CMD_DO_SET_CAM_TRIGG_DIST), int(mav.MAV_FRAME_MISSION),
+                   [d, 0.0, 1.0 if d > 0 else 0.0, 0.0, 0.0, 0.0, 0.0]) for d in after.get(k, [])]
     return items
+
+
+def item_count(mission: Mission) -> int:
+    """Number of mission items a flight controller stores (speed, waypoints, camera items)."""
+    return len(_items(mission))
 
 
 def qgc_plan(mission: Mission) -> dict[str, Any]:

@@ -31,6 +31,7 @@ from uuvkit.export.formats import (
     AltitudeFrame,
     ForeignMission,
     Mission,
+    item_count,
     read_mission,
 )
 from uuvkit.export.registry import export_format
@@ -41,6 +42,8 @@ from uuvkit.scene import Scene
 from uuvkit.scene.field import evaluate
 from uuvkit.scene.geodesy import LocalFrame
 
+#: Most mission items exported by default: about what an ArduSub flight controller stores.
+MAX_ITEMS = 700
 #: check-mission samples each leg every SAMPLE_SPACING m for its smallest distance, with at
 #: most MAX_LEG_SAMPLES samples a leg (a 1000 km leg then costs 2.4 MB, not 2.4 GB).
 SAMPLE_SPACING = 0.01
@@ -165,7 +168,7 @@ def plan_mission(plan: PlanResult, format: str, *,
                  origin: tuple[float, float] | None = None, clearance: float | None = None,
                  tolerance: float = 0.5, speed: float | None = None,
                  altitude_frame: AltitudeFrame = "relative", ros_distro: str = "jazzy",
-                 margin: float = MARGIN) -> Export:
+                 margin: float = MARGIN, max_items: int = MAX_ITEMS) -> Export:
     """``plan`` as a mission of ``format``: certified waypoints, nothing written yet.
 
     Parameters
@@ -186,6 +189,13 @@ def plan_mission(plan: PlanResult, format: str, *,
     margin
         The share by which a leg may need more than ``speed`` through the water
         (:mod:`uuvkit.export.speeds`).
+    max_items
+        Most mission items a QGC plan or WPL may hold (default :data:`MAX_ITEMS`); more is an
+        error, not a file the vehicle would truncate.
+
+    A survey path (``mode = "survey"``) gets a waypoint at each line's ends and camera
+    triggering: ``MAV_CMD_DO_SET_CAM_TRIGG_DIST`` at the line's start (the distance is the line
+    spacing: the same overlap along the track as across it), 0 at its end (docs/survey.md).
     """
     spec = export_format(format)
     validation.choice(altitude_frame, ("relative", "terrain"), "altitude_frame", ParameterError)
@@ -198,11 +208,15 @@ def plan_mission(plan: PlanResult, format: str, *,
     default = plan_speed(plan)
     speed = validation.real((default or DEFAULT_SPEED) if speed is None else speed, "speed",
                             ParameterError, low=0.0, low_open=True)
+    max_items = validation.integer(max_items, "max_items", ParameterError, low=2)
+    stops, distances = survey_stops(plan)
     waypoints = certified_waypoints(plan.knots, scene.field(clearance=clearance),
-                                    clearance=clearance, tolerance=tolerance)
+                                    clearance=clearance, tolerance=tolerance,
+                                    stops=stops if distances else None)
     legs = leg_speeds(waypoints.points, _arc_lengths(waypoints),
                       _schedule(plan, scene, speed), scene.current, margin=margin)
     waypoints = waypoints.split(legs.points, legs.arc_lengths, legs.parents)
+    triggers = tuple((k, d) for k, d in zip(waypoints.stops, distances, strict=True))
     terrain_height = None
     if altitude_frame == "terrain":
         terrain_height = seabed_height(scene, waypoints.points)
@@ -210,7 +224,13 @@ def plan_mission(plan: PlanResult, format: str, *,
     mission = Mission(points=waypoints.points, frame=frame or LocalFrame(latitude=0.0,
                                                                         longitude=0.0),
                       speed=speed, altitude_frame=altitude_frame,
-                      terrain_height=terrain_height, leg_speeds=legs.ground_speeds)
+                      terrain_height=terrain_height, leg_speeds=legs.ground_speeds,
+                      triggers=triggers)
+    items = item_count(mission)
+    if format in ("qgc-plan", "qgc-wpl") and items > max_items:
+        raise ParameterError(f"the mission has {items} items, more than {max_items} (about what "
+                             "an ArduSub flight controller stores): survey a smaller area, or "
+                             "raise the limit if the vehicle stores more", field="max_items")
     return Export(format=format, plan=plan, scene=scene, waypoints=waypoints, mission=mission,
                   speeds=legs, ros_distro=ros_distro)
 
@@ -252,6 +272,16 @@ def _schedule(plan: PlanResult, scene: Scene, speed: float) -> Schedule:
                            samples)
     return Schedule.of(float(path.length), speed, start, (report.arc_length,
                                                           report.ground_speed))
+
+
+def survey_stops(plan: PlanResult) -> tuple[FloatArray, list[float]]:
+    """A survey path's line ends ``(2 k, 3)`` in flying order and the camera trigger distance
+    at each (the report's trigger distance at a start, 0 at an end); nothing for other paths."""
+    if plan.survey is None or not plan.survey.lines:
+        return np.zeros((0, 3)), []
+    lines = plan.survey.lines
+    stops = np.array([[line.start, line.end] for line in lines], dtype=np.float64)
+    return stops.reshape(-1, 3), [plan.survey.trigger_distance_m, 0.0] * len(lines)
 
 
 def seabed_elevation(scene: Scene, points: FloatArray, field: str = "altitude_frame"
