@@ -9,7 +9,7 @@ examples against OMPL in uuvkit's own distance field). Also a section of ``bench
 Methods, all on the same scenes, one core (set ``OPENBLAS_NUM_THREADS=1``):
 
 - paper mode (eq. 63-67) with ICA, PSO, ABC, and the CMA-ES and DE baselines, 50 000
-  evaluations each (the budget of ANCHORS.md), ``--paper-runs`` seeds (default 5);
+  evaluations each (the paper's budget, docs/robust.md), ``--paper-runs`` seeds (default 5);
 - robust mode (``uuvkit.plan(mode="robust")``, default settings, ICA in its global stage),
   ``--runs`` seeds (default 25: the issue's statistic);
 - OMPL 2.0.1 InformedRRT* and BIT* (optional ``ompl`` extra): a 3-D real-vector state space over
@@ -36,7 +36,7 @@ import numpy as np
 from benchmarks.harness import Row
 from uuvkit.optimize import Budget
 
-#: Shortest path of each environment (ANCHORS.md) and the issue's target (1.01 x, rounded).
+#: Shortest path of each environment (docs/robust.md) and the issue's target (1.01 x, rounded).
 SHORTEST = {"env1": 9.50, "env2": 10.02, "env3": 11.17}
 TARGET = {"env1": 9.60, "env2": 10.12, "env3": 11.28}
 PAPER_ALGORITHMS = ("ica", "pso", "abc", "cmaes", "de")

@@ -42,7 +42,7 @@ def main() -> int:
                 start = time.perf_counter()
                 try:
                     best = make().solve(problem, termination={"max_fe": BUDGET}, seed=seed)
-                except Exception:  # noqa: BLE001 - mealpy's ICA crashes (ANCHORS.md); count it
+                except Exception:  # noqa: BLE001 - mealpy's ICA crashes (docs/optimizers.md); count it
                     crashes += 1
                     continue
                 rates.append(calls[0] / (time.perf_counter() - start))

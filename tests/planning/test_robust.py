@@ -111,7 +111,7 @@ def two_walls() -> Scene:
 
 
 def test_oracles_agree_with_the_known_preset_figures():
-    # ANCHORS.md: env 2 about 10.02 (visibility graph), env 3 about 11.17
+    # shortest paths: env 2 about 10.02 (visibility graph), env 3 about 11.17 (docs/robust.md)
     env2 = discs_shortest((0.5, 0.5), (10.0, 0.5), [(3.0, 1.0, 1.5), (7.5, -0.5, 1.5)])
     assert env2 == pytest.approx(10.02, abs=0.01)
     env3 = holed_wall_shortest(START, GOAL, preset("env3").obstacles[0])

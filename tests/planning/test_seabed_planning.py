@@ -12,10 +12,8 @@ from uuvkit.planning.cost import PaperCost
 from uuvkit.planning.graded import GradedCost, PlanningField
 from uuvkit.scene import load_scene, resolve_scene
 
-trimesh = pytest.importorskip("trimesh")
 
-
-def _piling_scene(tmp_path):
+def _piling_scene(tmp_path, trimesh):
     piling = trimesh.creation.cylinder(radius=0.3, height=30.0, sections=32)
     piling.export(tmp_path / "piling.stl")
     x = np.arange(-30.0, 31.0, 1.0)
@@ -30,8 +28,8 @@ def _line(start, goal):
     return np.linspace(start, goal, 3)  # collinear knots: the spline is the segment
 
 
-def test_certificate_catches_a_path_grazing_a_piling_between_samples(tmp_path):
-    scene = _piling_scene(tmp_path)
+def test_certificate_catches_a_path_grazing_a_piling_between_samples(tmp_path, trimesh):
+    scene = _piling_scene(tmp_path, trimesh)
     field = PlanningField(scene, 0.5)
     # a straight line passing 0.7 m from the piling's axis: 0.4 m from its surface, inside the
     # 0.5 m clearance over less than 0.6 m of its 40 m
@@ -63,8 +61,8 @@ def test_certificate_catches_a_path_grazing_the_seabed_between_samples(tmp_path)
     assert certify_curve(high, field, margin=0.2).clear
 
 
-def test_costs_with_solids_match_their_definitions(tmp_path):
-    scene = _piling_scene(tmp_path)
+def test_costs_with_solids_match_their_definitions(tmp_path, trimesh):
+    scene = _piling_scene(tmp_path, trimesh)
     cost = PaperCost(scene, n_control_points=3, samples=40)
     lower, upper = cost.bounds
     X = np.random.default_rng(0).uniform(lower, upper, (300, lower.size))
@@ -79,9 +77,11 @@ def test_costs_with_solids_match_their_definitions(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["harbour", "ridge-crossing"])
-def test_example_scenes_plan_and_certify(name):
+def test_example_scenes_plan_and_certify(name, request):
     from uuvkit.planning.robust import plan_robust
 
+    if name == "harbour":  # its pilings and hull are mesh files, read by trimesh
+        request.getfixturevalue("trimesh")
     scene = resolve_scene(name)
     result = plan_robust(scene, seed=0)
     assert result.collision_free and result.robust.roadmap.found
@@ -92,7 +92,7 @@ def test_example_scenes_plan_and_certify(name):
 
 
 @pytest.mark.slow
-def test_paper_mode_plans_in_the_harbour():
+def test_paper_mode_plans_in_the_harbour(trimesh):
     from uuvkit import plan
     from uuvkit.optimize import Budget
 
@@ -101,7 +101,7 @@ def test_paper_mode_plans_in_the_harbour():
     assert np.isfinite(result.cost) and result.length > 100.0
 
 
-def test_roadmap_says_when_it_found_no_route(tmp_path):
+def test_roadmap_says_when_it_found_no_route(tmp_path, trimesh):
     from uuvkit.planning.seeding import RoadmapOptions, roadmap_search
 
     wall = trimesh.creation.box(extents=(1.0, 60.0, 40.0))  # a wall across the whole box

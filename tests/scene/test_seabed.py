@@ -21,7 +21,6 @@ from uuvkit.scene.geodesy.frame import LocalFrame
 from uuvkit.scene.mesh.field import Mesh, MeshField, brute_signed_distance, check_closed, transform
 from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
 
-trimesh = pytest.importorskip("trimesh")
 RNG = np.random.default_rng(15)
 
 
@@ -80,9 +79,28 @@ def _dome_grid(radius=15.0, n=121, half=30.0):
                        - 20.0)
 
 
+def _refined_distance(grid, points, foot, stages=((0.15, 31), (0.01, 21), (0.001, 21))):
+    """Distance (m) from ``points (m, 3)`` to the bilinear surface, refined from a first surface
+    point ``foot (m, 2)`` by brute force over ever finer patches of (u, v) around the best so
+    far: each value is the distance to a point of the surface (so never below the true
+    distance), within about a tenth of a millimetre of the local minimum."""
+    rows = np.arange(points.shape[0])[:, None]
+    for half, n in stages:
+        offsets = np.linspace(-half, half, n)
+        du, dv = (a.ravel() for a in np.meshgrid(offsets, offsets))
+        u, v = foot[:, :1] + du, foot[:, 1:] + dv
+        gap2 = ((u - points[:, :1]) ** 2 + (v - points[:, 1:2]) ** 2
+                + (grid.at(u, v) - points[:, 2:]) ** 2)
+        best = np.argmin(gap2, axis=1)[:, None]
+        foot = np.column_stack([u[rows, best][:, 0], v[rows, best][:, 0]])
+    return np.sqrt(gap2[rows, best][:, 0])
+
+
 def test_sphere_grid_is_a_lower_bound_of_the_distance():
-    """A dome (sphere cap) as a grid: never above the distance to the (densely sampled)
-    bilinear surface, and within the stated bound of the sphere's analytic distance."""
+    """A dome (sphere cap) as a grid: never above the distance to the bilinear surface (found
+    by brute force: the nearest of 0.1 m samples, then refined to 0.1 mm around it; the samples
+    alone overstate it by up to 7 cm), and within the stated bound of the sphere's analytic
+    distance."""
     grid = _dome_grid()
     field = TerrainField(grid=grid, frame=None, lower=(-20, -20, -25), upper=(20, 20, 0))
     su = np.linspace(-30, 30, 601)
@@ -93,9 +111,12 @@ def test_sphere_grid_is_a_lower_bound_of_the_distance():
     tree = cKDTree(surface)
     p = RNG.uniform((-15, -15, -19), (15, 15, 0), (3000, 3))
     p = p[field(p) > 0]
-    sampled, _ = tree.query(p)  # >= the true distance to the surface
+    sampled, nearest = tree.query(p)  # >= the true distance to the surface
+    refined = _refined_distance(grid, p, surface[nearest, :2])
+    assert np.all(refined <= sampled + 1e-12)
+    assert np.max(sampled - refined) > 0.01  # the samples alone were not the oracle
     value = field(p)
-    assert np.all(value <= sampled + 1e-9)
+    assert np.all(value <= refined + 1e-9)
     # and tight where the dome is flat: at the top the bound is the gap over sqrt(1 + L^2)
     top = np.array([[0.0, 0.0, -1.0]])
     assert field(top)[0] == pytest.approx((-1.0 - (15.0 - 20.0)) / math.sqrt(1 + field.slope**2))
@@ -126,13 +147,13 @@ def test_terrain_lipschitz_constant_holds_by_sampling(geographic):
 
 # ------------------------------------------------------------------------------- meshes
 
-def _sphere_mesh(radius=1.0, subdivisions=3):
+def _sphere_mesh(trimesh, radius=1.0, subdivisions=3):
     sphere = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
     return check_closed(Mesh(vertices=sphere.vertices, triangles=sphere.faces))
 
 
-def test_sphere_mesh_distance_against_brute_force_and_the_sphere():
-    mesh = _sphere_mesh()
+def test_sphere_mesh_distance_against_brute_force_and_the_sphere(trimesh):
+    mesh = _sphere_mesh(trimesh)
     field = MeshField(mesh=mesh)
     p = RNG.uniform(-2.0, 2.0, (1500, 3))
     compiled = field(p)
@@ -148,7 +169,7 @@ def test_sphere_mesh_distance_against_brute_force_and_the_sphere():
     assert field.guarantee.kind == "exact"
 
 
-def test_plane_as_a_box_mesh_and_inside_test():
+def test_plane_as_a_box_mesh_and_inside_test(trimesh):
     box = trimesh.creation.box(extents=(40.0, 40.0, 10.0))  # top face: the plane z = 5
     mesh = check_closed(Mesh(vertices=box.vertices, triangles=box.faces))
     field = MeshField(mesh=mesh)
@@ -162,7 +183,7 @@ def test_plane_as_a_box_mesh_and_inside_test():
     assert np.allclose(field(inside), expected, atol=1e-12)
 
 
-def test_inside_test_agrees_with_winding_number_on_a_concave_mesh():
+def test_inside_test_agrees_with_winding_number_on_a_concave_mesh(trimesh):
     torus = trimesh.creation.torus(major_radius=2.0, minor_radius=0.6, major_sections=24,
                                    minor_sections=12)
     mesh = check_closed(Mesh(vertices=torus.vertices, triangles=torus.faces))
@@ -180,10 +201,10 @@ def test_transform_is_zyx():
     assert np.allclose(out, [[1.0, 0.0, 0.0]])  # pitch 90: z -> x
 
 
-def test_compiled_mark_matches_distance():
+def test_compiled_mark_matches_distance(trimesh):
     from uuvkit.scene.mesh.kernels import mesh_mark
 
-    field = MeshField(mesh=_sphere_mesh())
+    field = MeshField(mesh=_sphere_mesh(trimesh))
     c = field.compiled()
     p = RNG.uniform(-2, 2, (4000, 3))
     for clearance in (0.0, 0.3):
@@ -235,7 +256,7 @@ def test_esri_corner_and_center_differ_by_half_a_cell(tmp_path):
 
 
 @pytest.mark.parametrize("suffix", ["stl", "obj", "ply"])
-def test_mesh_formats_and_placement(tmp_path, suffix):
+def test_mesh_formats_and_placement(tmp_path, suffix, trimesh):
     cube = trimesh.creation.box(extents=(1.0, 2.0, 3.0))
     cube.export(tmp_path / f"cube.{suffix}")
     extra = (f'[[obstacles]]\ntype = "mesh"\nfile = "cube.{suffix}"\n'
@@ -292,7 +313,7 @@ def _error(tmp_path, extra, **kwargs) -> str:
     return message
 
 
-def test_bad_inputs_give_one_line_errors(tmp_path, monkeypatch):
+def test_bad_inputs_give_one_line_errors(tmp_path, monkeypatch, trimesh):
     _flat(tmp_path)
     assert "cannot read" in _error(tmp_path, '[terrain]\nfile = "missing.asc"\n')
     assert "does not cover" in _error(tmp_path, '[terrain]\nfile = "g.asc"\n',
@@ -323,7 +344,7 @@ def test_bad_inputs_give_one_line_errors(tmp_path, monkeypatch):
     assert "over the limit" in _error(tmp_path, '[terrain]\nfile = "g.asc"\n')
 
 
-def test_closed_check_names_the_open_body():
+def test_closed_check_names_the_open_body(trimesh):
     a = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
     b = trimesh.creation.box(extents=(1.0, 1.0, 1.0))
     b.apply_translation([5.0, 0.0, 0.0])

@@ -13,11 +13,10 @@ from uuvkit.scene.geodesy.frame import LocalFrame
 from uuvkit.scene.mesh.field import Mesh, MeshField, brute_signed_distance, check_closed
 from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
 
-trimesh = pytest.importorskip("trimesh")
 RNG = np.random.default_rng(1515)
 
 
-def _torus() -> Mesh:
+def _torus(trimesh) -> Mesh:
     torus = trimesh.creation.torus(major_radius=2.0, minor_radius=0.6, major_sections=24,
                                    minor_sections=12)
     return check_closed(Mesh(vertices=torus.vertices, triangles=torus.faces))
@@ -35,8 +34,8 @@ def _near_surface(mesh: Mesh, offsets: np.ndarray, count: int) -> np.ndarray:
 
 
 @pytest.fixture(scope="module")
-def torus_and_points():
-    mesh = _torus()
+def torus_and_points(trimesh):
+    mesh = _torus(trimesh)
     offsets = np.array([-0.3, -1e-3, -1e-7, 1e-7, 1e-3, 0.25 - 1e-6, 0.25 + 1e-6, 0.3])
     points = np.concatenate([RNG.uniform(-3.5, 3.5, (1500, 3)),
                              _near_surface(mesh, offsets, 120)])

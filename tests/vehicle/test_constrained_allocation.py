@@ -19,7 +19,7 @@ from uuvkit.vehicle.allocation import (
     authority,
     wrench_scale,
 )
-from uuvkit.vehicle.allocation_kernels import allocate_into
+from uuvkit.vehicle.allocation_kernels import allocate_into, allocate_unclipped_into
 
 PRESETS = ["mUUV-WJ-1", "BlueROV2-Heavy", "BlueROV2"]
 
@@ -61,16 +61,29 @@ def test_compiled_equals_lsq_linear_on_feasible_and_infeasible_commands(name: st
         np.testing.assert_allclose(ours, reference, rtol=0.0, atol=1e-9 * scale)
 
 
+@pytest.mark.parametrize("saturation", ["constrained", "scale"])
 @pytest.mark.parametrize("name", PRESETS)
-def test_limits_are_never_exceeded(name: str) -> None:
+def test_limits_are_never_exceeded_before_the_guard_clip(name: str, saturation: str) -> None:
+    """The allocation itself keeps the limits (to rounding): the final clip of allocate_into,
+    which would hide a solver that leaves them, has nothing left to do."""
     model = vehicle.preset(name)
     lower, upper = model.thrust_bounds()
     assert np.all(lower < 0) and np.all(upper > 0)
-    allocator = model.allocator(saturation="constrained")
+    c = model.allocator(saturation=saturation).compiled()
+    rounding = 1e-9 * float(np.max(np.abs(np.concatenate([lower, upper]))))
     rng = np.random.default_rng(3)
+    beyond = 0
     for tau in commands(model, rng, 400):
-        f = compiled(allocator, tau)
-        assert np.all(f >= lower) and np.all(f <= upper)
+        raw = np.empty(lower.size)
+        allocate_unclipped_into(c.kind, c.matrix, c.lower, c.upper, tau, raw)
+        assert np.all(raw >= lower - rounding) and np.all(raw <= upper + rounding), tau
+        unlimited = np.empty(lower.size)  # the same command with the limits out of the way
+        allocate_unclipped_into(c.kind, c.matrix, c.lower * 1e9, c.upper * 1e9, tau, unlimited)
+        beyond += bool(np.any((unlimited < lower) | (unlimited > upper)))
+        clipped = np.empty(lower.size)
+        allocate_into(c.kind, c.matrix, c.lower, c.upper, tau, clipped)
+        assert np.max(np.abs(clipped - raw)) <= rounding
+    assert beyond > 100  # most commands need the limits: the check is not vacuous
 
 
 def test_asymmetric_limits_are_respected_on_each_side() -> None:

@@ -1,7 +1,8 @@
 """Certified collision check of a cubic-spline path: proof, not sampling.
 
-A path checked at 100 samples can cut an obstacle between them (ANCHORS.md: one polished to
-11.205 m cut the hole's rim of env 3). This module proves a curve clear, or finds where it is not.
+A path checked at 100 samples can cut an obstacle between them (``docs/robust.md``: one
+polished to 11.205 m cut the hole's rim of env 3). This module proves a curve clear, or finds
+where it is not.
 
 The argument: the field is a :class:`~uuvkit.scene.field.DistanceField` whose guarantee says it
 is L-Lipschitz and never above the true distance (L = 1 for an exact distance, such as the union

@@ -1,6 +1,6 @@
 """Topology seeding for robust mode: a shortest route on a projected-grid roadmap of free water.
 
-A metaheuristic with the paper's 0/1 penalty rarely finds the hole of env 3 (ANCHORS.md). A
+A metaheuristic with the paper's 0/1 penalty rarely finds the hole of env 3 (``docs/robust.md``). A
 shortest path on a coarse graph of free space finds the right topology directly, for any scene:
 
 1. **Grid.** About ``cells`` cubic cells over the search box; one node per cell, at its centre.

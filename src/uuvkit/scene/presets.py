@@ -10,7 +10,7 @@ enough that a path can also go *around* the env-3 disk (centre y = 3, z = -8.5, 
 can pass at y < -7 (the box reaches -10) or below it at z < -18.5 (the box reaches -20), but not
 above it (the disk reaches z = +1.5, above the surface) nor at y > 13 (the box ends there). So the
 hole is the short way in env 3, not the only way, which is what makes env 3 hard for a 0/1
-collision penalty (see ``/work/shared/ANCHORS.md``: detours are >= 17.3 m, the hole ~11.2 m).
+collision penalty (``docs/scenes.md``, Presets: detours are >= 17.3 m, the hole ~11.2 m).
 """
 
 from __future__ import annotations

@@ -119,9 +119,9 @@ def _solve_free(Bw, target, null, fixed, f, y):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def constrained_into(matrix, lower, upper, tau, out):  # type: ignore[no-untyped-def]
-    """``out`` (n,) = the constrained allocation of ``tau`` (module docstring); ``matrix`` is
-    the packed problem of :meth:`uuvkit.vehicle.allocation.ConstrainedAllocator.compiled`."""
+def constrained_solve_into(matrix, lower, upper, tau, out):  # type: ignore[no-untyped-def]
+    """``out`` (n,) = the active-set solution for ``tau`` (module docstring), before the guard
+    clip of :func:`constrained_into`: within the limits up to rounding (tested)."""
     n = matrix.shape[0]
     inside = True
     for i in range(n):
@@ -217,7 +217,12 @@ def constrained_into(matrix, lower, upper, tau, out):  # type: ignore[no-untyped
         if worst < 0:
             break
         fixed[worst] = 0
-    for i in range(n):
+
+
+@njit(cache=True)
+def clip_into(lower, upper, out):  # type: ignore[no-untyped-def]
+    """``out`` clipped to ``[lower, upper]`` in place."""
+    for i in range(out.shape[0]):
         if out[i] > upper[i]:
             out[i] = upper[i]
         elif out[i] < lower[i]:
@@ -225,16 +230,21 @@ def constrained_into(matrix, lower, upper, tau, out):  # type: ignore[no-untyped
 
 
 @njit(cache=True)
-def allocate_into(kind, matrix, lower, upper, tau, out):  # type: ignore[no-untyped-def]
-    """``out`` (n,) = thrusts for ``tau`` (6,) under a :class:`CompiledAllocator`'s arrays.
+def constrained_into(matrix, lower, upper, tau, out):  # type: ignore[no-untyped-def]
+    """``out`` (n,) = the constrained allocation of ``tau`` (module docstring); ``matrix`` is
+    the packed problem of :meth:`uuvkit.vehicle.allocation.ConstrainedAllocator.compiled`."""
+    constrained_solve_into(matrix, lower, upper, tau, out)
+    clip_into(lower, upper, out)  # a guard against rounding: a no-op on a solution inside
 
-    CONSTRAINED_CODE: :func:`constrained_into`. Otherwise ``matrix @ tau``, then (kind
-    SCALE_CODE) scaled as a whole by the largest factor in (0, 1] that puts every thruster in
-    ``[lower, upper]``, and clipped (after scaling, a guard against rounding; for CLIP_CODE the
-    whole saturation).
-    """
+
+@njit(cache=True)
+def allocate_unclipped_into(kind, matrix, lower, upper, tau, out):  # type: ignore[no-untyped-def]
+    """``out`` (n,) = thrusts for ``tau`` (6,) before the final clip of :func:`allocate_into`:
+    CONSTRAINED_CODE the active-set solution, SCALE_CODE ``matrix @ tau`` scaled as a whole by
+    the largest factor in (0, 1] that puts every thruster in ``[lower, upper]``, CLIP_CODE
+    ``matrix @ tau`` (whose clip is the whole saturation)."""
     if kind == CONSTRAINED_CODE:
-        constrained_into(matrix, lower, upper, tau, out)
+        constrained_solve_into(matrix, lower, upper, tau, out)
         return
     n = matrix.shape[0]
     for i in range(n):
@@ -252,8 +262,12 @@ def allocate_into(kind, matrix, lower, upper, tau, out):  # type: ignore[no-unty
         if factor < 1.0:
             for i in range(n):
                 out[i] *= factor
-    for i in range(n):
-        if out[i] > upper[i]:
-            out[i] = upper[i]
-        elif out[i] < lower[i]:
-            out[i] = lower[i]
+
+
+@njit(cache=True)
+def allocate_into(kind, matrix, lower, upper, tau, out):  # type: ignore[no-untyped-def]
+    """``out`` (n,) = thrusts for ``tau`` (6,) under a :class:`CompiledAllocator`'s arrays:
+    :func:`allocate_unclipped_into`, then clipped (for SCALE_CODE and CONSTRAINED_CODE a guard
+    against rounding, for CLIP_CODE the whole saturation)."""
+    allocate_unclipped_into(kind, matrix, lower, upper, tau, out)
+    clip_into(lower, upper, out)
