@@ -142,7 +142,7 @@ class PlainDerivative:
 @pytest.mark.parametrize("family", ["pid", "t1", "it2"])
 def test_compiled_loop_equals_a_plain_python_loop(family):
     model = vehicle.preset()
-    params = control.PARAMS_TYPES[family].hand_tuned()
+    params = control.controller_kind(family).params_type().hand_tuned()
     ref = tuning_reference(TuningReferenceSpec(duration=1.5, seed=11))
     weights = CostWeights(position=2.0, attitude=0.5, thrust=0.01)
     run = simulate(model, params, ref, weights=weights)

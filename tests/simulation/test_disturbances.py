@@ -99,7 +99,7 @@ def test_the_disturbed_compiled_loop_equals_a_plain_loop(family, saturation):
     # the controller side knows the real jets' limits; the model error is in the hydrodynamics
     nominal = limited_model([0.9, 0.9, 0.5, 0.8, 0.6, 0.6])
     model = vehicle.VehicleModel(perturbed_params(nominal.params, 0.2, np.random.default_rng(1)))
-    params = control.PARAMS_TYPES[family].hand_tuned()
+    params = control.controller_kind(family).params_type().hand_tuned()
     reference = tuning_reference(TuningReferenceSpec(duration=1.5, seed=4))
     rng = np.random.default_rng(2)
     current = CurrentModel.horizontal(0.15, 0.7, variation=0.3, time_constant=2.0).sample(

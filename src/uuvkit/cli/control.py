@@ -20,15 +20,16 @@ from uuvkit.cli.options import (
 from uuvkit.errors import ParameterError
 from uuvkit.scene import scene_to_mapping
 
-CONTROLLERS = ("pid", "t1", "it2")
-
 
 def _controllers(value: str) -> list[str]:
-    names = list(CONTROLLERS) if value == "all" else [v.strip() for v in value.split(",")]
+    from uuvkit.control.controllers import CONTROLLERS
+
+    known = CONTROLLERS.names()
+    names = list(known) if value == "all" else [v.strip() for v in value.split(",")]
     for name in names:
         if name not in CONTROLLERS:
-            raise ParameterError(f"unknown controller {name!r}; choose pid, t1, it2 or all",
-                                 field="--controller")
+            raise ParameterError(f"unknown controller {name!r}; choose {', '.join(known)} or "
+                                 "all", field="--controller")
     return names
 
 

@@ -10,11 +10,16 @@
   above for closed-loop simulation; :mod:`uuvkit.control.layout`: their packed layout.
 """
 
+from uuvkit.control.controllers import (
+    CONTROLLERS,
+    ControllerKind,
+    controller_kind,
+    register_controller,
+)
 from uuvkit.control.error_transform import tracking_error
 from uuvkit.control.fuzzy import controller_output, it2_inference, memberships, t1_inference
 from uuvkit.control.params import (
     CHANNELS,
-    PARAMS_TYPES,
     ControllerParams,
     FuzzyScaling,
     IT2Params,
@@ -26,7 +31,8 @@ from uuvkit.control.type_reduction import center_of_sets
 
 __all__ = [
     "CHANNELS",
-    "PARAMS_TYPES",
+    "CONTROLLERS",
+    "ControllerKind",
     "ControllerParams",
     "FuzzyScaling",
     "IT2Params",
@@ -34,9 +40,11 @@ __all__ = [
     "PIDParams",
     "T1Params",
     "center_of_sets",
+    "controller_kind",
     "controller_output",
     "it2_inference",
     "memberships",
+    "register_controller",
     "t1_inference",
     "tracking_error",
 ]

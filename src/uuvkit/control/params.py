@@ -640,8 +640,3 @@ class ControllerParams(Protocol):
     def with_vector(self, vector: object) -> ControllerParams:
         """These parameters with the free reals of ``vector``, fixed settings kept."""
         ...
-
-#: The parameter class of each controller name (``"pid"``, ``"t1"``, ``"it2"``).
-PARAMS_TYPES: dict[str, type[PIDParams] | type[T1Params] | type[IT2Params]] = {
-    "pid": PIDParams, "t1": T1Params, "it2": IT2Params,
-}

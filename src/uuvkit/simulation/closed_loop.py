@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,6 +39,7 @@ from uuvkit.guidance.los import MEMORY_DONE, WaypointGuidance
 from uuvkit.guidance.reference import Reference
 from uuvkit.scene.current.field import CurrentField
 from uuvkit.simulation.weights import CostWeights
+from uuvkit.vehicle.allocators import saturations
 from uuvkit.vehicle.integrate import Envelope
 from uuvkit.vehicle.interface import Vehicle
 
@@ -83,7 +83,7 @@ class SimulationOptions:
     thrust_lag: float = 0.0
     envelope: Envelope = field(default_factory=lambda: Envelope(
         max_speed=20.0, max_rate=50.0, max_distance=1.0e4, max_pitch=1.4))
-    saturation: Literal["auto", "scale", "clip", "constrained"] = "auto"
+    saturation: str = "auto"
     measurement_delay: int = 0
 
     def __post_init__(self) -> None:
@@ -91,8 +91,7 @@ class SimulationOptions:
         validation.real(self.thrust_limit, "thrust_limit", ParameterError, low=0.0,
                         low_open=True, allow_inf=True)
         validation.real(self.thrust_lag, "thrust_lag", ParameterError, low=0.0)
-        validation.choice(self.saturation, ("auto", "scale", "clip", "constrained"), "saturation",
-                          ParameterError)
+        validation.choice(self.saturation, saturations(), "saturation", ParameterError)
         validation.integer(self.measurement_delay, "measurement_delay", ParameterError, low=0)
 
 

@@ -26,7 +26,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.control.params import ControllerParams, IT2Params, PIDParams, T1Params
+from uuvkit.control.controllers import controller_kind
+from uuvkit.control.params import ControllerParams
 from uuvkit.errors import InvalidInputError, ParameterError
 from uuvkit.guidance import TuningReferenceSpec, tuning_reference
 from uuvkit.guidance.reference import Reference
@@ -183,19 +184,14 @@ def reference_for(reference: Reference, model: Any) -> Reference:
 def channel_coordinates(controller: str, channel: int) -> list[int]:
     """Indices of one channel's three gains in the family's free vector: PID ``3 c .. 3 c + 2``
     (log kp, ki, kd); T1 and IT2 ``11 + 3 c ..`` (log input, rate, output gain, after the 11
-    rule-base reals). See the ``Vector form`` of each class in :mod:`uuvkit.control.params`."""
-    first = 3 * channel if controller == "pid" else 11 + 3 * channel
-    return [first, first + 1, first + 2]
+    rule-base reals). See the ``Vector form`` of each class in :mod:`uuvkit.control.params`;
+    the offsets are the registry's (:mod:`uuvkit.control.controllers`)."""
+    return controller_kind(controller).channel_coordinates(channel)
 
 
-def params_type(controller: str) -> type[PIDParams] | type[T1Params] | type[IT2Params]:
-    """The parameter class of ``pid``, ``t1`` or ``it2``."""
-    from uuvkit.control import PARAMS_TYPES
-
-    if controller not in PARAMS_TYPES:
-        raise ParameterError(f"unknown controller {controller!r}; choose one of "
-                             f"{', '.join(PARAMS_TYPES)}", field="controller")
-    return PARAMS_TYPES[controller]
+def params_type(controller: str) -> Any:
+    """The parameter class of a registered controller (``pid``, ``t1``, ``it2``, ...)."""
+    return controller_kind(controller).params_type()
 
 
 def tune(

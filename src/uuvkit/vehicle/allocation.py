@@ -75,7 +75,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal, NamedTuple, Protocol, runtime_checkable
+from typing import Any, Literal, NamedTuple, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -540,6 +540,24 @@ class ConstrainedAllocator:
         matrix[:, CONSTRAINED_NULL:] = np.sqrt(self.regularization) * self.null_projector()
         return CompiledAllocator(kind=CONSTRAINED_CODE, matrix=np.ascontiguousarray(matrix),
                                  lower=np.array(self.lower), upper=np.array(self.upper))
+
+
+def scale_allocator(vehicle: Any, lower: ArrayLike, upper: ArrayLike) -> SaturatingAllocator:
+    """The ``"scale"`` allocator of a vehicle (:mod:`uuvkit.vehicle.allocators`)."""
+    return SaturatingAllocator(allocation=vehicle.allocation, lower=lower, upper=upper,
+                               saturation="scale")
+
+
+def clip_allocator(vehicle: Any, lower: ArrayLike, upper: ArrayLike) -> SaturatingAllocator:
+    """The ``"clip"`` allocator of a vehicle (:mod:`uuvkit.vehicle.allocators`)."""
+    return SaturatingAllocator(allocation=vehicle.allocation, lower=lower, upper=upper,
+                               saturation="clip")
+
+
+def constrained_allocator_of(vehicle: Any, lower: ArrayLike,
+                             upper: ArrayLike) -> ConstrainedAllocator:
+    """The ``"constrained"`` allocator of a vehicle (:mod:`uuvkit.vehicle.allocators`)."""
+    return constrained_allocator(vehicle.params.thrusters, lower, upper)
 
 
 def constrained_allocator(thrusters: Sequence[Thruster], lower: ArrayLike, upper: ArrayLike, *,

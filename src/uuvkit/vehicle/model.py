@@ -47,19 +47,17 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, VehicleError
 from uuvkit.frames import cross, euler_rate_matrix, rotation_matrix, skew
 from uuvkit.vehicle.allocation import (
-    SATURATIONS,
     Allocation,
     AllocationMethod,
+    Allocator,
     Authority,
-    ConstrainedAllocator,
-    SaturatingAllocator,
     Saturation,
     authority,
     axis_limits,
     configuration_matrix,
-    constrained_allocator,
     make_allocation,
 )
+from uuvkit.vehicle.allocators import allocator_factory
 from uuvkit.vehicle.params import VehicleParams
 
 
@@ -347,25 +345,20 @@ class VehicleModel:
         """(n,) first-order time constant of each thruster, s (0: instantaneous)."""
         return np.array([t.time_constant for t in self.params.thrusters], dtype=np.float64)
 
-    def allocator(self, *, saturation: Saturation = "auto",
-                  limit: float = math.inf) -> SaturatingAllocator | ConstrainedAllocator:
+    def allocator(self, *, saturation: Saturation | str = "auto",
+                  limit: float = math.inf) -> Allocator:
         """The allocator tau -> thrusts within this vehicle's limits, tightened to ``+-limit`` N.
 
         ``saturation``: ``"scale"`` or ``"clip"``
         (:class:`uuvkit.vehicle.allocation.SaturatingAllocator`), ``"constrained"``
         (:class:`uuvkit.vehicle.allocation.ConstrainedAllocator`), or ``"auto"`` (default): the
-        vehicle's own ``params.allocator``.
+        vehicle's own ``params.allocator``; or any name of :mod:`uuvkit.vehicle.allocators`.
         """
-        if saturation not in SATURATIONS:
-            raise InvalidInputError(f"must be one of {', '.join(SATURATIONS)}, got "
-                                    f"{saturation!r}", field="saturation")
         mode = self.params.allocator if saturation == "auto" else saturation
+        make = allocator_factory(mode)  # an unknown name: an error naming the known ones
         lower, upper = self.thrust_bounds()
         lower, upper = np.maximum(lower, -limit), np.minimum(upper, limit)
-        if mode == "constrained":
-            return constrained_allocator(self.params.thrusters, lower, upper)
-        return SaturatingAllocator(allocation=self.allocation, lower=lower, upper=upper,
-                                   saturation=mode)  # type: ignore[arg-type]
+        return make(self, lower, upper)  # type: ignore[no-any-return]
 
     def packed(self) -> PackedModel:
         """The constants as plain arrays for :mod:`uuvkit.vehicle.kernels` (fresh copies)."""

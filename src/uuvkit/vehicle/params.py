@@ -67,6 +67,7 @@ import numpy as np
 
 from uuvkit import validation
 from uuvkit.errors import UuvkitError, VehicleError
+from uuvkit.vehicle.allocators import ALLOCATORS
 
 Vector3 = tuple[float, float, float]
 Vector6 = tuple[float, float, float, float, float, float]
@@ -74,8 +75,6 @@ Matrix3 = tuple[Vector3, Vector3, Vector3]
 
 #: Cruise speed of a vehicle file without ``cruise_speed``, m/s (the paper's V_d, Table 7).
 DEFAULT_CRUISE_SPEED = 0.2
-#: The default allocators a vehicle may name (:mod:`uuvkit.vehicle.allocation`).
-ALLOCATORS = ("scale", "clip", "constrained")
 #: Optional top-level keys of a vehicle file.
 OPTIONAL_KEYS = ("name", "cruise_speed", "allocator", "sources")
 #: Top-level fields a ``[sources]`` entry may cite.
@@ -367,8 +366,8 @@ class VehicleParams:
         put(self, "thrusters", _thrusters(self.thrusters))
         put(self, "cruise_speed", validation.real(self.cruise_speed, "cruise_speed",
                                                   VehicleError, low=0.0, low_open=True))
-        put(self, "allocator", validation.choice(self.allocator, ALLOCATORS, "allocator",
-                                                 VehicleError))
+        put(self, "allocator", validation.choice(self.allocator, ALLOCATORS.names(),
+                                                 "allocator", VehicleError))
         put(self, "sources", _sources(self.sources))
         _check_mass_matrix(self)
 
