@@ -18,8 +18,8 @@ from uuvkit.export.mission import check_mission, export_mission, scene_origin
 from uuvkit.export.registry import ExportFormat, register_format, unregister_format
 from uuvkit.export.speeds import MARGIN, Schedule, leg_speeds
 from uuvkit.scene import Scene, preset
-from uuvkit.scene.current import CurrentField
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.current.field import CurrentField
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 ORIGIN = (54.33, 10.15)
 

@@ -544,14 +544,16 @@ class ConstrainedAllocator:
 
 def scale_allocator(vehicle: Any, lower: ArrayLike, upper: ArrayLike) -> SaturatingAllocator:
     """The ``"scale"`` allocator of a vehicle (:mod:`uuvkit.vehicle.allocators`)."""
-    return SaturatingAllocator(allocation=vehicle.allocation, lower=lower, upper=upper,
-                               saturation="scale")
+    return SaturatingAllocator(allocation=vehicle.allocation,
+                               lower=np.asarray(lower, dtype=np.float64),
+                               upper=np.asarray(upper, dtype=np.float64), saturation="scale")
 
 
 def clip_allocator(vehicle: Any, lower: ArrayLike, upper: ArrayLike) -> SaturatingAllocator:
     """The ``"clip"`` allocator of a vehicle (:mod:`uuvkit.vehicle.allocators`)."""
-    return SaturatingAllocator(allocation=vehicle.allocation, lower=lower, upper=upper,
-                               saturation="clip")
+    return SaturatingAllocator(allocation=vehicle.allocation,
+                               lower=np.asarray(lower, dtype=np.float64),
+                               upper=np.asarray(upper, dtype=np.float64), saturation="clip")
 
 
 def constrained_allocator_of(vehicle: Any, lower: ArrayLike,

@@ -39,7 +39,7 @@ class Vehicle(Protocol):
         """(n,) first-order time constant of each thruster, s (0: instantaneous)."""
         ...
 
-    def allocator(self, *, saturation: Saturation = "auto",
+    def allocator(self, *, saturation: Saturation | str = "auto",
                   limit: float = math.inf) -> Allocator:
         """tau -> thrusts within the thrusters' range (tightened to +-limit N); ``"auto"``:
         the vehicle's own choice."""
