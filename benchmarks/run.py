@@ -27,6 +27,7 @@ SECTIONS = {
     "current-field": "benchmarks.bench_current_field",
     "seabed": "benchmarks.bench_seabed",
     "currents": "benchmarks.bench_currents",
+    "survey": "benchmarks.bench_survey",
 }
 
 

@@ -35,7 +35,7 @@ def _lines(line: Any) -> tuple[SurveyLine, ...]:
     return tuple(out)
 
 
-def sample_spacing(step: float, sensor: Any) -> float:
+def sample_spacing(step: float, altitude: float, tolerance: float, fov_deg: float) -> float:
     """Spacing of the path samples the coverage is measured with, m.
 
     Two discs of radius r whose centres are s apart miss at most ``s^2 / (8 r)`` of the
@@ -43,7 +43,7 @@ def sample_spacing(step: float, sensor: Any) -> float:
     the spacing ``sqrt(0.8 step r)`` keeps that under a tenth of the grid step, and half the
     radius or step / 2, whichever is larger, bounds it.
     """
-    radius = (sensor.altitude - sensor.band) * float(np.tan(np.radians(sensor.fov_deg) / 2.0))
+    radius = (altitude - tolerance) * float(np.tan(np.radians(fov_deg) / 2.0))
     return float(min(max(step / 2.0, np.sqrt(0.8 * step * radius)), max(step / 2.0,
                                                                           radius / 2.0)))
 
@@ -93,7 +93,8 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     certificate = certify_curve(knots, scene.field(clearance=clearance), margin=0.0)
     min_clearance = float(np.min(scene.field()(dense)))
     grid_step = setting.grid_step  # the definition: at most a quarter of the spacing
-    samples = parameter_samples(path, sample_spacing(grid_step, sensor), MAX_DENSE_SAMPLES)
+    samples = parameter_samples(path, sample_spacing(grid_step, sensor.altitude, sensor.band,
+                                                      sensor.fov_deg), MAX_DENSE_SAMPLES)
     grid = coverage_map(surveyable, samples, setting.height, altitude=sensor.altitude,
                         tolerance=sensor.band, fov_deg=sensor.fov_deg, step=grid_step)
     seconds = float(travel_report(setting.travel, samples).travel_time_s)
@@ -133,4 +134,5 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         cells=plan.cells, lines=plan.lines, connectors=connectors, length=length,
         travel_time_s=seconds, speed_m_s=setting.travel.speed, gaps=gaps,
         certified=certified, min_clearance=min_clearance, clearance=clearance,
-        climb_gradient=setting.gradient, coverage_map=grid, path=planned, wall_time_s=wall)
+        climb_gradient=setting.gradient, coverage_map=grid, region=surveyable, path=planned,
+        wall_time_s=wall)

@@ -60,7 +60,8 @@ class _Setting:
     vehicle: Any
 
 
-def _terrain_height(scene: Scene) -> Any:
+def terrain_height(scene: Scene) -> Any:
+    """The seabed's h(x, y) (m) of ``scene``; a scene without a seabed is an error."""
     from uuvkit.scene.terrain import TerrainField
 
     terrain = next((s for s in scene.solids if isinstance(s, TerrainField)), None)
@@ -139,7 +140,7 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
     from uuvkit.planning.travel import TravelModel, start_seconds
     from uuvkit.scene.geodesy import LocalFrame
 
-    height = _terrain_height(scene)
+    height = terrain_height(scene)
     frame = LocalFrame(latitude=origin[0], longitude=origin[1]) if origin is not None \
         else scene.origin
     polygon = read_area(area, frame=frame)

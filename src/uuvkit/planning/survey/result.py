@@ -5,8 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
+from uuvkit.arrays import FloatArray
 from uuvkit.planning.result import PlanResult
-from uuvkit.planning.survey.coverage import CoverageMap
+from uuvkit.planning.survey.coverage import CoverageMap, coverage_map
 from uuvkit.planning.survey.profile import Gap
 
 
@@ -44,6 +47,8 @@ class SurveyResult:
         The steepest dz/ds the profile allows.
     coverage_map
         The coverage grid.
+    region
+        The surveyable area (a shapely polygon, local frame, m).
     path
         The path (``mode = "survey"``), a ``path.json`` for track, view, export and fly.
     wall_time_s
@@ -77,8 +82,29 @@ class SurveyResult:
     clearance: float
     climb_gradient: float
     coverage_map: CoverageMap
+    region: Any
     path: PlanResult
     wall_time_s: float
+
+    def coverage_of(self, track: FloatArray) -> CoverageMap:
+        """The coverage, by the same definition and on the same grid, of another track
+        ``(k, 3)`` (m): a flown one (``uuvkit.fly``), or the baseline's.
+
+        The polyline is sampled as the plan's path was (:func:`.finish.sample_spacing`).
+        """
+        from uuvkit.planning.survey.finish import sample_spacing
+        from uuvkit.planning.survey.plan import terrain_height
+
+        points = np.asarray(track, dtype=np.float64)
+        spacing = sample_spacing(self.coverage_map.step, self.altitude,
+                                 self.altitude_tolerance, self.fov_deg)
+        steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(steps)])
+        where = np.linspace(0.0, arc[-1], max(2, int(np.ceil(arc[-1] / spacing)) + 1))
+        dense = np.column_stack([np.interp(where, arc, points[:, k]) for k in range(3)])
+        return coverage_map(self.region, dense, terrain_height(self.path.scene),
+                            altitude=self.altitude, tolerance=self.altitude_tolerance,
+                            fov_deg=self.fov_deg, step=self.coverage_map.step)
 
     def to_json(self) -> dict[str, Any]:
         """The ``survey.json`` document (docs/survey.md: the schema)."""
