@@ -29,7 +29,8 @@ ORIGIN = (54.0, 10.0)  # the ridge scene has no [origin]; any tie to the Earth w
 
 def _baseline_depth(result, altitude: float) -> float:
     """The shallowest depth keeping ``altitude`` over the highest seabed under the lines."""
-    from uuvkit.planning.survey.plan import SURFACE_MARGIN, terrain_height
+    from uuvkit.planning.survey.profile import SURFACE_MARGIN
+    from uuvkit.planning.survey.seabed import terrain_height
 
     scene = result.path.scene
     x0, y0, x1, y1 = result.region.bounds

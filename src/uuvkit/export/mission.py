@@ -40,7 +40,7 @@ from uuvkit.export.waypoints import Waypoints, certified_waypoints, certify_leg
 from uuvkit.planning.result import PlanResult
 from uuvkit.scene import Scene
 from uuvkit.scene.field import evaluate
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 #: Most mission items exported by default: about what an ArduSub flight controller stores.
 MAX_ITEMS = 700
@@ -287,7 +287,7 @@ def survey_stops(plan: PlanResult) -> tuple[FloatArray, list[float]]:
 def seabed_elevation(scene: Scene, points: FloatArray, field: str = "altitude_frame"
                      ) -> FloatArray:
     """``(m,)`` elevation of the scene's seabed below each point (x, y), m (a ``[terrain]``)."""
-    from uuvkit.scene.terrain import TerrainField
+    from uuvkit.scene.terrain.field import TerrainField
 
     terrain = next((s for s in scene.solids if isinstance(s, TerrainField)), None)
     if terrain is None:

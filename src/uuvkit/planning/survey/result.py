@@ -9,7 +9,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.planning.result import PlanResult
-from uuvkit.planning.survey.coverage import CoverageMap, coverage_map
+from uuvkit.planning.survey.coverage import CoverageMap, coverage_map, sample_spacing
 from uuvkit.planning.survey.profile import Gap
 
 
@@ -90,10 +90,9 @@ class SurveyResult:
         """The coverage, by the same definition and on the same grid, of another track
         ``(k, 3)`` (m): a flown one (``uuvkit.fly``), or the baseline's.
 
-        The polyline is sampled as the plan's path was (:func:`.finish.sample_spacing`).
+        The polyline is sampled as the plan's path was (:func:`.coverage.sample_spacing`).
         """
-        from uuvkit.planning.survey.finish import sample_spacing
-        from uuvkit.planning.survey.plan import terrain_height
+        from uuvkit.planning.survey.seabed import terrain_height
 
         points = np.asarray(track, dtype=np.float64)
         spacing = sample_spacing(self.coverage_map.step, self.altitude,
