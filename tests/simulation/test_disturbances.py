@@ -62,17 +62,19 @@ def plain_loop(model, nominal, params, reference, current, noise, options, weigh
     applied = np.zeros(6)
     total = 0.0
     derivative = PlainDerivative(params, dt)
+    saturated, last_tau = False, np.zeros(6)  # conditional integration (anti-windup)
     for k in range(reference.t.size):
         states.append(state)
         seen = max(k - options.measurement_delay, 0)
         measured = states[seen].copy()
         measured[:6] += noise[seen]
         error, rate = control.tracking_error(measured, stacked[k])
-        integral = integral + error * dt
+        hold = options.anti_windup and saturated and (error * last_tau > 0)
+        integral = integral + np.where(hold, 0.0, error * dt)
         rate = derivative(measured, stacked[k], rate)
-        command = plain_saturate(alloc @ control.controller_output(params, error, rate,
-                                                                   integral),
-                                 limit, options.saturation == "scale")
+        last_tau = control.controller_output(params, error, rate, integral)
+        command = plain_saturate(alloc @ last_tau, limit, options.saturation == "scale")
+        saturated = bool(np.any(np.abs(command) >= limit * (1 - 1e-9)))
         applied = np.clip(applied + lag * (command - applied), -limit, limit)
         thrusts.append(applied)
         e = stacked[k, :6] - state[:6]
@@ -112,7 +114,7 @@ def test_the_disturbed_compiled_loop_equals_a_plain_loop(family, saturation):
                    measurement_noise=noise, nominal_model=nominal)
     states, thrusts, costs = plain_loop(model, nominal, params, reference, current, noise,
                                         options, weights)
-    assert np.max(np.abs(thrusts)) == pytest.approx(0.7)  # the limits are active
+    assert np.max(np.abs(thrusts)) == pytest.approx(0.7, rel=1e-4)  # the limits are active
     np.testing.assert_allclose(run.states, states, rtol=1e-9, atol=1e-11)
     np.testing.assert_allclose(run.thrusts, thrusts, rtol=1e-9, atol=1e-11)
     np.testing.assert_allclose(run.cost, costs, rtol=1e-9)

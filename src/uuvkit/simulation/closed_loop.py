@@ -72,6 +72,11 @@ class SimulationOptions:
     measurement_delay
         The controller at sample k sees the measurement of sample k - delay (of sample 0 before
         that), whole samples >= 0.
+    anti_windup
+        Hold the PID's integral while the thrusters saturate (conditional integration,
+        :func:`uuvkit.simulation.kernels.closed_loop`; docs/controllers.md). On by default;
+        off reproduces the plain integral. The fuzzy controllers (eq. 40-46) have no integral
+        state to wind up.
     envelope
         The sane envelope (:class:`uuvkit.vehicle.Envelope`): a run whose state leaves it (or
         turns NaN) stops with :class:`~uuvkit.errors.SimulationDiverged`. Closed loops are held
@@ -85,6 +90,7 @@ class SimulationOptions:
         max_speed=20.0, max_rate=50.0, max_distance=1.0e4, max_pitch=1.4))
     saturation: str = "auto"
     measurement_delay: int = 0
+    anti_windup: bool = True
 
     def __post_init__(self) -> None:
         validation.integer(self.substeps, "substeps", ParameterError, low=1)
@@ -93,6 +99,9 @@ class SimulationOptions:
         validation.real(self.thrust_lag, "thrust_lag", ParameterError, low=0.0)
         validation.choice(self.saturation, saturations(), "saturation", ParameterError)
         validation.integer(self.measurement_delay, "measurement_delay", ParameterError, low=0)
+        if not isinstance(self.anti_windup, bool):
+            raise ParameterError(f"must be true or false, got {self.anti_windup!r}",
+                                 field="anti_windup")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -370,7 +379,7 @@ def simulate(
         allocator.kind, allocator.matrix, allocator.lower, allocator.upper,
         weights.p_diagonal(), weights.q_diagonal(n_thr), lower, upper, lag,
         current_table, field_pack, float(start_time), noise_table, options.measurement_delay,
-        envelope, states, thrusts, cost, *route,
+        envelope, states, thrusts, cost, *route, options.anti_windup,
     )
     wall = time.perf_counter() - start
     if status >= 0:

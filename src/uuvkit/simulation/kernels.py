@@ -4,7 +4,7 @@ One control step k at time t_k = k * T_c::
 
     measured    = state at t_(k - delay) (t_0 before), its pose + noise row  (sensors)
     error, rate = tracking error of `measured` against reference row k       (eq. 32-36)
-    integral   += error * T_c                                                (PID only)
+    integral   += error * T_c, unless anti-windup holds it (below)               (PID only)
     PID: rate   = low-pass(c rate + (1 - c) rate against row k held still) (c = 0: on y)
     tau         = controller(error, rate, integral), N and N m               (six channels)
     command     = allocator(tau): sat(A @ tau), tau in N and N m             (eq. 37-38 allocation)
@@ -54,7 +54,7 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
                 alloc_kind, alloc_matrix, alloc_lower, alloc_upper, p_diag, q_diag,
                 lower, upper, lag_factor, current, current_field, time0, noise, delay, envelope,
                 states, thrusts, cost, route, route_speeds, guidance, memory,
-                legs):  # type: ignore[no-untyped-def]
+                legs, anti_windup):  # type: ignore[no-untyped-def]
     """Run the loop over every reference row; write states, thrusts and running J in place.
 
     Parameters
@@ -85,6 +85,12 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
         = [lookahead, acceptance radius] m, the guidance ``memory`` in/out), ``legs[k]`` is the
         active leg, and the run stops after the step at which the last waypoint is reached
         (``memory[MEMORY_DONE]`` then holds that step + 1).
+    anti_windup : True to hold the PID's integral by conditional integration (Astrom &
+        Hagglund, *Advanced PID Control*, ISA 2006, sec. 3.5, "conditional integration"):
+        channel c does not integrate at step k when the allocation of step k - 1 put some jet
+        at its limit and ``error_c`` has the sign of that step's ``tau_c`` (integrating would
+        drive the command further into saturation). Until a limit is reached it changes
+        nothing.
 
     Returns
     -------
@@ -113,6 +119,8 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     total = 0.0
     guided = route.shape[0] >= 2
     arrived = False
+    saturated = False  # the allocation of the previous step put a jet at its limit
+    last_tau = np.zeros(6)
     for k in range(n):
         states[k] = state
         if outside_envelope(state, envelope[0], envelope[1], envelope[2], envelope[3]):
@@ -127,7 +135,8 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
             legs[k] = int(memory[_los.MEMORY_LEG])
         error, rate = tracking_error(measured, reference[k])
         for c in range(6):
-            integral[c] += error[c] * sample_time
+            if not (anti_windup and saturated and error[c] * last_tau[c] > 0.0):
+                integral[c] += error[c] * sample_time
         if pid:
             still[:6] = reference[k, :6]
             _, measured_rate = tracking_error(measured, still)
@@ -141,6 +150,13 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
                 rate[c] = filtered[c]
         tau = controller_output(kind, packed_control, error, rate, integral)
         allocate_into(alloc_kind, alloc_matrix, alloc_lower, alloc_upper, tau, command)
+        saturated = False
+        for i in range(n_thr):
+            span = 1e-9 * max(1.0, abs(alloc_upper[i]), abs(alloc_lower[i]))
+            if command[i] >= alloc_upper[i] - span or command[i] <= alloc_lower[i] + span:
+                saturated = True
+        for c in range(6):
+            last_tau[c] = tau[c]
         for i in range(n_thr):
             applied[i] += lag_factor[i] * (command[i] - applied[i])
             if applied[i] > upper[i]:
