@@ -28,6 +28,7 @@ SECTIONS = {
     "seabed": "benchmarks.bench_seabed",
     "currents": "benchmarks.bench_currents",
     "survey": "benchmarks.bench_survey",
+    "fly": "benchmarks.bench_fly",
 }
 
 
