@@ -59,10 +59,12 @@ $(PEERS)/.installed:
 	$(PEERS)/bin/python -m pip install --quiet 'mealpy==3.0.3' numba tomli-w
 	touch $(PEERS)/.installed
 
+# benchmarks.run measures every section twice, in fresh processes: thread variables pinned to 1
+# and none set (as users run it); both are reported (issue 26), so nothing is set here.
 bench: venv $(PEERS)/.installed
 	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
 	$(BYTECODE)
-	OPENBLAS_NUM_THREADS=1 $(BIN)/python -m benchmarks.run --out results/bench
+	$(BIN)/python -m benchmarks.run --out results/bench
 
 bench-planning: venv
 	$(BIN)/python -m pip install --quiet -e '.[dev,bench,ompl]'

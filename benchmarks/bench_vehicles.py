@@ -4,7 +4,9 @@
   every sample): target at least 1000x faster than real time;
 * one allocation in the loop: the compiled active-set kernel timed inside a compiled loop over
   the wrenches the closed loop asked for, scaled by 1, 2 and 4 (so a share of the calls
-  saturate and run the active set): target at most 2 us per call;
+  saturate and run the active set): target at most 2 us per call, reported for all calls and
+  separately for the calls within the limits (the unconstrained shortcut) and those that hit a
+  limit (the active set), since the mean is dominated by the shortcut;
 * a 1000-evaluation Nelder-Mead tuning of the IT2FLC on it, one process: target <= 60 s.
 """
 
@@ -58,15 +60,29 @@ def run() -> list[Row]:
     out = np.empty(model.n_thrusters)
     kernel = _loop_kernel()
     kernel(compiled.kind, compiled.matrix, compiled.lower, compiled.upper, taus[:10], out)
-    per_call = best_time(lambda: kernel(compiled.kind, compiled.matrix, compiled.lower,
-                                        compiled.upper, taus, out), repeat=7) / taus.shape[0]
     lower, upper = compiled.lower, compiled.upper
     free = compiled.matrix[:, :6] @ taus.T
-    saturated = float(np.mean(np.any((free.T < lower) | (free.T > upper), axis=1)))
+    hits = np.any((free.T < lower) | (free.T > upper), axis=1)
+
+    def per_call(chosen: np.ndarray) -> float:
+        """us per call over the wrenches ``chosen`` (a compiled loop over them)."""
+        batch = np.ascontiguousarray(chosen)
+        return best_time(lambda: kernel(compiled.kind, compiled.matrix, lower, upper, batch,
+                                        out), repeat=7) / batch.shape[0] * 1e6
+
+    mixed, shortcut, limited = per_call(taus), per_call(taus[~hits]), per_call(taus[hits])
+    share = 100.0 * float(np.mean(hits))
     rows.append(Row("vehicles", "constrained allocation, one call in a compiled loop "
-                    "(8 thrusters)", per_call * 1e6, "us", higher_is_better=False,
-                    target="<= 2 us", met=per_call <= 2e-6,
-                    note=f"{100 * saturated:.0f} % of the calls run the active set"))
+                    "(8 thrusters), all calls", mixed, "us", higher_is_better=False,
+                    target="<= 2 us", met=mixed <= 2.0,
+                    note=f"{share:.0f} % of the calls hit a limit and run the active set"))
+    # the mean hides the calls that matter when thrust saturates: report both kinds
+    rows.append(Row("vehicles", "constrained allocation: calls within the limits "
+                    "(unconstrained shortcut)", shortcut, "us", higher_is_better=False,
+                    note=f"{100.0 - share:.0f} % of the calls"))
+    rows.append(Row("vehicles", "constrained allocation: calls that hit a limit (active set)",
+                    limited, "us", higher_is_better=False, target="<= 2 us",
+                    met=limited <= 2.0, note=f"{share:.0f} % of the calls"))
 
     start = time.perf_counter()
     tuned = tune("it2", setup=TuningSetup(evaluations=1000), model=model,

@@ -24,6 +24,10 @@ class Row:
         The target as text (``"<= 0.5 s"``), and ``met`` whether it holds.
     higher_is_better
         How to read the ratio.
+    environment
+        The thread environment it was measured in (:data:`benchmarks.run.ENVIRONMENTS`:
+        ``pinned``, every BLAS/OpenMP thread variable 1, or ``default``, none set, as a user
+        runs it); empty when measured outside ``benchmarks.run``.
     """
 
     section: str
@@ -36,6 +40,7 @@ class Row:
     met: bool | None = None
     higher_is_better: bool = True
     note: str = ""
+    environment: str = ""
 
     @property
     def ratio(self) -> float | None:
@@ -87,8 +92,10 @@ def unique_rows(rows: Sequence[Row]) -> list[Row]:
     """
     kept: list[Row] = []
     for row in rows:
-        same = next((k for k in kept if k.section == row.section and (
-            k.name == row.name or (k.value == row.value and k.unit == row.unit))), None)
+        same = next((k for k in kept if k.section == row.section
+                     and k.environment == row.environment and (
+                         k.name == row.name or (k.value == row.value and k.unit == row.unit))),
+                    None)
         if same is None:
             kept.append(row)
             continue

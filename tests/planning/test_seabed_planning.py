@@ -80,7 +80,7 @@ def test_costs_with_solids_match_their_definitions(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["harbour", "ridge-crossing"])
 def test_example_scenes_plan_and_certify(name):
-    from uuvkit.planning.robust import plan_robust
+    from uuvkit.planning.pipeline import plan_robust
 
     scene = resolve_scene(name)
     result = plan_robust(scene, seed=0)

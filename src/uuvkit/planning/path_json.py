@@ -15,6 +15,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, UuvkitError
+from uuvkit.planning.objective import OBJECTIVES
 from uuvkit.planning.records import (
     CandidateSummary,
     Certification,
@@ -137,8 +138,9 @@ def read_plan(cls: type[Any], data: Any, source: str | None) -> Any:
     if mode not in tuple(Mode):
         raise read.bad(f"must be 'paper' or 'robust', got {mode!r}", "mode")
     objective = read.text("objective", "length")
-    if objective not in ("length", "time"):
-        raise read.bad(f"must be 'length' or 'time', got {objective!r}", "objective")
+    if objective not in OBJECTIVES:
+        raise read.bad(f"must be one of {', '.join(OBJECTIVES)}, got {objective!r}",
+                       "objective")
     if version == 2:
         unknown = sorted(set(data) - set(TOP_LEVEL) - {"format", "version"})
         if unknown:

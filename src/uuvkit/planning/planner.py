@@ -1,35 +1,32 @@
 """`uuvkit.plan`: a spline path through a scene whose control points an optimiser places.
 
-Paper mode (section 4, eq. 59-67) minimises the paper's cost exactly; the returned path is then
-checked over the whole curve (dense samples and a certified bound, :mod:`.certify`), not only
-at its ``nop`` samples, because a path checked at 100 samples can cut an obstacle between them.
+The arguments become one :class:`~uuvkit.planning.request.PlanRequest`, run by the pipeline of
+its mode (:mod:`uuvkit.planning.pipeline`). Paper mode (section 4, eq. 59-67) minimises the
+paper's cost exactly; the returned path is then checked over the whole curve (dense samples and
+a certified bound, :mod:`.certify`), not only at its ``nop`` samples, because a path checked at
+100 samples can cut an obstacle between them.
 """
 
 from __future__ import annotations
 
 import os
-import time
 from collections.abc import Callable
 from typing import Any, Literal
 
-import numpy as np
-
-from uuvkit import validation
-from uuvkit.errors import ParameterError
 from uuvkit.optimize import ALGORITHMS as REGISTRY
-from uuvkit.optimize import AlgorithmOptions, Budget, lookup
+from uuvkit.optimize import AlgorithmOptions, Budget
 from uuvkit.planning.records import Mode as PlanMode
-from uuvkit.planning.result import PlanResult, check_path
-from uuvkit.planning.travel import start_seconds, with_travel
+from uuvkit.planning.request import MAX_CONTROL_POINTS, MAX_SAMPLES
+from uuvkit.planning.result import PlanResult
+from uuvkit.planning.travel import with_travel
 from uuvkit.scene import Scene
 
+#: The names ``plan`` takes (inside, a :class:`~uuvkit.planning.records.Mode` and an
+#: :class:`~uuvkit.planning.objective.Objective`).
 Mode = Literal["paper", "robust"]
 Objective = Literal["length", "time"]
 ALGORITHMS = tuple(REGISTRY)  # the names of uuvkit.optimize.ALGORITHMS
-#: Largest n (control points) and nop (samples) plan() accepts: the paper uses 5 and 100; the
-#: spline's matrices grow as n^2 and nop (n + 2), so absurd values would exhaust memory.
-MAX_CONTROL_POINTS = 100
-MAX_SAMPLES = 10_000
+__all__ = ["ALGORITHMS", "MAX_CONTROL_POINTS", "MAX_SAMPLES", "finish", "plan"]
 
 
 def plan(
@@ -62,23 +59,17 @@ def plan(
         When the optimiser stops (:class:`uuvkit.optimize.Budget`: iterations as the algorithm
         counts them and/or objective evaluations). None: 1000 iterations in paper mode, the
         robust planner's own budget in robust mode.
-    population
-        Population size (ICA countries, PSO particles, ABC: twice the food sources).
-    control_points
-        n of eq. 59-61 (default 5: 15 variables).
-    samples
-        nop of eq. 63-66 (default 100).
-    seed
-        Seed of every random draw.
+    population, options
+        Population size (ICA countries, PSO particles, ABC: twice the food sources), or an
+        algorithm options object (which overrides it).
+    control_points, samples
+        n of eq. 59-61 (default 5: 15 variables) and nop of eq. 63-66 (default 100).
+    seed, callback
+        Seed of every random draw; called with the optimiser's progress after each iteration.
     mode
-        ``paper`` (eq. 63-67 exactly) or ``robust`` (graded penalty, multi-start, polish,
-        certified at ``clearance``).
+        ``paper`` (eq. 63-67 exactly) or ``robust`` (roadmap, polish, certificate).
     clearance
-        Safety margin added around every obstacle, m (robust mode).
-    options
-        Algorithm options object (overrides ``population``).
-    callback
-        Called with the optimiser's progress after each iteration.
+        Extra clearance added around every obstacle, m (robust mode; to the scene's own).
     objective
         ``length`` (the shortest path) or ``time`` (the fastest through the scene's current at
         ``speed`` through the water; robust mode only, issue 16). Without a current the fastest
@@ -88,7 +79,7 @@ def plan(
         ``length`` the path's travel time at V is reported too.
     start_time
         When the vehicle leaves the start in a time-varying field: seconds since the field's
-        first time, or an ISO 8601 date and time (``"2026-03-01T06:00"``). Steady fields ignore it.
+        first time, or an ISO 8601 date and time (``"2026-03-01T06:00"``).
     vehicle
         Whose plan it is (a preset name, a vehicle TOML file or a model; default the package's
         default vehicle, mUUV-WJ-1): recorded in ``PlanResult.vehicle`` with the speed through
@@ -105,51 +96,19 @@ def plan(
 
     Raises
     ------
-    ParameterError
-        A bad argument (the field named).
-    InfeasibleError
-        Robust mode: the start or goal inside the clearance, or, with the time objective, no
-        path the vehicle can hold against the current.
+    ParameterError, InfeasibleError
+        A bad argument (the field named); robust mode: the start or goal inside the clearance,
+        or (time objective) no path the vehicle can hold against the current.
     """
-    from uuvkit.scene import resolve_scene
-
-    for name, value, limit in (("control_points", control_points, MAX_CONTROL_POINTS),
-                               ("samples", samples, MAX_SAMPLES)):
-        if isinstance(value, int | np.integer) and not isinstance(value, bool) and value > limit:
-            raise ParameterError(f"must be <= {limit}, got {value}", field=name)
-    scene = resolve_scene(scene)
-    validation.choice(objective, ("length", "time"), "objective", ParameterError)
-    if mode not in ("paper", "robust"):
-        raise ParameterError(f"unknown mode {mode!r}; choose paper or robust", field="mode")
-    if objective == "time" and mode != "robust":
-        raise ParameterError("the time objective needs mode 'robust' (paper mode minimises the "
-                             "paper's length cost, eq. 63-67, only)", field="objective")
-    if objective == "time" and speed is None:
-        raise ParameterError("the time objective needs the speed through the water, m/s",
-                             field="speed")
-    travel = None
-    if speed is not None:
-        from uuvkit.planning.travel import TravelModel
-
-        through = validation.real(speed, "speed", ParameterError)
-        if through <= 0.0:
-            raise ParameterError(f"must be > 0 m/s (the speed through the water), got "
-                                 f"{through:g}", field="speed")
-        current = getattr(scene, "current", None)
-        travel = TravelModel(speed=through, current=current,
-                             start_time=start_seconds(current, start_time))
-    if mode == "robust":
-        from uuvkit.planning.robust import plan_robust
-
-        planned = plan_robust(scene, algorithm=algorithm, budget=budget, population=population,
-                              control_points=control_points, samples=samples, seed=seed,
-                              clearance=clearance, options=options, callback=callback,
-                              travel=travel, objective=objective)
-    else:
-        planned = _plan_paper(scene, algorithm=algorithm, budget=budget, population=population,
-                              control_points=control_points, samples=samples, seed=seed,
-                              options=options, callback=callback)
-    return finish(planned, travel, objective, vehicle)
+    from uuvkit.planning.pipeline import run_paper, run_robust
+    from uuvkit.planning.request import build_request
+    request = build_request(scene, mode=mode, objective=objective, speed=speed,
+                            start_time=start_time, algorithm=algorithm, budget=budget,
+                            population=population, control_points=control_points,
+                            samples=samples, seed=seed, clearance=clearance, options=options,
+                            callback=callback, vehicle=vehicle)
+    planned = run_robust(request) if request.mode == PlanMode.ROBUST else run_paper(request)
+    return finish(planned, request.travel, request.objective.name, request.vehicle)
 
 
 def finish(planned: PlanResult, travel: Any, objective: str, vehicle: Any) -> PlanResult:
@@ -172,41 +131,4 @@ def finish(planned: PlanResult, travel: Any, objective: str, vehicle: Any) -> Pl
                 f"{planned.certification.certified_distance_m:g} m from every obstacle "
                 f"(measured margin {planned.certification.measured_min_margin_m:.4g} m)")
         message = f"{message}; {note}" if message else note
-    return dataclasses.replace(planned, vehicle=record, message=message)
-
-
-def _plan_paper(scene: Scene, *, algorithm: str, budget: Budget | None, population: int | None,
-                control_points: int, samples: int, seed: int, options: AlgorithmOptions | None,
-                callback: Callable[[Any], Any] | None) -> PlanResult:
-    """Paper mode: eq. 63-67 minimised exactly, then the whole curve checked."""
-    from uuvkit.optimize import minimize
-    from uuvkit.optimize.task import as_budget
-    from uuvkit.planning.cost import PaperCost
-
-    budget = as_budget(budget)
-    start = time.perf_counter()
-    cost = PaperCost(scene, n_control_points=control_points, samples=samples)
-    options = options if options is not None else lookup(algorithm).default_options(population)
-    result = minimize(cost, cost.bounds, algorithm=algorithm, options=options,
-                      budget=budget, seed=seed, callback=callback)
-    knots = cost.knots(result.x)
-    checked = check_path(scene, knots, margin=0.0)
-    return PlanResult(
-        scene=scene,
-        algorithm=algorithm,
-        seed=int(seed),
-        mode=PlanMode.PAPER,
-        iterations=int(result.nit),
-        nfev=int(result.nfev),
-        cost=float(result.fun),
-        length=checked.length,
-        certification=checked.certification,
-        control_points=knots[1:-1],
-        knots=knots,
-        samples=checked.samples,
-        history=np.asarray(result.history, dtype=float),
-        wall_time_s=time.perf_counter() - start,
-        status=result.status,
-        message=result.message,
-        empires_history=result.empires_history,
-    )
+    return dataclasses.replace(planned, objective=objective, vehicle=record, message=message)

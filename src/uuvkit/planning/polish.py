@@ -44,6 +44,9 @@ from uuvkit.planning.spline import spline_matrix
 if TYPE_CHECKING:
     from uuvkit.planning.travel import TravelModel
 
+#: An objective of the polish: ``x (3 n,)`` -> (value, gradient ``(3 n,)``).
+Objective = Callable[[FloatArray], tuple[float, FloatArray]]
+
 #: Gauss-Legendre nodes per quadrature sub-interval, and sub-intervals per knot interval.
 _GAUSS_NODES = 8
 _SUBINTERVALS = 4
@@ -200,6 +203,136 @@ class PathEnergy:
         return value, gradient.ravel()
 
 
+@dataclass(frozen=True, eq=False)
+class _Curve:
+    """The spline through start, n control points and goal, as affine maps of the points."""
+
+    n: int
+    start: FloatArray
+    goal: FloatArray
+
+    def affine(self, k: FloatArray, order: int) -> tuple[FloatArray, FloatArray]:
+        """f^(order)(k) = inner @ points + ends: the inner-knot matrix and the ends' part."""
+        matrix = spline_matrix(self.n + 2, k, order)
+        return matrix[:, 1:-1], (np.outer(matrix[:, 0], self.start)
+                                 + np.outer(matrix[:, -1], self.goal))
+
+
+def _timed_objective(curve: _Curve, shaping: Objective, travel: TravelModel) -> Objective:
+    """``V x T`` (m) of the curve on ``TIME_SAMPLES_PER_KNOT`` chords per knot interval plus
+    ``shaping`` (bending and uniformity), with the gradient by forward differences, all
+    ``3 n + 1`` curves evaluated as one population."""
+    n = curve.n
+    time_inner, time_ends = curve.affine(np.linspace(0.0, 1.0, TIME_SAMPLES_PER_KNOT
+                                                     * (n + 1) + 1), 0)
+    steps = np.vstack([np.zeros(3 * n), TIME_STEP * np.eye(3 * n)])
+
+    def timed(x: FloatArray) -> tuple[float, FloatArray]:
+        curves = (x[None] + steps).reshape(-1, n, 3)
+        polylines = np.einsum("qi,pij->pqj", time_inner, curves) + time_ends
+        cost = travel.chords(polylines).cost()
+        value, gradient = shaping(x)
+        change = (cost[1:] - cost[0]) / TIME_STEP
+        return value + float(cost[0]), gradient + change
+
+    return timed
+
+
+def clearance_constraint(field: PlanningField, curve: _Curve, k: FloatArray,
+                         margin: float) -> dict[str, Any]:
+    """SLSQP's ``d(f(k_j)) - margin >= 0`` at the parameters ``k``, with its Jacobian."""
+    inner, ends = curve.affine(k, 0)
+    n = curve.n
+    cache: dict[str, Any] = {}
+
+    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        key = x.tobytes()
+        if cache.get("key") != key:
+            d, gradient = field.value_and_gradient(inner @ x.reshape(n, 3) + ends)
+            jacobian = (inner[:, :, None] * gradient[:, None, :]).reshape(-1, 3 * n)
+            cache.update(key=key, value=d - margin, jacobian=jacobian)
+        return cache["value"], cache["jacobian"]
+
+    return {"type": "ineq", "fun": lambda x: evaluate(x)[0], "jac": lambda x: evaluate(x)[1]}
+
+
+def curvature_constraint(curve: _Curve, k: FloatArray, limit: float) -> dict[str, Any]:
+    """SLSQP's ``limit^2 - kappa^2 >= 0`` at the parameters ``k``, with its Jacobian."""
+    first_inner, first_ends = curve.affine(k, 1)
+    second_inner, second_ends = curve.affine(k, 2)
+    n = curve.n
+
+    def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        points = x.reshape(n, 3)
+        value, grad_first, grad_second = curvature_squared(
+            first_inner @ points + first_ends, second_inner @ points + second_ends)
+        jacobian = (first_inner[:, :, None] * grad_first[:, None, :]
+                    + second_inner[:, :, None] * grad_second[:, None, :])
+        return limit**2 - value, -jacobian.reshape(-1, 3 * n)
+
+    return {"type": "ineq", "fun": lambda x: evaluate(x)[0], "jac": lambda x: evaluate(x)[1]}
+
+
+def _push_out(field: PlanningField, curve: _Curve, objective: Objective, x: FloatArray,
+              box: list[tuple[float, float]], uniform: FloatArray, margin: float,
+              max_iterations: int) -> tuple[FloatArray, int]:
+    """From an infeasible start, a smooth quadratic-penalty descent out of the obstacles
+    (L-BFGS-B): SLSQP's linearised constraints are inconsistent deep inside thin walls."""
+    from scipy.optimize import minimize
+
+    n = curve.n
+    uniform_inner, uniform_ends = curve.affine(uniform, 0)
+    push = PUSH_WEIGHT * float(np.linalg.norm(curve.goal - curve.start)) / uniform.size  # x ds
+
+    def pushed(x: FloatArray) -> tuple[float, FloatArray]:
+        value, gradient = objective(x)
+        d, grad_d = field.value_and_gradient(uniform_inner @ x.reshape(n, 3) + uniform_ends)
+        depth = np.maximum(0.0, 2.0 * margin - d)
+        value += push * float(depth @ depth)
+        gradient = gradient - 2.0 * push * (
+            uniform_inner.T @ (depth[:, None] * grad_d)).ravel()
+        return value, gradient
+
+    pre = minimize(pushed, x, jac=True, method="L-BFGS-B", bounds=box,
+                   options={"maxiter": max_iterations})
+    return pre.x, int(pre.nit)
+
+
+@dataclass(frozen=True, eq=False)
+class _DenseCheck:
+    """The curve at many parameters ``k``: where it dips below the margin or bends beyond the
+    limit between the constraint samples (the next round constrains there)."""
+
+    n: int
+    k: FloatArray
+    position: tuple[FloatArray, FloatArray]
+    first: tuple[FloatArray, FloatArray]
+    second: tuple[FloatArray, FloatArray]
+
+    @classmethod
+    def of(cls, curve: _Curve, samples: int) -> _DenseCheck:
+        """``samples`` uniform parameters strictly inside (0, 1)."""
+        k = np.linspace(0.0, 1.0, samples + 2)[1:-1]
+        return cls(curve.n, k, curve.affine(k, 0), curve.affine(k, 1), curve.affine(k, 2))
+
+    def distances(self, field: PlanningField, x: FloatArray) -> FloatArray:
+        inner, ends = self.position
+        return np.asarray(field(inner @ x.reshape(self.n, 3) + ends), dtype=np.float64)
+
+    def peaks(self, values: FloatArray, keep: NDArray[np.bool_]) -> FloatArray:
+        """Parameters of the samples that are local maxima of ``values`` and kept."""
+        middle = values[1:-1]
+        peak = (middle >= values[:-2]) & (middle >= values[2:]) & keep[1:-1]
+        return self.k[np.flatnonzero(peak) + 1]
+
+    def curvature(self, x: FloatArray) -> FloatArray:
+        points = x.reshape(self.n, 3)
+        (first, first_ends), (second, second_ends) = self.first, self.second
+        bend, _, _ = curvature_squared(first @ points + first_ends,
+                                       second @ points + second_ends)
+        return bend
+
+
 def polish(
     field: PlanningField,
     control_points: FloatArray,
@@ -221,105 +354,42 @@ def polish(
 
     Parameters
     ----------
-    field
-        Planning field (its scene gives start, goal and the box).
-    control_points
-        Initial control points, m; not modified.
-    margin
-        Clearance kept at the constraint samples, m.
-    constraint_samples
-        Uniformly spaced parameters in (0, 1) where the clearance may be imposed; a round
-        imposes it only where the curve is within ``band`` of ``margin`` at the round's start.
-    max_curvature
-        Largest curvature allowed, 1/m (None: no limit), imposed at ``curvature_samples``
-        uniform parameters (default: a quarter of ``constraint_samples``).
-    bending
-        Weight (m) of the elastic energy ``int kappa^2 ds`` added to the length: a small one
-        keeps the curve from near-cusps between the curvature samples.
-    uniformity
-        Weight (dimensionless) of ``(int |f'|^2 dk - L^2) / L`` (zero exactly when the curve is
-        run at constant speed in k, by Cauchy-Schwarz): keeps the parameter speed from dropping
-        to zero, where the curvature of a spline blows up (for example at the start).
+    field, control_points
+        Planning field (its scene gives start, goal and the box); initial points, m (kept).
+    margin, constraint_samples, band
+        Clearance (m) kept at ``constraint_samples`` uniform parameters in (0, 1); a round
+        imposes it only where the curve is within ``band`` (m) of ``margin`` at its start.
+    max_curvature, curvature_samples
+        Largest curvature allowed, 1/m (None: no limit), at ``curvature_samples`` uniform
+        parameters (default: a quarter of ``constraint_samples``).
+    bending, uniformity
+        Weights of the elastic energy ``int kappa^2 ds`` (m; keeps near-cusps away between the
+        curvature samples) and of ``(int |f'|^2 dk - L^2) / L`` (zero exactly at constant
+        parameter speed, by Cauchy-Schwarz; keeps the speed from dropping to zero, where the
+        curvature of a spline blows up, for example at the start).
     trust_radius
-        Control points stay within this distance (m, per axis) of where they started, besides
-        the box (None: the box only). From an infeasible start SLSQP can otherwise jump far.
-    max_iterations
-        SLSQP iteration limit per round.
-    refinements
-        Extra rounds: after each, the curve is checked at ``dense_samples`` parameters; the
-        local minima of d below ``0.8 margin`` join the clearance parameters (the curve may dip
+        Points stay within this distance (m, per axis) of their start (None: the box only).
+    max_iterations, refinements, dense_samples
+        SLSQP iterations per round; extra rounds: after each the curve is checked at
+        ``dense_samples`` parameters, and the local minima of d below ``0.8 margin`` (dips
         between samples, most at sharp edges such as a hole's rim) and the local maxima of the
-        curvature above ``1.05 max_curvature`` the curvature parameters.
-    band
-        Width of the band of nearly active clearance constraints, m.
+        curvature above ``1.05 max_curvature`` join the constraints.
     travel
         None: shorten the curve. A travel model: minimise ``V x T`` instead (module docstring).
+
+    Returns
+    -------
+    PolishResult
+        The polished control points, their length and whether the dense check passed.
     """
-    from scipy.optimize import minimize
-
     scene = field.scene
-    start = np.asarray(scene.start, dtype=np.float64)
-    goal = np.asarray(scene.goal, dtype=np.float64)
     n = control_points.shape[0]
-    n_knots = n + 2
-
-    def affine(k: FloatArray, order: int) -> tuple[FloatArray, FloatArray]:
-        """f^(order)(k) = inner @ points + ends: the inner-knot matrix and the ends' part."""
-        matrix = spline_matrix(n_knots, k, order)
-        return matrix[:, 1:-1], np.outer(matrix[:, 0], start) + np.outer(matrix[:, -1], goal)
-
-    objective = PathEnergy(n, start, goal, bending=bending, uniformity=uniformity,
-                           length_weight=1.0 if travel is None else 0.0)
-    length_and_gradient: Callable[[FloatArray], tuple[float, FloatArray]] = \
-        objective.value_and_gradient
-    length = objective.length
-    if travel is not None:
-        time_inner, time_ends = affine(np.linspace(0.0, 1.0, TIME_SAMPLES_PER_KNOT
-                                                   * (n_knots - 1) + 1), 0)
-        steps = np.vstack([np.zeros(3 * n), TIME_STEP * np.eye(3 * n)])
-        shaping = objective.value_and_gradient
-
-        def timed(x: FloatArray) -> tuple[float, FloatArray]:
-            """V x T (m) + bending and uniformity, and the gradient."""
-            curves = (x[None] + steps).reshape(-1, n, 3)
-            polylines = np.einsum("qi,pij->pqj", time_inner, curves) + time_ends
-            cost = travel.chords(polylines).cost()
-            value, gradient = shaping(x)
-            change = (cost[1:] - cost[0]) / TIME_STEP
-            return value + float(cost[0]), gradient + change
-
-        length_and_gradient = timed
-
-    def clearance_constraint(k: FloatArray) -> dict[str, Any]:
-        inner, ends = affine(k, 0)
-        cache: dict[str, Any] = {}
-
-        def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-            key = x.tobytes()
-            if cache.get("key") != key:
-                d, gradient = field.value_and_gradient(inner @ x.reshape(n, 3) + ends)
-                jacobian = (inner[:, :, None] * gradient[:, None, :]).reshape(-1, 3 * n)
-                cache.update(key=key, value=d - margin, jacobian=jacobian)
-            return cache["value"], cache["jacobian"]
-
-        return {"type": "ineq", "fun": lambda x: evaluate(x)[0],
-                "jac": lambda x: evaluate(x)[1]}
-
-    def curvature_constraint(k: FloatArray, limit: float) -> dict[str, Any]:
-        first_inner, first_ends = affine(k, 1)
-        second_inner, second_ends = affine(k, 2)
-
-        def evaluate(x: FloatArray) -> tuple[FloatArray, FloatArray]:
-            points = x.reshape(n, 3)
-            value, grad_first, grad_second = curvature_squared(
-                first_inner @ points + first_ends, second_inner @ points + second_ends)
-            jacobian = (first_inner[:, :, None] * grad_first[:, None, :]
-                        + second_inner[:, :, None] * grad_second[:, None, :])
-            return limit**2 - value, -jacobian.reshape(-1, 3 * n)
-
-        return {"type": "ineq", "fun": lambda x: evaluate(x)[0],
-                "jac": lambda x: evaluate(x)[1]}
-
+    curve = _Curve(n, np.asarray(scene.start, dtype=np.float64),
+                   np.asarray(scene.goal, dtype=np.float64))
+    energy = PathEnergy(n, curve.start, curve.goal, bending=bending, uniformity=uniformity,
+                        length_weight=1.0 if travel is None else 0.0)
+    objective: Objective = energy.value_and_gradient if travel is None else \
+        _timed_objective(curve, energy.value_and_gradient, travel)
     lower = np.tile(np.asarray(scene.bounds_min, dtype=np.float64), n)
     upper = np.tile(np.asarray(scene.bounds_max, dtype=np.float64), n)
     x = np.clip(np.asarray(control_points, dtype=np.float64).ravel(), lower, upper)
@@ -328,72 +398,58 @@ def polish(
         upper = np.minimum(upper, x + trust_radius)
     box = list(zip(lower, upper, strict=True))
     uniform = np.linspace(0.0, 1.0, constraint_samples + 2)[1:-1]
-    uniform_inner, uniform_ends = affine(uniform, 0)
     bend_k = np.linspace(0.0, 1.0, (curvature_samples or max(2, constraint_samples // 4)) + 2)
-    bend_k = bend_k[1:-1]
+    dense = _DenseCheck.of(curve, dense_samples)
+    iterations = 0
+    if float(np.min(dense.distances(field, x))) < margin:
+        pushed, iterations = _push_out(field, curve, objective, x, box, uniform, margin,
+                                       max_iterations)
+        x = np.clip(pushed, lower, upper)
+    x, more, message = _rounds(field, curve, objective, x, (lower, upper), dense, uniform,
+                               bend_k[1:-1], margin=margin, band=band,
+                               max_curvature=max_curvature, max_iterations=max_iterations,
+                               refinements=refinements)
+    return PolishResult(control_points=x.reshape(n, 3), length=energy.length(x),
+                        feasible=bool(np.min(dense.distances(field, x)) >= 0.5 * margin),
+                        iterations=iterations + more, message=message)
+
+
+def _rounds(field: PlanningField, curve: _Curve, objective: Objective, x: FloatArray,
+            limits: tuple[FloatArray, FloatArray], dense: _DenseCheck, uniform: FloatArray,
+            bend_k: FloatArray, *, margin: float, band: float, max_curvature: float | None,
+            max_iterations: int, refinements: int) -> tuple[FloatArray, int, str]:
+    """SLSQP rounds: each constrains the nearly active uniform samples and the dips and sharp
+    bends the dense check found after the round before. Returns ``x``, iterations, message."""
+    from scipy.optimize import minimize
+
+    lower, upper = limits
+    box = list(zip(lower, upper, strict=True))
+    uniform_inner, uniform_ends = curve.affine(uniform, 0)
     extra_k = np.empty(0)
-    dense_k = np.linspace(0.0, 1.0, dense_samples + 2)[1:-1]
-    dense_inner, dense_ends = affine(dense_k, 0)
-    dense_first, dense_first_ends = affine(dense_k, 1)
-    dense_second, dense_second_ends = affine(dense_k, 2)
-
-    def local_peaks(values: FloatArray, keep: NDArray[np.bool_]) -> FloatArray:
-        """Parameters of the dense samples that are local maxima of ``values`` and kept."""
-        middle = values[1:-1]
-        peak = (middle >= values[:-2]) & (middle >= values[2:]) & keep[1:-1]
-        return dense_k[np.flatnonzero(peak) + 1]
-
     iterations, message = 0, ""
-    if float(np.min(field(dense_inner @ x.reshape(n, 3) + dense_ends))) < margin:
-        # infeasible start: first a smooth quadratic-penalty descent out of the obstacles
-        # (L-BFGS-B); SLSQP's linearised constraints are inconsistent deep inside thin walls
-        push = PUSH_WEIGHT * float(np.linalg.norm(goal - start)) / uniform.size  # x ds
-
-        def pushed(x: FloatArray) -> tuple[float, FloatArray]:
-            value, gradient = length_and_gradient(x)
-            d, grad_d = field.value_and_gradient(uniform_inner @ x.reshape(n, 3) + uniform_ends)
-            depth = np.maximum(0.0, 2.0 * margin - d)
-            value += push * float(depth @ depth)
-            gradient = gradient - 2.0 * push * (
-                uniform_inner.T @ (depth[:, None] * grad_d)).ravel()
-            return value, gradient
-
-        pre = minimize(pushed, x, jac=True, method="L-BFGS-B", bounds=box,
-                       options={"maxiter": max_iterations})
-        x = np.clip(pre.x, lower, upper)
-        iterations += int(pre.nit)
     for _ in range(refinements + 1):
-        near = uniform_inner @ x.reshape(n, 3) + uniform_ends
+        near = uniform_inner @ x.reshape(curve.n, 3) + uniform_ends
         active = uniform[field(near) < margin + band]
         constraints = []
         clearance_k = np.unique(np.concatenate([active, extra_k]))
         if clearance_k.size:
-            constraints.append(clearance_constraint(clearance_k))
+            constraints.append(clearance_constraint(field, curve, clearance_k, margin))
         if max_curvature is not None:
-            constraints.append(curvature_constraint(bend_k, float(max_curvature)))
-        result = minimize(length_and_gradient, x, jac=True, method="SLSQP", bounds=box,
+            constraints.append(curvature_constraint(curve, bend_k, float(max_curvature)))
+        result = minimize(objective, x, jac=True, method="SLSQP", bounds=box,
                           constraints=constraints,
                           options={"maxiter": max_iterations, "ftol": 1e-9})
         x = np.clip(result.x, lower, upper)
         iterations += int(result.nit)
         message = str(result.message)
-        points = x.reshape(n, 3)
-        dense = field(dense_inner @ points + dense_ends)
-        deep = local_peaks(-dense, dense < 0.8 * margin)
+        distances = dense.distances(field, x)
+        deep = dense.peaks(-distances, distances < 0.8 * margin)
         sharp = np.empty(0)
         if max_curvature is not None:
-            bend, _, _ = curvature_squared(dense_first @ points + dense_first_ends,
-                                           dense_second @ points + dense_second_ends)
-            sharp = local_peaks(bend, bend > (1.05 * max_curvature) ** 2)
+            bend = dense.curvature(x)
+            sharp = dense.peaks(bend, bend > (1.05 * max_curvature) ** 2)
         if deep.size == 0 and sharp.size == 0:
             break
         extra_k = np.concatenate([extra_k, deep])
         bend_k = np.unique(np.concatenate([bend_k, sharp]))
-    dense = field(dense_inner @ x.reshape(n, 3) + dense_ends)
-    return PolishResult(
-        control_points=x.reshape(n, 3),
-        length=length(x),
-        feasible=bool(np.min(dense) >= 0.5 * margin),
-        iterations=iterations,
-        message=message,
-    )
+    return x, iterations, message

@@ -16,15 +16,15 @@ from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
 from uuvkit.planning.records import Certification, Mode, PlannedVehicle, RobustReport, Travel
-from uuvkit.planning.spline import SplinePath
+from uuvkit.planning.spline import DENSE_SPACING, SplinePath
 from uuvkit.scene import Scene, scene_to_mapping
 
-#: Largest spacing between the dense samples written with a path, m (at most 5 cm).
-DENSE_SPACING = 0.02
 #: Most dense samples written with a path (24 MB): a longer path than 20 km is sampled coarser.
 MAX_DENSE_SAMPLES = 1_000_000
 #: The ``path.json`` layout written (1: figures at the top level and an untyped ``extra``).
 PATH_VERSION = 2
+__all__ = ["DENSE_SPACING", "MAX_DENSE_SAMPLES", "PATH_VERSION", "CheckedPath", "PlanResult",
+           "check_path"]
 
 
 @dataclass(frozen=True, kw_only=True, repr=False)

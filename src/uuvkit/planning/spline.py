@@ -34,6 +34,8 @@ from numpy.typing import ArrayLike
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 
+#: Largest spacing between the dense samples written with a path, m (at most 5 cm).
+DENSE_SPACING = 0.02
 #: Gauss-Legendre nodes per sub-interval for arc length.
 _GAUSS_NODES = 8
 #: Sub-intervals per knot interval for arc length and arc-length resampling.

@@ -1,0 +1,88 @@
+"""Robust planning as users run it (issue 26): env 3 (holed-wall) while another process uses a
+core.
+
+* ``uuvkit.plan("holed-wall", mode="robust")`` in-process, the kernels compiled: the median of
+  5 runs idle and with one busy core beside it; target <= 0.5 s with the busy core;
+* ``uuvkit plan holed-wall --mode robust --no-figures`` against ``python -c "import numpy,
+  scipy.optimize"``, both measured with the busy core: target <= 2x that start-up.
+
+``benchmarks.run`` runs this section in both thread environments; the target is the one of the
+``default`` environment (no thread variables set), where the robust polish's small SLSQP work
+used to lose most of its time to a multithreaded BLAS (now scoped to one thread,
+:func:`uuvkit.planning.pipeline.small_blas`).
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+from benchmarks.bench_cli import _uuvkit
+from benchmarks.harness import Row, command_time
+
+#: Seconds of a robust env-3 plan in-process with a busy core, and the CLI's multiple of start-up.
+IN_PROCESS_TARGET = 0.5
+CLI_TARGET = 2.0
+
+
+@contextmanager
+def busy_core() -> Iterator[None]:
+    """Another process spinning on one core for the duration (ended by its own handle)."""
+    spinner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.2)  # let it start spinning
+        yield
+    finally:
+        spinner.kill()
+        spinner.wait()
+
+
+def _median_plan(repeat: int) -> float:
+    import uuvkit
+
+    walls = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        uuvkit.plan("holed-wall", mode="robust")
+        walls.append(time.perf_counter() - start)
+    return statistics.median(walls)
+
+
+def run(repeat: int = 5) -> list[Row]:
+    import uuvkit
+
+    uuvkit.plan("holed-wall", mode="robust")  # compile (or load the cached kernels)
+    threads = os.environ.get("OPENBLAS_NUM_THREADS", "unset")
+    idle = _median_plan(repeat)
+    with busy_core():
+        loaded = _median_plan(repeat)
+    rows = [
+        Row("robust-load", "uuvkit.plan('holed-wall', mode='robust') in-process, idle (median)",
+            idle, "s", higher_is_better=False, note=f"OPENBLAS_NUM_THREADS={threads}"),
+        Row("robust-load", "uuvkit.plan('holed-wall', mode='robust') in-process, one busy core "
+            "beside it (median)", loaded, "s", higher_is_better=False,
+            target=f"<= {IN_PROCESS_TARGET:g} s", met=loaded <= IN_PROCESS_TARGET,
+            note=f"OPENBLAS_NUM_THREADS={threads}")]
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    with tempfile.TemporaryDirectory() as tmp:
+        argv = [*_uuvkit(), "plan", "holed-wall", "--mode", "robust", "--no-figures",
+                "--out", str(Path(tmp) / "plan"), "--force"]
+        command_time(argv, repeat=1, env=env)  # warm the kernel cache
+        with busy_core():
+            baseline = command_time([sys.executable, "-c", "import numpy, scipy.optimize"],
+                                    repeat=repeat, env=env)
+            wall = command_time(argv, repeat=repeat, env=env)
+    rows.append(Row("robust-load", "uuvkit plan holed-wall --mode robust --no-figures, one "
+                    "busy core beside it", wall, "s",
+                    peer="python -c 'import numpy, scipy.optimize' (same load)",
+                    peer_value=baseline, higher_is_better=False,
+                    target=f"<= {CLI_TARGET:g}x baseline", met=wall <= CLI_TARGET * baseline,
+                    note=f"{wall / baseline:.2f}x the start-up"))
+    return rows
