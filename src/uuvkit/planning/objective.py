@@ -21,15 +21,15 @@ from uuvkit.planning.spline import DENSE_SPACING
 
 if TYPE_CHECKING:
     from uuvkit.planning.pipeline import RobustContext, Seeds
-    from uuvkit.planning.robust import Candidate
+    from uuvkit.planning.robust_options import Candidate
     from uuvkit.planning.travel import TravelModel
     from uuvkit.scene import Scene
 
 #: The global optimiser's best curve is polished when its cost is below this many times the
 #: shortest certified roadmap curve (a detour costing 1.5 x is not worth the polish time).
 GLOBAL_CANDIDATE_RATIO = 1.25
-#: The same for the time objective (on V x T): there the fastest roadmap route already brings
-#: the topology, and a polish on time costs 10-20 times one on length.
+#: The same for the time objective (on V x T): there the lattice corridors already bring the
+#: topology, and a polish on time costs 10-20 times one on length.
 GLOBAL_TIME_RATIO = 1.1
 
 
@@ -120,7 +120,7 @@ class TimeObjective(Objective):
     def more_candidates(self, ctx: RobustContext, seeds: Seeds,
                         candidates: list[Candidate], shortest: Candidate | None
                         ) -> list[Candidate]:
-        # the fastest roadmap routes polished on time (else the length-polished curves)
+        # the lattice corridors polished on time (else the length-polished curves)
         polish = ctx.polish_candidate
         timed = ctx.timed
         more = [polish(source, points, timed) for source, points in seeds.fastest] or [
@@ -130,7 +130,7 @@ class TimeObjective(Objective):
                       default=math.inf)
         # the shortest path polished on time too, when it is nearly as fast already (in a
         # gentle current the fastest path is near the shortest, another local optimum than
-        # the fastest roadmap route's)
+        # the lattice corridors')
         if shortest is not None and shortest.travel_time < GLOBAL_TIME_RATIO * fastest:
             more.append(polish(f"{shortest.source}, then polished for time",
                                shortest.knots[1:-1], timed))

@@ -42,7 +42,7 @@ from uuvkit.planning.records import (
 )
 from uuvkit.planning.request import PlanRequest
 from uuvkit.planning.result import DENSE_SPACING, PlanResult
-from uuvkit.planning.robust import TIMING_SAMPLES, Candidate, RobustOptions
+from uuvkit.planning.robust_options import TIMING_SAMPLES, Candidate, RobustOptions
 
 if TYPE_CHECKING:
     from uuvkit.optimize import OptimizeResult
@@ -67,8 +67,9 @@ def small_blas() -> Iterator[None]:
 
 @dataclass(frozen=True, kw_only=True)
 class Seeds:
-    """What :func:`seed_step` found: the roadmap, its shortest route and (with a travel model)
-    its fastest route, each fitted with every control-point count (``(source, (n, 3))``)."""
+    """What :func:`seed_step` found: the roadmap, its shortest route fitted with every
+    control-point count, and (with a search model) the fastest corridors' seeds, each
+    ``(source, (n, 3))``."""
 
     roadmap: RoadmapResult
     shortest: list[tuple[str, FloatArray]]
@@ -180,18 +181,26 @@ def polish_step(ctx: RobustContext, source: str, points: FloatArray,
 
 
 def seed_step(ctx: RobustContext) -> Seeds:
-    """The roadmap's shortest (and, with a search model, fastest) route, fitted with n and
-    ``n + k`` control points for each k of ``extra_control_points``."""
+    """The roadmap's shortest route fitted with n and ``n + k`` control points for each k of
+    ``extra_control_points`` and, with a search model (the time objective), the fastest
+    corridors of the lattice search in time (:func:`uuvkit.planning.time_search.time_seeds`,
+    its wall time in ``timings["time_search_s"]``)."""
     from uuvkit.planning.seeding import fit_control_points, roadmap_search
 
-    roadmap = roadmap_search(ctx.field, ctx.options.roadmap, ctx.timed)
+    tick = time.perf_counter()
+    roadmap = roadmap_search(ctx.field, ctx.options.roadmap)
+    ctx.timings["roadmap_s"] = time.perf_counter() - tick
     n = ctx.request.control_points
     counts = (n, *(n + k for k in ctx.options.extra_control_points))
     shortest = [] if roadmap.route is None else [
         (f"roadmap, {m} control points", fit_control_points(roadmap.route, m)) for m in counts]
-    fastest = [] if roadmap.fastest is None else [
-        (f"fastest roadmap route, {m} control points", fit_control_points(roadmap.fastest, m))
-        for m in counts]
+    fastest: list[tuple[str, FloatArray]] = []
+    if ctx.timed is not None:
+        from uuvkit.planning.time_search import time_seeds
+
+        tick = time.perf_counter()
+        fastest = time_seeds(ctx.field, ctx.timed, counts, ctx.options.time_search)
+        ctx.timings["time_search_s"] = time.perf_counter() - tick
     return Seeds(roadmap=roadmap, shortest=shortest, fastest=fastest)
 
 
@@ -255,7 +264,7 @@ def robust_report(ctx: RobustContext, seeds: Seeds, search: OptimizeResult,
                   candidates: list[Candidate], best: Candidate, wall: float) -> RobustReport:
     """Robust mode's report on the winner: smoothness, roadmap, candidates, timings and, with
     a speed, the shortest certified roadmap candidate (for the time comparison)."""
-    from uuvkit.planning.robust import CRUISE_SPEED, smoothness
+    from uuvkit.planning.robust_options import CRUISE_SPEED, smoothness
     from uuvkit.planning.spline import SplinePath
 
     route = seeds.roadmap.route
@@ -361,9 +370,7 @@ def run_robust(request: PlanRequest, steps: RobustSteps | None = None) -> PlanRe
     ctx = robust_context(request, steps)
     steps, timings = ctx.steps, ctx.timings
 
-    tick = time.perf_counter()
     seeds = steps.seed(ctx)
-    timings["roadmap_s"] = time.perf_counter() - tick
     tick = time.perf_counter()
     search = steps.global_search(ctx)
     timings["global_search_s"] = time.perf_counter() - tick

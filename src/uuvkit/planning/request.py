@@ -21,7 +21,7 @@ from uuvkit.planning.records import Mode
 
 if TYPE_CHECKING:
     from uuvkit.optimize import AlgorithmOptions, Budget
-    from uuvkit.planning.robust import RobustOptions
+    from uuvkit.planning.robust_options import RobustOptions
     from uuvkit.planning.travel import TravelModel
     from uuvkit.scene import Scene
 

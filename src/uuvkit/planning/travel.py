@@ -112,8 +112,9 @@ class TravelModel:
         V, the speed through the water, m/s (> 0).
     current
         The water's velocity: an object with ``velocity(points (n, 3), t) -> (n, 3)`` (m/s;
-        ``t`` s, a float or ``(n,)``) and ``steady`` (:class:`uuvkit.scene.current.CurrentField`),
-        or None for still water (the travel time is then length / V).
+        ``t`` s, a float or ``(n,)``) and ``steady``
+        (:class:`uuvkit.scene.current.field.CurrentField`), or None for still water (the travel
+        time is then length / V).
     start_time
         Time of the start in the field's time, s since its first time (ignored when steady).
     floor, weight
@@ -204,23 +205,6 @@ class TravelModel:
         """The current ``(n, 3)`` (m/s) at points ``(n, 3)`` at the start time."""
         return self._velocity(np.asarray(points, dtype=np.float64), self.start_time)
 
-    def segment_costs(self, a: ArrayLike, b: ArrayLike, currents: ArrayLike | None = None
-                      ) -> tuple[FloatArray, FloatArray]:
-        """``ds sigma`` (m) of the segments ``a -> b`` and ``b -> a`` (each ``(n, 3)``), in
-        ``currents (n, 3)`` (default: the current at their midpoints at the start time)."""
-        from uuvkit.planning.ground_speed_kernels import chord_slowness
-
-        head = np.asarray(a, dtype=np.float64)
-        tail = np.asarray(b, dtype=np.float64)
-        water = self.snapshot(0.5 * (head + tail)) if currents is None else currents
-        currents = np.ascontiguousarray(np.asarray(water, dtype=np.float64)[:, None, :])
-        out = []
-        for polylines in (np.stack([head, tail], axis=1), np.stack([tail, head], axis=1)):
-            lengths, sigma, _, _ = chord_slowness(np.ascontiguousarray(polylines), currents,
-                                                  self.speed, self.floor, self.weight)
-            out.append((lengths * sigma)[:, 0])
-        return out[0], out[1]
-
 
 @dataclass(frozen=True, kw_only=True)
 class TravelReport:
@@ -302,7 +286,7 @@ def start_seconds(current: Any, start_time: float | str) -> float:
     """``start_time`` as seconds since the current's first time.
 
     A number is taken as seconds already; a string as an ISO 8601 date and time, converted by
-    :meth:`uuvkit.scene.current.CurrentField.field_time` (a field without dates refuses it).
+    :meth:`uuvkit.scene.current.field.CurrentField.field_time` (a field without dates refuses it).
     """
     if not isinstance(start_time, str):
         return validation.real(start_time, "start_time", ParameterError)

@@ -5,7 +5,7 @@ Disturbances (issue 8), all off by default:
 * ocean current: ``simulate(..., current=...)``, a (3,) constant or (N, 3) table of world
   velocities (m/s) at the control instants, held over each sample
   (:class:`uuvkit.vehicle.current.CurrentModel` samples one); and/or
-  ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.CurrentField` (a
+  ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.field.CurrentField` (a
   scene's ``[current]``) evaluated inside the compiled loop at the vehicle's position and
   time at every control step and held over it; the two add;
 * model error: pass a perturbed ``model`` (:mod:`uuvkit.vehicle.uncertainty`) and the nominal one
@@ -36,8 +36,9 @@ from uuvkit.arrays import FloatArray
 from uuvkit.control.params import ControllerParams
 from uuvkit.errors import ParameterError, SimulationDiverged
 from uuvkit.frames import STATE_NAMES
+from uuvkit.guidance.los import MEMORY_DONE, WaypointGuidance
 from uuvkit.guidance.reference import Reference
-from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current.field import CurrentField
 from uuvkit.simulation.weights import CostWeights
 from uuvkit.vehicle.integrate import Envelope
 from uuvkit.vehicle.interface import Vehicle
@@ -144,6 +145,7 @@ class ClosedLoopResult:
     wall_time_s : wall time of the compiled loop, s.
     weights : J's weights.
     thrust_lower, thrust_upper : (n,) the thrust range the run was held to, N.
+    legs : (N,) the active leg of each sample of a run with waypoint guidance, else None.
     """
 
     t: FloatArray
@@ -155,6 +157,7 @@ class ClosedLoopResult:
     weights: CostWeights = field(default_factory=CostWeights)
     thrust_lower: FloatArray | None = None
     thrust_upper: FloatArray | None = None
+    legs: NDArray[np.int64] | None = None
 
     @property
     def J(self) -> float:  # noqa: N802 - the paper's name
@@ -229,6 +232,10 @@ class ClosedLoopResult:
         }
 
 
+#: The closed loop's waypoint-guidance arguments when it tracks a given reference (off).
+_NO_ROUTE = (np.zeros((0, 3)), np.zeros(0), np.zeros(2), np.zeros(4), np.zeros(0, dtype=np.int64))
+
+
 def thrust_limits(model: Vehicle, options: SimulationOptions) -> tuple[FloatArray, FloatArray]:
     """(lower, upper), each (n,): the thrust range of each jet, N, tightened to
     ``+-options.thrust_limit``."""
@@ -274,6 +281,7 @@ def simulate(
     nominal_model: Vehicle | None = None,
     current_field: CurrentField | None = None,
     start_time: float = 0.0,
+    guidance: WaypointGuidance | None = None,
 ) -> ClosedLoopResult:
     """Track ``reference`` with ``controller`` on ``model`` (compiled loop).
 
@@ -306,6 +314,11 @@ def simulate(
         The model the controllers were designed on: the allocator is built from it (default
         ``model``), with ``options.saturation`` and ``options.thrust_limit``. ``model`` is the
         simulated, possibly perturbed, vehicle, whose thrust range limits the applied thrusts.
+    guidance
+        Waypoint legs flown by LOS guidance (:mod:`uuvkit.guidance.los`): each reference row
+        is then computed in the loop from the measured position (``reference`` only sets the
+        sample time and the longest run), the run stops once the last waypoint is reached,
+        and the result holds the reference flown and ``legs``, the active leg of each sample.
 
     Returns
     -------
@@ -349,14 +362,16 @@ def simulate(
     lag = np.array([1.0 if t == 0 else 1.0 - math.exp(-sample_time / t) for t in lags])
     env = options.envelope
     envelope = np.array([env.max_speed, env.max_rate, env.max_distance, env.max_pitch])
+    stacked = reference.stacked()
+    route = _NO_ROUTE if guidance is None else (*guidance.packed(), np.zeros(n, dtype=np.int64))
     start = time.perf_counter()
     status = closed_loop(
-        state0, reference.stacked(), sample_time, options.substeps, model.packed(),
+        state0, stacked, sample_time, options.substeps, model.packed(),
         controller.kind_code, np.ascontiguousarray(controller.packed(), dtype=float),
         allocator.kind, allocator.matrix, allocator.lower, allocator.upper,
         weights.p_diagonal(), weights.q_diagonal(n_thr), lower, upper, lag,
         current_table, field_pack, float(start_time), noise_table, options.measurement_delay,
-        envelope, states, thrusts, cost,
+        envelope, states, thrusts, cost, *route,
     )
     wall = time.perf_counter() - start
     if status >= 0:
@@ -367,9 +382,17 @@ def simulate(
             f"the closed loop diverged at t = {reference.t[status]:.2f} s: "
             f"{env.violation(bad) or 'the state left the envelope'} (state {described})",
             field="simulation", time=float(reference.t[status]), state=np.array(bad))
+    legs = None
+    if guidance is not None:
+        done = int(route[3][MEMORY_DONE])
+        end = done if done > 0 else n
+        reference = Reference(t=reference.t[:end], position=stacked[:end, :3],
+                              attitude=stacked[:end, 3:6], velocity=stacked[:end, 6:9],
+                              attitude_rate=stacked[:end, 9:])
+        states, thrusts, cost, legs = states[:end], thrusts[:end], cost[:end], route[4][:end]
     return ClosedLoopResult(t=reference.t, states=states, reference=reference, thrusts=thrusts,
                             cost=cost, wall_time_s=wall, weights=weights, thrust_lower=lower,
-                            thrust_upper=upper)
+                            thrust_upper=upper, legs=legs)
 
 
 def tracking_cost(
