@@ -36,10 +36,10 @@ def _loop_kernel():  # type: ignore[no-untyped-def]
 
 
 def run() -> list[Row]:
-    from uuvkit import control, vehicle
+    from uuvkit import vehicle
     from uuvkit.guidance import TuningReferenceSpec, tuning_reference
     from uuvkit.simulation import simulate
-    from uuvkit.simulation.tuning import TuningSetup, shipped_params, tune
+    from uuvkit.simulation.tuning import shipped_params
 
     rows = []
     model = vehicle.preset("BlueROV2-Heavy")
@@ -53,8 +53,16 @@ def run() -> list[Row]:
                     met=60.0 / wall >= 1000.0,
                     note=f"{60.0 / wall:.0f}x faster than real time"))
 
-    result = simulate(model, it2, ref60)
-    wrenches = result.thrusts @ model.configuration_matrix().T
+    rows += allocation_rows(model, simulate(model, it2, ref60).thrusts)
+    rows += tuning_rows(model)
+    return rows
+
+
+def allocation_rows(model, thrusts) -> list[Row]:  # type: ignore[no-untyped-def]
+    """The constrained allocation per call over the wrenches of ``thrusts`` (a closed loop's),
+    scaled by 1, 2 and 4: all calls, those within the limits and those that hit one."""
+    rows = []
+    wrenches = thrusts @ model.configuration_matrix().T
     taus = np.ascontiguousarray(np.vstack([wrenches, 2.0 * wrenches, 4.0 * wrenches]))
     compiled = model.allocator(saturation="constrained").compiled()
     out = np.empty(model.n_thrusters)
@@ -84,6 +92,15 @@ def run() -> list[Row]:
                     limited, "us", higher_is_better=False, target="<= 2 us",
                     met=limited <= 2.0, note=f"{share:.0f} % of the calls"))
 
+    return rows
+
+
+def tuning_rows(model) -> list[Row]:  # type: ignore[no-untyped-def]
+    """A 1000-evaluation Nelder-Mead tuning of the IT2FLC on ``model``."""
+    from uuvkit import control
+    from uuvkit.simulation.tuning import TuningSetup, tune
+
+    rows = []
     start = time.perf_counter()
     tuned = tune("it2", setup=TuningSetup(evaluations=1000), model=model,
                  start=control.IT2Params.hand_tuned(model))
