@@ -54,6 +54,7 @@ SECTIONS = {
     "seabed": "benchmarks.bench_seabed",
     "currents": "benchmarks.bench_currents",
     "robust-load": "benchmarks.bench_robust_load",
+    "survey": "benchmarks.bench_survey",
 }
 
 
