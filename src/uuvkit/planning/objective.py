@@ -12,18 +12,34 @@ from __future__ import annotations
 import dataclasses
 import math
 from abc import ABC, abstractmethod
-from typing import TYPE_CHECKING, ClassVar
+from typing import TYPE_CHECKING, ClassVar, Protocol
 
 import numpy as np
 
+from uuvkit.arrays import FloatArray
 from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.planning.spline import DENSE_SPACING
 
 if TYPE_CHECKING:
-    from uuvkit.planning.pipeline import RobustContext, Seeds
     from uuvkit.planning.robust_options import Candidate
     from uuvkit.planning.travel import TravelModel
     from uuvkit.scene import Scene
+
+
+class RobustContext(Protocol):
+    """What an objective sees of a robust plan
+    (:class:`uuvkit.planning.pipeline.RobustContext` is one; a protocol here, so that the
+    objectives do not import the pipeline that uses them)."""
+
+    @property
+    def scene(self) -> Scene: ...
+
+    @property
+    def timed(self) -> TravelModel | None: ...
+
+    def polish_candidate(self, source: str, points: FloatArray,
+                         travel: TravelModel | None = None,
+                         timed: TravelModel | None = None) -> Candidate: ...
 
 #: The global optimiser's best curve is polished when its cost is below this many times the
 #: shortest certified roadmap curve (a detour costing 1.5 x is not worth the polish time).
@@ -62,10 +78,11 @@ class Objective(ABC):
         they minimise the length)."""
         return None
 
-    def more_candidates(self, ctx: RobustContext, seeds: Seeds,
+    def more_candidates(self, ctx: RobustContext, fastest: list[tuple[str, FloatArray]],
                         candidates: list[Candidate], shortest: Candidate | None
                         ) -> list[Candidate]:
-        """Candidates to polish besides the length-polished roadmap seeds (none)."""
+        """Candidates to polish besides the length-polished roadmap seeds (none); ``fastest``
+        are the seeds of the search model's fastest corridors (``(source, (n, 3))``)."""
         return []
 
     @abstractmethod
@@ -117,21 +134,21 @@ class TimeObjective(Objective):
         # start (a smooth, bounded objective); the reported times are swept to TIME_TOLERANCE
         return dataclasses.replace(travel, sweeps=SEARCH_SWEEPS)
 
-    def more_candidates(self, ctx: RobustContext, seeds: Seeds,
+    def more_candidates(self, ctx: RobustContext, fastest: list[tuple[str, FloatArray]],
                         candidates: list[Candidate], shortest: Candidate | None
                         ) -> list[Candidate]:
         # the lattice corridors polished on time (else the length-polished curves)
         polish = ctx.polish_candidate
         timed = ctx.timed
-        more = [polish(source, points, timed) for source, points in seeds.fastest] or [
+        more = [polish(source, points, timed) for source, points in fastest] or [
             polish(f"{c.source}, then polished for time", c.knots[1:-1], timed)
             for c in list(candidates)]
-        fastest = min((c.travel_time for c in candidates + more if c.certified),
-                      default=math.inf)
+        quickest = min((c.travel_time for c in candidates + more if c.certified),
+                       default=math.inf)
         # the shortest path polished on time too, when it is nearly as fast already (in a
         # gentle current the fastest path is near the shortest, another local optimum than
         # the lattice corridors')
-        if shortest is not None and shortest.travel_time < GLOBAL_TIME_RATIO * fastest:
+        if shortest is not None and shortest.travel_time < GLOBAL_TIME_RATIO * quickest:
             more.append(polish(f"{shortest.source}, then polished for time",
                                shortest.knots[1:-1], timed))
         return more

@@ -233,7 +233,7 @@ def candidates_step(ctx: RobustContext, seeds: Seeds, search: OptimizeResult
                   for source, points in seeds.shortest]
     shortest = min((c for c in candidates if c.certified), key=lambda c: c.length,
                    default=None)
-    candidates += ctx.objective.more_candidates(ctx, seeds, candidates, shortest)
+    candidates += ctx.objective.more_candidates(ctx, seeds.fastest, candidates, shortest)
     reference = ctx.objective.reference_cost(ctx, candidates, shortest)
     if search.fun < ctx.objective.global_ratio * reference:
         n = ctx.request.control_points

@@ -18,7 +18,7 @@ from uuvkit.optimize import AlgorithmOptions, Budget
 from uuvkit.planning.records import Mode as PlanMode
 from uuvkit.planning.request import MAX_CONTROL_POINTS, MAX_SAMPLES
 from uuvkit.planning.result import PlanResult
-from uuvkit.planning.travel import with_travel
+from uuvkit.planning.travel_result import with_travel
 from uuvkit.scene import Scene
 
 #: The names ``plan`` takes (inside, a :class:`~uuvkit.planning.records.Mode` and an

@@ -71,7 +71,8 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     """Spline, certificate, coverage and the results (see the module docstring)."""
     from uuvkit.planning.certify import certify_curve
     from uuvkit.planning.spline import SplinePath
-    from uuvkit.planning.travel import travel_report, with_travel
+    from uuvkit.planning.travel import travel_report
+    from uuvkit.planning.travel_result import with_travel
 
     scene, sensor = setting.scene, setting.sensor
     path = SplinePath(knots)
