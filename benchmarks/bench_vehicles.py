@@ -4,7 +4,9 @@
   every sample): target at least 1000x faster than real time;
 * one allocation in the loop: the compiled active-set kernel timed inside a compiled loop over
   the wrenches the closed loop asked for, scaled by 1, 2 and 4 (so a share of the calls
-  saturate and run the active set): target at most 2 us per call;
+  saturate and run the active set): target at most 2 us per call, reported for all calls and
+  separately for the calls within the limits (the unconstrained shortcut) and those that hit a
+  limit (the active set), since the mean is dominated by the shortcut;
 * a 1000-evaluation Nelder-Mead tuning of the IT2FLC on it, one process: target <= 60 s.
 """
 
@@ -34,10 +36,10 @@ def _loop_kernel():  # type: ignore[no-untyped-def]
 
 
 def run() -> list[Row]:
-    from uuvkit import control, vehicle
+    from uuvkit import vehicle
     from uuvkit.guidance import TuningReferenceSpec, tuning_reference
     from uuvkit.simulation import simulate
-    from uuvkit.simulation.tuning import TuningSetup, shipped_params, tune
+    from uuvkit.simulation.tuning import shipped_params
 
     rows = []
     model = vehicle.preset("BlueROV2-Heavy")
@@ -51,23 +53,54 @@ def run() -> list[Row]:
                     met=60.0 / wall >= 1000.0,
                     note=f"{60.0 / wall:.0f}x faster than real time"))
 
-    result = simulate(model, it2, ref60)
-    wrenches = result.thrusts @ model.configuration_matrix().T
+    rows += allocation_rows(model, simulate(model, it2, ref60).thrusts)
+    rows += tuning_rows(model)
+    return rows
+
+
+def allocation_rows(model, thrusts) -> list[Row]:  # type: ignore[no-untyped-def]
+    """The constrained allocation per call over the wrenches of ``thrusts`` (a closed loop's),
+    scaled by 1, 2 and 4: all calls, those within the limits and those that hit one."""
+    rows = []
+    wrenches = thrusts @ model.configuration_matrix().T
     taus = np.ascontiguousarray(np.vstack([wrenches, 2.0 * wrenches, 4.0 * wrenches]))
     compiled = model.allocator(saturation="constrained").compiled()
     out = np.empty(model.n_thrusters)
     kernel = _loop_kernel()
     kernel(compiled.kind, compiled.matrix, compiled.lower, compiled.upper, taus[:10], out)
-    per_call = best_time(lambda: kernel(compiled.kind, compiled.matrix, compiled.lower,
-                                        compiled.upper, taus, out), repeat=7) / taus.shape[0]
     lower, upper = compiled.lower, compiled.upper
     free = compiled.matrix[:, :6] @ taus.T
-    saturated = float(np.mean(np.any((free.T < lower) | (free.T > upper), axis=1)))
-    rows.append(Row("vehicles", "constrained allocation, one call in a compiled loop "
-                    "(8 thrusters)", per_call * 1e6, "us", higher_is_better=False,
-                    target="<= 2 us", met=per_call <= 2e-6,
-                    note=f"{100 * saturated:.0f} % of the calls run the active set"))
+    hits = np.any((free.T < lower) | (free.T > upper), axis=1)
 
+    def per_call(chosen: np.ndarray) -> float:
+        """us per call over the wrenches ``chosen`` (a compiled loop over them)."""
+        batch = np.ascontiguousarray(chosen)
+        return best_time(lambda: kernel(compiled.kind, compiled.matrix, lower, upper, batch,
+                                        out), repeat=7) / batch.shape[0] * 1e6
+
+    mixed, shortcut, limited = per_call(taus), per_call(taus[~hits]), per_call(taus[hits])
+    share = 100.0 * float(np.mean(hits))
+    rows.append(Row("vehicles", "constrained allocation, one call in a compiled loop "
+                    "(8 thrusters), all calls", mixed, "us", higher_is_better=False,
+                    target="<= 2 us", met=mixed <= 2.0,
+                    note=f"{share:.0f} % of the calls hit a limit and run the active set"))
+    # the mean hides the calls that matter when thrust saturates: report both kinds
+    rows.append(Row("vehicles", "constrained allocation: calls within the limits "
+                    "(unconstrained shortcut)", shortcut, "us", higher_is_better=False,
+                    note=f"{100.0 - share:.0f} % of the calls"))
+    rows.append(Row("vehicles", "constrained allocation: calls that hit a limit (active set)",
+                    limited, "us", higher_is_better=False, target="<= 2 us",
+                    met=limited <= 2.0, note=f"{share:.0f} % of the calls"))
+
+    return rows
+
+
+def tuning_rows(model) -> list[Row]:  # type: ignore[no-untyped-def]
+    """A 1000-evaluation Nelder-Mead tuning of the IT2FLC on ``model``."""
+    from uuvkit import control
+    from uuvkit.simulation.tuning import TuningSetup, tune
+
+    rows = []
     start = time.perf_counter()
     tuned = tune("it2", setup=TuningSetup(evaluations=1000), model=model,
                  start=control.IT2Params.hand_tuned(model))
