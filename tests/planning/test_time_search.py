@@ -118,7 +118,10 @@ def lattice_optimum(scene: Scene, spacing: float = 4.0, layer: float = 2.0) -> f
     above and below, plus straight up and down; each edge at the ground speed in the current at
     its midpoint; the best route timed densely. Scenes without obstacles: every node is free."""
     lower, upper = np.array(scene.bounds_min), np.array(scene.bounds_max)
-    axes = [np.arange(lower[a] + 0.5, upper[a] - 0.5 + 1e-9, step)
+    # from 5 cm inside the bounds to 5 cm inside them (the top layer rides a surface jet as a
+    # path may), the spacing as near the given one as fits
+    axes = [np.linspace(lower[a] + 0.05, upper[a] - 0.05,
+                        int(round((upper[a] - lower[a] - 0.1) / step)) + 1)
             for a, step in enumerate((spacing, spacing, layer))]
     shape = tuple(len(a) for a in axes)
     grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
