@@ -20,7 +20,7 @@ from uuvkit.planning.graded import PlanningField
 from uuvkit.planning.time_search import TimeSearchOptions, lattice_axes, time_search
 from uuvkit.planning.travel import TravelModel
 from uuvkit.scene import Scene
-from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current.field import CurrentField
 
 SPEED = 0.5
 X = np.arange(-10.0, 211.0, 5.0)
@@ -51,7 +51,7 @@ def jet_field(kind: str) -> tuple[np.ndarray, np.ndarray]:
 
 
 def jet_scene(tmp_path: Path, kind: str) -> Scene:
-    from uuvkit.scene.current_readers import write_current
+    from uuvkit.scene.current.reader import write_current
 
     u, v = jet_field(kind)
     field = CurrentField.from_grid(east=u[None], north=v[None], time=[0.0], depth=DEPTH, v=Y,
@@ -215,7 +215,7 @@ def test_in_a_time_varying_field_the_labels_are_the_vehicles_arrival_times(tmp_p
 def test_several_distinct_corridors_are_found(tmp_path) -> None:
     """Two equal jets, north and south of the straight line: the fastest corridor rides one,
     the next the other (mirror images, the same lattice time to the lattice's symmetry)."""
-    from uuvkit.scene.current_readers import write_current
+    from uuvkit.scene.current.reader import write_current
 
     gz, gy, _ = np.meshgrid(DEPTH, Y, X, indexing="ij")
     u = _jet(gy, gz, 30.0, 6.0) + _jet(gy, gz, -30.0, 6.0)

@@ -1,7 +1,7 @@
 """Mission files out (QGroundControl plan and WPL, GeoJSON, CSV, ROS 2 bag) and back in.
 
 Every writer takes a :class:`Mission`: waypoints in the scene's local frame (x east, y north,
-z up, m) and the WGS 84 tangent plane (:class:`uuvkit.scene.geodesy.LocalFrame`) that ties it
+z up, m) and the WGS 84 tangent plane (:class:`uuvkit.scene.geodesy.frame.LocalFrame`) that ties it
 to the Earth. The MAVLink numbers come from pymavlink's ArduPilot dialect (not typed in by
 hand): ``MAV_CMD_NAV_WAYPOINT`` (16), ``MAV_CMD_DO_CHANGE_SPEED`` (178),
 ``MAV_FRAME_GLOBAL_RELATIVE_ALT`` (3), ``MAV_FRAME_GLOBAL_TERRAIN_ALT`` (10),
@@ -37,7 +37,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, ParameterError
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 AltitudeFrame = Literal["relative", "terrain"]
 #: The ROS 2 topic of the path.
@@ -84,6 +84,9 @@ class Mission:
     leg_speeds
         ``(m - 1,)`` the ground speed commanded on each leg, m/s (> 0); default ``speed`` on
         every leg (still water).
+    triggers
+        ``((waypoint index, distance m), ...)``: a ``MAV_CMD_DO_SET_CAM_TRIGG_DIST`` item after
+        that waypoint (distance 0 stops the camera), in order.
     """
 
     points: FloatArray
@@ -92,6 +95,7 @@ class Mission:
     altitude_frame: AltitudeFrame = "relative"
     terrain_height: FloatArray | None = None
     leg_speeds: FloatArray | None = None
+    triggers: tuple[tuple[int, float], ...] = ()
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64)
@@ -172,12 +176,24 @@ def _items(mission: Mission) -> list[tuple[int, int, list[float]]]:
     alt = mission.altitudes()
     speeds = mission.ground_speeds
     items = [_speed_item(speeds[0])]
+    after: dict[int, list[float]] = {}
+    for k, distance in mission.triggers:
+        after.setdefault(int(k), []).append(float(distance))
     for k in range(mission.points.shape[0]):
         if 1 <= k < speeds.size and speeds[k] != speeds[k - 1]:
             items.append(_speed_item(speeds[k]))
         items.append((int(mav.MAV_CMD_NAV_WAYPOINT), mission.mav_frame(),
                       [0.0, 0.0, 0.0, 0.0, float(lat[k]), float(lon[k]), float(alt[k])]))
+        # camera: trigger every `distance` m from here on (0: stop); shutter 0, trigger once
+        # at once (param 3 = 1), as QGroundControl's survey writes it
+        items += [(int(mav.MAV_CMD_DO_SET_CAM_TRIGG_DIST), int(mav.MAV_FRAME_MISSION),
+                   [d, 0.0, 1.0 if d > 0 else 0.0, 0.0, 0.0, 0.0, 0.0]) for d in after.get(k, [])]
     return items
+
+
+def item_count(mission: Mission) -> int:
+    """Number of mission items a flight controller stores (speed, waypoints, camera items)."""
+    return len(_items(mission))
 
 
 def qgc_plan(mission: Mission) -> dict[str, Any]:

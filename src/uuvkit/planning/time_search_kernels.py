@@ -19,7 +19,7 @@ from numba import njit
 
 from uuvkit.arrays import FloatArray
 from uuvkit.planning.ground_speed_kernels import ground_speed_one
-from uuvkit.scene.current_kernels import current_at, locate
+from uuvkit.scene.current.kernels import current_at, locate
 
 
 @njit(cache=True)
@@ -27,9 +27,9 @@ def node_current(pack: Any, nodes: FloatArray, levels: FloatArray, cache: FloatA
                  filled: Any, i: int, l0: int, l1: int, w: float
                  ) -> tuple[float, float, float]:
     """The current (m/s) at lattice node ``i`` at the time between the field times
-    ``levels[l0]`` and ``levels[l1]`` of weight ``w`` (:func:`uuvkit.scene.current_kernels.locate`).
+    ``levels[l0]`` and ``levels[l1]`` of weight ``w`` (:func:`uuvkit.scene.current.kernels.locate`).
 
-    The field is linear in time between its times (:mod:`uuvkit.scene.current`), so the value
+    The field is linear in time between its times (:mod:`uuvkit.scene.current.field`), so the value
     at a node is the linear interpolation of its values at the two neighbouring levels, each
     evaluated once (``cache (L, N, 3)``, ``filled (L, N)``) when first needed.
     """
@@ -109,7 +109,7 @@ def time_dijkstra(nodes: FloatArray, counts: Any, offsets: Any, edge_ok: Any,
         near routes found already when looking for another corridor): an edge costs its time
         times the mean weight of its ends.
     pack, levels, cache, filled
-        The current (:class:`~uuvkit.scene.current.CurrentPack`), the field times used
+        The current (:class:`~uuvkit.scene.current.field.CurrentPack`), the field times used
         ``(L,)`` (s) and the per-node cache of :func:`node_current`.
     speed
         V through the water, m/s.
