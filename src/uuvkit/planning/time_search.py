@@ -195,10 +195,9 @@ def time_search(field: PlanningField, travel: TravelModel,
     free, mask = _edge_mask(obstacle, nodes, counts, options.offset)
     spacing = (float(axes[0][1] - axes[0][0]), float(axes[1][1] - axes[1][0]),
                float(axes[2][1] - axes[2][0]))
-    empty = TimeSearchResult((), spacing, nodes.shape[0], 0)
     current = travel.current if travel.current is not None else CurrentField.constant([0, 0, 0])
     if not free.any():
-        return empty
+        return TimeSearchResult((), spacing, nodes.shape[0], 0)
     candidates = np.flatnonzero(free)
     source = int(candidates[np.argmin(np.linalg.norm(nodes[candidates] - start, axis=1))])
     target = int(candidates[np.argmin(np.linalg.norm(nodes[candidates] - goal, axis=1))])
@@ -209,25 +208,23 @@ def time_search(field: PlanningField, travel: TravelModel,
     # distances in cells (a tube of 2.5 cells is 2.5 layers deep, not the whole depth)
     scale = 1.0 / np.asarray(spacing)
     cells = nodes * scale
+    pack, shape = current.packed(), np.asarray(counts, dtype=np.int64)
     routes: list[TimeRoute] = []
     searches = 0
     for _ in range(options.routes):
         searches += 1
         cost, clock, previous = time_dijkstra(
-            nodes, np.asarray(counts, dtype=np.int64), OFFSETS, mask, weight, current.packed(),
-            levels, cache, filled, travel.speed, source, target, travel.start_time)
+            nodes, shape, OFFSETS, mask, weight, pack, levels, cache, filled, travel.speed,
+            source, target, travel.start_time)
         if not np.isfinite(cost[target]):
             break
         points = _route(previous, source, target, nodes, start, goal)
         lattice_time = float(clock[target] - travel.start_time)
-        near = _near_route(cells, points * scale, options.tube)
-        if routes and (lattice_time > options.keep_ratio * routes[0].lattice_time
-                       or not _leaves(points * scale, [r.points * scale for r in routes],
+        if not routes or (lattice_time <= options.keep_ratio * routes[0].lattice_time
+                          and _leaves(points * scale, [r.points * scale for r in routes],
                                       options.tube)):
-            weight[near] *= options.penalty
-            continue
-        routes.append(TimeRoute(points, lattice_time))
-        weight[near] *= options.penalty
+            routes.append(TimeRoute(points, lattice_time))
+        weight[_near_route(cells, points * scale, options.tube)] *= options.penalty
     return TimeSearchResult(tuple(routes), spacing, nodes.shape[0], searches)
 
 
