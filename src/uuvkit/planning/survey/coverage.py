@@ -4,7 +4,7 @@ A seabed point p of the surveyable area is covered when some path point q has al
 ``a(q) = q_z - h(q_x, q_y)`` in ``[A - T, A + T]`` and ``|p - (q_x, q_y)| <= a(q) tan(fov / 2)``.
 The estimator tests the centres of a square grid (step at most a quarter of the line spacing)
 that fall inside the area against path samples close enough that their discs miss under a tenth
-of a step of the swath's edge (:func:`uuvkit.planning.survey.finish.sample_spacing`): each
+of a step of the swath's edge (:func:`sample_spacing`): each
 sample in the band marks the centres within its radius (a k-d tree ball query). Coverage is the
 covered centres over the centres inside; each centre stands for ``step^2`` of area.
 
@@ -118,3 +118,16 @@ def coverage_map(region: object, samples: FloatArray,
         marked = np.unique(np.concatenate([np.asarray(h, dtype=np.int64) for h in hits]))
         covered[rows[marked], cols[marked]] = True
     return CoverageMap(x0=x0, y0=y0, step=step, inside=inside, covered=covered)
+
+
+def sample_spacing(step: float, altitude: float, tolerance: float, fov_deg: float) -> float:
+    """Spacing of the path samples the coverage is measured with, m.
+
+    Two discs of radius r whose centres are s apart miss at most ``s^2 / (8 r)`` of the
+    swath's edge between them (module docstring); with r at least ``(A - T) tan(fov / 2)``
+    the spacing ``sqrt(0.8 step r)`` keeps that under a tenth of the grid step, and half the
+    radius or step / 2, whichever is larger, bounds it.
+    """
+    radius = (altitude - tolerance) * float(np.tan(np.radians(fov_deg) / 2.0))
+    return float(min(max(step / 2.0, np.sqrt(0.8 * step * radius)), max(step / 2.0,
+                                                                          radius / 2.0)))

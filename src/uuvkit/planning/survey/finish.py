@@ -12,7 +12,7 @@ import numpy as np
 from uuvkit.arrays import FloatArray
 from uuvkit.planning.records import Certification, Mode, PlannedVehicle
 from uuvkit.planning.result import DENSE_SPACING, MAX_DENSE_SAMPLES, PlanResult
-from uuvkit.planning.survey.coverage import coverage_map
+from uuvkit.planning.survey.coverage import coverage_map, sample_spacing
 from uuvkit.planning.survey.lines import swath_width
 from uuvkit.planning.survey.profile import Gap
 from uuvkit.planning.survey.records import SurveyLine, SurveyReport
@@ -33,19 +33,6 @@ def _lines(line: Any) -> tuple[SurveyLine, ...]:
                               end=line.xyz[where[-1]].copy(),
                               length_m=float(line.s[where[-1]] - line.s[where[0]])))
     return tuple(out)
-
-
-def sample_spacing(step: float, sensor: Any) -> float:
-    """Spacing of the path samples the coverage is measured with, m.
-
-    Two discs of radius r whose centres are s apart miss at most ``s^2 / (8 r)`` of the
-    swath's edge between them (:mod:`.coverage`); with r at least ``(A - T) tan(fov / 2)``
-    the spacing ``sqrt(0.8 step r)`` keeps that under a tenth of the grid step, and half the
-    radius or step / 2, whichever is larger, bounds it.
-    """
-    radius = (sensor.altitude - sensor.band) * float(np.tan(np.radians(sensor.fov_deg) / 2.0))
-    return float(min(max(step / 2.0, np.sqrt(0.8 * step * radius)), max(step / 2.0,
-                                                                          radius / 2.0)))
 
 
 def parameter_samples(path: Any, spacing: float, most: int) -> FloatArray:
@@ -93,7 +80,8 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     certificate = certify_curve(knots, scene.field(clearance=clearance), margin=0.0)
     min_clearance = float(np.min(scene.field()(dense)))
     grid_step = setting.grid_step  # the definition: at most a quarter of the spacing
-    samples = parameter_samples(path, sample_spacing(grid_step, sensor), MAX_DENSE_SAMPLES)
+    samples = parameter_samples(path, sample_spacing(grid_step, sensor.altitude, sensor.band,
+                                                      sensor.fov_deg), MAX_DENSE_SAMPLES)
     grid = coverage_map(surveyable, samples, setting.height, altitude=sensor.altitude,
                         tolerance=sensor.band, fov_deg=sensor.fov_deg, step=grid_step)
     seconds = float(travel_report(setting.travel, samples).travel_time_s)
@@ -133,4 +121,5 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         cells=plan.cells, lines=plan.lines, connectors=connectors, length=length,
         travel_time_s=seconds, speed_m_s=setting.travel.speed, gaps=gaps,
         certified=certified, min_clearance=min_clearance, clearance=clearance,
-        climb_gradient=setting.gradient, coverage_map=grid, path=planned, wall_time_s=wall)
+        climb_gradient=setting.gradient, coverage_map=grid, region=surveyable, path=planned,
+        wall_time_s=wall)
