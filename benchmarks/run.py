@@ -55,6 +55,7 @@ SECTIONS = {
     "currents": "benchmarks.bench_currents",
     "robust-load": "benchmarks.bench_robust_load",
     "survey": "benchmarks.bench_survey",
+    "fly": "benchmarks.bench_fly",
 }
 
 
