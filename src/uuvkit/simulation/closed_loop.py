@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,6 +39,7 @@ from uuvkit.guidance.los import MEMORY_DONE, WaypointGuidance
 from uuvkit.guidance.reference import Reference
 from uuvkit.scene.current.field import CurrentField
 from uuvkit.simulation.weights import CostWeights
+from uuvkit.vehicle.allocators import saturations
 from uuvkit.vehicle.integrate import Envelope
 from uuvkit.vehicle.interface import Vehicle
 
@@ -72,6 +72,11 @@ class SimulationOptions:
     measurement_delay
         The controller at sample k sees the measurement of sample k - delay (of sample 0 before
         that), whole samples >= 0.
+    anti_windup
+        Hold the PID's integral while the thrusters saturate (conditional integration,
+        :func:`uuvkit.simulation.kernels.closed_loop`; docs/controllers.md). On by default;
+        off reproduces the plain integral. The fuzzy controllers (eq. 40-46) have no integral
+        state to wind up.
     envelope
         The sane envelope (:class:`uuvkit.vehicle.Envelope`): a run whose state leaves it (or
         turns NaN) stops with :class:`~uuvkit.errors.SimulationDiverged`. Closed loops are held
@@ -83,17 +88,20 @@ class SimulationOptions:
     thrust_lag: float = 0.0
     envelope: Envelope = field(default_factory=lambda: Envelope(
         max_speed=20.0, max_rate=50.0, max_distance=1.0e4, max_pitch=1.4))
-    saturation: Literal["auto", "scale", "clip", "constrained"] = "auto"
+    saturation: str = "auto"
     measurement_delay: int = 0
+    anti_windup: bool = True
 
     def __post_init__(self) -> None:
         validation.integer(self.substeps, "substeps", ParameterError, low=1)
         validation.real(self.thrust_limit, "thrust_limit", ParameterError, low=0.0,
                         low_open=True, allow_inf=True)
         validation.real(self.thrust_lag, "thrust_lag", ParameterError, low=0.0)
-        validation.choice(self.saturation, ("auto", "scale", "clip", "constrained"), "saturation",
-                          ParameterError)
+        validation.choice(self.saturation, saturations(), "saturation", ParameterError)
         validation.integer(self.measurement_delay, "measurement_delay", ParameterError, low=0)
+        if not isinstance(self.anti_windup, bool):
+            raise ParameterError(f"must be true or false, got {self.anti_windup!r}",
+                                 field="anti_windup")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -371,7 +379,7 @@ def simulate(
         allocator.kind, allocator.matrix, allocator.lower, allocator.upper,
         weights.p_diagonal(), weights.q_diagonal(n_thr), lower, upper, lag,
         current_table, field_pack, float(start_time), noise_table, options.measurement_delay,
-        envelope, states, thrusts, cost, *route,
+        envelope, states, thrusts, cost, *route, options.anti_windup,
     )
     wall = time.perf_counter() - start
     if status >= 0:
