@@ -96,9 +96,13 @@ def test_sphere_grid_is_a_lower_bound_of_the_distance():
     sampled, _ = tree.query(p)  # >= the true distance to the surface
     value = field(p)
     assert np.all(value <= sampled + 1e-9)
-    # and tight where the dome is flat: at the top the bound is the gap over sqrt(1 + L^2)
+    # and tight (issue 23): 4 m above the dome's top the field is the distance to it, not the
+    # gap over sqrt(1 + L^2) with the dome's steepest slope
     top = np.array([[0.0, 0.0, -1.0]])
-    assert field(top)[0] == pytest.approx((-1.0 - (15.0 - 20.0)) / math.sqrt(1 + field.slope**2))
+    assert 4.0 / math.sqrt(1 + field.slope**2) < 0.5
+    assert field(top)[0] == pytest.approx(tree.query(top)[0][0], rel=2e-3)
+    close = sampled < 10.0
+    assert np.median(value[close] / sampled[close]) > 0.99
 
 
 @pytest.mark.parametrize("geographic", [False, True])
@@ -121,7 +125,8 @@ def test_terrain_lipschitz_constant_holds_by_sampling(geographic):
     ratio = np.abs(field(p) - field(q)) / np.linalg.norm(p - q, axis=1)
     assert np.max(ratio) <= lipschitz * (1 + 1e-9)
     assert np.max(ratio) > 0.5  # the test can fail: the field does vary that fast
-    assert np.max(np.abs(field(p) - field.signed_distance(p))) < 1e-9
+    some = p[:200]  # the numpy definition searches every cell near a point: a sample
+    assert np.max(np.abs(field(some) - field.signed_distance(some))) < 1e-7
 
 
 # ------------------------------------------------------------------------------- meshes

@@ -6,6 +6,9 @@
   pier between its pilings and passes the hull.
 * ``tidal-channel`` and ``double-gyre``: current fields (issue 16), see
   :mod:`uuvkit.scene.current_examples`.
+* ``quay``: a harbour basin with a 5 m quay wall (one 1 m cell wide), a 1:2 berth slope and a
+  rock outcrop, on a lat/lon CF NetCDF grid of about 1 m cells (issue 23); the start is 1.3 m
+  above the seabed, 1.5 m from the foot of the wall.
 * ``ridge-crossing``: a 200 m x 120 m ESRI ASCII grid (cell centres, ``xllcorner``) with a
   ridge rising from 30 m to 9 m deep across the route.
 
@@ -31,6 +34,8 @@ EXAMPLES_DIR = Path(__file__).resolve().parent.parent / "data" / "scenes"
 EXAMPLES = {
     "harbour": ("harbour.toml", "a 200 m harbour: sloping lat/lon NetCDF seabed, 20 pier "
                                 "pilings (STL) and a moored hull (OBJ)"),
+    "quay": ("quay.toml", "a 5 m quay wall, a 1:2 berth slope and a rock outcrop: lat/lon "
+                          "NetCDF seabed, 1 m cells (issue 23)"),
     "ridge-crossing": ("ridge.toml", "a ridge across the route on an ESRI ASCII grid"),
     "tidal-channel": ("tidal-channel.toml", "a 0.9 m/s tidal jet along a 200 m channel: lat/lon "
                                             "CMEMS-layout NetCDF current (issue 16)"),
@@ -133,6 +138,68 @@ scale = 1.0
     return path
 
 
+def quay_elevation(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Elevation (m) of the quay example at local (x, y) (m): a basin floor at -10 m (1:200 to
+    the south), a 5 m quay wall rising over y = 20..21 m, a 1:2 slope up to the west of x = -30
+    and a 3 m rock outcrop (radius 4 m) at (10, -15)."""
+    floor = -10.0 - 0.005 * np.minimum(y, 20.0)
+    wall = 5.0 * np.clip(y - 20.0, 0.0, 1.0)
+    berth = 0.5 * np.clip(-30.0 - x, 0.0, 12.0)
+    rock = 3.0 * np.clip(1.0 - np.hypot(x - 10.0, y + 15.0) / 4.0, 0.0, 1.0)
+    return floor + np.maximum(np.maximum(wall, berth), rock)
+
+
+def quay_grid(frame: Any, half: float = 60.0, cell: float = 1.0
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Longitudes, latitudes (degrees) and elevations ``(nlat, nlon)`` (m) of the quay seabed
+    on a lat/lon grid of about ``cell`` m covering +-``half`` m around ``frame``'s origin."""
+    dlat = cell / 111_300.0
+    dlon = cell / (111_300.0 * math.cos(math.radians(frame.latitude)))
+    n = int(math.ceil(half / cell))
+    lat = frame.latitude + dlat * np.arange(-n, n + 1)
+    lon = frame.longitude + dlon * np.arange(-n, n + 1)
+    lon_g, lat_g = np.meshgrid(lon, lat)
+    x, y, _ = frame.from_geodetic(lat_g, lon_g, 0.0)
+    return lon, lat, quay_elevation(np.asarray(x), np.asarray(y))
+
+
+def write_quay(folder: Path) -> Path:
+    """Write quay.toml and quay-seabed.nc (lat/lon CF NetCDF) into ``folder``."""
+    import xarray as xr
+
+    from uuvkit.scene.geodesy import LocalFrame
+
+    frame = LocalFrame(latitude=ORIGIN[0], longitude=ORIGIN[1])
+    lon, lat, elevation = quay_grid(frame)
+    data = xr.Dataset({"elevation": (("lat", "lon"), elevation.astype(np.float64),
+                                     {"units": "m", "positive": "up"})},
+                      coords={"lat": ("lat", lat, {"units": "degrees_north"}),
+                              "lon": ("lon", lon, {"units": "degrees_east"})},
+                      attrs={"Conventions": "CF-1.8",
+                             "title": "uuvkit example quay-wall seabed (generated)"})
+    atomic_write_netcdf(folder / "quay-seabed.nc", data)
+    text = f'''name = "quay"
+description = "Generated quay: a 5 m wall, a 1:2 berth slope, a rock; start 1.3 m above the seabed."
+start = [0.0, 18.5, -8.79]
+goal = [40.0, -30.0, -6.0]
+clearance = 0.5
+
+[bounds]
+min = [-50.0, -50.0, -14.0]
+max = [50.0, 30.0, 0.0]
+
+[origin]
+latitude = {ORIGIN[0]}
+longitude = {ORIGIN[1]}
+
+[terrain]
+file = "quay-seabed.nc"
+'''
+    path = folder / "quay.toml"
+    atomic_write_text(path, text)
+    return path
+
+
 def ridge_elevation(x: np.ndarray) -> np.ndarray:
     """Elevation (m) of the ridge example at local x (m): -30 far off, -9 on the crest."""
     return -30.0 + 21.0 * np.exp(-(x / 25.0) ** 2)
@@ -174,4 +241,5 @@ def write_examples(folder: str | os.PathLike[str] = EXAMPLES_DIR) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     from uuvkit.scene.current_examples import write_channel, write_gyre
 
-    return [write_harbour(out), write_ridge(out), write_channel(out), write_gyre(out)]
+    return [write_harbour(out), write_quay(out), write_ridge(out), write_channel(out),
+            write_gyre(out)]

@@ -1,4 +1,10 @@
-"""Readers of seabed grids (CF NetCDF, GeoTIFF, ESRI ASCII, XYZ) and mesh files (STL, OBJ, PLY).
+"""Readers of seabed grids (CF NetCDF, GeoTIFF, BAG, ESRI ASCII, XYZ) and mesh files (STL, OBJ,
+PLY).
+
+A grid is read in its own coordinates; a projected CRS (from the file, or the ``[terrain] crs``
+key for files without one) is resampled onto the scene's local frame
+(:mod:`uuvkit.scene.reproject`), depths (CF ``positive = "down"`` or ``[terrain] positive =
+"down"``) are negated into elevations, and a BAG's uncertainty layer comes along.
 
 Every problem raises one :class:`~uuvkit.errors.SceneError` line naming the file (the scene
 loader puts the scene file and the field in front). Files larger than :data:`MAX_FILE_BYTES`
@@ -10,19 +16,32 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from uuvkit.errors import SceneError
+from uuvkit.arrays import FloatArray
+from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.mesh import Mesh
-from uuvkit.scene.terrain import TerrainGrid
+from uuvkit.scene.terrain import MAX_GRID_NODES, TerrainGrid
 
 #: Largest terrain or mesh file read, bytes (512 MiB).
 MAX_FILE_BYTES = 512 * 1024 * 1024
 #: File name endings of each terrain format.
 TERRAIN_FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".cdf": "netcdf", ".tif": "geotiff",
-                   ".tiff": "geotiff", ".asc": "esri-ascii", ".xyz": "xyz"}
+                   ".tiff": "geotiff", ".bag": "bag", ".asc": "esri-ascii", ".xyz": "xyz"}
+#: Values of ``[terrain] positive`` (and of the CF attribute).
+POSITIVE = ("up", "down")
+
+
+class GridInfo(NamedTuple):
+    """What a reader found beside the values: the CRS (WKT or ``EPSG:n``, None when the file
+    has none), the CF ``positive`` attribute, and a BAG's uncertainty layer (m)."""
+
+    crs: str | None = None
+    positive: str | None = None
+    uncertainty: FloatArray | None = None
 #: File name endings of mesh formats (read by trimesh).
 MESH_FORMATS = (".stl", ".obj", ".ply")
 
@@ -63,8 +82,14 @@ def _ascending(u: np.ndarray, v: np.ndarray, values: np.ndarray
 
 
 def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
-                 field: str = "terrain.file") -> TerrainGrid:
-    """Read an elevation grid; the format follows the file name's ending."""
+                 field: str = "terrain.file", *, frame: LocalFrame | None = None,
+                 positive: str | None = None, crs: str | None = None) -> TerrainGrid:
+    """Read an elevation grid; the format follows the file name's ending.
+
+    ``frame`` places a projected grid (required for one); ``positive`` (``"up"`` or
+    ``"down"``) and ``crs`` are the ``[terrain]`` keys of those names, for files that do not
+    say (a file that says otherwise is refused).
+    """
     path = Path(path)
     _check_file(path, field)
     kind = TERRAIN_FORMATS.get(path.suffix.lower())
@@ -73,14 +98,13 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
         raise SceneError(f"unknown terrain format {path.suffix!r}; known: {known}", field=field)
     if variable is not None and kind != "netcdf":
         raise SceneError("only NetCDF grids take a variable", field="terrain.variable")
+    if positive is not None and positive not in POSITIVE:
+        raise SceneError(f"must be 'up' or 'down', got {positive!r}", field="terrain.positive")
     try:
-        reader = {"netcdf": _read_netcdf, "geotiff": _read_geotiff,
+        reader = {"netcdf": _read_netcdf, "geotiff": _read_geotiff, "bag": _read_bag,
                   "esri-ascii": _read_ascii, "xyz": _read_xyz}[kind]
-        u, v, values, geographic = reader(path, variable)
-        u, v, values = _ascending(np.asarray(u, dtype=np.float64),
-                                  np.asarray(v, dtype=np.float64),
-                                  np.asarray(values, dtype=np.float64))
-        return TerrainGrid(u=u, v=v, elevation=values, geographic=geographic, name=path.name)
+        u, v, values, geographic, info = reader(path, variable)
+        return _grid(path, u, v, values, geographic, info, frame, positive, crs)
     except SceneError as exc:
         if exc.field in (path.name, None):
             exc.field = field
@@ -89,6 +113,46 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
     except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
         raise SceneError(f"cannot read {path.name!r} as {kind}: {_one_line(exc)}",
                          field=field) from None
+
+
+def _grid(path: Path, u: Any, v: Any, values: Any, geographic: bool, info: GridInfo,
+          frame: LocalFrame | None, positive: str | None, crs: str | None) -> TerrainGrid:
+    """The grid from a reader's output and the ``[terrain]`` keys (see :func:`read_terrain`)."""
+    if positive is not None and info.positive is not None and positive != info.positive:
+        raise SceneError(f"{path.name} says positive = {info.positive!r}, the key says "
+                         f"{positive!r}: drop the key", field="terrain.positive")
+    if crs is not None and info.crs is not None:
+        raise SceneError(f"{path.name} has its own CRS: drop the key", field="terrain.crs")
+    layers = [np.asarray(values, dtype=np.float64)]
+    if info.uncertainty is not None:
+        layers.append(np.asarray(info.uncertainty, dtype=np.float64))
+    if (positive or info.positive) == "down":
+        layers[0] = -layers[0]
+    u, v = np.asarray(u, dtype=np.float64), np.asarray(v, dtype=np.float64)
+    system = crs or info.crs
+    if system is not None and not geographic:
+        from uuvkit.scene.reproject import parse_crs, to_local
+
+        parsed = parse_crs(system, "terrain.crs")
+        if parsed.is_geographic:
+            geographic = True
+        elif parsed.is_projected:
+            if frame is None:
+                raise SceneError(f"{path.name} is in the projected CRS {parsed.name}: the scene "
+                                 "needs an [origin] table (latitude, longitude)",
+                                 field="terrain.file")
+            u, v, layers = _ascending_layers(u, v, layers)
+            u, v, layers = to_local(u, v, layers, parsed, frame, MAX_GRID_NODES, path.name)
+    u, v, layers = _ascending_layers(u, v, layers)
+    return TerrainGrid(u=u, v=v, elevation=layers[0], geographic=geographic, name=path.name,
+                       uncertainty=layers[1] if len(layers) > 1 else None)
+
+
+def _ascending_layers(u: np.ndarray, v: np.ndarray, layers: list[np.ndarray]
+                      ) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
+    """:func:`_ascending` for several layers on the same nodes."""
+    out = [_ascending(u, v, layer) for layer in layers]
+    return out[0][0], out[0][1], [o[2] for o in out]
 
 
 def open_netcdf(path: Path) -> Any:
@@ -101,7 +165,7 @@ def open_netcdf(path: Path) -> Any:
         return xr.open_dataset(path, engine="h5netcdf")
 
 
-def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
     with open_netcdf(path) as data:
         names = [n for n, a in data.data_vars.items() if a.ndim == 2]
         if variable is None:
@@ -114,36 +178,68 @@ def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]
                              f"{', '.join(map(str, names))}", field="terrain.variable")
         array = data[variable]
         dims = [str(d) for d in array.dims]
+        positive = array.attrs.get("positive")
+        positive = str(positive).strip().lower() if positive is not None else None
+        if positive is not None and positive not in POSITIVE:
+            raise SceneError(f"variable {variable!r} has positive = {positive!r}; CF allows "
+                             "'up' or 'down'", field="terrain.variable")
         lat = next((d for d in dims if d.lower() in ("lat", "latitude")), None)
         lon = next((d for d in dims if d.lower() in ("lon", "longitude")), None)
         if lat and lon:
             array = array.transpose(lat, lon)
-            return (array[lon].values, array[lat].values, array.values, True)
+            return (array[lon].values, array[lat].values, array.values, True,
+                    GridInfo(positive=positive))
         if "x" in dims and "y" in dims:
+            info = GridInfo(crs=_cf_crs(data, array), positive=positive)
             array = array.transpose("y", "x")
-            return array["x"].values, array["y"].values, array.values, False
+            return array["x"].values, array["y"].values, array.values, False, info
         raise SceneError(f"variable {variable!r} has dimensions {dims}; need lat/lon "
                          "(latitude/longitude) or x/y", field="terrain.variable")
 
 
-def _read_geotiff(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+def _cf_crs(data: Any, array: Any) -> str | None:
+    """The CRS of a CF variable's ``grid_mapping`` variable (its ``crs_wkt`` / ``spatial_ref``
+    text, else its CF projection attributes), None without one."""
+    name = array.attrs.get("grid_mapping") or array.encoding.get("grid_mapping")
+    if not name:
+        return None
+    if name not in data.variables:
+        raise SceneError(f"grid_mapping {name!r} names no variable", field="terrain.variable")
+    attrs = data[name].attrs
+    for key in ("crs_wkt", "spatial_ref"):
+        if key in attrs:
+            return str(attrs[key])
+    import pyproj
+
+    try:
+        return str(pyproj.CRS.from_cf(dict(attrs)).to_wkt())
+    except pyproj.exceptions.CRSError as exc:
+        raise SceneError(f"grid_mapping {name!r}: {_one_line(exc)}",
+                         field="terrain.variable") from None
+
+
+def _read_bag(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
+    from uuvkit.scene.bag import read_bag
+
+    bag = read_bag(path)
+    return bag.x, bag.y, bag.elevation, False, GridInfo(crs=bag.crs, uncertainty=bag.uncertainty)
+
+
+def _read_geotiff(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
     import rioxarray
 
     array: Any = rioxarray.open_rasterio(path, masked=True)
     try:
         crs = array.rio.crs
         geographic = bool(crs is not None and crs.is_geographic)
-        if crs is not None and not geographic and crs.is_projected:
-            raise SceneError(f"projected CRS {crs.to_string()} is not supported: give the grid "
-                             "in lat/lon (EPSG:4326) or in local metres (no CRS)",
-                             field="terrain.file")
+        info = GridInfo(crs=crs.to_wkt() if crs is not None and not geographic else None)
         band = array.isel(band=0)
-        return band["x"].values, band["y"].values, band.values, geographic
+        return band["x"].values, band["y"].values, band.values, geographic, info
     finally:
         array.close()
 
 
-def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
     header: dict[str, float] = {}
     with open(path, encoding="ascii", errors="strict") as handle:
         lines = 0
@@ -176,10 +272,10 @@ def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
                          field="terrain.file")
     if "nodata_value" in header:
         rest[rest == header["nodata_value"]] = np.nan
-    return x, y, rest, False
+    return x, y, rest, False, GridInfo()
 
 
-def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
     rows = np.loadtxt(path, dtype=np.float64, ndmin=2, comments="#")
     if rows.shape[1] != 3:
         raise SceneError(f"XYZ rows must hold 3 numbers, got {rows.shape[1]}",
@@ -191,7 +287,7 @@ def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
                          f"for {x.size} x {y.size} distinct x and y)", field="terrain.file")
     values = np.full((y.size, x.size), np.nan)
     values[iy, ix] = rows[:, 2]
-    return x, y, values, False
+    return x, y, values, False, GridInfo()
 
 
 def read_mesh(path: str | os.PathLike[str], field: str = "file") -> Mesh:

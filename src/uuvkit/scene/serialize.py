@@ -26,6 +26,8 @@ from uuvkit.scene.scene import MAX_OBSTACLES, Scene
 from uuvkit.scene.solids import MeshObstacle, Terrain
 
 _SCENE_REQUIRED = ("name", "start", "goal", "bounds")
+#: Optional keys of ``[terrain]`` (see :class:`~uuvkit.scene.solids.Terrain`).
+TERRAIN_OPTIONAL = ("variable", "uncertainty", "positive", "crs")
 _SCENE_OPTIONAL = ("description", "clearance", "obstacles", "origin", "terrain", "current")
 _BOUNDS_FIELDS = ("min", "max")
 _MESH_REQUIRED = ("type", "file")
@@ -139,9 +141,10 @@ def scene_from_mapping(data: Mapping[str, Any], base: str | os.PathLike[str] | N
     terrain = None
     if "terrain" in table:
         raw = _table(table["terrain"], "terrain")
-        _check_keys(raw, ("file",), ("variable",), "terrain", "[terrain]")
+        _check_keys(raw, ("file",), TERRAIN_OPTIONAL, "terrain", "[terrain]")
         terrain = Terrain(file=_resolve(raw["file"], folder, "terrain.file"),
-                          variable=raw.get("variable"))
+                          variable=raw.get("variable"), uncertainty=raw.get("uncertainty", 0.0),
+                          positive=raw.get("positive"), crs=raw.get("crs"), origin=origin)
         if terrain.data.geographic and origin is None:
             raise SceneError("a lat/lon grid needs an [origin] table (latitude, longitude)",
                              field="terrain.file")
@@ -206,8 +209,10 @@ def scene_to_mapping(scene: Scene, base: str | os.PathLike[str] | None = None
                          "longitude": scene.origin.longitude}
     if scene.terrain is not None:
         out["terrain"] = {"file": _written_path(scene.terrain.file, folder)}
-        if scene.terrain.variable is not None:
-            out["terrain"]["variable"] = scene.terrain.variable
+        for key in TERRAIN_OPTIONAL:
+            value = getattr(scene.terrain, key)
+            if value is not None and (key != "uncertainty" or value != 0.0):
+                out["terrain"][key] = value
     if scene.current is not None:
         out["current"] = current_to_mapping(scene.current, folder)
     obstacles = [obstacle_to_mapping(o) for o in scene.obstacles]

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.checks import Vector3, as_vector3, positive
+from uuvkit.scene.checks import Vector3, as_vector3, non_negative, positive
 from uuvkit.scene.mesh import Mesh, MeshField, check_closed, transform
 from uuvkit.scene.terrain import TerrainGrid
 
@@ -37,25 +37,45 @@ class Terrain:
     Parameters
     ----------
     file
-        Path of a CF NetCDF, GeoTIFF, ESRI ASCII (.asc) or XYZ grid.
+        Path of a CF NetCDF, GeoTIFF, BAG, ESRI ASCII (.asc) or XYZ grid.
     variable
         NetCDF only: the variable (default: the only 2-D one).
+    uncertainty
+        K >= 0: plan and certify against the seabed raised by K times each node's vertical
+        uncertainty (a BAG's uncertainty layer; NaN uncertainty inside the bounds is refused).
+    positive
+        ``"up"`` (elevations) or ``"down"`` (depths), for files that do not say (CF
+        ``positive``); default up.
+    crs
+        The grid's CRS (``"EPSG:32632"``, WKT) for files that carry none; a projected one is
+        resampled onto the local frame.
+    origin
+        The scene's local frame (places a projected grid).
     grid
-        The grid (read from ``file`` when not given).
+        The grid (read from ``file`` when not given; raised by the uncertainty).
     """
 
     file: str
     variable: str | None = None
+    uncertainty: float = 0.0
+    positive: str | None = None
+    crs: str | None = None
+    origin: Any = field(default=None, compare=False, repr=False)
     grid: TerrainGrid | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "file", _path(self.file, "terrain.file"))
-        if self.variable is not None and not isinstance(self.variable, str):
-            raise SceneError("must be a string", field="terrain.variable")
+        for key in ("variable", "positive", "crs"):
+            if getattr(self, key) is not None and not isinstance(getattr(self, key), str):
+                raise SceneError("must be a string", field=f"terrain.{key}")
+        object.__setattr__(self, "uncertainty", non_negative(self.uncertainty,
+                                                             "terrain.uncertainty"))
         if self.grid is None:
             from uuvkit.scene.readers import read_terrain
 
-            object.__setattr__(self, "grid", read_terrain(self.file, self.variable))
+            grid = read_terrain(self.file, self.variable, frame=self.origin,
+                                positive=self.positive, crs=self.crs)
+            object.__setattr__(self, "grid", grid.raised(self.uncertainty))
 
     @property
     def data(self) -> TerrainGrid:

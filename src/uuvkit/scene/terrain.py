@@ -34,6 +34,13 @@ from uuvkit.errors import SceneError
 from uuvkit.scene.field import Guarantee
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.obstacles import as_points
+from uuvkit.scene.seabed_cover import (
+    COVER_BLOCK,
+    COVER_CAP,
+    cover_distance_reference,
+    cover_tops,
+    placement_bend,
+)
 
 #: Most nodes of a terrain grid (5000 x 5000; 200 MB as float64).
 MAX_GRID_NODES = 25_000_000
@@ -55,7 +62,11 @@ class CompiledTerrain(NamedTuple):
 
     ``top`` is the grid's highest elevation (m); ``blocks (nby, nbx, 2)`` the elevation range
     (m, widened by :data:`BLOCK_TOLERANCE`) over each square block of edge ``bsize`` (m) of
-    a lattice in local (x, y) from ``(bx0, by0)`` (:func:`block_ranges`).
+    a lattice in local (x, y) from ``(bx0, by0)`` (:func:`block_ranges`); ``cover_cap`` (m) the
+    distance the cell cover is searched to, ``tops`` the highest cover point (m) of each block
+    of ``block x block`` cells (:func:`~uuvkit.scene.seabed_cover.cover_tops`) and ``bend`` (m)
+    the allowance for placing lat/lon cells by the local Jacobian
+    (:mod:`uuvkit.scene.seabed_kernels`).
     """
 
     u0: float
@@ -73,6 +84,10 @@ class CompiledTerrain(NamedTuple):
     by0: float
     bsize: float
     blocks: FloatArray
+    cover_cap: float
+    tops: FloatArray
+    block: int
+    bend: float
     kind: str = "terrain"
 
 
@@ -91,6 +106,9 @@ class TerrainGrid:
         Whether u, v are longitude and latitude.
     name
         What errors call it (the file).
+    uncertainty
+        ``(nv, nu)`` vertical uncertainty (m) the elevations were raised by (``[terrain]
+        uncertainty = K`` times it), or None; NaN where the file has none.
     """
 
     u: FloatArray
@@ -98,6 +116,7 @@ class TerrainGrid:
     elevation: FloatArray
     geographic: bool = False
     name: str = "terrain"
+    uncertainty: FloatArray | None = None
 
     def __post_init__(self) -> None:
         u = np.asarray(self.u, dtype=np.float64)
@@ -118,9 +137,28 @@ class TerrainGrid:
                     np.max(np.abs(step - step.mean())) > 1e-6 * abs(step.mean()) + 1e-12:
                 raise SceneError(f"{label} coordinates must be increasing and equally spaced",
                                  field=self.name)
+        if self.uncertainty is not None:
+            uncertainty = np.asarray(self.uncertainty, dtype=np.float64)
+            if uncertainty.shape != elevation.shape:
+                raise SceneError(f"uncertainty has shape {uncertainty.shape}, expected "
+                                 f"{elevation.shape}", field=self.name)
+            object.__setattr__(self, "uncertainty", uncertainty)
         object.__setattr__(self, "u", u)
         object.__setattr__(self, "v", v)
         object.__setattr__(self, "elevation", elevation)
+
+    def raised(self, factor: float) -> TerrainGrid:
+        """The grid with every elevation raised by ``factor`` (>= 0) times its uncertainty (m);
+        ``factor = 0`` returns the grid itself (its uncertainty dropped)."""
+        if factor == 0.0:
+            return TerrainGrid(u=self.u, v=self.v, elevation=self.elevation,
+                               geographic=self.geographic, name=self.name)
+        if self.uncertainty is None:
+            raise SceneError(f"{self.name} has no uncertainty layer (a BAG has one)",
+                             field="terrain.uncertainty")
+        return TerrainGrid(u=self.u, v=self.v, elevation=self.elevation + factor
+                           * self.uncertainty, geographic=self.geographic, name=self.name,
+                           uncertainty=self.uncertainty)
 
     @property
     def du(self) -> float:
@@ -261,15 +299,34 @@ def check_covers(grid: TerrainGrid, frame: LocalFrame | None, lower: FloatArray,
     unit = "degrees" if grid.geographic else "m"
     if uu.min() < grid.u[0] or uu.max() > grid.u[-1] or vv.min() < grid.v[0] \
             or vv.max() > grid.v[-1]:
+        if not grid.geographic and _looks_like_degrees(grid):
+            raise SceneError(
+                f"the grid's x {grid.u[0]:.9g}..{grid.u[-1]:.9g}, y {grid.v[0]:.9g}.."
+                f"{grid.v[-1]:.9g} look like longitude/latitude degrees read as metres: name "
+                'the axes lon/lat, or set [terrain] crs = "EPSG:4326"', field="terrain.file")
         raise SceneError(
             f"the grid ({grid.u[0]:.9g}..{grid.u[-1]:.9g}, {grid.v[0]:.9g}..{grid.v[-1]:.9g} "
             f"{unit}) does not cover the bounds ({uu.min():.9g}..{uu.max():.9g}, "
             f"{vv.min():.9g}..{vv.max():.9g} {unit})", field="terrain.file")
     rows, cols, _ = _region(grid, frame, lower, upper, 0.0)
     block = grid.elevation[rows.start:rows.stop + 1, cols.start:cols.stop + 1]
+    if grid.uncertainty is not None:
+        spread = grid.uncertainty[rows.start:rows.stop + 1, cols.start:cols.stop + 1]
+        unknown = int(np.count_nonzero(~np.isfinite(spread)))
+        if unknown:
+            raise SceneError(f"{unknown} node(s) inside the bounds have no uncertainty (NaN): "
+                             "set uncertainty = 0 to plan on the surveyed elevations alone",
+                             field="terrain.uncertainty")
     bad = int(np.count_nonzero(~np.isfinite(block)))
     if bad:
         raise SceneError(f"{bad} NaN or nodata node(s) inside the bounds", field="terrain.file")
+
+
+def _looks_like_degrees(grid: TerrainGrid) -> bool:
+    """A local grid whose coordinates fit longitude/latitude and whose nodes are less than
+    0.01 apart (about 1 km in degrees, 1 cm in metres): probably degrees read as metres."""
+    return bool(-180.0 <= grid.u[0] and grid.u[-1] <= 360.0 and -90.0 <= grid.v[0]
+                and grid.v[-1] <= 90.0 and max(grid.du, grid.dv) < 0.01)
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -314,13 +371,18 @@ class TerrainField:
         ecef0 = frame.ecef_origin() if frame is not None else np.zeros(3)
         finite = self.grid.elevation[np.isfinite(self.grid.elevation)]
         bx0, by0, bsize, blocks = block_ranges(self.grid, frame, lower, upper)
+        cap = min(COVER_CAP, float(reach))
+        cells = max(self.resolution())
+        bend = placement_bend(frame if self.grid.geographic else None, lower - reach,
+                              upper + reach, cap + 2.0 * math.sqrt(2.0) * cells)
         object.__setattr__(self, "_compiled", CompiledTerrain(
             u0=float(self.grid.u[0]), du=self.grid.du, v0=float(self.grid.v[0]),
             dv=self.grid.dv, elevation=self.grid.elevation, geographic=self.grid.geographic,
             rotation=np.ascontiguousarray(rotation), ecef0=ecef0,
             inv_scale=1.0 / math.sqrt(1.0 + slope * slope), reach=float(reach),
             top=float(finite.max()) if finite.size else 0.0, bx0=bx0, by0=by0, bsize=bsize,
-            blocks=blocks))
+            blocks=blocks, cover_cap=cap, tops=cover_tops(self.grid.elevation),
+            block=COVER_BLOCK, bend=bend))
 
     @property
     def slope(self) -> float:
@@ -360,10 +422,21 @@ class TerrainField:
         return self.grid.at(x, y)
 
     def signed_distance(self, points: ArrayLike) -> FloatArray:
-        """The field (m) at points ``(..., 3)`` -> ``(...)`` (numpy; the definition)."""
+        """The field (m) at points ``(..., 3)`` -> ``(...)`` (numpy; the definition): the slope
+        bound ``old``, raised above the seabed to ``min(D_S, cover_cap)`` (the cover's distance,
+        :func:`~uuvkit.scene.seabed_cover.cover_distance_reference`, one point at a time,
+        searched within the vertical gap: the point straight below is in the cover)."""
         array = as_points(points)
-        gap = array[..., 2] - self.height(array[..., 0], array[..., 1])
-        return np.minimum(gap * self._compiled.inv_scale, self._compiled.reach)
+        flat = array.reshape(-1, 3)
+        c = self._compiled
+        gap = flat[:, 2] - self.height(flat[:, 0], flat[:, 1])
+        value = np.minimum(gap * c.inv_scale, c.reach)
+        frame = self.frame if self.grid.geographic else None
+        for k in np.flatnonzero((gap > 0) & (value < c.cover_cap) & (c.inv_scale < 1.0)):
+            tight = cover_distance_reference(c.elevation, c.u0, c.du, c.v0, c.dv, frame,
+                                             flat[k], min(c.cover_cap, gap[k]), c.bend)
+            value[k] = max(value[k], tight)
+        return value.reshape(array.shape[:-1])
 
     def __call__(self, points: ArrayLike) -> FloatArray:
         """The compiled value: ``(..., 3)`` -> ``(...)``."""

@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.scene.geodesy import ITERATIONS, WGS84_A, WGS84_E2
+from uuvkit.scene.seabed_kernels import cover_distance
 
 
 @njit(cache=True)
@@ -76,13 +77,41 @@ def cell_weights(x: float, y: float, geographic: bool, r00: float, r01: float, r
 
 
 @njit(cache=True)
+def local_jacobian(x: float, y: float, geographic: bool, rotation: FloatArray,
+                   ecef0: FloatArray) -> tuple[float, float, float, float, float, float]:
+    """Grid coordinates (u, v) of the local point (x, y) and the forward-difference Jacobian
+    ``d(u, v)/d(x, y)`` over 1 m (the identity for a local grid): u, v, j00, j01, j10, j11.
+    The same formula places the cells in :func:`uuvkit.scene.terrain.placement_bend`."""
+    if not geographic:
+        return x, y, 1.0, 0.0, 0.0, 1.0
+    u, v = local_to_geodetic(x, y, rotation, ecef0)
+    ux, vx = local_to_geodetic(x + 1.0, y, rotation, ecef0)
+    uy, vy = local_to_geodetic(x, y + 1.0, rotation, ecef0)
+    return u, v, ux - u, uy - u, vx - v, vy - v
+
+
+@njit(cache=True)
+def tight_value(x: float, y: float, z: float, old: float, cap: float, u0: float, du: float,
+                v0: float, dv: float, elevation: FloatArray, geographic: bool,
+                rotation: FloatArray, ecef0: FloatArray, tops: FloatArray, block: int,
+                bend: float) -> float:
+    """``max(old, min(D_S(p), cap))`` (m) for p above the seabed with slope-bound value ``old``
+    (:mod:`uuvkit.scene.seabed_kernels`); called only where the search can raise ``old``."""
+    u, v, j00, j01, j10, j11 = local_jacobian(x, y, geographic, rotation, ecef0)
+    return max(old, cover_distance(u, v, j00, j01, j10, j11, z, cap, u0, du, v0, dv,
+                                   elevation, tops, block, bend))
+
+
+@njit(cache=True)
 def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.bool_],
                  u0: float, du: float, v0: float, dv: float, elevation: FloatArray,
                  geographic: bool, rotation: FloatArray, ecef0: FloatArray, inv_scale: float,
-                 reach: float, value: FloatArray) -> None:
-    """``value[k] = min((z - h(x, y)) / sqrt(1 + L^2), reach)`` (m) where ``need[k]``
-    (``inv_scale = 1 / sqrt(1 + L^2)``): the exact value, which the kernels below compute
-    where their blocks do not decide. The loops read the arrays themselves and call helpers
+                 reach: float, cover_cap: float, tops: FloatArray, block: int, bend: float,
+                 value: FloatArray) -> None:
+    """``value[k]`` = the field (m) where ``need[k]``: ``old = min((z - h(x, y)) / sqrt(1 + L^2),
+    reach)`` (``inv_scale = 1 / sqrt(1 + L^2)``) below the seabed, ``max(old, min(D_S,
+    cover_cap))`` above it (:func:`tight_value`): the exact value, which the kernels below
+    compute where their blocks do not decide. The loops read the arrays themselves and call helpers
     of scalars only: a compiled helper taking arrays, called per point, pays reference
     counting at each call."""
     nv, nu = elevation.shape
@@ -96,18 +125,24 @@ def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.b
                                   e1, e2, u0, du, nu, v0, dv, nv)
         h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
                   elevation[j + 1, i + 1])
-        value[k] = min((z[k] - h) * inv_scale, reach)
+        old = min((z[k] - h) * inv_scale, reach)
+        if z[k] > h and old < cover_cap and inv_scale < 1.0:
+            old = tight_value(x[k], y[k], z[k], old, cover_cap, u0, du, v0, dv, elevation,
+                              geographic, rotation, ecef0, tops, block, bend)
+        value[k] = old
 
 
 @njit(cache=True)
 def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: float, v0: float,
                 dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
                 ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
-                by0: float, bsize: float, blocks: FloatArray, clearance: float,
+                by0: float, bsize: float, blocks: FloatArray, cover_cap: float,
+                tops: FloatArray, block: int, bend: float, clearance: float,
                 out: FloatArray) -> None:
     """``out[i] = min(out[i], terrain value - clearance)``; a point whose value cannot be below
     ``out[i]`` (``(z - high) / sqrt(1 + L^2)`` already above it, ``high`` the highest elevation
-    of its block, or of the grid) is skipped without a look-up."""
+    of its block, or of the grid) is skipped without a look-up, and the cover is searched only
+    up to ``out[i] + clearance`` (a farther cover cannot lower ``out[i]``)."""
     nv, nu = elevation.shape
     r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
     r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
@@ -127,7 +162,12 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
                                   e1, e2, u0, du, nu, v0, dv, nv)
         h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
                   elevation[j + 1, i + 1])
-        d = min((z[k] - h) * inv_scale, reach) - clearance
+        value = min((z[k] - h) * inv_scale, reach)
+        cap = min(cover_cap, limit)
+        if z[k] > h and value < cap and inv_scale < 1.0:
+            value = tight_value(x[k], y[k], z[k], value, cap, u0, du, v0, dv, elevation,
+                                geographic, rotation, ecef0, tops, block, bend)
+        d = value - clearance
         if d < out[k]:
             out[k] = d
 
@@ -136,11 +176,14 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
 def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: float, v0: float,
                  dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
                  ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
-                 by0: float, bsize: float, blocks: FloatArray, clearance: float,
+                 by0: float, bsize: float, blocks: FloatArray, cover_cap: float,
+                 tops: FloatArray, block: int, bend: float, clearance: float,
                  hit: NDArray[np.bool_]) -> None:
     """``hit[i] |= terrain value < clearance``. Points already hit, or above their block's
     highest elevation plus the margin, are skipped; points below the block's lowest elevation
-    are hit (the value is negative there); only the rest are looked up."""
+    are hit (the value is negative there); only the rest are looked up, and the cover is
+    searched (within ``clearance``) only for points less than ``clearance sqrt(1 + L^2)`` but
+    at least ``clearance`` above the seabed (the cover is never farther than the gap)."""
     nv, nu = elevation.shape
     r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
     r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
@@ -162,7 +205,12 @@ def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: flo
                                   e1, e2, u0, du, nu, v0, dv, nv)
         h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
                   elevation[j + 1, i + 1])
-        hit[k] = min((z[k] - h) * inv_scale, reach) < clearance
+        value = min((z[k] - h) * inv_scale, reach)
+        cap = min(cover_cap, clearance)
+        if z[k] - h >= clearance and value < cap and inv_scale < 1.0:
+            value = tight_value(x[k], y[k], z[k], value, cap, u0, du, v0, dv, elevation,
+                                geographic, rotation, ecef0, tops, block, bend)
+        hit[k] = value < clearance
 
 
 @njit(cache=True)
