@@ -1,6 +1,8 @@
 """Real waters at scale (issue 15): seabed grids, large meshes, many primitives.
 
-Rows: loading and preparing a 2000 x 2000 grid with a 200k-triangle mesh (<= 5 s) and its
+Rows: the seabed field's tightness (issue 23: >= 95 % of the brute-force distance to the
+bilinear surface everywhere within 10 m of the seabed, >= 99 % at the median) on the shipped
+harbour and quay-wall examples, loading and preparing a 2000 x 2000 grid with a 200k-triangle mesh (<= 5 s) and its
 memory (<= 1 GiB), a robust 300 m plan through it (<= 10 s, certified), the paper cost on a
 100k-triangle mesh over a 1000 x 1000 seabed (>= 200k paths/s, nop = 100) and a robust plan
 among 10,000 primitives (<= 5 s). The data are generated into a temporary folder.
@@ -60,12 +62,38 @@ file = "{mesh.name}"
     return path
 
 
+def tightness(name: str, count: int = 200) -> list[Row]:
+    """Rows: the least and the median ratio of the seabed field to the brute-force distance
+    (:func:`uuvkit.scene.seabed_cover.surface_distance`) at ``count`` points 0.3-10 m above
+    the seabed of an example scene (uniform over its bounds)."""
+    from uuvkit.scene import resolve_scene
+    from uuvkit.scene.seabed_cover import surface_distance
+    from uuvkit.scene.terrain import TerrainField
+
+    scene = resolve_scene(name)
+    assert scene.terrain is not None
+    field = TerrainField(grid=scene.terrain.data, frame=scene.origin, lower=scene.bounds_min,
+                         upper=scene.bounds_max)
+    rng = np.random.default_rng(23)
+    lo, hi = np.asarray(scene.bounds_min), np.asarray(scene.bounds_max)
+    xy = rng.uniform(lo[:2], hi[:2], (count, 2))
+    z = field.height(xy[:, 0], xy[:, 1]) + rng.uniform(0.3, 10.0, count)
+    points = np.column_stack([xy, z])
+    ratio = field(points) / np.array([surface_distance(field.height, p) for p in points])
+    note = f"{count} points 0.3-10 m above the seabed; slope bound L = {field.slope:.3g}"
+    return [Row("seabed", f"{name}: least field / exact seabed distance", float(ratio.min()),
+                "ratio", target=">= 0.95", met=bool(ratio.min() >= 0.95), note=note),
+            Row("seabed", f"{name}: median field / exact seabed distance",
+                float(np.median(ratio)), "ratio", target=">= 0.99",
+                met=bool(np.median(ratio) >= 0.99), note=note)]
+
+
 def run() -> list[Row]:
     from uuvkit.planning import PaperCost
     from uuvkit.planning.robust import plan_robust
     from uuvkit.scene import Scene, Sphere, load_scene
 
-    rows: list[Row] = []
+    rows: list[Row] = tightness("harbour") + tightness("quay")
     rng = np.random.default_rng(0)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)

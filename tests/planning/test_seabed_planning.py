@@ -78,7 +78,7 @@ def test_costs_with_solids_match_their_definitions(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["harbour", "ridge-crossing"])
+@pytest.mark.parametrize("name", ["harbour", "ridge-crossing", "quay", "bag-survey"])
 def test_example_scenes_plan_and_certify(name):
     from uuvkit.planning.robust import plan_robust
 
@@ -89,6 +89,25 @@ def test_example_scenes_plan_and_certify(name):
     assert certify_curve(result.knots, field).clear  # checked again from scratch
     straight = float(np.linalg.norm(np.subtract(scene.goal, scene.start)))
     assert straight <= result.length <= 1.2 * straight
+
+
+def test_quay_start_1_3_m_above_the_seabed_is_accepted():
+    """Issue 23's case: 1.3 m above the basin floor, 1.5 m from the foot of a 5 m quay wall.
+    The regional slope bound (L = 5) would read 0.25 m, below the 0.5 m clearance; the field
+    reads the distance, 1.3 m (the floor slopes 1:200)."""
+    import math
+
+    from uuvkit.scene.terrain import TerrainField
+
+    scene = resolve_scene("quay")  # loading checks the start is free
+    seabed = TerrainField(grid=scene.terrain.data, frame=scene.origin, lower=scene.bounds_min,
+                          upper=scene.bounds_max)
+    start = np.array([scene.start])
+    gap = scene.start[2] - float(seabed.height(*scene.start[:2]))
+    assert gap == pytest.approx(1.3, abs=0.01)
+    assert gap / math.sqrt(1 + seabed.slope**2) < scene.clearance
+    assert seabed(start)[0] == pytest.approx(gap, rel=1e-3)  # the floor slopes 1:200
+    assert scene.field(bounds=False)(start)[0] == pytest.approx(seabed(start)[0] - scene.clearance)
 
 
 @pytest.mark.slow

@@ -1,8 +1,9 @@
 """The tight seabed distance (issue 23): against a brute-force distance to the bilinear surface.
 
-The oracle searches the surface densely around each point (every node of a 201 x 201 lattice
-over the disc the vertical gap bounds) and polishes the best sample with Nelder-Mead: a
-distance to actual surface points, so never below the true distance. The field must stay
+The oracle (:func:`uuvkit.scene.seabed_cover.surface_distance`) searches the surface densely
+around each point (every node of a 201 x 201 lattice over the square the vertical gap bounds)
+and polishes the best sample with Nelder-Mead: a distance to actual surface points, so never
+below the true distance. The field must stay
 below it (a lower bound) and reach 95 % of it everywhere, 99 % at the median, within 10 m of
 the seabed.
 """
@@ -18,31 +19,15 @@ from hypothesis import strategies as st
 
 from uuvkit.scene.examples import quay_elevation, quay_grid
 from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.seabed_cover import surface_distance as brute_distance
 from uuvkit.scene.terrain import TerrainField, TerrainGrid
 
 RNG = np.random.default_rng(23)
 
 
 def surface_distance(field: TerrainField, point: np.ndarray) -> float:
-    """Distance (m) from a point above the seabed to the bilinear surface: dense search over
-    the disc of radius the vertical gap (the point straight below is that far), then
-    Nelder-Mead from the best sample."""
-    from scipy.optimize import minimize
-
-    x, y, z = point
-    gap = float(z - field.height(x, y))
-    offsets = np.linspace(-gap, gap, 201)
-    gx, gy = np.meshgrid(x + offsets, y + offsets)
-    d2 = (gx - x) ** 2 + (gy - y) ** 2 + (field.height(gx, gy) - z) ** 2
-    k = int(np.argmin(d2))
-
-    def distance(q: np.ndarray) -> float:
-        return float(math.sqrt((q[0] - x) ** 2 + (q[1] - y) ** 2
-                               + (float(field.height(q[0], q[1])) - z) ** 2))
-
-    best = minimize(distance, np.array([gx.flat[k], gy.flat[k]]), method="Nelder-Mead",
-                    options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 2000})
-    return min(math.sqrt(float(d2.flat[k])), float(best.fun))
+    """The brute-force distance to the field's bilinear surface (m)."""
+    return brute_distance(field.height, point)
 
 
 def _local(elevation, half: float = 30.0, cell: float = 1.0) -> TerrainField:

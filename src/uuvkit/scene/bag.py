@@ -175,10 +175,10 @@ def bag_bytes(x: FloatArray, y: FloatArray, elevation: FloatArray, uncertainty: 
         root.attrs["Bag Version"] = np.bytes_(b"1.6.2")
         for name, layer in (("elevation", elevation), ("uncertainty", uncertainty)):
             data = np.where(np.isfinite(layer), layer, BAG_NODATA).astype(np.float32)
-            root.create_dataset(name, data=data)
+            root.create_dataset(name, data=data, track_times=False)  # reproducible bytes
         text = _metadata_xml(np.asarray(x, float), np.asarray(y, float), crs_wkt).encode()
-        root.create_dataset("metadata", data=np.frombuffer(text, dtype="S1"))
-        root.create_dataset("tracking_list", shape=(0,), dtype=np.dtype(
+        root.create_dataset("metadata", data=np.frombuffer(text, dtype="S1"), track_times=False)
+        root.create_dataset("tracking_list", shape=(0,), track_times=False, dtype=np.dtype(
             [("row", "<u4"), ("col", "<u4"), ("depth", "<f4"), ("uncertainty", "<f4"),
              ("track_code", "u1"), ("list_series", "<u2")]))
     return buffer.getvalue()

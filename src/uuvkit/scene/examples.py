@@ -9,6 +9,9 @@
 * ``quay``: a harbour basin with a 5 m quay wall (one 1 m cell wide), a 1:2 berth slope and a
   rock outcrop, on a lat/lon CF NetCDF grid of about 1 m cells (issue 23); the start is 1.3 m
   above the seabed, 1.5 m from the foot of the wall.
+* ``bag-survey``: a hydrographic survey as a BAG (UTM zone 32N, 1 m nodes, elevation and
+  vertical uncertainty layers) of a dredged berth pocket; the scene plans against the seabed
+  raised by 2 x the uncertainty (``[terrain] uncertainty = 2.0``, issue 23).
 * ``ridge-crossing``: a 200 m x 120 m ESRI ASCII grid (cell centres, ``xllcorner``) with a
   ridge rising from 30 m to 9 m deep across the route.
 
@@ -36,6 +39,8 @@ EXAMPLES = {
                                 "pilings (STL) and a moored hull (OBJ)"),
     "quay": ("quay.toml", "a 5 m quay wall, a 1:2 berth slope and a rock outcrop: lat/lon "
                           "NetCDF seabed, 1 m cells (issue 23)"),
+    "bag-survey": ("bag-survey.toml", "a BAG survey (UTM, elevation + uncertainty) planned "
+                                      "against the seabed raised by 2 x uncertainty (issue 23)"),
     "ridge-crossing": ("ridge.toml", "a ridge across the route on an ESRI ASCII grid"),
     "tidal-channel": ("tidal-channel.toml", "a 0.9 m/s tidal jet along a 200 m channel: lat/lon "
                                             "CMEMS-layout NetCDF current (issue 16)"),
@@ -200,6 +205,48 @@ file = "quay-seabed.nc"
     return path
 
 
+def write_survey(folder: Path) -> Path:
+    """Write bag-survey.toml and survey.bag (UTM 32N nodes every 1 m, +-90 m around the
+    origin): a 14 m deep berth pocket with 1:3 sides in an 8 m deep basin; the uncertainty
+    grows from 0.15 m to 0.45 m with depth (a survey's usual depth-dependent term)."""
+    import pyproj
+
+    from uuvkit.scene.bag import bag_bytes
+
+    utm = pyproj.CRS.from_epsg(32632)
+    east, north = pyproj.Transformer.from_crs("EPSG:4326", utm, always_xy=True).transform(
+        ORIGIN[1], ORIGIN[0])
+    x = round(east) - 90.0 + np.arange(181.0)
+    y = round(north) - 90.0 + np.arange(181.0)
+    gx, gy = np.meshgrid(x - east, y - north)
+    pocket = np.clip((25.0 - np.abs(gy)) / 3.0, 0.0, 6.0) * (np.abs(gx) < 60.0)
+    elevation = -8.0 - pocket - 0.01 * gx
+    uncertainty = 0.15 + 0.3 * (-elevation - 8.0) / 6.0
+    atomic_write_bytes(folder / "survey.bag", bag_bytes(x, y, elevation, uncertainty,
+                                                        utm.to_wkt()))
+    text = f'''name = "bag-survey"
+description = "Generated BAG survey (UTM 32N): a berth pocket; planned against seabed + 2 x uncertainty."
+start = [-50.0, 0.0, -10.5]
+goal = [50.0, 10.0, -6.0]
+clearance = 0.5
+
+[bounds]
+min = [-60.0, -40.0, -16.0]
+max = [60.0, 40.0, 0.0]
+
+[origin]
+latitude = {ORIGIN[0]}
+longitude = {ORIGIN[1]}
+
+[terrain]
+file = "survey.bag"
+uncertainty = 2.0
+'''
+    path = folder / "bag-survey.toml"
+    atomic_write_text(path, text)
+    return path
+
+
 def ridge_elevation(x: np.ndarray) -> np.ndarray:
     """Elevation (m) of the ridge example at local x (m): -30 far off, -9 on the crest."""
     return -30.0 + 21.0 * np.exp(-(x / 25.0) ** 2)
@@ -241,5 +288,5 @@ def write_examples(folder: str | os.PathLike[str] = EXAMPLES_DIR) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     from uuvkit.scene.current_examples import write_channel, write_gyre
 
-    return [write_harbour(out), write_quay(out), write_ridge(out), write_channel(out),
-            write_gyre(out)]
+    return [write_harbour(out), write_quay(out), write_survey(out), write_ridge(out),
+            write_channel(out), write_gyre(out)]

@@ -11,6 +11,7 @@ of the perpendicular on the top face; the nearest point of each top edge.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -195,3 +196,26 @@ def cover_distance_reference(elevation: FloatArray, u0: float, du: float, v0: fl
     p = np.array([0.0, 0.0, point[2]])
     distance = float(np.min(prism_distances(p, origin, a, b, top)))
     return min(distance - bend, cap)
+
+
+def surface_distance(height: Any, point: FloatArray, samples: int = 201) -> float:
+    """Brute-force distance (m) from a point above the seabed to the surface ``z = height(x,
+    y)`` (a vectorised callable, m): every node of a ``samples x samples`` lattice over the
+    square the vertical gap bounds (the point straight below is that far), then Nelder-Mead
+    from the best node. It measures distances to surface points, so it is never below the true
+    distance: the oracle of the tests and of the tightness bench. Imports scipy."""
+    from scipy.optimize import minimize
+
+    x, y, z = (float(c) for c in point)
+    gap = z - float(height(x, y))
+    offsets = np.linspace(-gap, gap, samples)
+    gx, gy = np.meshgrid(x + offsets, y + offsets)
+    d2 = (gx - x) ** 2 + (gy - y) ** 2 + (height(gx, gy) - z) ** 2
+    k = int(np.argmin(d2))
+
+    def distance(q: FloatArray) -> float:
+        return math.sqrt((q[0] - x) ** 2 + (q[1] - y) ** 2 + (float(height(q[0], q[1])) - z) ** 2)
+
+    best = minimize(distance, np.array([gx.flat[k], gy.flat[k]]), method="Nelder-Mead",
+                    options={"xatol": 1e-8, "fatol": 1e-10, "maxiter": 2000})
+    return min(math.sqrt(float(d2.flat[k])), float(best.fun))

@@ -23,7 +23,7 @@ from uuvkit.scene.current import CurrentField
 from uuvkit.scene.geodesy import LocalFrame
 from uuvkit.scene.obstacles import OBSTACLE_TYPES, REQUIRED, Obstacle, obstacle_fields
 from uuvkit.scene.scene import MAX_OBSTACLES, Scene
-from uuvkit.scene.solids import MeshObstacle, Terrain
+from uuvkit.scene.solids import MeshObstacle, Terrain, check_mesh_units
 
 _SCENE_REQUIRED = ("name", "start", "goal", "bounds")
 #: Optional keys of ``[terrain]`` (see :class:`~uuvkit.scene.solids.Terrain`).
@@ -130,6 +130,8 @@ def scene_from_mapping(data: Mapping[str, Any], base: str | os.PathLike[str] | N
     for j, item in enumerate(raw_obstacles):
         if isinstance(item, Mapping) and item.get("type") == "mesh":
             meshes.append(mesh_from_mapping(item, f"obstacles[{j}]", folder))
+            check_mesh_units(meshes[-1], bounds.get("min"), bounds.get("max"),
+                             f"obstacles[{j}]")
         else:
             primitives.append(obstacle_from_mapping(item, f"obstacles[{j}]"))
     obstacles = tuple(primitives)

@@ -146,6 +146,37 @@ class MeshObstacle:
                 f"box [{fmt(f'{v:.6g}' for v in lo)}] .. [{fmt(f'{v:.6g}' for v in hi)}] m")
 
 
+#: A mesh this many times larger than the bounds, that would fit them at 1/1000, is refused as
+#: probably in millimetres.
+MILLIMETRE_RATIO = 50.0
+
+
+def check_mesh_units(mesh: MeshObstacle, lower: Any, upper: Any, field: str) -> None:
+    """Refuse a mesh that looks like millimetres read as metres (far larger than the bounds,
+    their size at 1/1000) and warn about one wholly outside the bounds, naming the key that
+    fixes it. Bounds that are not three numbers each are left to the scene's own check."""
+    import warnings
+
+    try:
+        lo_b, hi_b = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
+    except (TypeError, ValueError):
+        return
+    if lo_b.shape != (3,) or hi_b.shape != (3,) or not np.all(np.isfinite(hi_b - lo_b)):
+        return
+    lo, hi = mesh.data.bounding_box
+    size, room = float(np.max(hi - lo)), float(np.max(hi_b - lo_b))
+    if room > 0 and size > MILLIMETRE_RATIO * room and size / 1000.0 <= 2.0 * room:
+        suggest = mesh.scale / 1000.0
+        raise SceneError(f"{Path(mesh.file).name} spans {size:.6g} m, {size / room:.0f} x the "
+                         f"bounds: millimetres read as metres? set scale = {suggest:g}",
+                         field=f"{field}.scale")
+    if np.any(lo > hi_b) or np.any(hi < lo_b):
+        fmt = ", ".join
+        warnings.warn(f"{field}: {Path(mesh.file).name} lies wholly outside the bounds (box "
+                      f"[{fmt(f'{v:.6g}' for v in lo)}] .. [{fmt(f'{v:.6g}' for v in hi)}] m): "
+                      "check translate, and scale (units)", UserWarning, stacklevel=2)
+
+
 def terrain_summary(grid: TerrainGrid, frame: Any, lower: Any, upper: Any) -> str:
     """Extent, depth range and resolution of a grid (one line)."""
     from uuvkit.scene.terrain import TerrainField
