@@ -64,11 +64,11 @@ file = "{mesh.name}"
 
 def tightness(name: str, count: int = 200) -> list[Row]:
     """Rows: the least and the median ratio of the seabed field to the brute-force distance
-    (:func:`uuvkit.scene.seabed_cover.surface_distance`) at ``count`` points 0.3-10 m above
+    (:func:`uuvkit.scene.terrain.cover.surface_distance`) at ``count`` points 0.3-10 m above
     the seabed of an example scene (uniform over its bounds)."""
     from uuvkit.scene import resolve_scene
-    from uuvkit.scene.seabed_cover import surface_distance
-    from uuvkit.scene.terrain import TerrainField
+    from uuvkit.scene.terrain.cover import surface_distance
+    from uuvkit.scene.terrain.field import TerrainField
 
     scene = resolve_scene(name)
     assert scene.terrain is not None

@@ -97,7 +97,7 @@ def test_quay_start_1_3_m_above_the_seabed_is_accepted():
     reads the distance, 1.3 m (the floor slopes 1:200)."""
     import math
 
-    from uuvkit.scene.terrain import TerrainField
+    from uuvkit.scene.terrain.field import TerrainField
 
     scene = resolve_scene("quay")  # loading checks the start is free
     seabed = TerrainField(grid=scene.terrain.data, frame=scene.origin, lower=scene.bounds_min,

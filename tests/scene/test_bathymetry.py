@@ -13,9 +13,9 @@ from tests.scene.seabed_helpers import box_scene_toml, write_asc
 
 from uuvkit.errors import SceneError
 from uuvkit.scene import load_scene
-from uuvkit.scene.bag import bag_bytes, read_bag
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.readers import read_terrain
+from uuvkit.scene.terrain.bag import bag_bytes, read_bag
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.terrain.reader import read_terrain
 
 pyproj = pytest.importorskip("pyproj")
 rasterio = pytest.importorskip("rasterio")
@@ -101,7 +101,7 @@ def test_bag_with_uncertainty_plans_certified_against_the_raised_seabed(tmp_path
     path = box_scene_toml(tmp_path, extra=extra, start=(-30.0, 0.0, -10.0),
                           goal=(30.0, 5.0, -10.0), bounds=BOUNDS, clearance=0.5)
     scene, _ = _plans_certified(path)
-    from uuvkit.scene.terrain import TerrainField
+    from uuvkit.scene.terrain.field import TerrainField
 
     seabed = TerrainField(grid=scene.terrain.data, frame=FRAME, lower=BOUNDS[0],
                           upper=BOUNDS[1])

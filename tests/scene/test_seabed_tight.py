@@ -1,6 +1,6 @@
 """The tight seabed distance (issue 23): against a brute-force distance to the bilinear surface.
 
-The oracle (:func:`uuvkit.scene.seabed_cover.surface_distance`) searches the surface densely
+The oracle (:func:`uuvkit.scene.terrain.cover.surface_distance`) searches the surface densely
 around each point (every node of a 201 x 201 lattice over the square the vertical gap bounds)
 and polishes the best sample with Nelder-Mead: a distance to actual surface points, so never
 below the true distance. The field must stay
@@ -18,9 +18,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uuvkit.scene.examples import quay_elevation, quay_grid
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.seabed_cover import surface_distance as brute_distance
-from uuvkit.scene.terrain import TerrainField, TerrainGrid
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.terrain.cover import surface_distance as brute_distance
+from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
 
 RNG = np.random.default_rng(23)
 
@@ -104,7 +104,7 @@ def test_planes_are_exact():
 
 @pytest.mark.parametrize("name", ["quay wall", "diagonal ridge", "lat/lon quay"])
 def test_compiled_mark_and_min_agree_with_the_value(name):
-    from uuvkit.scene.terrain_kernels import terrain_mark, terrain_min
+    from uuvkit.scene.terrain.kernels import terrain_mark, terrain_min
 
     field = GRIDS[name]()
     c = field.compiled()

@@ -14,8 +14,8 @@ from uuvkit.export.formats import Mission, qgc_wpl
 from uuvkit.guidance import los
 from uuvkit.guidance.los import WaypointGuidance
 from uuvkit.scene import Scene, preset
-from uuvkit.scene.current import CurrentField
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.current.field import CurrentField
+from uuvkit.scene.geodesy.frame import LocalFrame
 from uuvkit.simulation.flight import fly_route
 
 ORIGIN = (54.33, 10.15)

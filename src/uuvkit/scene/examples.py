@@ -5,7 +5,7 @@
   of 2 x 10 pilings (0.6 m thick, one STL) and a moored hull (an OBJ). The route crosses the
   pier between its pilings and passes the hull.
 * ``tidal-channel`` and ``double-gyre``: current fields (issue 16), see
-  :mod:`uuvkit.scene.current_examples`.
+  :mod:`uuvkit.scene.current.examples`.
 * ``quay``: a harbour basin with a 5 m quay wall (one 1 m cell wide), a 1:2 berth slope and a
   rock outcrop, on a lat/lon CF NetCDF grid of about 1 m cells (issue 23); the start is 1.3 m
   above the seabed, 1.5 m from the foot of the wall.
@@ -82,7 +82,7 @@ def write_harbour(folder: Path) -> Path:
     import trimesh
     import xarray as xr
 
-    from uuvkit.scene.geodesy import LocalFrame
+    from uuvkit.scene.geodesy.frame import LocalFrame
 
     frame = LocalFrame(latitude=ORIGIN[0], longitude=ORIGIN[1])
     # a lat/lon grid covering +-130 m around the origin, about 2.5 m spacing
@@ -172,7 +172,7 @@ def write_quay(folder: Path) -> Path:
     """Write quay.toml and quay-seabed.nc (lat/lon CF NetCDF) into ``folder``."""
     import xarray as xr
 
-    from uuvkit.scene.geodesy import LocalFrame
+    from uuvkit.scene.geodesy.frame import LocalFrame
 
     frame = LocalFrame(latitude=ORIGIN[0], longitude=ORIGIN[1])
     lon, lat, elevation = quay_grid(frame)
@@ -211,7 +211,7 @@ def write_survey(folder: Path) -> Path:
     grows from 0.15 m to 0.45 m with depth (a survey's usual depth-dependent term)."""
     import pyproj
 
-    from uuvkit.scene.bag import bag_bytes
+    from uuvkit.scene.terrain.bag import bag_bytes
 
     utm = pyproj.CRS.from_epsg(32632)
     east, north = pyproj.Transformer.from_crs("EPSG:4326", utm, always_xy=True).transform(
@@ -286,7 +286,7 @@ def write_examples(folder: str | os.PathLike[str] = EXAMPLES_DIR) -> list[Path]:
     """Generate every example scene into ``folder``; returns the scene files."""
     out = Path(folder)
     out.mkdir(parents=True, exist_ok=True)
-    from uuvkit.scene.current_examples import write_channel, write_gyre
+    from uuvkit.scene.current.examples import write_channel, write_gyre
 
     return [write_harbour(out), write_quay(out), write_survey(out), write_ridge(out),
             write_channel(out), write_gyre(out)]

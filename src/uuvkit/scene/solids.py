@@ -1,192 +1,108 @@
-"""The seabed and mesh obstacles of a scene as they appear in its file, and their fields.
+"""The registry of solid kinds: what the compiled field does with each kind of solid.
 
-:class:`Terrain` (the ``[terrain]`` table) and :class:`MeshObstacle` (an ``[[obstacles]]``
-entry of ``type = "mesh"``) hold what the file says (a path, already resolved against the
-scene file's folder, and the options) and the data read from it. Equality compares what the
-file says, not the arrays.
+A solid (a seabed grid, a mesh, the land of a current grid, the indexed primitives of a large
+scene) is a distance field whose :meth:`compiled` form is a ``NamedTuple`` of arrays ending in
+its ``kind``. The compiled field (:mod:`uuvkit.scene.kernels`) looks the kind up here for its
+two kernels and the order of the collision pass; an unknown kind raises
+:class:`~uuvkit.errors.UnknownKindError` (it is never taken for another kind). A new kind is
+its own folder (definition, reader, compiled arrays, kernels; its 3-D view is looked up by kind
+in :mod:`uuvkit.report.solid_views`) plus one :func:`register_solid` line below or in its
+user's code (docs/DEVELOPING.md, "Adding a solid kind").
+
+Kernel signatures (numba, over contiguous coordinate rows of one batch of points)::
+
+    distance(x, y, z, *arrays, clearance, out)   # out[i] = min(out[i], value(p_i) - clearance)
+    collision(x, y, z, *arrays, clearance, hit)  # hit[i] |= value(p_i) < clearance (skip hits)
+
+where ``arrays`` are the compiled tuple's fields without ``kind``.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
-from functools import cached_property
-from pathlib import Path
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
+from uuvkit.errors import UnknownKindError
+from uuvkit.registry import Registry, load
+from uuvkit.scene.field import CompiledSolid
 
-from uuvkit.errors import SceneError
-from uuvkit.scene.checks import Vector3, as_vector3, non_negative, positive
-from uuvkit.scene.mesh import Mesh, MeshField, check_closed, transform
-from uuvkit.scene.terrain import TerrainGrid
-
-
-def _path(value: Any, field_name: str) -> str:
-    if isinstance(value, Path):
-        return str(value)
-    if not isinstance(value, str) or not value.strip() or "\n" in value:
-        raise SceneError("must be a file path (a non-empty string)", field=field_name)
-    return value
+Kernel = Callable[..., None]
 
 
 @dataclass(frozen=True, kw_only=True)
-class Terrain:
-    """The seabed: an elevation grid file (everything below its surface is solid).
+class SolidKind:
+    """One kind of solid for the compiled field.
 
-    Parameters
+    Attributes
     ----------
-    file
-        Path of a CF NetCDF, GeoTIFF, BAG, ESRI ASCII (.asc) or XYZ grid.
-    variable
-        NetCDF only: the variable (default: the only 2-D one).
-    uncertainty
-        K >= 0: plan and certify against the seabed raised by K times each node's vertical
-        uncertainty (a BAG's uncertainty layer; NaN uncertainty inside the bounds is refused).
-    positive
-        ``"up"`` (elevations) or ``"down"`` (depths), for files that do not say (CF
-        ``positive``); default up.
-    crs
-        The grid's CRS (``"EPSG:32632"``, WKT) for files that carry none; a projected one is
-        resampled onto the local frame.
-    origin
-        The scene's local frame (places a projected grid).
-    grid
-        The grid (read from ``file`` when not given; raised by the uncertainty).
+    compiled
+        Its compiled ``NamedTuple`` class (last field ``kind``), or ``"module:Class"`` naming
+        it (imported on first use: the registry itself imports nothing).
+    distance, collision
+        Its distance and collision kernels (module docstring), or ``"module:function"``
+        strings naming them.
+    order
+        Its place in the collision pass, cheapest first (points already hit skip the later
+        kinds); ties keep the scene's order.
     """
 
-    file: str
-    variable: str | None = None
-    uncertainty: float = 0.0
-    positive: str | None = None
-    crs: str | None = None
-    origin: Any = field(default=None, compare=False, repr=False)
-    grid: TerrainGrid | None = field(default=None, compare=False, repr=False)
+    compiled: str | type
+    distance: str | Kernel
+    collision: str | Kernel
+    order: int
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "file", _path(self.file, "terrain.file"))
-        for key in ("variable", "positive", "crs"):
-            if getattr(self, key) is not None and not isinstance(getattr(self, key), str):
-                raise SceneError("must be a string", field=f"terrain.{key}")
-        object.__setattr__(self, "uncertainty", non_negative(self.uncertainty,
-                                                             "terrain.uncertainty"))
-        if self.grid is None:
-            from uuvkit.scene.readers import read_terrain
+    def compiled_type(self) -> type:
+        """The compiled ``NamedTuple`` class (imported on first use)."""
+        return _resolve(self.compiled)  # type: ignore[no-any-return]
 
-            grid = read_terrain(self.file, self.variable, frame=self.origin,
-                                positive=self.positive, crs=self.crs)
-            object.__setattr__(self, "grid", grid.raised(self.uncertainty))
-
-    @property
-    def data(self) -> TerrainGrid:
-        """The grid (always set after construction)."""
-        assert self.grid is not None
-        return self.grid
+    def kernels(self) -> tuple[Kernel, Kernel]:
+        """The (distance, collision) kernels (imported, and so compiled, on first use)."""
+        return _resolve(self.distance), _resolve(self.collision)
 
 
-@dataclass(frozen=True, kw_only=True)
-class MeshObstacle:
-    """Closed bodies from a mesh file, placed by ``translate + R(rotate_deg) (scale v)``.
-
-    Parameters
-    ----------
-    file
-        STL (ASCII or binary), OBJ or PLY, local frame, metres.
-    translate
-        m, default 0.
-    rotate_deg
-        ``[roll, pitch, yaw]`` degrees, applied Z-Y-X (R = Rz(yaw) Ry(pitch) Rx(roll)).
-    scale
-        > 0, default 1.
-    mesh
-        The placed, checked mesh (read from ``file`` when not given).
-    """
-
-    file: str
-    translate: Vector3 = (0.0, 0.0, 0.0)
-    rotate_deg: Vector3 = (0.0, 0.0, 0.0)
-    scale: float = 1.0
-    mesh: Mesh | None = field(default=None, compare=False, repr=False)
-
-    kind = "mesh"
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "file", _path(self.file, "file"))
-        object.__setattr__(self, "translate", as_vector3(self.translate, "translate"))
-        object.__setattr__(self, "rotate_deg", as_vector3(self.rotate_deg, "rotate_deg"))
-        object.__setattr__(self, "scale", positive(self.scale, "scale"))
-        if self.mesh is None:
-            from uuvkit.scene.readers import read_mesh
-
-            raw = read_mesh(self.file)
-            placed = Mesh(vertices=transform(raw.vertices, translate=self.translate,
-                                             rotate_deg=self.rotate_deg, scale=self.scale),
-                          triangles=raw.triangles, name=raw.name)
-            try:
-                object.__setattr__(self, "mesh", check_closed(placed))
-            except SceneError as exc:
-                raise SceneError(f"{exc.problem}", field="file") from None
-
-    @property
-    def data(self) -> Mesh:
-        """The placed mesh (always set after construction)."""
-        assert self.mesh is not None
-        return self.mesh
-
-    @cached_property
-    def distance_field(self) -> MeshField:
-        """The exact distance field of the bodies (BVH built once)."""
-        return MeshField(mesh=self.data)
-
-    def summary(self) -> str:
-        """Triangle count and bounding box, one line."""
-        lo, hi = self.data.bounding_box
-        fmt = ", ".join
-        return (f"{self.data.triangles.shape[0]} triangles, {len(self.data.bodies())} body(ies), "
-                f"box [{fmt(f'{v:.6g}' for v in lo)}] .. [{fmt(f'{v:.6g}' for v in hi)}] m")
+def _resolve(entry: Any) -> Any:
+    return load(entry) if isinstance(entry, str) else entry
 
 
-#: A mesh this many times larger than the bounds, that would fit them at 1/1000, is refused as
-#: probably in millimetres.
-MILLIMETRE_RATIO = 50.0
+#: The solid kinds by name (``compiled.kind``).
+SOLIDS: Registry[SolidKind] = Registry("solid kind")
 
 
-def check_mesh_units(mesh: MeshObstacle, lower: Any, upper: Any, field: str) -> None:
-    """Refuse a mesh that looks like millimetres read as metres (far larger than the bounds,
-    their size at 1/1000) and warn about one wholly outside the bounds, naming the key that
-    fixes it. Bounds that are not three numbers each are left to the scene's own check."""
-    import warnings
-
-    try:
-        lo_b, hi_b = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
-    except (TypeError, ValueError):
-        return
-    if lo_b.shape != (3,) or hi_b.shape != (3,) or not np.all(np.isfinite(hi_b - lo_b)):
-        return
-    lo, hi = mesh.data.bounding_box
-    size, room = float(np.max(hi - lo)), float(np.max(hi_b - lo_b))
-    if room > 0 and size > MILLIMETRE_RATIO * room and size / 1000.0 <= 2.0 * room:
-        suggest = mesh.scale / 1000.0
-        raise SceneError(f"{Path(mesh.file).name} spans {size:.6g} m, {size / room:.0f} x the "
-                         f"bounds: millimetres read as metres? set scale = {suggest:g}",
-                         field=f"{field}.scale")
-    if np.any(lo > hi_b) or np.any(hi < lo_b):
-        fmt = ", ".join
-        warnings.warn(f"{field}: {Path(mesh.file).name} lies wholly outside the bounds (box "
-                      f"[{fmt(f'{v:.6g}' for v in lo)}] .. [{fmt(f'{v:.6g}' for v in hi)}] m): "
-                      "check translate, and scale (units)", UserWarning, stacklevel=2)
+def register_solid(name: str, kind: SolidKind, *, replace: bool = False) -> SolidKind:
+    """Add a solid kind under ``name`` (the ``kind`` its compiled tuple carries)."""
+    return SOLIDS.register(name, kind, replace=replace)
 
 
-def terrain_summary(grid: TerrainGrid, frame: Any, lower: Any, upper: Any) -> str:
-    """Extent, depth range and resolution of a grid (one line)."""
-    from uuvkit.scene.terrain import TerrainField
+register_solid("terrain", SolidKind(
+    compiled="uuvkit.scene.terrain.field:CompiledTerrain",
+    distance="uuvkit.scene.terrain.kernels:terrain_min",
+    collision="uuvkit.scene.terrain.kernels:terrain_mark", order=0))
+register_solid("land", SolidKind(
+    compiled="uuvkit.scene.land.field:CompiledLand",
+    distance="uuvkit.scene.land.kernels:land_min",
+    collision="uuvkit.scene.land.kernels:land_mark", order=1))
+register_solid("primitives", SolidKind(
+    compiled="uuvkit.scene.primitives.index:CompiledPrimitives",
+    distance="uuvkit.scene.primitives.kernels:primitives_min",
+    collision="uuvkit.scene.primitives.kernels:primitives_mark", order=2))
+register_solid("mesh", SolidKind(
+    compiled="uuvkit.scene.mesh.field:CompiledMesh",
+    distance="uuvkit.scene.mesh.kernels:mesh_min",
+    collision="uuvkit.scene.mesh.kernels:mesh_mark", order=3))
 
-    f = TerrainField(grid=grid, frame=frame, lower=lower, upper=upper)
-    dx, dy = f.resolution()
-    finite = grid.elevation[np.isfinite(grid.elevation)]
-    unit = "deg" if grid.geographic else "m"
-    name = ("lon", "lat") if grid.geographic else ("x", "y")
-    return (f"{grid.u.size} x {grid.v.size} nodes, {name[0]} {grid.u[0]:.8g}..{grid.u[-1]:.8g} "
-            f"{unit}, {name[1]} {grid.v[0]:.8g}..{grid.v[-1]:.8g} {unit}, elevation "
-            f"{finite.min():.4g}..{finite.max():.4g} m, resolution {dx:.4g} x {dy:.4g} m, "
-            f"slope bound {f.slope:.3g}" + ("" if math.isfinite(f.slope) else ""))
+
+def solid_kind(solid: CompiledSolid) -> SolidKind:
+    """The registered kind of a compiled solid; an ``UnknownKindError`` for an unknown kind or
+    for arrays of another kind's type."""
+    kind = SOLIDS.get(solid.kind)
+    if not isinstance(solid, kind.compiled_type()):
+        raise UnknownKindError(f"a compiled solid of kind {solid.kind!r} must be a "
+                               f"{kind.compiled_type().__name__}, got "
+                               f"{type(solid).__name__}", field="kind")
+    return kind
+
+
+def kernel_arguments(solid: CompiledSolid) -> tuple[Any, ...]:
+    """The arrays a kind's kernels take: the compiled tuple without its ``kind``."""
+    return tuple(solid)[:-1]

@@ -1,6 +1,6 @@
 """The tight seabed distance, plain numpy: the distance to a cover of the bilinear cells.
 
-This is the readable definition that :mod:`uuvkit.scene.seabed_kernels` compiles (see its
+This is the readable definition that :mod:`uuvkit.scene.terrain.cover_kernels` compiles (see its
 docstring for the cover: one prism per cell, or per sub-cell of a twisted cell). Here every
 cell within the radius is taken, with no pruning, and the distance to each prism is the least
 of candidate points that all lie in the prism and include its nearest point: the point itself
@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 #: Largest distance (m) the cover is searched to: the field is ``max(slope bound, min(D_S,
 #: COVER_CAP))``, tight within 10 m of the seabed and bounded work above.

@@ -19,7 +19,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
-from uuvkit.scene.geodesy import LocalFrame
+from uuvkit.scene.geodesy.frame import LocalFrame
 
 
 def parse_crs(text: str, field: str) -> Any:

@@ -1,15 +1,14 @@
-"""Readers of seabed grids (CF NetCDF, GeoTIFF, BAG, ESRI ASCII, XYZ) and mesh files (STL, OBJ,
-PLY).
+"""Readers of seabed grids (CF NetCDF, GeoTIFF, BAG, ESRI ASCII, XYZ).
 
 A grid is read in its own coordinates; a projected CRS (from the file, or the ``[terrain] crs``
 key for files without one) is resampled onto the scene's local frame
-(:mod:`uuvkit.scene.reproject`), depths (CF ``positive = "down"`` or ``[terrain] positive =
+(:mod:`uuvkit.scene.terrain.reproject`), depths (CF ``positive = "down"`` or ``[terrain] positive =
 "down"``) are negated into elevations, and a BAG's uncertainty layer comes along.
 
 Every problem raises one :class:`~uuvkit.errors.SceneError` line naming the file (the scene
-loader puts the scene file and the field in front). Files larger than :data:`MAX_FILE_BYTES`
-are refused before they are read. The heavy libraries (xarray, rioxarray, trimesh) are imported
-on first use.
+loader puts the scene file and the field in front). Files larger than
+:data:`uuvkit.scene.files.MAX_FILE_BYTES` are refused before they are read. The heavy libraries
+(xarray, rioxarray) are imported on first use.
 """
 
 from __future__ import annotations
@@ -20,14 +19,12 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from uuvkit.errors import SceneError
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.mesh import Mesh
-from uuvkit.scene.terrain import MAX_GRID_NODES, TerrainGrid
+from uuvkit.errors import SceneError
+from uuvkit.scene.files import check_file, one_line, open_netcdf
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.terrain.field import MAX_GRID_NODES, TerrainGrid
 
-#: Largest terrain or mesh file read, bytes (512 MiB).
-MAX_FILE_BYTES = 512 * 1024 * 1024
 #: File name endings of each terrain format.
 TERRAIN_FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".cdf": "netcdf", ".tif": "geotiff",
                    ".tiff": "geotiff", ".bag": "bag", ".asc": "esri-ascii", ".xyz": "xyz"}
@@ -42,33 +39,6 @@ class GridInfo(NamedTuple):
     crs: str | None = None
     positive: str | None = None
     uncertainty: FloatArray | None = None
-#: File name endings of mesh formats (read by trimesh).
-MESH_FORMATS = (".stl", ".obj", ".ply")
-
-
-def _check_file(path: Path, field: str) -> None:
-    try:
-        size = path.stat().st_size
-    except OSError as exc:
-        raise SceneError(f"cannot read {str(path)!r}: {exc.strerror or exc}", field=field) \
-            from None
-    if not path.is_file():
-        raise SceneError(f"{str(path)!r} is not a file", field=field)
-    if size > MAX_FILE_BYTES:
-        raise SceneError(f"{str(path)!r} is {size} bytes, over the limit of {MAX_FILE_BYTES}",
-                         field=field)
-    if not os.access(path, os.R_OK):
-        raise SceneError(f"cannot read {str(path)!r}: permission denied", field=field)
-
-
-def _one_line(exc: BaseException) -> str:
-    text = " ".join(str(exc).split())
-    return text[:300] or type(exc).__name__
-
-
-#: The file checks and the one-line wording, shared with :mod:`uuvkit.scene.current_readers`.
-check_file = _check_file
-one_line = _one_line
 
 
 def _ascending(u: np.ndarray, v: np.ndarray, values: np.ndarray
@@ -91,7 +61,7 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
     say (a file that says otherwise is refused).
     """
     path = Path(path)
-    _check_file(path, field)
+    check_file(path, field)
     kind = TERRAIN_FORMATS.get(path.suffix.lower())
     if kind is None:
         known = ", ".join(TERRAIN_FORMATS)
@@ -111,7 +81,7 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
             exc.args = (exc.message,)
         raise
     except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
-        raise SceneError(f"cannot read {path.name!r} as {kind}: {_one_line(exc)}",
+        raise SceneError(f"cannot read {path.name!r} as {kind}: {one_line(exc)}",
                          field=field) from None
 
 
@@ -131,7 +101,7 @@ def _grid(path: Path, u: Any, v: Any, values: Any, geographic: bool, info: GridI
     u, v = np.asarray(u, dtype=np.float64), np.asarray(v, dtype=np.float64)
     system = crs or info.crs
     if system is not None and not geographic:
-        from uuvkit.scene.reproject import parse_crs, to_local
+        from uuvkit.scene.terrain.reproject import parse_crs, to_local
 
         parsed = parse_crs(system, "terrain.crs")
         if parsed.is_geographic:
@@ -153,16 +123,6 @@ def _ascending_layers(u: np.ndarray, v: np.ndarray, layers: list[np.ndarray]
     """:func:`_ascending` for several layers on the same nodes."""
     out = [_ascending(u, v, layer) for layer in layers]
     return out[0][0], out[0][1], [o[2] for o in out]
-
-
-def open_netcdf(path: Path) -> Any:
-    """The file as an ``xarray.Dataset`` (netCDF4, else h5netcdf); use it as a context."""
-    import xarray as xr
-
-    try:
-        return xr.open_dataset(path, engine="netcdf4")
-    except Exception:  # noqa: BLE001 - no netCDF4 library: HDF5-based files through h5netcdf
-        return xr.open_dataset(path, engine="h5netcdf")
 
 
 def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
@@ -214,12 +174,12 @@ def _cf_crs(data: Any, array: Any) -> str | None:
     try:
         return str(pyproj.CRS.from_cf(dict(attrs)).to_wkt())
     except pyproj.exceptions.CRSError as exc:
-        raise SceneError(f"grid_mapping {name!r}: {_one_line(exc)}",
+        raise SceneError(f"grid_mapping {name!r}: {one_line(exc)}",
                          field="terrain.variable") from None
 
 
 def _read_bag(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
-    from uuvkit.scene.bag import read_bag
+    from uuvkit.scene.terrain.bag import read_bag
 
     bag = read_bag(path)
     return bag.x, bag.y, bag.elevation, False, GridInfo(crs=bag.crs, uncertainty=bag.uncertainty)
@@ -288,24 +248,3 @@ def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, Gr
     values = np.full((y.size, x.size), np.nan)
     values[iy, ix] = rows[:, 2]
     return x, y, values, False, GridInfo()
-
-
-def read_mesh(path: str | os.PathLike[str], field: str = "file") -> Mesh:
-    """Read the triangles of an STL (ASCII or binary), OBJ or PLY file (vertices merged)."""
-    path = Path(path)
-    _check_file(path, field)
-    if path.suffix.lower() not in MESH_FORMATS:
-        raise SceneError(f"unknown mesh format {path.suffix!r}; known: "
-                         f"{', '.join(MESH_FORMATS)}", field=field)
-    try:
-        import trimesh
-
-        loaded: Any = trimesh.load(str(path), force="mesh", process=True)
-        vertices = np.asarray(loaded.vertices, dtype=np.float64)
-        faces = np.asarray(loaded.faces, dtype=np.int64)
-    except Exception as exc:  # noqa: BLE001 - trimesh raises many kinds on a malformed file
-        raise SceneError(f"cannot read {path.name!r} as a mesh: {_one_line(exc)}",
-                         field=field) from None
-    if faces.size == 0:
-        raise SceneError(f"{path.name!r} holds no triangles", field=field)
-    return Mesh(vertices=vertices, triangles=faces, name=path.name)

@@ -11,7 +11,7 @@ union S of the prisms is a fixed set containing the solid, so the Euclidean dist
 a lower bound of the distance to the seabed and 1-Lipschitz; :func:`cover_distance` computes
 ``min(D_S, cap)`` exactly (within rounding) by visiting the cells within ``cap`` of the point.
 
-The plain numpy definition is :func:`uuvkit.scene.seabed_cover.cover_distance_reference` (every
+The plain numpy definition is :func:`uuvkit.scene.terrain.cover.cover_distance_reference` (every
 cell within the radius, no pruning); the tests compare both, and both against a dense search
 over the bilinear surface itself. Importing this module imports numba.
 """
@@ -23,7 +23,7 @@ import math
 from numba import njit
 
 from uuvkit.arrays import FloatArray
-from uuvkit.scene.seabed_cover import MAX_SUBDIVISIONS, TOP_TOLERANCE, TWIST_TOLERANCE
+from uuvkit.scene.terrain.cover import MAX_SUBDIVISIONS, TOP_TOLERANCE, TWIST_TOLERANCE
 
 
 @njit(cache=True)

@@ -1,7 +1,7 @@
 """Compiled (numba) seabed: bilinear elevation, local -> geodetic, and the terrain field.
 
-The plain numpy definition is :meth:`uuvkit.scene.terrain.TerrainField.signed_distance` (with
-:class:`uuvkit.scene.geodesy.LocalFrame` for lat/lon grids); the tests compare both.
+The plain numpy definition is :meth:`uuvkit.scene.terrain.field.TerrainField.signed_distance` (with
+:class:`uuvkit.scene.geodesy.frame.LocalFrame` for lat/lon grids); the tests compare both.
 Importing this module imports numba.
 """
 
@@ -14,8 +14,8 @@ from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray, IntArray
-from uuvkit.scene.geodesy import ITERATIONS, WGS84_A, WGS84_E2
-from uuvkit.scene.seabed_kernels import cover_distance
+from uuvkit.scene.geodesy.frame import ITERATIONS, WGS84_A, WGS84_E2
+from uuvkit.scene.terrain.cover_kernels import cover_distance
 
 
 @njit(cache=True)
@@ -96,7 +96,7 @@ def tight_value(x: float, y: float, z: float, old: float, cap: float, u0: float,
                 rotation: FloatArray, ecef0: FloatArray, tops: FloatArray, block: int,
                 bend: float) -> float:
     """``max(old, min(D_S(p), cap))`` (m) for p above the seabed with slope-bound value ``old``
-    (:mod:`uuvkit.scene.seabed_kernels`); called only where the search can raise ``old``."""
+    (:mod:`uuvkit.scene.terrain.cover_kernels`); called only where the search can raise ``old``."""
     u, v, j00, j01, j10, j11 = local_jacobian(x, y, geographic, rotation, ecef0)
     return max(old, cover_distance(u, v, j00, j01, j10, j11, z, cap, u0, du, v0, dv,
                                    elevation, tops, block, bend))
