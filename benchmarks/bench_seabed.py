@@ -2,10 +2,10 @@
 
 Rows: the seabed field's tightness (issue 23: >= 95 % of the brute-force distance to the
 bilinear surface everywhere within 10 m of the seabed, >= 99 % at the median) on the shipped
-harbour and quay-wall examples, loading and preparing a 2000 x 2000 grid with a 200k-triangle mesh (<= 5 s) and its
-memory (<= 1 GiB), a robust 300 m plan through it (<= 10 s, certified), the paper cost on a
-100k-triangle mesh over a 1000 x 1000 seabed (>= 200k paths/s, nop = 100) and a robust plan
-among 10,000 primitives (<= 5 s). The data are generated into a temporary folder.
+harbour and quay-wall examples, loading and preparing a 2000 x 2000 grid with a 200k-triangle
+mesh (<= 5 s) and its memory (<= 1 GiB), a robust 300 m plan through it (<= 10 s, certified),
+the paper cost on a 100k-triangle mesh over a 1000 x 1000 seabed (>= 200k paths/s, nop = 100)
+and a robust plan among 10,000 primitives (<= 5 s). The data are generated into a temporary folder.
 """
 
 from __future__ import annotations

@@ -13,8 +13,8 @@ from tests.scene.seabed_helpers import box_scene_toml, write_asc
 
 from uuvkit.errors import SceneError
 from uuvkit.scene import load_scene
-from uuvkit.scene.terrain.bag import bag_bytes, read_bag
 from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.terrain.bag import bag_bytes, read_bag
 from uuvkit.scene.terrain.reader import read_terrain
 
 pyproj = pytest.importorskip("pyproj")

@@ -225,7 +225,7 @@ def write_survey(folder: Path) -> Path:
     atomic_write_bytes(folder / "survey.bag", bag_bytes(x, y, elevation, uncertainty,
                                                         utm.to_wkt()))
     text = f'''name = "bag-survey"
-description = "Generated BAG survey (UTM 32N): a berth pocket; planned against seabed + 2 x uncertainty."
+description = "Generated BAG survey (UTM 32N), a berth pocket: seabed + 2 x uncertainty."
 start = [-50.0, 0.0, -10.5]
 goal = [50.0, 10.0, -6.0]
 clearance = 0.5

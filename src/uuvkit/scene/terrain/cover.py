@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from uuvkit.arrays import FloatArray
+from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.scene.geodesy.frame import LocalFrame
 
 #: Largest distance (m) the cover is searched to: the field is ``max(slope bound, min(D_S,
@@ -133,7 +133,7 @@ def _top_at(points: FloatArray, o3: FloatArray, a3: FloatArray, b3: FloatArray) 
 
 
 def cell_prisms(e00: FloatArray, e10: FloatArray, e01: FloatArray, e11: FloatArray,
-                k: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+                k: FloatArray) -> tuple[IntArray, FloatArray, FloatArray]:
     """Sub-cells of cells with corners ``e.. (n,)`` split ``k (n,)`` ways per axis: the cell
     index ``(m,)``, fractions ``(s0, t0, step) (m, 3)`` and tops ``(z0, zs, zt) (m, 3)`` (the
     plane ``l + |w| / 4`` over the sub-cell, in its own fractions)."""
