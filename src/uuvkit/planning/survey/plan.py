@@ -35,6 +35,7 @@ from uuvkit.planning.survey.layout import Layout, Polyline, layout, polyline, re
 from uuvkit.planning.survey.lines import line_spacing
 from uuvkit.planning.survey.profile import SURFACE_MARGIN, Gap, climb_gradient, line_gaps
 from uuvkit.planning.survey.result import SurveyResult
+from uuvkit.planning.survey.seabed import terrain_height
 from uuvkit.scene import Scene
 
 #: The sweep angles tried are multiples of this, degrees (plus the area's edge directions).
@@ -58,16 +59,6 @@ class _Setting:
     travel: Any
     grid_step: float
     vehicle: Any
-
-
-def _terrain_height(scene: Scene) -> Any:
-    from uuvkit.scene.terrain.field import TerrainField
-
-    terrain = next((s for s in scene.solids if isinstance(s, TerrainField)), None)
-    if terrain is None:
-        raise ParameterError("has no [terrain] seabed: a survey follows the seabed",
-                             field="scene")
-    return terrain.height
 
 
 def _angles(area: Any, given: float | None) -> list[float]:
@@ -139,7 +130,7 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
     from uuvkit.planning.travel import TravelModel, start_seconds
     from uuvkit.scene.geodesy.frame import LocalFrame
 
-    height = _terrain_height(scene)
+    height = terrain_height(scene)
     frame = LocalFrame(latitude=origin[0], longitude=origin[1]) if origin is not None \
         else scene.origin
     polygon = read_area(area, frame=frame)
