@@ -285,3 +285,16 @@ def test_mesh_wholly_outside_the_bounds_warns(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         load_scene(box_scene_toml(tmp_path, extra=inside, name="in.toml"))
+
+
+def test_terrain_keys_round_trip_through_save(tmp_path):
+    from uuvkit.scene import resolve_scene
+    from uuvkit.scene.serialize import save_scene
+
+    scene = resolve_scene("bag-survey")
+    assert scene.terrain.uncertainty == 2.0
+    path = save_scene(scene, tmp_path / "copy.toml")
+    assert 'uncertainty = 2.0' in path.read_text()
+    again = load_scene(path)
+    assert again.terrain == scene.terrain
+    assert np.array_equal(again.terrain.data.elevation, scene.terrain.data.elevation)

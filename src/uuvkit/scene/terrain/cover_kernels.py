@@ -117,10 +117,10 @@ def cell_distance(pz: float, ox: float, oy: float, ax: float, ay: float, bx: flo
     for m in range(k):
         for n in range(k):
             s0, t0 = m * step, n * step
-            c00 = bilinear(s0, t0, e00, e10, e01, e11)
-            c10 = bilinear(s0 + step, t0, e00, e10, e01, e11)
-            c01 = bilinear(s0, t0 + step, e00, e10, e01, e11)
-            c11 = bilinear(s0 + step, t0 + step, e00, e10, e01, e11)
+            c00 = blend(s0, t0, e00, e10, e01, e11)
+            c10 = blend(s0 + step, t0, e00, e10, e01, e11)
+            c01 = blend(s0, t0 + step, e00, e10, e01, e11)
+            c11 = blend(s0 + step, t0 + step, e00, e10, e01, e11)
             w = c00 + c11 - c10 - c01
             if pz - cover_top(c00, c10, c01, c11) >= best:
                 continue
@@ -132,9 +132,10 @@ def cell_distance(pz: float, ox: float, oy: float, ax: float, ay: float, bx: flo
 
 
 @njit(cache=True)
-def bilinear(s: float, t: float, e00: float, e10: float, e01: float, e11: float) -> float:
-    """The bilinear blend at fractions (s, t) (``e10`` at s = 1, ``e01`` at t = 1)."""
-    return (1.0 - t) * ((1.0 - s) * e00 + s * e10) + t * ((1.0 - s) * e01 + s * e11)
+def blend(s: float, t: float, e00: float, e01: float, e10: float, e11: float) -> float:
+    """The bilinear blend of the four nodes of a cell at fractions (s, t) (rows e0., e1.: the
+    second index follows s)."""
+    return (1.0 - t) * ((1.0 - s) * e00 + s * e01) + t * ((1.0 - s) * e10 + s * e11)
 
 
 @njit(cache=True)

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.scene.geodesy.frame import ITERATIONS, WGS84_A, WGS84_E2
-from uuvkit.scene.terrain.cover_kernels import cover_distance
+from uuvkit.scene.terrain.cover_kernels import blend, cover_distance
 
 
 @njit(cache=True)
@@ -52,12 +52,6 @@ def grid_position(u: float, u0: float, du: float, n: int) -> tuple[int, float]:
     f = min(max((u - u0) / du, 0.0), n - 1.0)
     i = min(int(f), n - 2)
     return i, f - i
-
-
-@njit(cache=True)
-def blend(s: float, t: float, e00: float, e01: float, e10: float, e11: float) -> float:
-    """The bilinear blend of the four nodes of a cell at fractions (s, t) (rows e0., e1.)."""
-    return (1.0 - t) * ((1.0 - s) * e00 + s * e01) + t * ((1.0 - s) * e10 + s * e11)
 
 
 @njit(cache=True)
