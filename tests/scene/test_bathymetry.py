@@ -297,4 +297,5 @@ def test_terrain_keys_round_trip_through_save(tmp_path):
     assert 'uncertainty = 2.0' in path.read_text()
     again = load_scene(path)
     assert again.terrain == scene.terrain
-    assert np.array_equal(again.terrain.data.elevation, scene.terrain.data.elevation)
+    assert np.array_equal(again.terrain.data.elevation, scene.terrain.data.elevation,
+                          equal_nan=True)
