@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.errors import ParameterError
+from uuvkit.errors import NumericalError, ParameterError, SceneError
 from uuvkit.scene.obstacles import PARAM_WIDTH, Obstacle, as_points
 from uuvkit.scene.primitive_index import INDEX_MIN, compile_primitives, split_indexable
 
@@ -174,7 +174,15 @@ def box_gap(points: FloatArray, lower: ArrayLike, upper: ArrayLike) -> FloatArra
 def _pack(obstacles: Sequence[Obstacle]) -> tuple[NDArray[np.int64], FloatArray]:
     codes = np.array([o.packed()[0] for o in obstacles], dtype=np.int64)
     params = np.array([o.packed()[1] for o in obstacles], dtype=np.float64)
-    return codes, params.reshape(len(obstacles), PARAM_WIDTH)
+    params = params.reshape(len(obstacles), PARAM_WIDTH)
+    # every derived number must be finite (an infinite cylinder's half length is the one inf):
+    # a NaN parameter makes every comparison false, and the obstacle drops out of the field
+    bad = np.isnan(params) | (np.isinf(params) & (np.arange(PARAM_WIDTH) != PARAM_WIDTH - 1))
+    if bad.any():
+        index = int(np.flatnonzero(bad.any(axis=1))[0])
+        raise SceneError(f"a {obstacles[index].kind} whose packed parameters are not finite "
+                         f"({params[index].tolist()})", field=f"obstacles[{index}]")
+    return codes, params
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -245,13 +253,13 @@ class SceneField:
         distance = distance - self.clearance
         if self.box:
             distance = np.minimum(distance, box_gap(array, self.lower, self.upper))
-        return distance
+        return no_nan(distance, array)
 
     def __call__(self, points: ArrayLike) -> FloatArray:
         """The field at points ``(..., 3)`` through the compiled kernel (same values)."""
         from uuvkit.scene.kernels import field_distance
 
-        return field_distance(self._compiled, points)
+        return no_nan(field_distance(self._compiled, points), points)
 
     def compiled(self) -> CompiledField:
         """The arrays of :class:`CompiledField` (shared, read them only)."""
@@ -267,11 +275,23 @@ class SceneField:
 GRADIENT_STEP = 1e-6
 
 
+def no_nan(values: FloatArray, points: ArrayLike) -> FloatArray:
+    """``values`` unless a distance (or a point it was asked at) is NaN: then a
+    :class:`~uuvkit.errors.NumericalError`. A NaN fails every comparison, so a clearance test
+    would pass it as safe; it is never returned silently."""
+    if np.isnan(values).any():
+        where = np.unravel_index(int(np.flatnonzero(np.isnan(values))[0]), values.shape)
+        point = np.asarray(points, dtype=np.float64)[where]
+        raise NumericalError(f"the distance at point {point.tolist()} is NaN", field="distance")
+    return values
+
+
 def evaluate(field: DistanceField, points: ArrayLike) -> FloatArray:
     """The field at points ``(..., 3)``: through its compiled ``__call__`` when it has one (the
-    same numbers as ``signed_distance``, tested with each field), else the numpy definition."""
+    same numbers as ``signed_distance``, tested with each field), else the numpy definition.
+    A NaN distance raises :class:`~uuvkit.errors.NumericalError` (:func:`no_nan`)."""
     function = field if callable(field) else field.signed_distance
-    return np.asarray(function(points), dtype=np.float64)
+    return no_nan(np.asarray(function(points), dtype=np.float64), points)
 
 
 def value_and_gradient(field: DistanceField, points: ArrayLike,

@@ -152,7 +152,7 @@ def field_planes(
         code = codes[q]
         for i in range(x.shape[0]):
             d = obstacle_signed_distance(code, p, x[i], y[i], z[i]) - clearance
-            if d < out[i]:
+            if d < out[i] or d != d:  # a NaN stays: field_distance refuses it
                 out[i] = d
 
 

@@ -85,7 +85,7 @@ def land_min(x: FloatArray, y: FloatArray, z: FloatArray, u_edges: FloatArray,
     for k in range(x.shape[0]):
         d = land_value(x[k], y[k], z[k], u_edges, v_edges, column_start, run_top, run_bottom,
                        geographic, rotation, ecef0, scale, inv_stretch, reach) - clearance
-        if d < out[k]:
+        if d < out[k] or d != d:  # a NaN stays: the wrapper refuses it
             out[k] = d
 
 

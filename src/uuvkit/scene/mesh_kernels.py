@@ -353,7 +353,7 @@ def mesh_min(
                                        start, count)
         last, last_abs = k, abs(sd)
         d = sd - clearance
-        if d < out[k]:
+        if d < out[k] or d != d:  # a NaN stays: the wrapper refuses it
             out[k] = d
 
 

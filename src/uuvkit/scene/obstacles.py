@@ -70,8 +70,23 @@ def annulus_slab_sd(
 
 
 def _unit(vector: Vector3) -> FloatArray:
+    """The unit vector along a non-zero finite ``vector``, of any magnitude.
+
+    Scaled by its largest component first: the squares of ``[0, 0, 1e-200]`` underflow to 0
+    (and of ``1e200`` overflow to inf), and the plain quotient would be NaN or 0, an obstacle
+    that silently drops out of every distance.
+    """
     array = np.asarray(vector, dtype=np.float64)
+    array = array / np.max(np.abs(array))
     return array / np.linalg.norm(array)
+
+
+def _unit_axis(vector: Vector3, field: str) -> Vector3:
+    """``vector`` checked to give a finite unit axis (returned as given, for equality)."""
+    unit = _unit(vector)
+    if not (np.all(np.isfinite(unit)) and abs(float(np.linalg.norm(unit)) - 1.0) < 1e-12):
+        raise SceneError(f"has no finite direction, got {list(vector)}", field=field)
+    return vector
 
 
 def _meridian(points: FloatArray, center: Vector3, axis: Vector3) -> tuple[FloatArray, FloatArray]:
@@ -156,7 +171,7 @@ class Cylinder(Obstacle):
     def __post_init__(self) -> None:
         object.__setattr__(self, "center", as_vector3(self.center, "center"))
         object.__setattr__(self, "radius", positive(self.radius, "radius"))
-        object.__setattr__(self, "axis", nonzero_vector3(self.axis, "axis"))
+        object.__setattr__(self, "axis", _unit_axis(nonzero_vector3(self.axis, "axis"), "axis"))
         if self.length is not None:
             object.__setattr__(self, "length", positive(self.length, "length"))
 
@@ -196,13 +211,14 @@ class Box(Obstacle):
     @property
     def center(self) -> Vector3:
         """Centre (m)."""
-        x, y, z = (0.5 * (a + b) for a, b in zip(self.min, self.max, strict=True))
+        # halves first: a + b overflows for corners near the float range, a / 2 + b / 2 cannot
+        x, y, z = (0.5 * a + 0.5 * b for a, b in zip(self.min, self.max, strict=True))
         return (x, y, z)
 
     @property
     def half_size(self) -> Vector3:
         """Half the side lengths (m)."""
-        x, y, z = (0.5 * (b - a) for a, b in zip(self.min, self.max, strict=True))
+        x, y, z = (0.5 * b - 0.5 * a for a, b in zip(self.min, self.max, strict=True))
         return (x, y, z)
 
     def signed_distance(self, points: ArrayLike) -> FloatArray:
@@ -246,7 +262,7 @@ class Disk(Obstacle):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "center", as_vector3(self.center, "center"))
-        object.__setattr__(self, "axis", nonzero_vector3(self.axis, "axis"))
+        object.__setattr__(self, "axis", _unit_axis(nonzero_vector3(self.axis, "axis"), "axis"))
         object.__setattr__(self, "thickness", positive(self.thickness, "thickness"))
         object.__setattr__(self, "radius", positive(self.radius, "radius"))
         hole = non_negative(self.hole_radius, "hole_radius")

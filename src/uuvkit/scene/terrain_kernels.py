@@ -128,7 +128,7 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
         h = blend(s, t, elevation[j, i], elevation[j, i + 1], elevation[j + 1, i],
                   elevation[j + 1, i + 1])
         d = min((z[k] - h) * inv_scale, reach) - clearance
-        if d < out[k]:
+        if d < out[k] or d != d:  # a NaN stays: the wrapper refuses it
             out[k] = d
 
 
