@@ -33,6 +33,10 @@ IntArray = NDArray[np.int64]
 
 #: Most triangles in one scene's meshes (memory: about 250 bytes per triangle once prepared).
 MAX_TRIANGLES = 2_000_000
+#: Largest vertex coordinate (m) once placed: 100 000 km, beyond any survey, and far enough
+#: from the float range that the kernels' squared distances and triple products stay finite
+#: (a mesh scaled by 1e300 gave NaN distances).
+MAX_COORDINATE = 1e8
 #: Voxels of the distance-bound grid of a mesh (two float64 each: 16 MB at most).
 VOXELS = 1_000_000
 #: Upper bound of sd in a voxel wholly inside (the smallest float above 0: every point of it is
@@ -107,6 +111,10 @@ class Mesh:
         triangles = np.ascontiguousarray(self.triangles, dtype=np.int64)
         if vertices.ndim != 2 or vertices.shape[1] != 3 or not np.all(np.isfinite(vertices)):
             raise SceneError("vertices must be finite (n, 3)", field=self.name)
+        if vertices.size and float(np.max(np.abs(vertices))) > MAX_COORDINATE:
+            raise SceneError(f"vertices must be within {MAX_COORDINATE:g} m of the origin once "
+                             f"placed, got {float(np.max(np.abs(vertices))):.3g} m",
+                             field=self.name)
         if triangles.ndim != 2 or triangles.shape[1] != 3 or triangles.shape[0] == 0:
             raise SceneError("must hold at least one triangle", field=self.name)
         if triangles.shape[0] > MAX_TRIANGLES:
