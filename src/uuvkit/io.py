@@ -37,6 +37,11 @@ MAX_TOML_BYTES = 2 * 1024 * 1024
 #: Deepest nesting of lists/tables accepted in an input file (uuvkit's own files use <= 4).
 MAX_NESTING = 64
 _INT_MIN, _INT_MAX = -(2**63), 2**63 - 1
+#: Ending of the temporary files of :func:`atomic_write_bytes`, named
+#: ``.<name>.<pid>.<random>.uuvkit.tmp``: the writer's process id says whether it is still
+#: running (its file is then not stale), and the ending tells uuvkit's files from a user's.
+TEMP_SUFFIX = ".uuvkit.tmp"
+_TEMPORARY = re.compile(r"^\..+\.(?P<pid>[0-9]+)\.[A-Za-z0-9_]+\.uuvkit\.tmp$")
 _SURROGATE = re.compile("[\ud800-\udfff]")
 
 
@@ -49,7 +54,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, fsync: bool
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=TEMP_SUFFIX,
+                               dir=target.parent)
     try:
         os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are shared like any file
         with os.fdopen(fd, "wb") as fh:
@@ -326,8 +332,31 @@ _HOUSEKEEPING = frozenset({OUTPUT_MARKER, ".lock", ".DS_Store"})
 
 
 def _is_temporary(name: str) -> bool:
-    """A temporary file of :func:`atomic_write_bytes` (``.<name>.<random>.tmp``)."""
-    return name.startswith(".") and name.endswith(".tmp")
+    """A temporary file of :func:`atomic_write_bytes` (``.<name>.<pid>.<random>.uuvkit.tmp``);
+    a user's own ``.backup.tmp`` is not one."""
+    return _TEMPORARY.match(name) is not None
+
+
+def _writer_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # a process of another user: alive
+        return True
+    return True
+
+
+def remove_stale_temporaries(folder: Path) -> None:
+    """Delete the temporary files of :func:`atomic_write_bytes` whose writer has died (a
+    killed run). Nothing else is touched: not a user's ``.x.tmp``, not the temporary file of
+    another uuvkit process writing into the same folder right now."""
+    for entry in folder.iterdir():
+        found = _TEMPORARY.match(entry.name)
+        if found is None or int(found["pid"]) == os.getpid() or _writer_alive(int(found["pid"])):
+            continue
+        if entry.is_file() and not entry.is_symlink():
+            entry.unlink(missing_ok=True)
 
 
 def check_output_dir(out: str | os.PathLike[str], kind: str, *, force: bool = False) -> None:
@@ -344,10 +373,9 @@ def check_output_dir(out: str | os.PathLike[str], kind: str, *, force: bool = Fa
 
     folder = Path(out)
     source = str(folder)
+    check_writable(folder)
     if not folder.exists():
         return
-    if not folder.is_dir():
-        raise InvalidInputError("is a file; --out must be a folder", source=source)
     hint = f"use another --out folder, or --force to write {kind} results into it anyway"
     marker = folder / OUTPUT_MARKER
     problem: str | None = None
@@ -374,6 +402,29 @@ def check_output_dir(out: str | os.PathLike[str], kind: str, *, force: bool = Fa
         raise ResultsConflictError(f"{problem}; {hint}", source=source)
 
 
+def check_writable(folder: Path) -> None:
+    """Refuse an output folder that could not be written, before any work is done: a path
+    that is (or is below) a file, or a folder (or, when it does not exist yet, the nearest
+    folder above it) that this process may not write to (permissions, a read-only disk)."""
+    source = str(folder)
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        if existing.is_symlink():  # a dangling link: mkdir would fail on it
+            raise InvalidInputError("is a broken symbolic link", source=source)
+        existing = existing.parent
+    if not existing.is_dir():
+        where = "is a file" if existing == folder else f"is below the file {existing}"
+        raise InvalidInputError(f"{where}; --out must be a folder", source=source)
+    try:  # a real probe: os.access ignores read-only mounts for some callers (root)
+        fd, probe = tempfile.mkstemp(prefix=f".probe.{os.getpid()}.", suffix=TEMP_SUFFIX,
+                                     dir=existing)
+    except OSError as exc:
+        raise InvalidInputError(f"cannot write into {existing}: {exc.strerror or exc}",
+                                source=source) from None
+    os.close(fd)
+    os.unlink(probe)
+
+
 def prepare_output_dir(out: str | os.PathLike[str], kind: str, force: bool = False) -> Path:
     """Claim ``out`` for ``kind`` results: check it (:func:`check_output_dir`), create it,
     delete temporaries a killed writer left there, and write the :data:`OUTPUT_MARKER`.
@@ -389,9 +440,7 @@ def prepare_output_dir(out: str | os.PathLike[str], kind: str, force: bool = Fal
     check_output_dir(out, kind, force=force)
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    for entry in folder.iterdir():
-        if _is_temporary(entry.name) and entry.is_file():
-            entry.unlink(missing_ok=True)
+    remove_stale_temporaries(folder)
     return mark_output_dir(folder, kind)
 
 

@@ -230,12 +230,50 @@ def test_a_broken_marker_or_a_file_is_refused(tmp_path):
         io.check_output_dir(file, "plan", force=True)
 
 
-def test_prepare_output_dir_removes_temporaries_of_killed_writers(tmp_path):
+def _dead_pid() -> int:
+    """The id of a process that has exited (and been reaped)."""
+    import subprocess
+    import sys
+
+    proc = subprocess.Popen([sys.executable, "-c", "pass"])
+    proc.wait()
+    return proc.pid
+
+
+def test_prepare_output_dir_removes_temporaries_of_killed_writers_only(tmp_path):
     out = io.prepare_output_dir(tmp_path / "out", "plan")
-    (out / ".path.json.abc123.tmp").write_text('{"half": ')
+    dead, alive = _dead_pid(), os.getppid()
+    (out / f".path.json.{dead}.abc12345.uuvkit.tmp").write_text('{"half": ')
+    (out / f".path.json.{alive}.abc12345.uuvkit.tmp").write_text('{"being written')
     (out / ".hidden-note").write_text("kept")
-    io.prepare_output_dir(out, "plan")
-    assert sorted(p.name for p in out.iterdir()) == [".hidden-note", io.OUTPUT_MARKER]
+    (out / ".backup.tmp").write_text("the user's")
+    io.prepare_output_dir(out, "plan", force=True)
+    assert sorted(p.name for p in out.iterdir()) == sorted([
+        ".hidden-note", ".backup.tmp", io.OUTPUT_MARKER,
+        f".path.json.{alive}.abc12345.uuvkit.tmp"])  # the live writer's file is its own
+    assert (out / ".backup.tmp").read_text() == "the user's"
+
+
+def test_a_folder_of_a_users_tmp_files_is_not_empty(tmp_path):
+    # issue 27: `echo x > u/.backup.tmp; uuvkit plan ... --out u` deleted it, exit 0
+    out = tmp_path / "u"
+    out.mkdir()
+    (out / ".backup.tmp").write_text("x\n")
+    with pytest.raises(ResultsConflictError, match=r"other files \(.backup.tmp\)"):
+        io.prepare_output_dir(out, "plan")
+    assert (out / ".backup.tmp").read_text() == "x\n"
+
+
+def test_the_output_folder_is_checked_writable_before_any_work(tmp_path):
+    file = tmp_path / "file"
+    file.write_text("x")
+    with pytest.raises(InvalidInputError, match="is below the file"):
+        io.check_output_dir(file / "sub" / "out", "plan")
+    with pytest.raises(InvalidInputError, match="cannot write into /proc"):
+        io.check_output_dir("/proc/uuvkit-out", "plan")
+    assert not list(tmp_path.glob(".probe*"))
+    io.check_output_dir(tmp_path / "new" / "deeper", "plan")  # a folder that can be made
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
 
 
 def test_the_experiment_runner_refuses_a_folder_of_another_command(tmp_path):

@@ -169,7 +169,7 @@ def test_a_bug_is_one_line_with_the_debug_hint_and_leaves_complete_files(work, c
     monkeypatch.setattr(figures, "path_figure", broken)
     out = work / "out"
     run = run_cli(capsys, *_commands(work, out)["plan"], "--figures")
-    assert run.code == 1
+    assert run.code == 70
     assert run.err_lines == ["uuvkit: internal error (RuntimeError: figure backend exploded). "
                              "This is a bug in uuvkit; rerun with --debug for the traceback "
                              "and report it."]
@@ -179,7 +179,7 @@ def test_a_bug_is_one_line_with_the_debug_hint_and_leaves_complete_files(work, c
     rows = (out / "path.csv").read_text().splitlines()
     assert rows[0] == "x,y,z" and len(rows) - 1 == len(doc["samples"])
     run = run_cli(capsys, "--debug", *_commands(work, out)["plan"], "--figures")
-    assert run.code == 1 and "Traceback (most recent call last)" in run.err
+    assert run.code == 70 and "Traceback (most recent call last)" in run.err
     assert run.err_lines[-1].startswith("uuvkit: internal error (RuntimeError")
 
 

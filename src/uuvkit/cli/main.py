@@ -2,15 +2,18 @@
 
 Subcommands are loaded lazily (``uuvkit --help`` imports no numerics). Every user-facing error
 (:class:`uuvkit.errors.UuvkitError`) becomes one line on stderr and exit code 2; any other
-exception is a bug in uuvkit and is reported as one, with a hint to rerun with ``--debug``.
+exception is a bug in uuvkit and is reported as one (exit code 70), with a hint to rerun with
+``--debug``.
 """
 
 from __future__ import annotations
 
+import errno
 import gc
 import importlib
 import sys
 import traceback
+import warnings
 from typing import Any
 
 import click
@@ -85,12 +88,25 @@ def cli(ctx: click.Context, debug: bool) -> None:
 GC_YOUNG_THRESHOLD = 200_000
 
 
+#: Exit code of a bug in uuvkit (sysexits.h EX_SOFTWARE). Not 1: for ``check-mission`` 1 is
+#: the verdict "a leg is unsafe", and a crash must never read as a verdict.
+INTERNAL_ERROR_EXIT = 70
+#: Exit code of a user's mistake (bad input, infeasible request, numerical failure, conflict).
+USER_ERROR_EXIT = 2
+
+
 def main(argv: list[str] | None = None) -> Any:
-    """Run the CLI; return its exit code (0 success, 2 bad input, 1 bug, 130 interrupted)."""
+    """Run the CLI; return its exit code (0 success, 2 bad input, 70 bug, 130 interrupted;
+    ``check-mission``: 1 a leg is unsafe)."""
     threshold = gc.get_threshold()
     gc.set_threshold(max(threshold[0], GC_YOUNG_THRESHOLD), *threshold[1:])
     try:
-        return _main(argv)
+        with warnings.catch_warnings():
+            # numpy's RuntimeWarnings (an overflow in a refused 1e308, a cast of NaN) would
+            # print lines of their own; every value that matters is checked and refused in
+            # one line, or the NaN is an error (uuvkit.scene.field.no_nan)
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return _main(argv)
     finally:
         gc.set_threshold(*threshold)
 
@@ -148,17 +164,36 @@ def _main(argv: list[str] | None) -> int:
             traceback.print_exc()
         _name_option(exc, args)
         click.echo(f"uuvkit: {exc.message}", err=True)
-        return _exit(2)
-    except Exception as exc:  # noqa: BLE001 - anything else is a bug, said as one
+        return _exit(USER_ERROR_EXIT)
+    except OSError as exc:
+        if exc.errno not in _USER_OS_ERRORS:
+            return _internal_error(exc, debug)
         if debug:
             traceback.print_exc()
-        click.echo(
-            f"uuvkit: internal error ({type(exc).__name__}: {exc}). This is a bug in uuvkit; "
-            "rerun with --debug for the traceback and report it.",
-            err=True,
-        )
-        return _exit(1)
+        where = f"{exc.filename}: " if exc.filename else ""
+        click.echo(f"uuvkit: {where}cannot write: {exc.strerror or exc}", err=True)
+        return _exit(USER_ERROR_EXIT)
+    except Exception as exc:  # noqa: BLE001 - anything else is a bug, said as one
+        return _internal_error(exc, debug)
     return _exit(0)
+
+
+#: OS errors that are the machine's state, not a bug: a full disk or quota, a read-only or
+#: forbidden folder, an --out below a file. One line, exit 2.
+_USER_OS_ERRORS = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EROFS, errno.EACCES,
+                             errno.EPERM, errno.ENOTDIR, errno.EISDIR, errno.ENAMETOOLONG})
+
+
+def _internal_error(exc: BaseException, debug: bool) -> int:
+    if debug:
+        traceback.print_exc()
+    text = " ".join(str(exc).split())[:300]  # one line, whatever the exception says
+    click.echo(
+        f"uuvkit: internal error ({type(exc).__name__}: {text}). This is a bug in uuvkit; "
+        "rerun with --debug for the traceback and report it.",
+        err=True,
+    )
+    return _exit(INTERNAL_ERROR_EXIT)
 
 
 def _name_option(exc: UuvkitError, args: list[str]) -> None:

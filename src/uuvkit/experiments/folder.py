@@ -147,10 +147,11 @@ def move_stale(out_dir: Path, keep: set[str]) -> int:
 
 def remove_temporaries(out_dir: Path) -> None:
     """Delete half-written temporary files left by a killed run (never a finished record)."""
+    from uuvkit.io import remove_stale_temporaries
+
     folder = runs_dir(out_dir)
     if folder.is_dir():
-        for path in folder.glob(".*.tmp"):
-            path.unlink(missing_ok=True)
+        remove_stale_temporaries(folder)
 
 
 @contextmanager
