@@ -78,6 +78,38 @@ def atomic_write_text(path: str | os.PathLike[str], text: str, *, fsync: bool = 
     return atomic_write_bytes(path, text.encode("utf-8"), fsync=fsync)
 
 
+def atomic_write_folder(path: str | os.PathLike[str], fill: Callable[[Path], None]) -> Path:
+    """Make the folder ``path`` atomically: ``fill(staged)`` writes the folder ``staged`` (not
+    existing yet, of the same name, inside a temporary folder beside the target), and only a
+    completely written folder is renamed to ``path`` (replacing an older one, which is then
+    deleted). A crash, a full disk or an exception leaves the old folder, or none, never a
+    partial one (a ROS 2 bag without its ``metadata.yaml``)."""
+    import shutil
+
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    scratch = Path(tempfile.mkdtemp(prefix=f".{target.name}.{os.getpid()}.",
+                                    suffix=TEMP_SUFFIX, dir=target.parent))
+    old: Path | None = None
+    try:
+        fill(scratch / target.name)
+        if target.exists() or target.is_symlink():
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.{os.getpid()}.",
+                                        suffix=TEMP_SUFFIX, dir=target.parent))
+            os.rmdir(old)
+            os.replace(target, old)
+        os.replace(scratch / target.name, target)
+        os.rmdir(scratch)
+    except BaseException:
+        shutil.rmtree(scratch, ignore_errors=True)
+        if old is not None and not target.exists():
+            os.replace(old, target)  # put the previous folder back
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True) if old.is_dir() else old.unlink()
+    return target
+
+
 def atomic_write_netcdf(path: str | os.PathLike[str], dataset: Any,
                         encoding: dict[str, Any] | None = None) -> Path:
     """Write an xarray ``dataset`` to ``path`` as NetCDF-4 atomically.
@@ -355,7 +387,13 @@ def remove_stale_temporaries(folder: Path) -> None:
         found = _TEMPORARY.match(entry.name)
         if found is None or int(found["pid"]) == os.getpid() or _writer_alive(int(found["pid"])):
             continue
-        if entry.is_file() and not entry.is_symlink():
+        if entry.is_symlink():
+            continue
+        if entry.is_dir():  # a folder of atomic_write_folder
+            import shutil
+
+            shutil.rmtree(entry, ignore_errors=True)
+        elif entry.is_file():
             entry.unlink(missing_ok=True)
 
 

@@ -309,3 +309,42 @@ def test_the_seabed_examples_export_few_certified_legs_and_check_clean(scene, or
         code, text, err = cli(capsys, "check-mission", out / "mission.waypoints", "--scene",
                               scene, "--clearance", "0.5", *where)
         assert code == 0, (text, err)
+
+
+def test_rosbag2_reexported_into_its_own_folder_replaces_it(env3_plan, tmp_path, capsys):
+    # issue 27: with --force the bag folder existed and rosbags refused it (an internal error)
+    from rosbags.rosbag2 import Reader
+
+    path = tmp_path / "path.json"
+    path.write_text(json.dumps(env3_plan.to_json()))
+    args = ["export", path, "--format", "rosbag2", "--origin", "54.33,10.15", "--out",
+            tmp_path / "o"]
+    assert cli(capsys, *args)[0] == 0
+    code, _, err = cli(capsys, *args, "--force")
+    assert code == 0, err
+    bags = [p for p in (tmp_path / "o").iterdir() if p.is_dir()]
+    assert len(bags) == 1 and not list((tmp_path / "o").glob(".*.uuvkit.tmp"))
+    with Reader(bags[0]) as reader:
+        assert reader.message_count == 1
+
+
+def test_a_failing_bag_write_leaves_no_partial_bag(tmp_path, monkeypatch):
+    from uuvkit.export import formats
+
+    samples = np.column_stack([np.linspace(0, 5, 20), np.zeros(20), np.full(20, -3.0)])
+    tangents = np.tile([1.0, 0.0, 0.0], (20, 1))
+    formats.write_rosbag2(tmp_path / "bag", samples, tangents)
+    before = sorted(p.name for p in (tmp_path / "bag").iterdir())
+
+    def full_disk(self, *args, **kwargs):
+        (self.path / "rosbag2.db3").write_bytes(b"partial")  # half a bag, then the disk fills
+        raise OSError(28, "No space left on device")
+
+    from rosbags.rosbag2 import Writer
+
+    monkeypatch.setattr(Writer, "close", full_disk)
+    with pytest.raises(OSError, match="No space"):
+        formats.write_rosbag2(tmp_path / "bag", samples, tangents)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bag"]  # the old bag, whole
+    assert sorted(p.name for p in (tmp_path / "bag").iterdir()) == before
+    assert "metadata.yaml" in before

@@ -27,6 +27,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, ParameterError
+from uuvkit.io import atomic_write_folder
 from uuvkit.scene.geodesy import LocalFrame
 
 AltitudeFrame = Literal["relative", "terrain"]
@@ -229,9 +230,15 @@ def write_rosbag2(folder: Path, samples: FloatArray, tangents: FloatArray, *,
                 x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))))
         for p, q in zip(positions, quaternions, strict=True)]
     message = types["nav_msgs/msg/Path"](header=header, poses=poses)
-    with Writer(folder, version=8) as writer:
-        connection = writer.add_connection(PATH_TOPIC, "nav_msgs/msg/Path", typestore=store)
-        writer.write(connection, stamp_ns, store.serialize_cdr(message, "nav_msgs/msg/Path"))
+
+    def fill(staged: Path) -> None:
+        with Writer(staged, version=8) as writer:
+            connection = writer.add_connection(PATH_TOPIC, "nav_msgs/msg/Path", typestore=store)
+            writer.write(connection, stamp_ns, store.serialize_cdr(message, "nav_msgs/msg/Path"))
+
+    # a temporary folder renamed when complete: a full disk never leaves a rosbag2.db3
+    # without its metadata.yaml under the final name, and re-exporting replaces the old bag
+    atomic_write_folder(folder, fill)
 
 
 # --------------------------------------------------------------------------- reading back
