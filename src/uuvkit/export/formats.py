@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -271,105 +271,158 @@ class ForeignMission:
         return np.column_stack([x, y, self.altitude])
 
 
-def _checked(source: str, lat: list[float], lon: list[float], alt: list[float],
-             frames: list[int]) -> ForeignMission:
+#: Largest |altitude| (m) a mission waypoint may have: deeper than any ocean, higher than any
+#: launch site; 1e308 would overflow the geodesy to inf.
+MAX_ALTITUDE = 20_000.0
+
+
+@dataclass
+class _Waypoints:
+    """The waypoints of a mission file as they are read, each with the field that holds it."""
+
+    source: str
+    lat: list[float] = field(default_factory=list)
+    lon: list[float] = field(default_factory=list)
+    alt: list[float] = field(default_factory=list)
+    frames: list[int] = field(default_factory=list)
+    fields: list[str] = field(default_factory=list)
+
+    def add(self, where: str, lat: float, lon: float, alt: float, frame: int) -> None:
+        self.lat.append(lat)
+        self.lon.append(lon)
+        self.alt.append(alt)
+        self.frames.append(frame)
+        self.fields.append(where)
+
+    def error(self, problem: str, field_name: str) -> InvalidInputError:
+        return InvalidInputError(problem, source=self.source, field=field_name)
+
+
+def _checked(found: _Waypoints) -> ForeignMission:
     mav = mavlink()
-    if len(lat) < 2:
-        raise InvalidInputError(f"a mission needs at least two waypoints, got {len(lat)}",
-                                source=source, field="items")
-    for k, (a, b) in enumerate(zip(lat, lon, strict=True)):
+    if len(found.lat) < 2:
+        raise found.error(f"a mission needs at least two waypoints, got {len(found.lat)}",
+                          "items")
+    for a, b, h, where in zip(found.lat, found.lon, found.alt, found.fields, strict=True):
         if not (math.isfinite(a) and -90.0 <= a <= 90.0):
-            raise InvalidInputError(f"latitude must be in [-90, 90] degrees, got {a}",
-                                    source=source, field=f"items[{k}].latitude")
+            raise found.error(f"latitude must be in [-90, 90] degrees, got {a}",
+                              f"{where}.latitude")
         if not (math.isfinite(b) and -180.0 <= b <= 360.0):
-            raise InvalidInputError(f"longitude must be in [-180, 360] degrees, got {b}",
-                                    source=source, field=f"items[{k}].longitude")
+            raise found.error(f"longitude must be in [-180, 360] degrees, got {b}",
+                              f"{where}.longitude")
+        if not (math.isfinite(h) and abs(h) <= MAX_ALTITUDE):
+            raise found.error(f"altitude must be a finite number of metres within "
+                              f"+-{MAX_ALTITUDE:g}, got {h}", f"{where}.altitude")
     allowed = {int(mav.MAV_FRAME_GLOBAL_RELATIVE_ALT), int(mav.MAV_FRAME_GLOBAL_TERRAIN_ALT)}
-    for k, frame in enumerate(frames):
+    for frame, where in zip(found.frames, found.fields, strict=True):
         if frame not in allowed:
-            raise InvalidInputError(
+            raise found.error(
                 f"frame {frame} is not one ArduSub flies (3: relative altitude, 10: terrain)",
-                source=source, field=f"items[{k}].frame")
-    if len(set(frames)) > 1:
-        raise InvalidInputError("mixes altitude frames", source=source, field="items")
-    return ForeignMission(latitude=np.array(lat), longitude=np.array(lon),
-                          altitude=np.array(alt, dtype=np.float64), frame=frames[0])
+                f"{where}.frame")
+    if len(set(found.frames)) > 1:
+        raise found.error("mixes altitude frames", "items")
+    return ForeignMission(latitude=np.array(found.lat), longitude=np.array(found.lon),
+                          altitude=np.array(found.alt, dtype=np.float64),
+                          frame=found.frames[0])
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _read_wpl(path: Path, found: _Waypoints) -> None:
+    """The NAV_WAYPOINT lines of a QGC WPL file (blank lines, a trailing one included, are
+    skipped)."""
+    from uuvkit.io import read_text
+
+    waypoint = int(mavlink().MAV_CMD_NAV_WAYPOINT)
+    lines = read_text(path).splitlines()
+    if not lines or not lines[0].startswith("QGC WPL"):
+        raise found.error("not a QGC WPL file (first line 'QGC WPL 110')", "header")
+    for number, line in enumerate(lines[2:], start=3):  # line 2 is the home position
+        if not line.strip():
+            continue
+        cells = line.rstrip("\r").split("\t")
+        if len(cells) != 12:
+            raise found.error(f"12 tab-separated fields expected, got {len(cells)}",
+                              f"line {number}")
+        try:
+            frame, command = int(cells[2]), int(cells[3])
+            values = [float(c) for c in cells[8:11]]
+        except ValueError:
+            raise found.error("frame and command must be integers, latitude, longitude and "
+                              "altitude numbers", f"line {number}") from None
+        if command == waypoint:
+            found.add(f"line {number}", values[0], values[1], values[2], frame)
+
+
+def _read_plan(data: dict[str, Any], found: _Waypoints) -> None:
+    """The NAV_WAYPOINT SimpleItems of a QGroundControl ``.plan``."""
+    waypoint = int(mavlink().MAV_CMD_NAV_WAYPOINT)
+    items = data.get("mission", {}).get("items") if isinstance(data.get("mission"),
+                                                                dict) else None
+    if not isinstance(items, list):
+        raise found.error("mission.items must be a list", "mission.items")
+    for k, item in enumerate(items):
+        where = f"mission.items[{k}]"
+        if not isinstance(item, dict) or item.get("type") != "SimpleItem" or \
+                item.get("command") != waypoint:
+            continue
+        params = item.get("params")
+        if not isinstance(params, list) or len(params) != 7 or not all(
+                _number(v) for v in params[4:]):
+            raise found.error("params must be 7 numbers", f"{where}.params")
+        frame = item.get("frame")
+        if not _number(frame) or frame != int(frame):  # 3.9 is no frame, not frame 3
+            raise found.error(f"must be an integer MAVLink frame, got "
+                              f"{json.dumps(frame)[:40]}", f"{where}.frame")
+        found.add(where, float(params[4]), float(params[5]), float(params[6]), int(frame))
+
+
+def _read_geojson(data: dict[str, Any], found: _Waypoints) -> None:
+    """The Point features of a GeoJSON FeatureCollection (``[lon, lat, z]``); features
+    without a geometry (GeoJSON's null) and other geometries are skipped."""
+    relative = int(mavlink().MAV_FRAME_GLOBAL_RELATIVE_ALT)
+    features = data.get("features", [])
+    if not isinstance(features, list):
+        raise found.error("must be a list of features", "features")
+    for k, feature in enumerate(features):
+        if not isinstance(feature, dict):
+            raise found.error("must be a Feature object", f"features[{k}]")
+        geometry = feature.get("geometry")
+        if geometry is None:
+            continue
+        if not isinstance(geometry, dict):
+            raise found.error("must be a geometry object or null", f"features[{k}].geometry")
+        if geometry.get("type") != "Point":
+            continue
+        coords = geometry.get("coordinates")
+        if not isinstance(coords, list) or len(coords) != 3 or not all(
+                _number(c) for c in coords):
+            raise found.error("a waypoint Point needs [lon, lat, z] numbers",
+                              f"features[{k}].geometry.coordinates")
+        found.add(f"features[{k}]", float(coords[1]), float(coords[0]), float(coords[2]),
+                  relative)
 
 
 def read_mission(path: Path) -> ForeignMission:
     """The waypoints of a ``.plan``, ``.waypoints`` or GeoJSON file (speed and other items are
     skipped)."""
-    from uuvkit.io import read_json, read_text
+    from uuvkit.io import read_json
 
-    source = str(path)
-    mav = mavlink()
-    waypoint = int(mav.MAV_CMD_NAV_WAYPOINT)
-    lat: list[float] = []
-    lon: list[float] = []
-    alt: list[float] = []
-    frames: list[int] = []
-    suffix = path.suffix.lower()
-    if suffix == ".waypoints" or suffix == ".txt":
-        lines = read_text(path).splitlines()
-        if not lines or not lines[0].startswith("QGC WPL"):
-            raise InvalidInputError("not a QGC WPL file (first line 'QGC WPL 110')",
-                                    source=source, field="header")
-        for number, line in enumerate(lines[2:], start=3):  # line 2 is the home position
-            cells = line.split("\t")
-            if len(cells) != 12:
-                raise InvalidInputError(f"line {number}: 12 tab-separated fields expected, got "
-                                        f"{len(cells)}", source=source, field="items")
-            try:
-                frame, command = int(cells[2]), int(cells[3])
-                values = [float(c) for c in cells[8:11]]
-            except ValueError:
-                raise InvalidInputError(f"line {number}: not a number", source=source,
-                                        field="items") from None
-            if command == waypoint:
-                lat.append(values[0])
-                lon.append(values[1])
-                alt.append(values[2])
-                frames.append(frame)
-        return _checked(source, lat, lon, alt, frames)
+    found = _Waypoints(source=str(path))
+    if path.suffix.lower() in (".waypoints", ".txt"):
+        _read_wpl(path, found)
+        return _checked(found)
     data = read_json(path)
     if isinstance(data, dict) and data.get("fileType") == "Plan":
-        items = data.get("mission", {}).get("items") if isinstance(data.get("mission"),
-                                                                    dict) else None
-        if not isinstance(items, list):
-            raise InvalidInputError("mission.items must be a list", source=source,
-                                    field="mission.items")
-        for k, item in enumerate(items):
-            if not isinstance(item, dict) or item.get("type") != "SimpleItem":
-                continue
-            params = item.get("params")
-            if item.get("command") != waypoint:
-                continue
-            if not isinstance(params, list) or len(params) != 7 or not all(
-                    isinstance(v, int | float) and not isinstance(v, bool) for v in params[4:]):
-                raise InvalidInputError("params must be 7 numbers", source=source,
-                                        field=f"mission.items[{k}].params")
-            lat.append(float(params[4]))
-            lon.append(float(params[5]))
-            alt.append(float(params[6]))
-            frames.append(int(item.get("frame", -1)))
-        return _checked(source, lat, lon, alt, frames)
-    if isinstance(data, dict) and data.get("type") == "FeatureCollection":
-        relative = int(mav.MAV_FRAME_GLOBAL_RELATIVE_ALT)
-        for feature in data.get("features", []):
-            geometry = feature.get("geometry", {}) if isinstance(feature, dict) else {}
-            if geometry.get("type") == "Point":
-                coords = geometry.get("coordinates", [])
-                if len(coords) != 3:
-                    raise InvalidInputError("a waypoint Point needs [lon, lat, z]",
-                                            source=source, field="features")
-                lon.append(float(coords[0]))
-                lat.append(float(coords[1]))
-                alt.append(float(coords[2]))
-                frames.append(relative)
-        return _checked(source, lat, lon, alt, frames)
-    raise InvalidInputError("not a mission: expected a QGroundControl .plan, a QGC WPL "
-                            ".waypoints or a GeoJSON FeatureCollection", source=source,
-                            field="format")
+        _read_plan(data, found)
+    elif isinstance(data, dict) and data.get("type") == "FeatureCollection":
+        _read_geojson(data, found)
+    else:
+        raise found.error("not a mission: expected a QGroundControl .plan, a QGC WPL "
+                          ".waypoints or a GeoJSON FeatureCollection", "format")
+    return _checked(found)
 
 
 def dump_json(data: dict[str, Any]) -> str:
