@@ -29,7 +29,7 @@ import numpy as np
 from uuvkit.errors import SceneError
 from uuvkit.scene.current import MAX_CURRENT_NODES, CurrentField, horizontal_basis
 from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.readers import check_file, one_line, open_netcdf
+from uuvkit.scene.readers import check_declared_size, check_file, one_line, open_netcdf
 
 #: Names of each component (first match wins), then its CF standard name.
 COMPONENTS = {
@@ -100,6 +100,7 @@ def read_current(path: str | os.PathLike[str], *, frame: LocalFrame | None = Non
     path = Path(path)
     check_file(path, field)
     try:
+        check_declared_size(path, MAX_CURRENT_NODES, "current nodes")
         with open_netcdf(path) as data:
             return _read(data, path, frame)
     except SceneError as exc:

@@ -91,6 +91,44 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
                          field=field) from None
 
 
+def netcdf_dimensions(path: Path) -> dict[str, int]:
+    """The dimensions a NetCDF file declares (name -> length), read from its header only."""
+    try:
+        import netCDF4
+
+        with netCDF4.Dataset(path, "r") as data:
+            return {str(name): len(dim) for name, dim in data.dimensions.items()}
+    except Exception:  # noqa: BLE001 - no netCDF4 library, or an HDF5 file it cannot read
+        import h5netcdf
+
+        with h5netcdf.File(path, "r") as data:
+            return {str(name): int(dim.size) for name, dim in data.dimensions.items()}
+
+
+def check_declared_size(path: Path, limit: int, what: str) -> None:
+    """Refuse a NetCDF file declaring a dimension longer than ``limit`` before xarray reads
+    anything: it loads every dimension's coordinate into memory on opening (a 9.8 KB file
+    declaring 1e9 times took 15 GB)."""
+    for name, size in netcdf_dimensions(path).items():
+        if size > limit:
+            raise SceneError(f"{path.name} declares dimension {name!r} of {size} entries, over "
+                             f"the limit of {limit} {what}", field="terrain.file")
+
+
+def check_grid_size(shape: tuple[int, ...], name: str, field: str = "terrain.file") -> None:
+    """Refuse a grid whose declared shape has more than ``MAX_GRID_NODES`` nodes, before its
+    values are read (a 1.6 MB NetCDF declaring 100000 x 100000 asked for 37 GiB)."""
+    from uuvkit.scene.terrain import MAX_GRID_NODES
+
+    nodes = 1
+    for n in shape:
+        nodes *= int(n)
+    if nodes > MAX_GRID_NODES:
+        raise SceneError(f"{name} declares {' x '.join(map(str, shape))} = {nodes} grid nodes, "
+                         f"at most {MAX_GRID_NODES}: cut the grid to the scene's region",
+                         field=field)
+
+
 def open_netcdf(path: Path) -> Any:
     """The file as an ``xarray.Dataset`` (netCDF4, else h5netcdf); use it as a context."""
     import xarray as xr
@@ -102,6 +140,9 @@ def open_netcdf(path: Path) -> Any:
 
 
 def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+    from uuvkit.scene.terrain import MAX_GRID_NODES
+
+    check_declared_size(path, MAX_GRID_NODES, "grid nodes")
     with open_netcdf(path) as data:
         names = [n for n, a in data.data_vars.items() if a.ndim == 2]
         if variable is None:
@@ -113,6 +154,7 @@ def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]
             raise SceneError(f"no variable {variable!r} in {path.name}; 2-D variables: "
                              f"{', '.join(map(str, names))}", field="terrain.variable")
         array = data[variable]
+        check_grid_size(tuple(array.shape), path.name)
         dims = [str(d) for d in array.dims]
         lat = next((d for d in dims if d.lower() in ("lat", "latitude")), None)
         lon = next((d for d in dims if d.lower() in ("lon", "longitude")), None)
@@ -138,6 +180,7 @@ def _read_geotiff(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool
                              "in lat/lon (EPSG:4326) or in local metres (no CRS)",
                              field="terrain.file")
         band = array.isel(band=0)
+        check_grid_size(tuple(band.shape), path.name)
         return band["x"].values, band["y"].values, band.values, geographic
     finally:
         array.close()
@@ -156,11 +199,8 @@ def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
                 break
             header[parts[0].lower()] = float(parts[1])
             lines += 1
+        ncols, nrows, cell = _ascii_header(header, path.name)
         rest = np.loadtxt(handle, dtype=np.float64, ndmin=2)
-    for key in ("ncols", "nrows", "cellsize"):
-        if key not in header:
-            raise SceneError(f"ESRI ASCII header has no {key}", field="terrain.file")
-    ncols, nrows, cell = int(header["ncols"]), int(header["nrows"]), header["cellsize"]
     if rest.shape != (nrows, ncols):
         raise SceneError(f"ESRI ASCII data is {rest.shape[0]} x {rest.shape[1]}, the header "
                          f"says {nrows} x {ncols}", field="terrain.file")
@@ -179,7 +219,45 @@ def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
     return x, y, rest, False
 
 
+def _ascii_header(header: dict[str, float], name: str) -> tuple[int, int, float]:
+    """ncols, nrows, cellsize of an ESRI ASCII header, checked before the data is read."""
+    for key in ("ncols", "nrows", "cellsize"):
+        if key not in header:
+            raise SceneError(f"ESRI ASCII header has no {key}", field="terrain.file")
+    for key in ("ncols", "nrows"):
+        value = header[key]
+        if not (np.isfinite(value) and value == int(value) and value >= 2):
+            raise SceneError(f"ESRI ASCII header: {key} must be an integer >= 2, got {value}",
+                             field="terrain.file")
+    ncols, nrows, cell = int(header["ncols"]), int(header["nrows"]), header["cellsize"]
+    check_grid_size((nrows, ncols), name)
+    if not (np.isfinite(cell) and cell > 0.0):
+        raise SceneError(f"ESRI ASCII header: cellsize must be a finite number > 0, got {cell}",
+                         field="terrain.file")
+    for key in ("xllcorner", "yllcorner", "xllcenter", "yllcenter", "nodata_value"):
+        if key in header and not np.isfinite(header[key]):
+            raise SceneError(f"ESRI ASCII header: {key} must be finite, got {header[key]}",
+                             field="terrain.file")
+    return ncols, nrows, cell
+
+
+def _count_rows(path: Path, limit: int) -> None:
+    """Refuse a text file of more than ``limit`` lines before parsing it (counted in chunks:
+    no more than 1 MiB held)."""
+    lines = 0
+    with open(path, "rb") as handle:
+        while chunk := handle.read(1 << 20):
+            lines += chunk.count(b"\n")
+            if lines > limit:
+                raise SceneError(f"{path.name} has more than {limit} lines (one grid node "
+                                 "each): cut the grid to the scene's region",
+                                 field="terrain.file")
+
+
 def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
+    from uuvkit.scene.terrain import MAX_GRID_NODES
+
+    _count_rows(path, MAX_GRID_NODES + 1000)  # comment lines besides the nodes
     rows = np.loadtxt(path, dtype=np.float64, ndmin=2, comments="#")
     if rows.shape[1] != 3:
         raise SceneError(f"XYZ rows must hold 3 numbers, got {rows.shape[1]}",
