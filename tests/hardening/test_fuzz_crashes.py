@@ -39,16 +39,16 @@ def test_seed_inputs_load(path):
     from uuvkit.errors import UuvkitError
 
     data = path.read_bytes()
-    assert HARNESS.target_of(data) in path.name
+    assert HARNESS.target_of(data)[0] in path.name
     try:
-        HARNESS._load(HARNESS.target_of(data), _write(data))
+        HARNESS._load(HARNESS.target_of(data)[0], _write(data))
     except UuvkitError as exc:  # pragma: no cover - the message is the failure report
         pytest.fail(f"seed {path.name} is refused: {exc}")
 
 
 def _write(data: bytes) -> Path:
-    target = HARNESS.target_of(data)
-    path = HARNESS._FOLDER / f"seed{HARNESS.SUFFIX[target]}"
+    _, suffix = HARNESS.target_of(data)
+    path = HARNESS._FOLDER / f"seed{suffix}"
     path.write_bytes(data[1:])
     return path
 

@@ -311,7 +311,7 @@ def _checked(found: _Waypoints) -> ForeignMission:
             raise found.error(f"longitude must be in [-180, 360] degrees, got {b}",
                               f"{where}.longitude")
         if not (math.isfinite(h) and abs(h) <= MAX_ALTITUDE):
-            raise found.error(f"altitude must be a finite number of metres within "
+            raise found.error(f"must be a finite number of metres within "
                               f"+-{MAX_ALTITUDE:g}, got {h}", f"{where}.altitude")
     allowed = {int(mav.MAV_FRAME_GLOBAL_RELATIVE_ALT), int(mav.MAV_FRAME_GLOBAL_TERRAIN_ALT)}
     for frame, where in zip(found.frames, found.fields, strict=True):

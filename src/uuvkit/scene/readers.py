@@ -231,9 +231,9 @@ def _ascii_header(header: dict[str, float], name: str) -> tuple[int, int, float]
                              field="terrain.file")
     ncols, nrows, cell = int(header["ncols"]), int(header["nrows"]), header["cellsize"]
     check_grid_size((nrows, ncols), name)
-    if not (np.isfinite(cell) and cell > 0.0):
-        raise SceneError(f"ESRI ASCII header: cellsize must be a finite number > 0, got {cell}",
-                         field="terrain.file")
+    if not (np.isfinite(cell) and cell > 0.0 and np.isfinite(cell * max(ncols, nrows))):
+        raise SceneError(f"ESRI ASCII header: cellsize must be a finite number > 0 whose grid "
+                         f"extent is finite, got {cell}", field="terrain.file")
     for key in ("xllcorner", "yllcorner", "xllcenter", "yllcenter", "nodata_value"):
         if key in header and not np.isfinite(header[key]):
             raise SceneError(f"ESRI ASCII header: {key} must be finite, got {header[key]}",
@@ -272,6 +272,35 @@ def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
     return x, y, values, False
 
 
+def _check_stl(path: Path, field: str) -> None:
+    """Refuse a binary STL whose size is not what its header declares (84 bytes + 50 per
+    triangle) before trimesh reads it: trimesh then tries it as ASCII text, through a library
+    (charset_normalizer) that may not be installed. An ASCII STL starts with ``solid`` and is
+    valid UTF-8; anything else is binary."""
+    with open(path, "rb") as handle:
+        head = handle.read(84)
+        ascii_like = head.lstrip().startswith(b"solid")
+        if ascii_like:
+            try:
+                (head + handle.read(1 << 16)).decode("utf-8")
+                return
+            except UnicodeDecodeError as exc:
+                if exc.start < len(head) + (1 << 16) - 4:  # not a character cut at the end
+                    ascii_like = False
+    if ascii_like:
+        return
+    size = path.stat().st_size
+    if size < 84:
+        raise SceneError(f"{path.name!r} is a binary STL of {size} bytes, shorter than its "
+                         "84-byte header", field=field)
+    (count,) = np.frombuffer(head[80:84], dtype="<u4")
+    expected = 84 + 50 * int(count)
+    if size != expected:
+        raise SceneError(f"{path.name!r}: binary STL header declares {int(count)} triangles "
+                         f"({expected} bytes), the file has {size} bytes (truncated?)",
+                         field=field)
+
+
 def read_mesh(path: str | os.PathLike[str], field: str = "file") -> Mesh:
     """Read the triangles of an STL (ASCII or binary), OBJ or PLY file (vertices merged)."""
     path = Path(path)
@@ -279,6 +308,8 @@ def read_mesh(path: str | os.PathLike[str], field: str = "file") -> Mesh:
     if path.suffix.lower() not in MESH_FORMATS:
         raise SceneError(f"unknown mesh format {path.suffix!r}; known: "
                          f"{', '.join(MESH_FORMATS)}", field=field)
+    if path.suffix.lower() == ".stl":
+        _check_stl(path, field)
     try:
         import trimesh
 
