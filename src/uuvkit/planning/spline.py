@@ -86,6 +86,36 @@ def moment_matrix(n_knots: int) -> FloatArray:
     return moments
 
 
+#: Knots up to which :func:`knot_moments` uses the cached dense :func:`moment_matrix` (the
+#: planner's paths, <= 102 knots); longer paths (a survey, a path.json written elsewhere) solve
+#: the banded system instead: O(N) memory, where the dense matrices of 100 000 knots would
+#: need 150 GB.
+DENSE_KNOTS = 200
+
+
+def knot_moments(knots: FloatArray) -> FloatArray:
+    """The moments f''(t_i) ``(N, 3)`` of the not-a-knot spline through ``knots (N, 3)``.
+
+    ``moment_matrix(N) @ knots`` for small N; for N > :data:`DENSE_KNOTS` the same system
+    (rows ``m_{i-1} + 4 m_i + m_{i+1} = 6 (y_{i-1} - 2 y_i + y_{i+1}) / h^2`` and the two
+    not-a-knot rows ``m_0 - 2 m_1 + m_2 = 0``, ``m_{N-3} - 2 m_{N-2} + m_{N-1} = 0``) as a
+    band of width 2 on each side of the diagonal.
+    """
+    n = knots.shape[0]
+    if n <= DENSE_KNOTS:
+        return np.asarray(moment_matrix(n) @ knots, dtype=np.float64)
+    from scipy.linalg import solve_banded
+
+    h = 1.0 / (n - 1)
+    band = np.zeros((5, n))  # band[2 + i - j, j] = lhs[i, j]
+    band[2, 1:-1], band[1, 2:], band[3, :-2] = 4.0, 1.0, 1.0  # rows 1..n-2: 1, 4, 1
+    band[2, 0], band[1, 1], band[0, 2] = 1.0, -2.0, 1.0  # row 0: 1, -2, 1
+    band[2, -1], band[3, -2], band[4, -3] = 1.0, -2.0, 1.0  # row n-1: 1, -2, 1
+    rhs = np.zeros_like(knots)
+    rhs[1:-1] = (knots[:-2] - 2.0 * knots[1:-1] + knots[2:]) * (6.0 / h**2)
+    return np.asarray(solve_banded((2, 2), band, rhs), dtype=np.float64)
+
+
 def spline_matrix(n_knots: int, params: ArrayLike, order: int = 0) -> FloatArray:
     """Matrix ``B (len(params), n_knots)`` with ``f^(order)(params) = B @ knot_values``.
 
@@ -214,7 +244,7 @@ class SplinePath:
         if not np.all(np.isfinite(knots)):
             raise ParameterError("must be finite", field="knots")
         knots.setflags(write=False)
-        moments = moment_matrix(knots.shape[0]) @ knots
+        moments = knot_moments(knots)
         moments.setflags(write=False)
         object.__setattr__(self, "knots", knots)
         object.__setattr__(self, "_moments", moments)
