@@ -31,6 +31,11 @@ _UMASK = _current_umask()
 
 #: Largest input file uuvkit reads (bytes); larger ones are refused rather than parsed.
 MAX_INPUT_BYTES = 16 * 1024 * 1024
+#: Largest result file (``path.json``, ``track.json``) uuvkit reads back. What ``plan`` writes
+#: is bounded by its dense samples (``uuvkit.planning.result.MAX_DENSE_SAMPLES``, about 106
+#: bytes each at worst with the indentation): a 5 km robust plan is 18 MB, a path of 20 km or
+#: more at most about 110 MB. Every command reads what another wrote (a test checks the bound).
+MAX_RESULT_BYTES = 256 * 1024 * 1024
 #: Largest TOML file (scene, vehicle) uuvkit reads: a 10 000-obstacle scene is about 1 MB, and
 #: a larger file is refused at once instead of after seconds of parsing.
 MAX_TOML_BYTES = 2 * 1024 * 1024
@@ -337,9 +342,10 @@ def parse_json(text: str, source: str) -> Any:
     return check_data(data, source)
 
 
-def read_json(path: str | os.PathLike[str]) -> Any:
-    """Parse a JSON file safely (see :func:`parse_json`); at most :data:`MAX_INPUT_BYTES`."""
-    return parse_json(read_text(path), str(path))
+def read_json(path: str | os.PathLike[str], *, max_bytes: int = MAX_INPUT_BYTES) -> Any:
+    """Parse a JSON file safely (see :func:`parse_json`); at most ``max_bytes``
+    (:data:`MAX_INPUT_BYTES`; :data:`MAX_RESULT_BYTES` for uuvkit's own results)."""
+    return parse_json(read_text(path, max_bytes=max_bytes), str(path))
 
 
 def load_with_source(

@@ -171,3 +171,16 @@ def check_keys(data: Any, required: Iterable[str], optional: Iterable[str] = (),
             raise error(f"missing; {what} needs {', '.join(required)}",
                         field=f"{prefix}.{key}" if prefix else key)
     return dict(data)
+
+
+def format_version(data: dict[str, Any], supported: int, source: str | None,
+                   error: type[InvalidInputError] = InvalidInputError) -> int:
+    """The ``version`` of a uuvkit document: absent (read as 1, as hand-written files are) or
+    an integer from 1 to ``supported``. A later version is refused, not read as if it were
+    this one (its fields may mean something else)."""
+    version = data.get("version", 1)
+    if isinstance(version, bool) or not isinstance(version, int) or not (
+            1 <= version <= supported):
+        raise error(f"this uuvkit reads versions 1 to {supported}, got {version!r}; a newer "
+                    "uuvkit wrote it?", source=source, field="version")
+    return version

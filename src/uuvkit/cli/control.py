@@ -91,10 +91,10 @@ def load_plan(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any]:
 
     path = Path(ref)
     if path.suffix == ".json":
-        from uuvkit.io import read_json
+        from uuvkit.io import MAX_RESULT_BYTES, read_json
         from uuvkit.planning.result import PlanResult
 
-        result = PlanResult.from_json(read_json(path), source=ref)
+        result = PlanResult.from_json(read_json(path, max_bytes=MAX_RESULT_BYTES), source=ref)
         return scene_from_mapping(result.scene), result
     from uuvkit.optimize import Budget
     from uuvkit.planning import plan

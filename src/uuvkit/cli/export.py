@@ -57,12 +57,13 @@ def export(path_json: Path, fmt: str, out: Path, origin: str | None, clearance: 
            tolerance: float, speed: float | None, altitude_frame: str, force: bool) -> None:
     """Write the path of PATH_JSON as a mission whose straight legs are certified clear."""
     from uuvkit.export.mission import plan_mission
-    from uuvkit.io import check_output_dir, prepare_output_dir, read_json
+    from uuvkit.io import MAX_RESULT_BYTES, check_output_dir, prepare_output_dir, read_json
     from uuvkit.planning.result import PlanResult
 
     latlon = parse_origin(origin)
-    plan = PlanResult.from_json(read_json(path_json), source=str(path_json))
     check_output_dir(out, "export", force=force)
+    plan = PlanResult.from_json(read_json(path_json, max_bytes=MAX_RESULT_BYTES),
+                                source=str(path_json))
     found = plan_mission(plan, fmt, origin=latlon, clearance=clearance, tolerance=tolerance,
                          speed=speed, altitude_frame=altitude_frame)  # type: ignore[arg-type]
     prepare_output_dir(out, "export", force)  # only once everything is known to work

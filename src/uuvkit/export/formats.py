@@ -373,7 +373,8 @@ def _read_plan(data: dict[str, Any], found: _Waypoints) -> None:
                 _number(v) for v in params[4:]):
             raise found.error("params must be 7 numbers", f"{where}.params")
         frame = item.get("frame")
-        if not _number(frame) or frame != int(frame):  # 3.9 is no frame, not frame 3
+        if not isinstance(frame, int | float) or isinstance(frame, bool) or frame != int(frame):
+            # 3.9 is no frame (not frame 3), nor are "three" and null
             raise found.error(f"must be an integer MAVLink frame, got "
                               f"{json.dumps(frame)[:40]}", f"{where}.frame")
         found.add(where, float(params[4]), float(params[5]), float(params[6]), int(frame))

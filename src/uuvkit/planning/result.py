@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.planning.spline import SplinePath
 from uuvkit.scene import Scene, scene_from_mapping, scene_to_mapping
@@ -177,6 +178,7 @@ class PlanResult:
 
         if not isinstance(data, dict) or data.get("format") != "uuvkit.path":
             raise bad("not a uuvkit path.json (format must be 'uuvkit.path')", "format")
+        validation.format_version(data, 1, source)
         if "scene" not in data:
             raise bad("missing", "scene")
         try:

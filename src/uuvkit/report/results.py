@@ -143,10 +143,10 @@ def read_trajectory_csv(path: Path) -> FloatArray:
 
 def read_result(path: str | os.PathLike[str]) -> ResultView:
     """One ``path.json`` or ``track.json`` as a view."""
-    from uuvkit.io import read_json
+    from uuvkit.io import MAX_RESULT_BYTES, read_json
 
     p = Path(path)
-    data = read_json(p)
+    data = read_json(p, max_bytes=MAX_RESULT_BYTES)
     kind = _kind(data)
     try:
         if kind is None:
@@ -206,11 +206,11 @@ def read_results(path: str | os.PathLike[str]) -> list[ResultView]:
         raise InvalidInputError("file or folder not found", source=str(p))
     if not p.is_dir():
         return [read_result(p)]
-    from uuvkit.io import read_json
+    from uuvkit.io import MAX_RESULT_BYTES, read_json
 
     views: list[ResultView] = []
     for candidate in sorted(p.glob("*.json")):
-        if _kind(read_json(candidate)) is None:
+        if _kind(read_json(candidate, max_bytes=MAX_RESULT_BYTES)) is None:
             continue
         _merge(views, read_result(candidate), candidate.stem)
     if not views:

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.control.params import CHANNELS
 from uuvkit.errors import InvalidInputError
@@ -156,6 +157,7 @@ class TrackResult:
 
         if not isinstance(data, dict) or data.get("format") != TRACK_FORMAT:
             raise bad(f"not a uuvkit track.json (format must be {TRACK_FORMAT!r})", "format")
+        validation.format_version(data, 1, source)
         for name in ("scene", "knots", "speed_m_s", "runs", "trajectory"):
             if name not in data:
                 raise bad("missing", name)

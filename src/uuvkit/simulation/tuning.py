@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.control.params import ControllerParams, IT2Params, PIDParams, T1Params
 from uuvkit.errors import InvalidInputError, ParameterError
@@ -312,6 +313,7 @@ def load_params(path: str | Path, controller: str | None = None, *,
     if not isinstance(data, dict) or data.get("format") != "uuvkit.controller-params":
         raise InvalidInputError("not a uuvkit params.json (format must be "
                                 "'uuvkit.controller-params')", source=str(path), field="format")
+    validation.format_version(data, 1, str(path))
     kind = data.get("controller")
     if controller is not None and kind != controller:
         raise InvalidInputError(f"holds {kind!r} parameters, not {controller!r}",
