@@ -32,10 +32,11 @@ _UMASK = _current_umask()
 #: Largest input file uuvkit reads (bytes); larger ones are refused rather than parsed.
 MAX_INPUT_BYTES = 16 * 1024 * 1024
 #: Largest result file (``path.json``, ``track.json``) uuvkit reads back. What ``plan`` writes
-#: is bounded by its dense samples (``uuvkit.planning.result.MAX_DENSE_SAMPLES``, about 106
-#: bytes each at worst with the indentation): a 5 km robust plan is 18 MB, a path of 20 km or
-#: more at most about 110 MB. Every command reads what another wrote (a test checks the bound).
-MAX_RESULT_BYTES = 256 * 1024 * 1024
+#: is bounded by its dense samples (``uuvkit.planning.result.MAX_DENSE_SAMPLES`` of at most
+#: ``SAMPLE_JSON_BYTES`` each): a 5 km robust plan is 18 MB, any path at most about 27 MB, so
+#: every command reads what another wrote (tests check the bound and a long path's round
+#: trip). The margin is for track.json's trajectories and hand-made files.
+MAX_RESULT_BYTES = 128 * 1024 * 1024
 #: Largest TOML file (scene, vehicle) uuvkit reads: a 10 000-obstacle scene is about 1 MB, and
 #: a larger file is refused at once instead of after seconds of parsing.
 MAX_TOML_BYTES = 2 * 1024 * 1024

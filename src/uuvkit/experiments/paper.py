@@ -18,11 +18,14 @@ from typing import Any
 
 import numpy as np
 
+from uuvkit.errors import ParameterError
 from uuvkit.optimize import PAPER_ALGORITHMS, Budget
 
 ENVIRONMENTS = ("open-water", "two-cylinders", "holed-wall")
 ALGORITHMS = PAPER_ALGORITHMS  # the registry's (uuvkit.optimize): ica, pso, abc
 CONTROLLERS = ("pid", "t1", "it2")
+#: Most seeded runs per environment and algorithm (the paper has 25; 10 000 take days).
+MAX_RUNS = 10_000
 #: PR counts runs whose cost is within this fraction of the best cost of the environment.
 PR_TOLERANCE = 0.10
 
@@ -109,6 +112,10 @@ def table6_params(*, runs: int, iterations: int, population: int | None = None,
     """
     from dataclasses import asdict
 
+    if isinstance(runs, bool) or not isinstance(runs, int) or not 1 <= runs <= MAX_RUNS:
+        # the parameter list is built whole: 1e9 runs asked for 7.6 GB before anything ran
+        raise ParameterError(f"must be an integer from 1 to {MAX_RUNS}, got {runs!r}",
+                             field="runs")
     options = {alg: asdict(algorithm_options(alg, population=population, variant=variant))
                for alg in algorithms}
     return [{"scene": env, "algorithm": alg, "iterations": iterations, "population": population,

@@ -22,8 +22,14 @@ from uuvkit.scene import Scene, scene_from_mapping, scene_to_mapping
 
 #: Largest spacing between the dense samples written with a path, m (at most 5 cm).
 DENSE_SPACING = 0.02
-#: Most dense samples written with a path (24 MB): a longer path than 20 km is sampled coarser.
-MAX_DENSE_SAMPLES = 1_000_000
+#: Most dense samples written with a path: a path longer than 5 km is sampled coarser. Its
+#: path.json is then at most about 27 MB (106 bytes a sample at worst, indented), which every
+#: command reads back (``uuvkit.io.MAX_RESULT_BYTES``), and planning stays under 500 MB (a
+#: million samples took 950 MB and 20 s of writing).
+MAX_DENSE_SAMPLES = 250_000
+#: Bytes a dense sample takes in path.json at worst: three 24-character floats on lines of
+#: their own, indented by 6, and the brackets (``[\n``, ``],\n``, indented by 4).
+SAMPLE_JSON_BYTES = 3 * (6 + 24 + 2) + (4 + 2) + (4 + 3)
 
 
 @dataclass(frozen=True)

@@ -40,6 +40,8 @@ _GAUSS_NODES = 8
 _SUBDIVISIONS = 32
 #: Newton steps that invert arc length in :meth:`SplinePath.resample_parameters`.
 _NEWTON_STEPS = 6
+#: Targets inverted at once by :meth:`SplinePath.resample_parameters` (about 30 MB of scratch).
+_BLOCK = 1 << 16
 
 
 def knot_parameters(n_knots: int) -> FloatArray:
@@ -384,6 +386,15 @@ class SplinePath:
         # a hair more intervals so that Newton's last-digit error cannot exceed the spacing
         count = max(1, math.ceil(total / spacing * (1.0 + 1e-9)))
         targets = total * np.arange(count + 1) / count
+        # in blocks: the Gauss nodes of a million targets at once held about 1 GB
+        k = np.concatenate([self._invert_length(grid, cumulative, targets[i:i + _BLOCK])
+                            for i in range(0, targets.size, _BLOCK)])
+        k[0], k[-1] = 0.0, 1.0
+        return k
+
+    def _invert_length(self, grid: FloatArray, cumulative: FloatArray,
+                       targets: FloatArray) -> FloatArray:
+        """Parameters at arc lengths ``targets`` (m): Newton on each grid piece."""
         piece = np.clip(np.searchsorted(cumulative, targets, side="right") - 1, 0, len(grid) - 2)
         a, b = grid[piece], grid[piece + 1]
         span = cumulative[piece + 1] - cumulative[piece]
@@ -395,7 +406,6 @@ class SplinePath:
             speed = self.speed(k)
             step = np.divide(error, speed, out=np.zeros_like(error), where=speed > 0)
             k = np.clip(k - step, a, b)
-        k[0], k[-1] = 0.0, 1.0
         return k
 
     def resample(self, spacing: float) -> FloatArray:

@@ -29,6 +29,22 @@ from uuvkit.scene.solids import MeshObstacle, Terrain
 MAX_OBSTACLES = 10_000
 
 
+#: Largest coordinate of the bounds, m (1000 km from the origin; a local frame's flat-Earth
+#: tangent plane is already kilometres off the surface there); the dense samples of a path
+#: are capped apart from it (``uuvkit.planning.result.MAX_DENSE_SAMPLES``). Bounds of +-1e9 m
+#: took 35 s to write an 88 MB path.json, and +-1e308 overflowed the cost to inf.
+MAX_COORDINATE = 1e6
+
+
+def _check_extent(low: Vector3, high: Vector3) -> None:
+    for name, corner in (("bounds.min", low), ("bounds.max", high)):
+        worst = max(abs(c) for c in corner)
+        if worst > MAX_COORDINATE:
+            raise SceneError(f"must be within {MAX_COORDINATE:g} m of the origin in every "
+                             f"axis, got {worst:g} m (place the origin near the area)",
+                             field=name)
+
+
 #: The scene as arrays for the compiled kernels: its :class:`~uuvkit.scene.field.CompiledField`.
 PackedScene = CompiledField
 
@@ -83,6 +99,7 @@ class Scene:
         object.__setattr__(self, "start", as_vector3(self.start, "start"))
         object.__setattr__(self, "goal", as_vector3(self.goal, "goal"))
         low, high = corners(self.bounds_min, self.bounds_max, "bounds.min", "bounds.max")
+        _check_extent(low, high)
         object.__setattr__(self, "bounds_min", low)
         object.__setattr__(self, "bounds_max", high)
         object.__setattr__(self, "clearance", non_negative(self.clearance, "clearance"))
