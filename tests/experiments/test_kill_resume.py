@@ -119,3 +119,43 @@ def test_ctrl_c_stops_cleanly_keeps_finished_runs_and_resumes(tmp_path: Path,
     assert stable_table(resumed.records) == uninterrupted
     for spec in (RunSpec("sweep", p, 0) for p in sweep_params(RUNS, delay=DELAY)):
         assert read_record(record_path(out, spec.key)) is not None
+
+
+def _children(pid: int) -> list[int]:
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if int(fields[1]) == pid and fields[0] != "Z":
+            found.append(int(stat.parent.name))
+    return found
+
+
+def _running(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (OSError, IndexError):
+        return False
+    return state != "Z"
+
+
+@pytest.mark.slow
+def test_workers_exit_when_the_main_process_is_killed(tmp_path: Path) -> None:
+    # issue 27: kill -9 of the main process alone (not its group) left both workers alive
+    # for about 5 minutes (loky's idle timeout)
+    out = tmp_path / "killed-main"
+    proc = start_sweep(out)
+    wait_for_records(out, 2, proc)
+    workers = [p for p in _children(proc.pid) if _running(p)]
+    assert len(workers) >= 2, workers  # the pool (and loky's resource tracker) is up
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=10)
+    deadline = time.monotonic() + 10.0
+    while any(_running(p) for p in workers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    alive = [p for p in workers if _running(p)]
+    for pid in alive:  # leave nothing behind even when the test fails
+        os.kill(pid, signal.SIGKILL)
+    assert alive == [], alive

@@ -107,6 +107,54 @@ def execute_run(fn: RunFunction, payload: Payload, out_dir: str | None) -> dict[
     return record
 
 
+#: Seconds between a local worker's checks that the process that started it still lives.
+PARENT_POLL_S = 0.5
+_WATCHED: list[int] = []  # the parent this worker process watches (set once)
+
+
+def exit_with_parent(parent: int) -> None:
+    """End this worker process soon after ``parent`` (the runner) dies, even by SIGKILL.
+
+    A daemon thread, started once per process, polls :func:`os.getppid`: a process whose parent
+    dies is handed to another (init or a subreaper) at once, even while the dead parent is a
+    zombie, so a changed parent means the runner is gone. Loky's workers otherwise lived on for
+    their 300 s idle timeout (two of 230 MB each). Called in the runner itself, it does nothing.
+    """
+    import threading
+
+    if _WATCHED or os.getpid() == parent:
+        return
+    _WATCHED.append(parent)
+    start = os.getppid()
+
+    def watch() -> None:
+        while True:
+            time.sleep(PARENT_POLL_S)
+            if start == parent and os.getppid() != parent:
+                os._exit(1)
+            if start != parent and not _alive(parent):  # started through a helper process
+                os._exit(1)
+
+    threading.Thread(target=watch, name="uuvkit-parent-watch", daemon=True).start()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:
+        return True
+    return True
+
+
+def execute_local_run(fn: RunFunction, payload: Payload, out_dir: str | None,
+                      parent: int) -> dict[str, Any]:
+    """:func:`execute_run` in a local worker that exits when ``parent`` dies."""
+    exit_with_parent(parent)
+    return execute_run(fn, payload, out_dir)
+
+
 def run_serial(
     fn: RunFunction, payloads: Sequence[Payload], out_dir: Path
 ) -> Iterator[dict[str, Any]]:
@@ -127,7 +175,9 @@ def run_joblib(
 
     parallel = Parallel(n_jobs=workers, backend="loky", return_as="generator_unordered",
                         batch_size="auto")
-    outputs = parallel(delayed(execute_run)(fn, p, str(out_dir)) for p in payloads)
+    parent = os.getpid()
+    outputs = parallel(delayed(execute_local_run)(fn, p, str(out_dir), parent)
+                       for p in payloads)
     try:
         yield from outputs
     finally:
