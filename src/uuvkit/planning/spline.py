@@ -88,34 +88,31 @@ def moment_matrix(n_knots: int) -> FloatArray:
     return moments
 
 
-#: Knots up to which :func:`knot_moments` uses the cached dense :func:`moment_matrix` (the
-#: planner's paths, <= 102 knots); longer paths (a survey, a path.json written elsewhere) solve
-#: the banded system instead: O(N) memory, where the dense matrices of 100 000 knots would
-#: need 150 GB.
-DENSE_KNOTS = 200
+#: Above this many knots the moments are solved as a banded system (a survey path has 10^3-10^4
+#: knots: the dense (N, N) inverse of :func:`moment_matrix` would take O(N^3) time and N^2 memory).
+BANDED_KNOTS = 256
 
 
-def knot_moments(knots: FloatArray) -> FloatArray:
-    """The moments f''(t_i) ``(N, 3)`` of the not-a-knot spline through ``knots (N, 3)``.
+def _knot_moments(knots: FloatArray) -> FloatArray:
+    """Moments ``(N, 3)`` of the not-a-knot spline through ``knots (N, 3)``.
 
-    ``moment_matrix(N) @ knots`` for small N; for N > :data:`DENSE_KNOTS` the same system
-    (rows ``m_{i-1} + 4 m_i + m_{i+1} = 6 (y_{i-1} - 2 y_i + y_{i+1}) / h^2`` and the two
-    not-a-knot rows ``m_0 - 2 m_1 + m_2 = 0``, ``m_{N-3} - 2 m_{N-2} + m_{N-1} = 0``) as a
-    band of width 2 on each side of the diagonal.
+    The same equations as :func:`moment_matrix` (module docstring); for N > :data:`BANDED_KNOTS`
+    solved as the banded system they are (2 sub- and 2 super-diagonals: the not-a-knot rows
+    reach two neighbours), O(N), with scipy.
     """
     n = knots.shape[0]
-    if n <= DENSE_KNOTS:
-        return np.asarray(moment_matrix(n) @ knots, dtype=np.float64)
+    if n <= BANDED_KNOTS:
+        return moment_matrix(n) @ knots
     from scipy.linalg import solve_banded
 
     h = 1.0 / (n - 1)
-    band = np.zeros((5, n))  # band[2 + i - j, j] = lhs[i, j]
-    band[2, 1:-1], band[1, 2:], band[3, :-2] = 4.0, 1.0, 1.0  # rows 1..n-2: 1, 4, 1
-    band[2, 0], band[1, 1], band[0, 2] = 1.0, -2.0, 1.0  # row 0: 1, -2, 1
-    band[2, -1], band[3, -2], band[4, -3] = 1.0, -2.0, 1.0  # row n-1: 1, -2, 1
+    bands = np.zeros((5, n))  # row 2 + i - j holds lhs[i, j]
+    bands[2, 1:-1], bands[1, 2:], bands[3, :-2] = 4.0, 1.0, 1.0
+    bands[2, 0], bands[1, 1], bands[0, 2] = 1.0, -2.0, 1.0  # lhs[0, :3]
+    bands[2, -1], bands[3, -2], bands[4, -3] = 1.0, -2.0, 1.0  # lhs[-1, -3:]
     rhs = np.zeros_like(knots)
     rhs[1:-1] = (knots[:-2] - 2.0 * knots[1:-1] + knots[2:]) * (6.0 / h**2)
-    return np.asarray(solve_banded((2, 2), band, rhs), dtype=np.float64)
+    return np.asarray(solve_banded((2, 2), bands, rhs), dtype=np.float64)
 
 
 def spline_matrix(n_knots: int, params: ArrayLike, order: int = 0) -> FloatArray:
@@ -246,7 +243,7 @@ class SplinePath:
         if not np.all(np.isfinite(knots)):
             raise ParameterError("must be finite", field="knots")
         knots.setflags(write=False)
-        moments = knot_moments(knots)
+        moments = _knot_moments(knots)
         moments.setflags(write=False)
         object.__setattr__(self, "knots", knots)
         object.__setattr__(self, "_moments", moments)
