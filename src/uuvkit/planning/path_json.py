@@ -32,6 +32,10 @@ from uuvkit.planning.records import (
 from uuvkit.planning.survey.records import SurveyReport
 from uuvkit.scene import Scene, scene_from_mapping
 
+#: Most knots a path.json may hold: plan writes at most 102, a survey one a metre or less
+#: apart (a 200 km survey). Reading, certifying and exporting then take O(knots) time and
+#: bounded memory (the spline works in blocks).
+MAX_KNOTS = 200_000
 #: The top-level keys of version 2 (``format`` and ``version`` besides).
 TOP_LEVEL = ("scene", "algorithm", "mode", "objective", "seed", "iterations", "nfev", "status",
              "message", "cost", "length", "certification", "control_points", "knots",
@@ -132,6 +136,9 @@ def read_plan(cls: type[Any], data: Any, source: str | None) -> Any:
     scene = _scene(data, source)
     knots = read.points("knots", 2)
     assert knots is not None
+    if knots.shape[0] > MAX_KNOTS:
+        raise read.bad(f"at most {MAX_KNOTS} knots, got {knots.shape[0]} (the certificate and "
+                       "the export subdivide every knot interval)", "knots")
     control = read.points("control_points", 0)
     samples = read.points("samples", 0)
     mode = read.text("mode", "paper")

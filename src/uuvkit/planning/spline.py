@@ -40,7 +40,8 @@ _GAUSS_NODES = 8
 _SUBDIVISIONS = 32
 #: Newton steps that invert arc length in :meth:`SplinePath.resample_parameters`.
 _NEWTON_STEPS = 6
-#: Targets inverted at once by :meth:`SplinePath.resample_parameters` (about 30 MB of scratch).
+#: Pieces integrated (and targets inverted) at once by :meth:`SplinePath._integrate_speed` and
+#: :meth:`SplinePath.resample_parameters`: about 30 MB of scratch, whatever the path's length.
 _BLOCK = 1 << 16
 
 
@@ -344,6 +345,9 @@ class SplinePath:
         """Gauss-Legendre integral of the speed over each [a_i, b_i] (one polynomial piece)."""
         nodes, weights = np.polynomial.legendre.leggauss(_GAUSS_NODES)
         mid, half = 0.5 * (a + b), 0.5 * (b - a)
+        if a.size > _BLOCK:  # in blocks: 8 nodes x 3 coefficients of 10^6 pieces are GBs
+            return np.concatenate([self._integrate_speed(a[i:i + _BLOCK], b[i:i + _BLOCK])
+                                   for i in range(0, a.size, _BLOCK)])
         k = mid[:, None] + half[:, None] * nodes
         return half * (self.speed(k) @ weights)
 
@@ -383,7 +387,7 @@ class SplinePath:
         # a hair more intervals so that Newton's last-digit error cannot exceed the spacing
         count = max(1, math.ceil(total / spacing * (1.0 + 1e-9)))
         targets = total * np.arange(count + 1) / count
-        # in blocks: the Gauss nodes of a million targets at once held about 1 GB
+        # in blocks: Newton's Gauss nodes of a million targets at once held about 1 GB
         k = np.concatenate([self._invert_length(grid, cumulative, targets[i:i + _BLOCK])
                             for i in range(0, targets.size, _BLOCK)])
         k[0], k[-1] = 0.0, 1.0
