@@ -1,5 +1,6 @@
 #!/bin/sh
-# A fixed-budget coverage-guided fuzz run of uuvkit's scene, vehicle, path and params loaders.
+# A fixed-budget coverage-guided fuzz run of uuvkit's loaders and readers (scene, vehicle, path,
+# params, terrain, mesh, current and mission files).
 #   fuzz/run.sh [SECONDS]        (default 30; at most 60 in CI)
 # Needs atheris (pip install "atheris>=2.3"). New interesting inputs go to a temporary folder;
 # a crash is written to fuzz/crashes/ (keep it: tests/hardening/test_fuzz_crashes.py replays

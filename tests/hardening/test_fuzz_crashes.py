@@ -79,8 +79,9 @@ def test_the_oracle_catches_what_it_must(monkeypatch):
 
 @pytest.mark.slow
 def test_short_coverage_guided_fuzz_run(tmp_path):
-    """fuzz/run.sh with a 15 s budget (FUZZ_SECONDS to change it) finds no crash."""
-    seconds = os.environ.get("FUZZ_SECONDS", "15")
+    """fuzz/run.sh over every reader for 60 s (FUZZ_SECONDS to change it), the address space
+    capped (an allocation bomb is a finding), finds no crash."""
+    seconds = os.environ.get("FUZZ_SECONDS", "60")
     shutil.copytree(FUZZ, tmp_path / "fuzz", ignore=shutil.ignore_patterns("crashes"))
     (tmp_path / "fuzz" / "crashes").mkdir()
     env = {**os.environ, "PYTHON": sys.executable}

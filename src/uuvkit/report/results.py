@@ -248,7 +248,12 @@ def view_report(views: list[ResultView], title: str | None = None) -> Any:
     report = Report(title or f"uuvkit view: {names}",
                     introduction="Read from " + ", ".join(s for v in views for s in v.sources))
     for view in views:
-        figure = scene_figure(view.scene, view.paths, view.trajectories, view.points)
+        try:
+            figure = scene_figure(view.scene, view.paths, view.trajectories, view.points)
+        except UuvkitError as exc:  # a bad obstacle is found drawing it: name the file
+            if exc.source is None and view.sources:
+                exc = exc.with_prefix("scene").with_source(view.sources[0])
+            raise exc from None
         report.add_view(figure, view.name, caption=str(view.scene.get("description", "")))
     for view in views:
         if view.summary:

@@ -84,7 +84,9 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
     except SceneError as exc:
         if exc.field in (path.name, None):
             exc.field = field
-            exc.args = (exc.message,)
+        if path.name not in exc.problem:  # the scene names its own file: say the grid's too
+            exc.problem = f"{path.name}: {exc.problem}"
+        exc.args = (exc.message,)
         raise
     except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
         raise SceneError(f"cannot read {path.name!r} as {kind}: {_one_line(exc)}",

@@ -1,0 +1,242 @@
+"""The cases of issue 27, each through a real ``uuvkit`` process: a one-line exit-2 error naming
+the file and the field (or a correct result), within 2 s of CPU time and 500 MB.
+
+The inputs are the regression corpus ``fuzz/crashes/issue27-*`` (written by
+``fuzz/make_corpus.py``; its first byte says the reader), put where a scene or
+``check-mission`` names them. Each process runs with its address space capped
+(``RLIMIT_AS``, :data:`ADDRESS_SPACE`), so an allocation bomb dies as a MemoryError (exit 70,
+an internal error: a failure here), and its peak resident memory and CPU time come from
+``os.wait4``. CPU time, not wall time: the suite shares two cores with others, and a process
+waiting for a core is not slow.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import subprocess
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hardening_helpers import SCENE_TOML, path_document, write_json
+
+FUZZ = Path(__file__).resolve().parents[2] / "fuzz" / "crashes"
+UUVKIT = str(Path(sys.executable).parent / "uuvkit")
+#: Address space of each process: the imports of numpy, numba and xarray map about 1 GB of it
+#: (not resident); 500 MB resident is checked separately.
+ADDRESS_SPACE = 2 * 1024**3
+MAX_RSS_MB = 500.0
+MAX_CPU_S = 2.0
+ORIGIN = "54.33,10.15"
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    argv: list[str]
+    expect: list[str]  # substrings of the one line (file and field)
+    codes: tuple[int, ...] = (2,)
+    files: dict[str, bytes] = field(default_factory=dict)
+
+
+def corpus(name: str) -> bytes:
+    """A kept input without its first (reader-choosing) byte: the file itself."""
+    return (FUZZ / f"issue27-{name}").read_bytes()[1:]
+
+
+SCENE_HEAD = ('name = "t"\nstart = [-8.0, 0.0, -3.0]\ngoal = [8.0, 0.0, -3.0]\n'
+              "[bounds]\nmin = [-10.0, -10.0, -12.0]\nmax = [10.0, 10.0, 0.0]\n"
+              "[origin]\nlatitude = 54.33\nlongitude = 10.15\n")
+
+
+def scene_with(table: str, file: str, data: bytes) -> dict[str, bytes]:
+    return {"scene.toml": (SCENE_HEAD + table.format(file=file)).encode(), file: data}
+
+
+TERRAIN = '[terrain]\nfile = "{file}"\n'
+CURRENT = '[current]\nfile = "{file}"\n'
+MESH = '[[obstacles]]\ntype = "mesh"\nfile = "{file}"\n'
+
+
+def terrain_case(name: str, file: str) -> Case:
+    return Case(f"terrain-{name}", ["scene", "check", "scene.toml"],
+                ["scene.toml", "terrain.file", file], files=scene_with(TERRAIN, file,
+                                                                       corpus(name)))
+
+
+def mission_case(name: str, file: str, field_name: str) -> Case:
+    return Case(f"mission-{name}", ["check-mission", file, "--scene", "holed-wall",
+                                    "--origin", ORIGIN], [file, field_name],
+                files={file: corpus(name)})
+
+
+CASES = [
+    terrain_case("netcdf-100000x100000", "big.nc"),
+    terrain_case("netcdf-20000x20000", "big.nc"),
+    terrain_case("geotiff-100000x100000", "big.tif"),
+    terrain_case("asc-ncols-inf", "grid.asc"),
+    terrain_case("asc-100000x100000", "grid.asc"),
+    terrain_case("asc-cellsize-1e308", "grid.asc"),
+    Case("current-1e9-times", ["scene", "check", "scene.toml"],
+         ["scene.toml", "current.file", "declares dimension 'time'"],
+         files=scene_with(CURRENT, "c.nc", corpus("current-1e9-times"))),
+    Case("current-1e300", ["scene", "check", "scene.toml"],
+         ["scene.toml", "current.file", "c.nc"],
+         files=scene_with(CURRENT, "c.nc", corpus("current-1e300"))),
+    Case("stl-truncated", ["scene", "check", "scene.toml"],
+         ["scene.toml", "obstacles[0].file", "part.stl", "truncated"],
+         files=scene_with(MESH, "part.stl", corpus("stl-truncated"))),
+    mission_case("plan-frame-three", "m.plan", "mission.items[0].frame"),
+    mission_case("plan-frame-null", "m.plan", "mission.items[0].frame"),
+    mission_case("plan-frame-3.9", "m.plan", "mission.items[0].frame"),
+    mission_case("plan-altitude-1e308", "m.plan", "mission.items[1].altitude"),
+    mission_case("waypoints-nan-altitude", "m.waypoints", "line 4.altitude"),
+    mission_case("geojson-coordinates-5", "m.geojson", "features[0].geometry.coordinates"),
+    mission_case("geojson-geometry-null", "m.geojson", "items"),
+    mission_case("geojson-altitude-null", "m.geojson", "features[0].geometry.coordinates"),
+    mission_case("geojson-features-7", "m.geojson", "features"),
+    Case("bounds-1e9", ["plan", "b.toml", "--iterations", "5", "--out", "o"],
+         ["b.toml", "bounds.min", "within 1e+06 m"],
+         files={"b.toml": SCENE_TOML.replace("[-1.0, -5.0, -10.0]", "[-1e9, -1e9, -1e9]")
+                .encode()}),
+    Case("bounds-1e308", ["plan", "b.toml", "--iterations", "5", "--out", "o"],
+         ["b.toml", "bounds.min"],
+         files={"b.toml": SCENE_TOML.replace("[-1.0, -5.0, -10.0]", "[-1e308, -1e308, -1e308]")
+                .encode()}),
+    Case("experiment-runs-1e9", ["experiment", "table6", "--runs", "1000000000", "--out", "o"],
+         ["--runs", "10000"]),
+    Case("out-below-a-file", ["plan", "s.toml", "--iterations", "5", "--out", "f/sub"],
+         ["f/sub", "is below the file"], files={"s.toml": SCENE_TOML.encode(), "f": b"x"}),
+    Case("out-in-a-system-folder", ["plan", "s.toml", "--iterations", "5", "--out",
+                                    "/proc/uuvkit-out"],
+         ["/proc/uuvkit-out", "cannot write"], files={"s.toml": SCENE_TOML.encode()}),
+    Case("out-holding-a-users-tmp", ["plan", "s.toml", "--iterations", "5", "--out", "u"],
+         ["u", "holds other files (.backup.tmp)"],
+         files={"s.toml": SCENE_TOML.encode(), "u/.backup.tmp": b"x\n"}),
+]
+
+
+def _documents(folder: Path) -> None:
+    """The path/track/params documents of the version and bad-obstacle cases."""
+    write_json(folder / "v99.json", path_document(version=99))
+    bad = json.loads(json.dumps(path_document()))  # a copy: the helper shares its scene
+    bad["scene"]["obstacles"][0]["radius"] = -1.0
+    write_json(folder / "bad.json", bad)
+    params = json.loads(Path(__file__).resolve().parents[2].joinpath(
+        "fuzz", "corpus", "params-pid").read_bytes()[1:])
+    params["version"] = 99
+    write_json(folder / "params.json", params)
+
+
+DOCUMENT_CASES = [
+    Case("path-version-99", ["track", "v99.json", "--controller", "pid", "--out", "o"],
+         ["v99.json", "version"]),
+    Case("params-version-99", ["track", "ok.json", "--controller", "pid", "--params",
+                               "params.json", "--out", "o"], ["params.json", "version"]),
+    Case("view-bad-obstacle", ["view", "bad.json", "--out", "o/view.html"],
+         ["bad.json", "scene.obstacles[0].radius"]),
+]
+
+
+def run(folder: Path, argv: list[str]) -> tuple[int, str, str, float, float]:
+    """``uuvkit argv`` in ``folder`` with the address space capped: exit code, stdout,
+    stderr, CPU seconds and peak resident MB."""
+    def cap() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE, ADDRESS_SPACE))
+
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    out, err = folder / ".stdout", folder / ".stderr"
+    with open(out, "wb") as o, open(err, "wb") as e:
+        proc = subprocess.Popen([UUVKIT, *argv], cwd=folder, stdout=o, stderr=e, env=env,
+                                preexec_fn=cap)
+        _, status, usage = os.wait4(proc.pid, 0)
+        proc.returncode = os.waitstatus_to_exitcode(status)
+    return (proc.returncode, out.read_text(), err.read_text(),
+            usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0)
+
+
+def _materialise(folder: Path, case: Case) -> None:
+    for name, data in case.files.items():
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
+        (folder / name).write_bytes(data)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", CASES + DOCUMENT_CASES, ids=lambda c: c.name)
+def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path: Path):
+    _materialise(tmp_path, case)
+    _documents(tmp_path)
+    write_json(tmp_path / "ok.json", path_document())
+    before = sorted(p.name for p in tmp_path.rglob("*"))
+    code, _, err, cpu, rss = run(tmp_path, case.argv)
+    lines = err.splitlines()
+    assert code in case.codes, (code, err)
+    assert len(lines) == 1 and lines[0].startswith("uuvkit: "), err
+    assert "internal error" not in err and "Warning" not in err, err
+    for text in case.expect:
+        assert text in lines[0], (text, lines[0])
+    assert cpu < MAX_CPU_S, f"{cpu:.2f} s of CPU"
+    assert rss < MAX_RSS_MB, f"{rss:.0f} MB resident"
+    after = sorted(p.name for p in tmp_path.rglob("*") if not p.name.startswith(".std"))
+    assert after == [n for n in before if not n.startswith(".std")]  # nothing written
+    if case.name == "out-holding-a-users-tmp":
+        assert (tmp_path / "u" / ".backup.tmp").read_bytes() == b"x\n"
+
+
+def _leg_file(folder: Path, axis: str) -> Path:
+    """A scene whose cylinder (axis ``axis``) stands across the middle leg of a mission."""
+    from uuvkit.export.formats import Mission, qgc_wpl
+    from uuvkit.scene.geodesy import LocalFrame
+
+    (folder / "scene.toml").write_text(
+        'name = "axis"\nstart = [0.0, -6.0, -5.0]\ngoal = [10.0, -6.0, -5.0]\n'
+        "bounds = { min = [-1.0, -8.0, -10.0], max = [11.0, 8.0, 0.0] }\n"
+        "[origin]\nlatitude = 54.33\nlongitude = 10.15\n"
+        f'[[obstacles]]\ntype = "cylinder"\ncenter = [5.0, 0.0, -5.0]\nradius = 1.5\n'
+        f"axis = {axis}\n")
+    points = np.array([[0.0, -6.0, -5.0], [5.0, -3.0, -5.0], [5.0, 3.0, -5.0],
+                       [10.0, -6.0, -5.0]])
+    mission = Mission(points=points, frame=LocalFrame(latitude=54.33, longitude=10.15),
+                      speed=0.5)
+    file = folder / "m.waypoints"
+    file.write_text(qgc_wpl(mission) + "\n")  # a trailing blank line: still a valid file
+    return file
+
+
+@pytest.mark.slow
+def test_a_cylinder_with_a_tiny_axis_is_not_certified_through():
+    # issue 27: axis [0, 0, 1e-200] certified "safe, smallest clearance 0.5000 m"; with the unit
+    # axis the same leg is UNSAFE at -1.50 m. Both now say UNSAFE at the same clearance.
+    import tempfile
+
+    verdicts = []
+    for axis in ("[0.0, 0.0, 1.0]", "[0.0, 0.0, 1e-200]", "[0.0, 0.0, 1e200]"):
+        with tempfile.TemporaryDirectory() as folder:
+            mission = _leg_file(Path(folder), axis)
+            code, out, err, cpu, rss = run(Path(folder), ["check-mission", str(mission),
+                                                          "--scene", "scene.toml"])
+            assert code == 1, (code, out, err)
+            leg = next(line for line in out.splitlines() if line.startswith("leg 1 "))
+            verdicts.append(leg)
+            assert rss < MAX_RSS_MB
+    assert "UNSAFE" in verdicts[0] and "-1.4" in verdicts[0], verdicts  # 1.5 m inside
+    assert verdicts[1] == verdicts[0] and verdicts[2] == verdicts[0], verdicts
+
+
+def test_the_largest_path_json_plan_writes_is_read_back():
+    """Limits and sample spacing agree: the dense samples a path.json can hold, at the widest
+    text each takes, fit in what every command reads (a 5 km robust plan wrote 18.4 MB and
+    was refused at 16 MiB)."""
+    from uuvkit.io import MAX_RESULT_BYTES
+    from uuvkit.planning.result import MAX_DENSE_SAMPLES, SAMPLE_JSON_BYTES
+
+    widest = json.dumps({"samples": [[-123456.78901234567, -1.2345678901234567e-05,
+                                      -9876.543210987654]]}, indent=2)
+    per_sample = len(widest) - len(json.dumps({"samples": []}, indent=2))
+    assert per_sample <= SAMPLE_JSON_BYTES
+    assert MAX_DENSE_SAMPLES * SAMPLE_JSON_BYTES < MAX_RESULT_BYTES / 2  # room for the rest
