@@ -8,6 +8,7 @@ runs a few through a real process.
 from __future__ import annotations
 
 import json
+import os
 import random
 import re
 
@@ -156,7 +157,8 @@ PATH_CASES: dict[str, tuple[bytes, str]] = {
     "empty file": (b"", "malformed JSON"),
     "utf-16": (P.encode("utf-16"), "UTF-16 text"),
     "binary garbage": (_garbage(seed=5), "not UTF-8"),
-    "absurd file size": (P.encode() + b" " * (16 * 1024 * 1024 + 1), "bytes"),
+    # written sparse by the test (MAX_RESULT_BYTES + 1: larger than anything uuvkit writes)
+    "absurd file size": (b"", "bytes"),
 }
 
 PATH_COMMANDS = {
@@ -286,10 +288,12 @@ def assert_refused(run, expect: str | tuple[str, ...], source: str | None = None
 
 
 def _refuse_file(tmp_path, monkeypatch, capsys, data: bytes, name: str, argv: list[str],
-                 expect: str) -> str:
+                 expect: str, size: int | None = None) -> str:
     monkeypatch.chdir(tmp_path)
     file = tmp_path / name
     file.write_bytes(data)
+    if size is not None:
+        os.truncate(file, size)  # sparse: no disk, no memory
     before = tree(tmp_path)
     args = [a.format(file=file, out=tmp_path / "out") for a in argv]
     line = assert_refused(run_cli(capsys, *args), expect, source=str(file))
@@ -321,9 +325,12 @@ def test_malformed_vehicle_is_refused(case, command, tmp_path, monkeypatch, caps
 
 @pytest.mark.parametrize(("case", "command"), PATH_PAIRS)
 def test_malformed_path_json_is_refused(case, command, tmp_path, monkeypatch, capsys):
+    from uuvkit.io import MAX_RESULT_BYTES
+
     data, expect = PATH_CASES[case]
+    size = MAX_RESULT_BYTES + 1 if case == "absurd file size" else None
     _refuse_file(tmp_path, monkeypatch, capsys, data, "path.json", PATH_COMMANDS[command],
-                 expect)
+                 expect, size=size)
 
 
 @pytest.mark.parametrize("case", PARAMS_CASES)

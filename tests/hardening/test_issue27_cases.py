@@ -22,7 +22,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from hardening_helpers import SCENE_TOML, path_document, write_json
 
 FUZZ = Path(__file__).resolve().parents[2] / "fuzz" / "crashes"
@@ -101,7 +100,7 @@ CASES = [
     mission_case("geojson-altitude-null", "m.geojson", "features[0].geometry.coordinates"),
     mission_case("geojson-features-7", "m.geojson", "features"),
     Case("bounds-1e9", ["plan", "b.toml", "--iterations", "5", "--out", "o"],
-         ["b.toml", "bounds.min", "within 1e+06 m"],
+         ["b.toml", "bounds.min", "within 1e+07 m"],
          files={"b.toml": SCENE_TOML.replace("[-1.0, -5.0, -10.0]", "[-1e9, -1e9, -1e9]")
                 .encode()}),
     Case("bounds-1e308", ["plan", "b.toml", "--iterations", "5", "--out", "o"],

@@ -29,11 +29,11 @@ from uuvkit.scene.solids import MeshObstacle, Terrain
 MAX_OBSTACLES = 10_000
 
 
-#: Largest coordinate of the bounds, m (1000 km from the origin; a local frame's flat-Earth
-#: tangent plane is already kilometres off the surface there); the dense samples of a path
+#: Largest coordinate of the bounds, m (10 000 km from the origin, a quarter of the Earth: a
+#: local frame's tangent plane is far off the surface long before); the dense samples of a path
 #: are capped apart from it (``uuvkit.planning.result.MAX_DENSE_SAMPLES``). Bounds of +-1e9 m
 #: took 35 s to write an 88 MB path.json, and +-1e308 overflowed the cost to inf.
-MAX_COORDINATE = 1e6
+MAX_COORDINATE = 1e7
 
 
 def _check_extent(low: Vector3, high: Vector3) -> None:
