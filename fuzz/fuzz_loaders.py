@@ -8,7 +8,7 @@ Every input is one file handed to a real loader, chosen by its first byte (the s
 ``p``  a ``path.json`` (what ``uuvkit track`` and ``uuvkit view`` read)
 ``c``  a controller ``params.json`` (``uuvkit track --params``)
 ``n``, ``g``, ``a``, ``x``, ``b``  a seabed grid: NetCDF, GeoTIFF, ESRI ASCII, XYZ, BAG (when the
-       reader knows ``.bag``) (``uuvkit.scene.readers.read_terrain``)
+       reader knows ``.bag``) (``uuvkit.scene.terrain.reader.read_terrain``)
 ``m``, ``o``, ``y``  a mesh: STL, OBJ, PLY (``read_mesh`` and the closed-body check)
 ``u``  a current field, CF NetCDF (``read_current``, lat/lon grids put at 54.33 N 10.15 E)
 ``q``, ``w``, ``j``  a mission: QGroundControl ``.plan``, QGC WPL ``.waypoints``, GeoJSON
@@ -64,7 +64,7 @@ if "UUVKIT_FUZZ_TMP" not in os.environ:
 
 def _available() -> list[int]:
     """The first bytes whose reader exists (a BAG only once the terrain reader knows it)."""
-    from uuvkit.scene.readers import TERRAIN_FORMATS
+    from uuvkit.scene.terrain.reader import TERRAIN_FORMATS
 
     return [byte for byte, (target, suffix) in TARGETS.items()
             if target != "terrain" or suffix in TERRAIN_FORMATS]
@@ -110,20 +110,20 @@ def _load_data_file(target: str, path: Path) -> Any:
 
     try:
         if target == "terrain":
-            from uuvkit.scene.readers import read_terrain
+            from uuvkit.scene.terrain.reader import read_terrain
 
             grid = read_terrain(path)
             if not bool(np.isfinite(grid.u).all() and np.isfinite(grid.v).all()):
                 raise AssertionError("accepted a grid with non-finite coordinates")
             return grid
         if target == "mesh":
-            from uuvkit.scene.mesh import check_closed
-            from uuvkit.scene.readers import read_mesh
+            from uuvkit.scene.mesh.field import check_closed
+            from uuvkit.scene.mesh.reader import read_mesh
 
             return check_closed(read_mesh(path))
         if target == "current":
-            from uuvkit.scene.current_readers import read_current
-            from uuvkit.scene.geodesy import LocalFrame
+            from uuvkit.scene.current.reader import read_current
+            from uuvkit.scene.geodesy.frame import LocalFrame
 
             return read_current(path, frame=LocalFrame(latitude=54.33, longitude=10.15))
         from uuvkit.export.formats import read_mission
@@ -173,9 +173,10 @@ def main() -> None:
         import uuvkit.export.formats  # noqa: F401
         import uuvkit.report.results  # noqa: F401
         import uuvkit.scene  # noqa: F401
-        import uuvkit.scene.current_readers  # noqa: F401
-        import uuvkit.scene.mesh  # noqa: F401
-        import uuvkit.scene.readers  # noqa: F401
+        import uuvkit.scene.current.reader  # noqa: F401
+        import uuvkit.scene.mesh.field  # noqa: F401
+        import uuvkit.scene.mesh.reader  # noqa: F401
+        import uuvkit.scene.terrain.reader  # noqa: F401
         import uuvkit.simulation.tuning  # noqa: F401
         import uuvkit.vehicle  # noqa: F401
     # the heavy readers' libraries loaded before the cap (their import maps large libraries)

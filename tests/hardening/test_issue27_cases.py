@@ -190,7 +190,7 @@ def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path
 def _leg_file(folder: Path, axis: str) -> Path:
     """A scene whose cylinder (axis ``axis``) stands across the middle leg of a mission."""
     from uuvkit.export.formats import Mission, qgc_wpl
-    from uuvkit.scene.geodesy import LocalFrame
+    from uuvkit.scene.geodesy.frame import LocalFrame
 
     (folder / "scene.toml").write_text(
         'name = "axis"\nstart = [0.0, -6.0, -5.0]\ngoal = [10.0, -6.0, -5.0]\n'

@@ -19,9 +19,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from uuvkit.errors import NumericalError, SceneError
-from uuvkit.scene.field import SceneField, evaluate, no_nan
-from uuvkit.scene.obstacles import Box, Cylinder, Disk, Sphere
-from uuvkit.scene.primitive_index import INDEX_MIN
+from uuvkit.scene.field import evaluate, no_nan
+from uuvkit.scene.primitives.index import INDEX_MIN
+from uuvkit.scene.primitives.obstacles import Box, Cylinder, Disk, Sphere
+from uuvkit.scene.scene_field import SceneField
 
 PROPERTY = settings(max_examples=60, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow])
@@ -143,7 +144,7 @@ def test_indexed_primitives_keep_every_obstacle(made):
 @given(scale=positive, shift=vector, rotate=st.tuples(number, number, number),
        points=st.lists(vector, min_size=1, max_size=6))
 def test_a_placed_mesh_of_any_size_never_gives_nan(scale, shift, rotate, points):
-    from uuvkit.scene.mesh import Mesh, MeshField, check_closed, transform
+    from uuvkit.scene.mesh.field import Mesh, MeshField, check_closed, transform
 
     cube = np.array([[x, y, z] for x in (-1.0, 1.0) for y in (-1.0, 1.0) for z in (-1.0, 1.0)])
     faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
@@ -164,7 +165,7 @@ def test_a_placed_mesh_of_any_size_never_gives_nan(scale, shift, rotate, points)
 @given(spacing=positive, origin=st.tuples(number, number), depth=number,
        relief=st.floats(0.0, 1e6), points=st.lists(vector, min_size=1, max_size=6))
 def test_a_seabed_grid_of_any_size_never_gives_nan(spacing, origin, depth, relief, points):
-    from uuvkit.scene.terrain import TerrainField, TerrainGrid
+    from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
 
     n = 5
     rng = np.random.default_rng(0)

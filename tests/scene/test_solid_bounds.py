@@ -9,15 +9,14 @@ import math
 import numpy as np
 import pytest
 
-from uuvkit.scene.geodesy import LocalFrame
-from uuvkit.scene.mesh import Mesh, MeshField, brute_signed_distance, check_closed
-from uuvkit.scene.terrain import TerrainField, TerrainGrid
+from uuvkit.scene.geodesy.frame import LocalFrame
+from uuvkit.scene.mesh.field import Mesh, MeshField, brute_signed_distance, check_closed
+from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
 
-trimesh = pytest.importorskip("trimesh")
 RNG = np.random.default_rng(1515)
 
 
-def _torus() -> Mesh:
+def _torus(trimesh) -> Mesh:
     torus = trimesh.creation.torus(major_radius=2.0, minor_radius=0.6, major_sections=24,
                                    minor_sections=12)
     return check_closed(Mesh(vertices=torus.vertices, triangles=torus.faces))
@@ -35,8 +34,8 @@ def _near_surface(mesh: Mesh, offsets: np.ndarray, count: int) -> np.ndarray:
 
 
 @pytest.fixture(scope="module")
-def torus_and_points():
-    mesh = _torus()
+def torus_and_points(trimesh):
+    mesh = _torus(trimesh)
     offsets = np.array([-0.3, -1e-3, -1e-7, 1e-7, 1e-3, 0.25 - 1e-6, 0.25 + 1e-6, 0.3])
     points = np.concatenate([RNG.uniform(-3.5, 3.5, (1500, 3)),
                              _near_surface(mesh, offsets, 120)])
@@ -60,7 +59,7 @@ def test_voxel_bounds_hold_at_every_point(torus_and_points):
 
 @pytest.mark.parametrize("clearance", [0.0, 0.25, 1.0])
 def test_mesh_mark_equals_the_exact_inside_test(torus_and_points, clearance):
-    from uuvkit.scene.mesh_kernels import mesh_mark
+    from uuvkit.scene.mesh.kernels import mesh_mark
 
     mesh, points, exact = torus_and_points
     c = MeshField(mesh=mesh).compiled()
@@ -73,7 +72,7 @@ def test_mesh_mark_equals_the_exact_inside_test(torus_and_points, clearance):
 
 
 def test_mesh_min_equals_the_brute_force_distance_under_any_limit(torus_and_points):
-    from uuvkit.scene.mesh_kernels import mesh_min
+    from uuvkit.scene.mesh.kernels import mesh_min
 
     mesh, points, exact = torus_and_points
     c = MeshField(mesh=mesh).compiled()
@@ -100,7 +99,7 @@ def _rough_grid(geographic: bool) -> tuple[TerrainGrid, LocalFrame | None]:
 
 @pytest.mark.parametrize("geographic", [False, True])
 def test_terrain_block_ranges_leave_counts_and_values_exact(geographic):
-    from uuvkit.scene.terrain_kernels import terrain_mark, terrain_min, terrain_rows
+    from uuvkit.scene.terrain.kernels import terrain_mark, terrain_min, terrain_rows
 
     grid, frame = _rough_grid(geographic)
     field = TerrainField(grid=grid, frame=frame, lower=(-80, -80, -40), upper=(80, 80, 0))

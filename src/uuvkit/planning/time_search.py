@@ -179,7 +179,7 @@ def time_search(field: PlanningField, travel: TravelModel,
                 options: TimeSearchOptions | None = None) -> TimeSearchResult:
     """The fastest corridors from the scene's start to its goal (module docstring)."""
     from uuvkit.planning.time_search_kernels import time_dijkstra
-    from uuvkit.scene.current import CurrentField
+    from uuvkit.scene.current.field import CurrentField
 
     options = options if options is not None else TimeSearchOptions()
     scene = field.scene

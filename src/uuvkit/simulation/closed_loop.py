@@ -5,7 +5,7 @@ Disturbances (issue 8), all off by default:
 * ocean current: ``simulate(..., current=...)``, a (3,) constant or (N, 3) table of world
   velocities (m/s) at the control instants, held over each sample
   (:class:`uuvkit.vehicle.current.CurrentModel` samples one); and/or
-  ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.CurrentField` (a
+  ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.field.CurrentField` (a
   scene's ``[current]``) evaluated inside the compiled loop at the vehicle's position and
   time at every control step and held over it; the two add;
 * model error: pass a perturbed ``model`` (:mod:`uuvkit.vehicle.uncertainty`) and the nominal one
@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,8 +37,9 @@ from uuvkit.errors import ParameterError, SimulationDiverged
 from uuvkit.frames import STATE_NAMES
 from uuvkit.guidance.los import MEMORY_DONE, WaypointGuidance
 from uuvkit.guidance.reference import Reference
-from uuvkit.scene.current import CurrentField
+from uuvkit.scene.current.field import CurrentField
 from uuvkit.simulation.weights import CostWeights
+from uuvkit.vehicle.allocators import saturations
 from uuvkit.vehicle.integrate import Envelope
 from uuvkit.vehicle.interface import Vehicle
 
@@ -83,7 +83,7 @@ class SimulationOptions:
     thrust_lag: float = 0.0
     envelope: Envelope = field(default_factory=lambda: Envelope(
         max_speed=20.0, max_rate=50.0, max_distance=1.0e4, max_pitch=1.4))
-    saturation: Literal["auto", "scale", "clip", "constrained"] = "auto"
+    saturation: str = "auto"
     measurement_delay: int = 0
 
     def __post_init__(self) -> None:
@@ -91,8 +91,7 @@ class SimulationOptions:
         validation.real(self.thrust_limit, "thrust_limit", ParameterError, low=0.0,
                         low_open=True, allow_inf=True)
         validation.real(self.thrust_lag, "thrust_lag", ParameterError, low=0.0)
-        validation.choice(self.saturation, ("auto", "scale", "clip", "constrained"), "saturation",
-                          ParameterError)
+        validation.choice(self.saturation, saturations(), "saturation", ParameterError)
         validation.integer(self.measurement_delay, "measurement_delay", ParameterError, low=0)
 
 

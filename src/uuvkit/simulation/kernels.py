@@ -27,14 +27,18 @@ import math
 
 import numpy as np
 from numba import njit
+from numba.extending import register_jitable
 
 from uuvkit.control import layout
 from uuvkit.control.kernels import controller_output, tracking_error
 from uuvkit.guidance import los as _los
-from uuvkit.scene.current_kernels import current_at
+from uuvkit.scene.current.kernels import current_at
 from uuvkit.vehicle.allocation_kernels import allocate_into
 from uuvkit.vehicle.kernels import RK4_WORK_ROWS, outside_envelope, rk4_into
 
+# the guidance step's helpers compile from the very same source
+for _helper in (_los._leg_length, _los._switch_legs, _los._advance_target):
+    register_jitable(_helper)
 #: Compiled :func:`uuvkit.guidance.los.los_row` (the same source).
 los_row = njit(cache=True)(_los.los_row)
 
@@ -67,7 +71,7 @@ def closed_loop(state0, reference, sample_time, substeps, packed_model, kind, pa
     lower, upper : (n_thrusters,) thrust range of the simulated vehicle's jets, N.
     lag_factor : (n_thrusters,) 1 - exp(-T_c / T_lag) of each thruster's lag (1: none).
     current : (N, 3) world current, m/s, held over sample k.
-    current_field : a :class:`~uuvkit.scene.current.CurrentPack`, evaluated at the vehicle's
+    current_field : a :class:`~uuvkit.scene.current.field.CurrentPack`, evaluated at the vehicle's
         position and time ``time0 + k T_c`` (s in the field's time) at each sample and added
         to ``current[k]`` (a still field packs as one zero node).
     noise : (N, 6) added to the pose [x, y, z, roll, pitch, yaw] measured at sample k, m, rad.

@@ -1,9 +1,9 @@
-"""Readers of seabed grids (CF NetCDF, GeoTIFF, ESRI ASCII, XYZ) and mesh files (STL, OBJ, PLY).
+"""Readers of seabed grids (CF NetCDF, GeoTIFF, ESRI ASCII, XYZ).
 
 Every problem raises one :class:`~uuvkit.errors.SceneError` line naming the file (the scene
-loader puts the scene file and the field in front). Files larger than :data:`MAX_FILE_BYTES`
-are refused before they are read. The heavy libraries (xarray, rioxarray, trimesh) are imported
-on first use.
+loader puts the scene file and the field in front). Files larger than
+:data:`uuvkit.scene.files.MAX_FILE_BYTES` are refused before they are read. The heavy libraries
+(xarray, rioxarray) are imported on first use.
 """
 
 from __future__ import annotations
@@ -15,42 +15,18 @@ from typing import Any
 import numpy as np
 
 from uuvkit.errors import SceneError
-from uuvkit.scene.mesh import Mesh
-from uuvkit.scene.terrain import TerrainGrid
+from uuvkit.scene.files import (
+    check_declared_size,
+    check_file,
+    check_grid_size,
+    one_line,
+    open_netcdf,
+)
+from uuvkit.scene.terrain.field import MAX_GRID_NODES, TerrainGrid
 
-#: Largest terrain or mesh file read, bytes (512 MiB).
-MAX_FILE_BYTES = 512 * 1024 * 1024
 #: File name endings of each terrain format.
 TERRAIN_FORMATS = {".nc": "netcdf", ".nc4": "netcdf", ".cdf": "netcdf", ".tif": "geotiff",
                    ".tiff": "geotiff", ".asc": "esri-ascii", ".xyz": "xyz"}
-#: File name endings of mesh formats (read by trimesh).
-MESH_FORMATS = (".stl", ".obj", ".ply")
-
-
-def _check_file(path: Path, field: str) -> None:
-    try:
-        size = path.stat().st_size
-    except OSError as exc:
-        raise SceneError(f"cannot read {str(path)!r}: {exc.strerror or exc}", field=field) \
-            from None
-    if not path.is_file():
-        raise SceneError(f"{str(path)!r} is not a file", field=field)
-    if size > MAX_FILE_BYTES:
-        raise SceneError(f"{str(path)!r} is {size} bytes, over the limit of {MAX_FILE_BYTES}",
-                         field=field)
-    if not os.access(path, os.R_OK):
-        raise SceneError(f"cannot read {str(path)!r}: permission denied", field=field)
-
-
-def _one_line(exc: BaseException) -> str:
-    text = " ".join(str(exc).split())
-    return text[:300] or type(exc).__name__
-
-
-#: The file checks and the one-line wording, shared with :mod:`uuvkit.scene.current_readers`.
-check_file = _check_file
-one_line = _one_line
-
 
 def _ascending(u: np.ndarray, v: np.ndarray, values: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -66,7 +42,7 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
                  field: str = "terrain.file") -> TerrainGrid:
     """Read an elevation grid; the format follows the file name's ending."""
     path = Path(path)
-    _check_file(path, field)
+    check_file(path, field)
     kind = TERRAIN_FORMATS.get(path.suffix.lower())
     if kind is None:
         known = ", ".join(TERRAIN_FORMATS)
@@ -89,61 +65,11 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
         exc.args = (exc.message,)
         raise
     except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
-        raise SceneError(f"cannot read {path.name!r} as {kind}: {_one_line(exc)}",
+        raise SceneError(f"cannot read {path.name!r} as {kind}: {one_line(exc)}",
                          field=field) from None
 
 
-def netcdf_dimensions(path: Path) -> dict[str, int]:
-    """The dimensions a NetCDF file declares (name -> length), read from its header only."""
-    try:
-        import netCDF4
-
-        with netCDF4.Dataset(path, "r") as data:
-            return {str(name): len(dim) for name, dim in data.dimensions.items()}
-    except Exception:  # noqa: BLE001 - no netCDF4 library, or an HDF5 file it cannot read
-        import h5netcdf
-
-        with h5netcdf.File(path, "r") as data:
-            return {str(name): int(dim.size) for name, dim in data.dimensions.items()}
-
-
-def check_declared_size(path: Path, limit: int, what: str) -> None:
-    """Refuse a NetCDF file declaring a dimension longer than ``limit`` before xarray reads
-    anything: it loads every dimension's coordinate into memory on opening (a 9.8 KB file
-    declaring 1e9 times took 15 GB)."""
-    for name, size in netcdf_dimensions(path).items():
-        if size > limit:
-            raise SceneError(f"{path.name} declares dimension {name!r} of {size} entries, over "
-                             f"the limit of {limit} {what}", field="terrain.file")
-
-
-def check_grid_size(shape: tuple[int, ...], name: str, field: str = "terrain.file") -> None:
-    """Refuse a grid whose declared shape has more than ``MAX_GRID_NODES`` nodes, before its
-    values are read (a 1.6 MB NetCDF declaring 100000 x 100000 asked for 37 GiB)."""
-    from uuvkit.scene.terrain import MAX_GRID_NODES
-
-    nodes = 1
-    for n in shape:
-        nodes *= int(n)
-    if nodes > MAX_GRID_NODES:
-        raise SceneError(f"{name} declares {' x '.join(map(str, shape))} = {nodes} grid nodes, "
-                         f"at most {MAX_GRID_NODES}: cut the grid to the scene's region",
-                         field=field)
-
-
-def open_netcdf(path: Path) -> Any:
-    """The file as an ``xarray.Dataset`` (netCDF4, else h5netcdf); use it as a context."""
-    import xarray as xr
-
-    try:
-        return xr.open_dataset(path, engine="netcdf4")
-    except Exception:  # noqa: BLE001 - no netCDF4 library: HDF5-based files through h5netcdf
-        return xr.open_dataset(path, engine="h5netcdf")
-
-
 def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
-    from uuvkit.scene.terrain import MAX_GRID_NODES
-
     check_declared_size(path, MAX_GRID_NODES, "grid nodes")
     with open_netcdf(path) as data:
         names = [n for n, a in data.data_vars.items() if a.ndim == 2]
@@ -156,7 +82,7 @@ def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]
             raise SceneError(f"no variable {variable!r} in {path.name}; 2-D variables: "
                              f"{', '.join(map(str, names))}", field="terrain.variable")
         array = data[variable]
-        check_grid_size(tuple(array.shape), path.name)
+        check_grid_size(tuple(array.shape), path.name, MAX_GRID_NODES)
         dims = [str(d) for d in array.dims]
         lat = next((d for d in dims if d.lower() in ("lat", "latitude")), None)
         lon = next((d for d in dims if d.lower() in ("lon", "longitude")), None)
@@ -182,7 +108,7 @@ def _read_geotiff(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool
                              "in lat/lon (EPSG:4326) or in local metres (no CRS)",
                              field="terrain.file")
         band = array.isel(band=0)
-        check_grid_size(tuple(band.shape), path.name)
+        check_grid_size(tuple(band.shape), path.name, MAX_GRID_NODES)
         return band["x"].values, band["y"].values, band.values, geographic
     finally:
         array.close()
@@ -232,7 +158,7 @@ def _ascii_header(header: dict[str, float], name: str) -> tuple[int, int, float]
             raise SceneError(f"ESRI ASCII header: {key} must be an integer >= 2, got {value}",
                              field="terrain.file")
     ncols, nrows, cell = int(header["ncols"]), int(header["nrows"]), header["cellsize"]
-    check_grid_size((nrows, ncols), name)
+    check_grid_size((nrows, ncols), name, MAX_GRID_NODES)
     if not (np.isfinite(cell) and cell > 0.0 and np.isfinite(cell * max(ncols, nrows))):
         raise SceneError(f"ESRI ASCII header: cellsize must be a finite number > 0 whose grid "
                          f"extent is finite, got {cell}", field="terrain.file")
@@ -257,8 +183,6 @@ def _count_rows(path: Path, limit: int) -> None:
 
 
 def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
-    from uuvkit.scene.terrain import MAX_GRID_NODES
-
     _count_rows(path, MAX_GRID_NODES + 1000)  # comment lines besides the nodes
     rows = np.loadtxt(path, dtype=np.float64, ndmin=2, comments="#")
     if rows.shape[1] != 3:
@@ -272,55 +196,3 @@ def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool]:
     values = np.full((y.size, x.size), np.nan)
     values[iy, ix] = rows[:, 2]
     return x, y, values, False
-
-
-def _check_stl(path: Path, field: str) -> None:
-    """Refuse a binary STL whose size is not what its header declares (84 bytes + 50 per
-    triangle) before trimesh reads it: trimesh then tries it as ASCII text, through a library
-    (charset_normalizer) that may not be installed. An ASCII STL starts with ``solid`` and is
-    valid UTF-8; anything else is binary."""
-    with open(path, "rb") as handle:
-        head = handle.read(84)
-        ascii_like = head.lstrip().startswith(b"solid")
-        if ascii_like:
-            try:
-                (head + handle.read(1 << 16)).decode("utf-8")
-                return
-            except UnicodeDecodeError as exc:
-                if exc.start < len(head) + (1 << 16) - 4:  # not a character cut at the end
-                    ascii_like = False
-    if ascii_like:
-        return
-    size = path.stat().st_size
-    if size < 84:
-        raise SceneError(f"{path.name!r} is a binary STL of {size} bytes, shorter than its "
-                         "84-byte header", field=field)
-    (count,) = np.frombuffer(head[80:84], dtype="<u4")
-    expected = 84 + 50 * int(count)
-    if size != expected:
-        raise SceneError(f"{path.name!r}: binary STL header declares {int(count)} triangles "
-                         f"({expected} bytes), the file has {size} bytes (truncated?)",
-                         field=field)
-
-
-def read_mesh(path: str | os.PathLike[str], field: str = "file") -> Mesh:
-    """Read the triangles of an STL (ASCII or binary), OBJ or PLY file (vertices merged)."""
-    path = Path(path)
-    _check_file(path, field)
-    if path.suffix.lower() not in MESH_FORMATS:
-        raise SceneError(f"unknown mesh format {path.suffix!r}; known: "
-                         f"{', '.join(MESH_FORMATS)}", field=field)
-    if path.suffix.lower() == ".stl":
-        _check_stl(path, field)
-    try:
-        import trimesh
-
-        loaded: Any = trimesh.load(str(path), force="mesh", process=True)
-        vertices = np.asarray(loaded.vertices, dtype=np.float64)
-        faces = np.asarray(loaded.faces, dtype=np.int64)
-    except Exception as exc:  # noqa: BLE001 - trimesh raises many kinds on a malformed file
-        raise SceneError(f"cannot read {path.name!r} as a mesh: {_one_line(exc)}",
-                         field=field) from None
-    if faces.size == 0:
-        raise SceneError(f"{path.name!r} holds no triangles", field=field)
-    return Mesh(vertices=vertices, triangles=faces, name=path.name)
