@@ -16,12 +16,10 @@ from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
 from uuvkit.planning.records import Certification, Mode, PlannedVehicle, RobustReport, Travel
-from uuvkit.planning.spline import SplinePath
+from uuvkit.planning.spline import DENSE_SPACING, SplinePath
 from uuvkit.planning.survey.records import SurveyReport
 from uuvkit.scene import Scene, scene_to_mapping
 
-#: Largest spacing between the dense samples written with a path, m (at most 5 cm).
-DENSE_SPACING = 0.02
 #: Most dense samples written with a path: a path longer than 5 km is sampled coarser. Its
 #: path.json is then at most about 27 MB (106 bytes a sample at worst, indented), which every
 #: command reads back (``uuvkit.io.MAX_RESULT_BYTES``), and planning stays under 500 MB (a
@@ -32,6 +30,8 @@ MAX_DENSE_SAMPLES = 250_000
 SAMPLE_JSON_BYTES = 3 * (6 + 24 + 2) + (4 + 2) + (4 + 3)
 #: The ``path.json`` layout written (1: figures at the top level and an untyped ``extra``).
 PATH_VERSION = 2
+__all__ = ["DENSE_SPACING", "MAX_DENSE_SAMPLES", "PATH_VERSION", "CheckedPath", "PlanResult",
+           "check_path"]
 
 
 @dataclass(frozen=True, kw_only=True, repr=False)
