@@ -31,12 +31,23 @@ _UMASK = _current_umask()
 
 #: Largest input file uuvkit reads (bytes); larger ones are refused rather than parsed.
 MAX_INPUT_BYTES = 16 * 1024 * 1024
+#: Largest result file (``path.json``, ``track.json``) uuvkit reads back. What ``plan`` writes
+#: is bounded by its dense samples (``uuvkit.planning.result.MAX_DENSE_SAMPLES`` of at most
+#: ``SAMPLE_JSON_BYTES`` each): a 5 km robust plan is 18 MB, any path at most about 27 MB, so
+#: every command reads what another wrote (tests check the bound and a long path's round
+#: trip). The margin is for track.json's trajectories and hand-made files.
+MAX_RESULT_BYTES = 128 * 1024 * 1024
 #: Largest TOML file (scene, vehicle) uuvkit reads: a 10 000-obstacle scene is about 1 MB, and
 #: a larger file is refused at once instead of after seconds of parsing.
 MAX_TOML_BYTES = 2 * 1024 * 1024
 #: Deepest nesting of lists/tables accepted in an input file (uuvkit's own files use <= 4).
 MAX_NESTING = 64
 _INT_MIN, _INT_MAX = -(2**63), 2**63 - 1
+#: Ending of the temporary files of :func:`atomic_write_bytes`, named
+#: ``.<name>.<pid>.<random>.uuvkit.tmp``: the writer's process id says whether it is still
+#: running (its file is then not stale), and the ending tells uuvkit's files from a user's.
+TEMP_SUFFIX = ".uuvkit.tmp"
+_TEMPORARY = re.compile(r"^\..+\.(?P<pid>[0-9]+)\.[A-Za-z0-9_]+\.uuvkit\.tmp$")
 _SURROGATE = re.compile("[\ud800-\udfff]")
 
 
@@ -49,7 +60,8 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, fsync: bool
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=TEMP_SUFFIX,
+                               dir=target.parent)
     try:
         os.fchmod(fd, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are shared like any file
         with os.fdopen(fd, "wb") as fh:
@@ -70,6 +82,38 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes, *, fsync: bool
 def atomic_write_text(path: str | os.PathLike[str], text: str, *, fsync: bool = True) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     return atomic_write_bytes(path, text.encode("utf-8"), fsync=fsync)
+
+
+def atomic_write_folder(path: str | os.PathLike[str], fill: Callable[[Path], None]) -> Path:
+    """Make the folder ``path`` atomically: ``fill(staged)`` writes the folder ``staged`` (not
+    existing yet, of the same name, inside a temporary folder beside the target), and only a
+    completely written folder is renamed to ``path`` (replacing an older one, which is then
+    deleted). A crash, a full disk or an exception leaves the old folder, or none, never a
+    partial one (a ROS 2 bag without its ``metadata.yaml``)."""
+    import shutil
+
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    scratch = Path(tempfile.mkdtemp(prefix=f".{target.name}.{os.getpid()}.",
+                                    suffix=TEMP_SUFFIX, dir=target.parent))
+    old: Path | None = None
+    try:
+        fill(scratch / target.name)
+        if target.exists() or target.is_symlink():
+            old = Path(tempfile.mkdtemp(prefix=f".{target.name}.{os.getpid()}.",
+                                        suffix=TEMP_SUFFIX, dir=target.parent))
+            os.rmdir(old)
+            os.replace(target, old)
+        os.replace(scratch / target.name, target)
+        os.rmdir(scratch)
+    except BaseException:
+        shutil.rmtree(scratch, ignore_errors=True)
+        if old is not None and not target.exists():
+            os.replace(old, target)  # put the previous folder back
+        raise
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True) if old.is_dir() else old.unlink()
+    return target
 
 
 def atomic_write_netcdf(path: str | os.PathLike[str], dataset: Any,
@@ -299,9 +343,10 @@ def parse_json(text: str, source: str) -> Any:
     return check_data(data, source)
 
 
-def read_json(path: str | os.PathLike[str]) -> Any:
-    """Parse a JSON file safely (see :func:`parse_json`); at most :data:`MAX_INPUT_BYTES`."""
-    return parse_json(read_text(path), str(path))
+def read_json(path: str | os.PathLike[str], *, max_bytes: int = MAX_INPUT_BYTES) -> Any:
+    """Parse a JSON file safely (see :func:`parse_json`); at most ``max_bytes``
+    (:data:`MAX_INPUT_BYTES`; :data:`MAX_RESULT_BYTES` for uuvkit's own results)."""
+    return parse_json(read_text(path, max_bytes=max_bytes), str(path))
 
 
 def load_with_source(
@@ -326,8 +371,37 @@ _HOUSEKEEPING = frozenset({OUTPUT_MARKER, ".lock", ".DS_Store"})
 
 
 def _is_temporary(name: str) -> bool:
-    """A temporary file of :func:`atomic_write_bytes` (``.<name>.<random>.tmp``)."""
-    return name.startswith(".") and name.endswith(".tmp")
+    """A temporary file of :func:`atomic_write_bytes` (``.<name>.<pid>.<random>.uuvkit.tmp``);
+    a user's own ``.backup.tmp`` is not one."""
+    return _TEMPORARY.match(name) is not None
+
+
+def _writer_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # a process of another user: alive
+        return True
+    return True
+
+
+def remove_stale_temporaries(folder: Path) -> None:
+    """Delete the temporary files of :func:`atomic_write_bytes` whose writer has died (a
+    killed run). Nothing else is touched: not a user's ``.x.tmp``, not the temporary file of
+    another uuvkit process writing into the same folder right now."""
+    for entry in folder.iterdir():
+        found = _TEMPORARY.match(entry.name)
+        if found is None or int(found["pid"]) == os.getpid() or _writer_alive(int(found["pid"])):
+            continue
+        if entry.is_symlink():
+            continue
+        if entry.is_dir():  # a folder of atomic_write_folder
+            import shutil
+
+            shutil.rmtree(entry, ignore_errors=True)
+        elif entry.is_file():
+            entry.unlink(missing_ok=True)
 
 
 def check_output_dir(out: str | os.PathLike[str], kind: str, *, force: bool = False) -> None:
@@ -344,10 +418,9 @@ def check_output_dir(out: str | os.PathLike[str], kind: str, *, force: bool = Fa
 
     folder = Path(out)
     source = str(folder)
+    check_writable(folder)
     if not folder.exists():
         return
-    if not folder.is_dir():
-        raise InvalidInputError("is a file; --out must be a folder", source=source)
     hint = f"use another --out folder, or --force to write {kind} results into it anyway"
     marker = folder / OUTPUT_MARKER
     problem: str | None = None
@@ -374,6 +447,29 @@ def check_output_dir(out: str | os.PathLike[str], kind: str, *, force: bool = Fa
         raise ResultsConflictError(f"{problem}; {hint}", source=source)
 
 
+def check_writable(folder: Path) -> None:
+    """Refuse an output folder that could not be written, before any work is done: a path
+    that is (or is below) a file, or a folder (or, when it does not exist yet, the nearest
+    folder above it) that this process may not write to (permissions, a read-only disk)."""
+    source = str(folder)
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        if existing.is_symlink():  # a dangling link: mkdir would fail on it
+            raise InvalidInputError("is a broken symbolic link", source=source)
+        existing = existing.parent
+    if not existing.is_dir():
+        where = "is a file" if existing == folder else f"is below the file {existing}"
+        raise InvalidInputError(f"{where}; --out must be a folder", source=source)
+    try:  # a real probe: os.access ignores read-only mounts for some callers (root)
+        fd, probe = tempfile.mkstemp(prefix=f".probe.{os.getpid()}.", suffix=TEMP_SUFFIX,
+                                     dir=existing)
+    except OSError as exc:
+        raise InvalidInputError(f"cannot write into {existing}: {exc.strerror or exc}",
+                                source=source) from None
+    os.close(fd)
+    os.unlink(probe)
+
+
 def prepare_output_dir(out: str | os.PathLike[str], kind: str, force: bool = False) -> Path:
     """Claim ``out`` for ``kind`` results: check it (:func:`check_output_dir`), create it,
     delete temporaries a killed writer left there, and write the :data:`OUTPUT_MARKER`.
@@ -389,9 +485,7 @@ def prepare_output_dir(out: str | os.PathLike[str], kind: str, force: bool = Fal
     check_output_dir(out, kind, force=force)
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    for entry in folder.iterdir():
-        if _is_temporary(entry.name) and entry.is_file():
-            entry.unlink(missing_ok=True)
+    remove_stale_temporaries(folder)
     return mark_output_dir(folder, kind)
 
 

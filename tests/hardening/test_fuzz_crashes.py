@@ -39,16 +39,16 @@ def test_seed_inputs_load(path):
     from uuvkit.errors import UuvkitError
 
     data = path.read_bytes()
-    assert HARNESS.target_of(data) in path.name
+    assert HARNESS.target_of(data)[0] in path.name
     try:
-        HARNESS._load(HARNESS.target_of(data), _write(data))
+        HARNESS._load(HARNESS.target_of(data)[0], _write(data))
     except UuvkitError as exc:  # pragma: no cover - the message is the failure report
         pytest.fail(f"seed {path.name} is refused: {exc}")
 
 
 def _write(data: bytes) -> Path:
-    target = HARNESS.target_of(data)
-    path = HARNESS._FOLDER / f"seed{HARNESS.SUFFIX[target]}"
+    _, suffix = HARNESS.target_of(data)
+    path = HARNESS._FOLDER / f"seed{suffix}"
     path.write_bytes(data[1:])
     return path
 
@@ -79,8 +79,9 @@ def test_the_oracle_catches_what_it_must(monkeypatch):
 
 @pytest.mark.slow
 def test_short_coverage_guided_fuzz_run(tmp_path):
-    """fuzz/run.sh with a 15 s budget (FUZZ_SECONDS to change it) finds no crash."""
-    seconds = os.environ.get("FUZZ_SECONDS", "15")
+    """fuzz/run.sh over every reader for 60 s (FUZZ_SECONDS to change it), the address space
+    capped (an allocation bomb is a finding), finds no crash."""
+    seconds = os.environ.get("FUZZ_SECONDS", "60")
     shutil.copytree(FUZZ, tmp_path / "fuzz", ignore=shutil.ignore_patterns("crashes"))
     (tmp_path / "fuzz" / "crashes").mkdir()
     env = {**os.environ, "PYTHON": sys.executable}

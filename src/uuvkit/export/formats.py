@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -37,6 +37,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, ParameterError
+from uuvkit.io import atomic_write_folder
 from uuvkit.scene.geodesy.frame import LocalFrame
 
 AltitudeFrame = Literal["relative", "terrain"]
@@ -346,11 +347,17 @@ def write_rosbag2(folder: Path, samples: FloatArray, tangents: FloatArray, *,
                 x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))))
         for p, q in zip(positions, quaternions, strict=True)]
     message = types["nav_msgs/msg/Path"](header=header, poses=poses)
-    with Writer(folder, version=8) as writer:
-        connection = writer.add_connection(PATH_TOPIC, "nav_msgs/msg/Path", typestore=store)
-        writer.write(connection, stamp_ns, store.serialize_cdr(message, "nav_msgs/msg/Path"))
-    if ROS_DISTROS[distro] < 8:
-        _downgrade_metadata(Path(folder) / "metadata.yaml", ROS_DISTROS[distro])
+
+    def fill(staged: Path) -> None:
+        with Writer(staged, version=8) as writer:
+            connection = writer.add_connection(PATH_TOPIC, "nav_msgs/msg/Path", typestore=store)
+            writer.write(connection, stamp_ns, store.serialize_cdr(message, "nav_msgs/msg/Path"))
+        if ROS_DISTROS[distro] < 8:
+            _downgrade_metadata(staged / "metadata.yaml", ROS_DISTROS[distro])
+
+    # a temporary folder renamed when complete: a full disk never leaves a rosbag2.db3
+    # without its metadata.yaml under the final name, and re-exporting replaces the old bag
+    atomic_write_folder(folder, fill)
 
 
 def _downgrade_metadata(path: Path, version: int) -> None:
@@ -421,36 +428,9 @@ class ForeignMission:
         return np.where(np.isfinite(given), given, fallback)
 
 
-def _checked(source: str, lat: list[float], lon: list[float], alt: list[float],
-             frames: list[int], speeds: list[float] | None = None,
-             cruise: float | None = None) -> ForeignMission:
-    mav = mavlink()
-    if len(lat) < 2:
-        raise InvalidInputError(f"a mission needs at least two waypoints, got {len(lat)}",
-                                source=source, field="items")
-    for k, (a, b) in enumerate(zip(lat, lon, strict=True)):
-        if not (math.isfinite(a) and -90.0 <= a <= 90.0):
-            raise InvalidInputError(f"latitude must be in [-90, 90] degrees, got {a}",
-                                    source=source, field=f"items[{k}].latitude")
-        if not (math.isfinite(b) and -180.0 <= b <= 360.0):
-            raise InvalidInputError(f"longitude must be in [-180, 360] degrees, got {b}",
-                                    source=source, field=f"items[{k}].longitude")
-    allowed = {int(mav.MAV_FRAME_GLOBAL_RELATIVE_ALT), int(mav.MAV_FRAME_GLOBAL_TERRAIN_ALT)}
-    for k, frame in enumerate(frames):
-        if frame not in allowed:
-            raise InvalidInputError(
-                f"frame {frame} is not one ArduSub flies (3: relative altitude, 10: terrain)",
-                source=source, field=f"items[{k}].frame")
-    if len(set(frames)) > 1:
-        raise InvalidInputError("mixes altitude frames", source=source, field="items")
-    legs = None if speeds is None else np.array(speeds[1:len(lat)], dtype=np.float64)
-    for k, value in enumerate([] if legs is None else legs):
-        if not (math.isnan(value) or (math.isfinite(value) and value > 0.0)):
-            raise InvalidInputError(f"the ground speed of leg {k} must be > 0 m/s, got {value}",
-                                    source=source, field="speed")
-    return ForeignMission(latitude=np.array(lat), longitude=np.array(lon),
-                          altitude=np.array(alt, dtype=np.float64), frame=frames[0],
-                          ground_speeds=legs, cruise_speed=cruise)
+#: Largest |altitude| (m) a mission waypoint may have: deeper than any ocean, higher than any
+#: launch site; 1e308 would overflow the geodesy to inf.
+MAX_ALTITUDE = 20_000.0
 
 
 class _SpeedTracker:
@@ -471,94 +451,180 @@ class _SpeedTracker:
         self.arriving.append(self.current)
 
 
+@dataclass
+class _Waypoints:
+    """The waypoints of a mission file as they are read, each with the field that holds it,
+    and the speeds in force."""
+
+    source: str
+    lat: list[float] = field(default_factory=list)
+    lon: list[float] = field(default_factory=list)
+    alt: list[float] = field(default_factory=list)
+    frames: list[int] = field(default_factory=list)
+    fields: list[str] = field(default_factory=list)
+    speeds: _SpeedTracker = field(default_factory=_SpeedTracker)
+    cruise: float | None = None
+
+    def add(self, where: str, lat: float, lon: float, alt: float, frame: int) -> None:
+        self.lat.append(lat)
+        self.lon.append(lon)
+        self.alt.append(alt)
+        self.frames.append(frame)
+        self.fields.append(where)
+
+    def error(self, problem: str, field_name: str) -> InvalidInputError:
+        return InvalidInputError(problem, source=self.source, field=field_name)
+
+
+def _checked(found: _Waypoints) -> ForeignMission:
+    mav = mavlink()
+    if len(found.lat) < 2:
+        raise found.error(f"a mission needs at least two waypoints, got {len(found.lat)}",
+                          "items")
+    for a, b, h, where in zip(found.lat, found.lon, found.alt, found.fields, strict=True):
+        if not (math.isfinite(a) and -90.0 <= a <= 90.0):
+            raise found.error(f"latitude must be in [-90, 90] degrees, got {a}",
+                              f"{where}.latitude")
+        if not (math.isfinite(b) and -180.0 <= b <= 360.0):
+            raise found.error(f"longitude must be in [-180, 360] degrees, got {b}",
+                              f"{where}.longitude")
+        if not (math.isfinite(h) and abs(h) <= MAX_ALTITUDE):
+            raise found.error(f"must be a finite number of metres within "
+                              f"+-{MAX_ALTITUDE:g}, got {h}", f"{where}.altitude")
+    allowed = {int(mav.MAV_FRAME_GLOBAL_RELATIVE_ALT), int(mav.MAV_FRAME_GLOBAL_TERRAIN_ALT)}
+    for frame, where in zip(found.frames, found.fields, strict=True):
+        if frame not in allowed:
+            raise found.error(
+                f"frame {frame} is not one ArduSub flies (3: relative altitude, 10: terrain)",
+                f"{where}.frame")
+    if len(set(found.frames)) > 1:
+        raise found.error("mixes altitude frames", "items")
+    legs = np.array(found.speeds.arriving[1:len(found.lat)], dtype=np.float64)
+    for k, value in enumerate(legs):
+        if not (math.isnan(value) or (math.isfinite(value) and value > 0.0)):
+            raise found.error(f"the ground speed of leg {k} must be > 0 m/s, got {value}",
+                              "speed")
+    return ForeignMission(latitude=np.array(found.lat), longitude=np.array(found.lon),
+                          altitude=np.array(found.alt, dtype=np.float64),
+                          frame=found.frames[0], ground_speeds=legs, cruise_speed=found.cruise)
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _read_wpl(path: Path, found: _Waypoints) -> None:
+    """The NAV_WAYPOINT and DO_CHANGE_SPEED lines of a QGC WPL file (blank lines, a trailing
+    one included, are skipped)."""
+    from uuvkit.io import read_text
+
+    mav = mavlink()
+    waypoint, change_speed = int(mav.MAV_CMD_NAV_WAYPOINT), int(mav.MAV_CMD_DO_CHANGE_SPEED)
+    lines = read_text(path).splitlines()
+    if not lines or not lines[0].startswith("QGC WPL"):
+        raise found.error("not a QGC WPL file (first line 'QGC WPL 110')", "header")
+    for number, line in enumerate(lines[2:], start=3):  # line 2 is the home position
+        if not line.strip():
+            continue
+        cells = line.rstrip("\r").split("\t")
+        if len(cells) != 12:
+            raise found.error(f"12 tab-separated fields expected, got {len(cells)}",
+                              f"line {number}")
+        try:
+            frame, command = int(cells[2]), int(cells[3])
+            values = [float(c) for c in cells[4:11]]
+        except ValueError:
+            raise found.error("frame and command must be integers, the parameters, latitude, "
+                              "longitude and altitude numbers", f"line {number}") from None
+        if command == change_speed:
+            found.speeds.speed_item(values)
+        if command == waypoint:
+            found.add(f"line {number}", values[4], values[5], values[6], frame)
+            found.speeds.waypoint()
+
+
+def _read_plan(data: dict[str, Any], found: _Waypoints) -> None:
+    """The NAV_WAYPOINT and DO_CHANGE_SPEED SimpleItems of a QGroundControl ``.plan``."""
+    mav = mavlink()
+    waypoint, change_speed = int(mav.MAV_CMD_NAV_WAYPOINT), int(mav.MAV_CMD_DO_CHANGE_SPEED)
+    items = data.get("mission", {}).get("items") if isinstance(data.get("mission"),
+                                                                dict) else None
+    if not isinstance(items, list):
+        raise found.error("mission.items must be a list", "mission.items")
+    for k, item in enumerate(items):
+        where = f"mission.items[{k}]"
+        if not isinstance(item, dict) or item.get("type") != "SimpleItem":
+            continue
+        params = item.get("params")
+        if item.get("command") == change_speed and isinstance(params, list) \
+                and len(params) == 7 and all(_number(v) for v in params[:2]):
+            found.speeds.speed_item([float(v) for v in params[:2]])
+        if item.get("command") != waypoint:
+            continue
+        if not isinstance(params, list) or len(params) != 7 or not all(
+                _number(v) for v in params[4:]):
+            raise found.error("params must be 7 numbers", f"{where}.params")
+        frame = item.get("frame")
+        if not isinstance(frame, int | float) or isinstance(frame, bool) or frame != int(frame):
+            # 3.9 is no frame (not frame 3), nor are "three" and null
+            raise found.error(f"must be an integer MAVLink frame, got "
+                              f"{json.dumps(frame)[:40]}", f"{where}.frame")
+        found.add(where, float(params[4]), float(params[5]), float(params[6]), int(frame))
+        found.speeds.waypoint()
+    cruise = data["mission"].get("cruiseSpeed")
+    found.cruise = float(cruise) if _number(cruise) and math.isfinite(cruise) and cruise > 0 \
+        else None
+
+
+def _read_geojson(data: dict[str, Any], found: _Waypoints) -> None:
+    """The Point features of a GeoJSON FeatureCollection (``[lon, lat, z]``); features
+    without a geometry (GeoJSON's null) and other geometries are skipped."""
+    relative = int(mavlink().MAV_FRAME_GLOBAL_RELATIVE_ALT)
+    features = data.get("features", [])
+    if not isinstance(features, list):
+        raise found.error("must be a list of features", "features")
+    for k, feature in enumerate(features):
+        if not isinstance(feature, dict):
+            raise found.error("must be a Feature object", f"features[{k}]")
+        geometry = feature.get("geometry")
+        if geometry is None:
+            continue
+        if not isinstance(geometry, dict):
+            raise found.error("must be a geometry object or null", f"features[{k}].geometry")
+        if geometry.get("type") != "Point":
+            continue
+        coords = geometry.get("coordinates")
+        if not isinstance(coords, list) or len(coords) != 3 or not all(
+                _number(c) for c in coords):
+            raise found.error("a waypoint Point needs [lon, lat, z] numbers",
+                              f"features[{k}].geometry.coordinates")
+        found.add(f"features[{k}]", float(coords[1]), float(coords[0]), float(coords[2]),
+                  relative)
+        properties = feature.get("properties")
+        speed: Any = properties.get("leg_ground_speed_m_s") if isinstance(properties,
+                                                                          dict) else None
+        found.speeds.arriving.append(float(speed) if _number(speed) and speed > 0
+                                     else math.nan)
+
+
 def read_mission(path: Path) -> ForeignMission:
     """The waypoints and leg speeds of a ``.plan``, ``.waypoints`` or GeoJSON file (other
     items are skipped)."""
-    from uuvkit.io import read_json, read_text
+    from uuvkit.io import read_json
 
-    source = str(path)
-    mav = mavlink()
-    waypoint = int(mav.MAV_CMD_NAV_WAYPOINT)
-    lat: list[float] = []
-    lon: list[float] = []
-    alt: list[float] = []
-    frames: list[int] = []
-    suffix = path.suffix.lower()
-    speeds = _SpeedTracker()
-    change_speed = int(mav.MAV_CMD_DO_CHANGE_SPEED)
-    if suffix == ".waypoints" or suffix == ".txt":
-        lines = read_text(path).splitlines()
-        if not lines or not lines[0].startswith("QGC WPL"):
-            raise InvalidInputError("not a QGC WPL file (first line 'QGC WPL 110')",
-                                    source=source, field="header")
-        for number, line in enumerate(lines[2:], start=3):  # line 2 is the home position
-            cells = line.split("\t")
-            if len(cells) != 12:
-                raise InvalidInputError(f"line {number}: 12 tab-separated fields expected, got "
-                                        f"{len(cells)}", source=source, field="items")
-            try:
-                frame, command = int(cells[2]), int(cells[3])
-                values = [float(c) for c in cells[4:11]]
-            except ValueError:
-                raise InvalidInputError(f"line {number}: not a number", source=source,
-                                        field="items") from None
-            if command == change_speed:
-                speeds.speed_item(values)
-            if command == waypoint:
-                lat.append(values[4])
-                lon.append(values[5])
-                alt.append(values[6])
-                frames.append(frame)
-                speeds.waypoint()
-        return _checked(source, lat, lon, alt, frames, speeds.arriving)
+    found = _Waypoints(source=str(path))
+    if path.suffix.lower() in (".waypoints", ".txt"):
+        _read_wpl(path, found)
+        return _checked(found)
     data = read_json(path)
     if isinstance(data, dict) and data.get("fileType") == "Plan":
-        items = data.get("mission", {}).get("items") if isinstance(data.get("mission"),
-                                                                    dict) else None
-        if not isinstance(items, list):
-            raise InvalidInputError("mission.items must be a list", source=source,
-                                    field="mission.items")
-        for k, item in enumerate(items):
-            if not isinstance(item, dict) or item.get("type") != "SimpleItem":
-                continue
-            params = item.get("params")
-            if item.get("command") == change_speed and isinstance(params, list) \
-                    and len(params) == 7 and all(isinstance(v, int | float) for v in params[:2]):
-                speeds.speed_item([float(v) for v in params[:2]])
-            if item.get("command") != waypoint:
-                continue
-            if not isinstance(params, list) or len(params) != 7 or not all(
-                    isinstance(v, int | float) and not isinstance(v, bool) for v in params[4:]):
-                raise InvalidInputError("params must be 7 numbers", source=source,
-                                        field=f"mission.items[{k}].params")
-            lat.append(float(params[4]))
-            lon.append(float(params[5]))
-            alt.append(float(params[6]))
-            frames.append(int(item.get("frame", -1)))
-            speeds.waypoint()
-        cruise = data["mission"].get("cruiseSpeed")
-        cruise = float(cruise) if isinstance(cruise, int | float) and cruise > 0 else None
-        return _checked(source, lat, lon, alt, frames, speeds.arriving, cruise)
-    if isinstance(data, dict) and data.get("type") == "FeatureCollection":
-        relative = int(mav.MAV_FRAME_GLOBAL_RELATIVE_ALT)
-        for feature in data.get("features", []):
-            geometry = feature.get("geometry", {}) if isinstance(feature, dict) else {}
-            if geometry.get("type") == "Point":
-                coords = geometry.get("coordinates", [])
-                if len(coords) != 3:
-                    raise InvalidInputError("a waypoint Point needs [lon, lat, z]",
-                                            source=source, field="features")
-                lon.append(float(coords[0]))
-                lat.append(float(coords[1]))
-                alt.append(float(coords[2]))
-                frames.append(relative)
-                speed = (feature.get("properties") or {}).get("leg_ground_speed_m_s")
-                speeds.arriving.append(float(speed) if isinstance(speed, int | float)
-                                       and speed > 0 else math.nan)
-        return _checked(source, lat, lon, alt, frames, speeds.arriving)
-    raise InvalidInputError("not a mission: expected a QGroundControl .plan, a QGC WPL "
-                            ".waypoints or a GeoJSON FeatureCollection", source=source,
-                            field="format")
+        _read_plan(data, found)
+    elif isinstance(data, dict) and data.get("type") == "FeatureCollection":
+        _read_geojson(data, found)
+    else:
+        raise found.error("not a mission: expected a QGroundControl .plan, a QGC WPL "
+                          ".waypoints or a GeoJSON FeatureCollection", "format")
+    return _checked(found)
 
 
 def dump_json(data: dict[str, Any]) -> str:

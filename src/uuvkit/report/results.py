@@ -126,10 +126,10 @@ def read_trajectory_csv(path: Path) -> FloatArray:
 
 def read_result(path: str | os.PathLike[str]) -> ResultView:
     """One ``path.json`` or ``track.json`` as a view."""
-    from uuvkit.io import read_json
+    from uuvkit.io import MAX_RESULT_BYTES, read_json
 
     p = Path(path)
-    data = read_json(p)
+    data = read_json(p, max_bytes=MAX_RESULT_BYTES)
     kind = _kind(data)
     try:
         if kind is None:
@@ -259,11 +259,11 @@ def read_results(path: str | os.PathLike[str]) -> list[ResultView]:
         raise InvalidInputError("file or folder not found", source=str(p))
     if not p.is_dir():
         return [read_result(p)]
-    from uuvkit.io import read_json
+    from uuvkit.io import MAX_RESULT_BYTES, read_json
 
     views: list[ResultView] = []
     for candidate in sorted(p.glob("*.json")):
-        if _kind(read_json(candidate)) is None:
+        if _kind(read_json(candidate, max_bytes=MAX_RESULT_BYTES)) is None:
             continue
         _merge(views, read_result(candidate), candidate.stem)
     if not views:
@@ -297,4 +297,10 @@ def view_report(views: list[ResultView], title: str | None = None) -> Any:
     result: :func:`uuvkit.report.pages.build_review`)."""
     from uuvkit.report.pages import build_review
 
-    return build_review(views, title)
+    try:
+        return build_review(views, title)
+    except UuvkitError as exc:  # a bad obstacle is found drawing it: name the file
+        sources = [s for v in views for s in v.sources]
+        if exc.source is None and sources:
+            exc = exc.with_prefix("scene").with_source(sources[0])
+        raise exc from None

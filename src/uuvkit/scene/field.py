@@ -37,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.errors import ParameterError
+from uuvkit.errors import NumericalError, ParameterError
 
 GuaranteeKind = Literal["exact", "lower_bound", "estimate"]
 
@@ -212,11 +212,23 @@ def box_gap(points: FloatArray, lower: ArrayLike, upper: ArrayLike) -> FloatArra
 GRADIENT_STEP = 1e-6
 
 
+def no_nan(values: FloatArray, points: ArrayLike) -> FloatArray:
+    """``values`` unless a distance (or a point it was asked at) is NaN: then a
+    :class:`~uuvkit.errors.NumericalError`. A NaN fails every comparison, so a clearance test
+    would pass it as safe; it is never returned silently."""
+    if np.isnan(values).any():
+        where = np.unravel_index(int(np.flatnonzero(np.isnan(values))[0]), values.shape)
+        point = np.asarray(points, dtype=np.float64)[where]
+        raise NumericalError(f"the distance at point {point.tolist()} is NaN", field="distance")
+    return values
+
+
 def evaluate(field: DistanceField, points: ArrayLike) -> FloatArray:
     """The field at points ``(..., 3)``: through its compiled ``__call__`` when it has one (the
-    same numbers as ``signed_distance``, tested with each field), else the numpy definition."""
+    same numbers as ``signed_distance``, tested with each field), else the numpy definition.
+    A NaN distance raises :class:`~uuvkit.errors.NumericalError` (:func:`no_nan`)."""
     function = field if callable(field) else field.signed_distance
-    return np.asarray(function(points), dtype=np.float64)
+    return no_nan(np.asarray(function(points), dtype=np.float64), points)
 
 
 def value_and_gradient(field: DistanceField, points: ArrayLike,

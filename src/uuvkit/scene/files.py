@@ -46,3 +46,39 @@ def open_netcdf(path: Path) -> Any:
         return xr.open_dataset(path, engine="netcdf4")
     except Exception:  # noqa: BLE001 - no netCDF4 library: HDF5-based files through h5netcdf
         return xr.open_dataset(path, engine="h5netcdf")
+
+
+def netcdf_dimensions(path: Path) -> dict[str, int]:
+    """The dimensions a NetCDF file declares (name -> length), read from its header only."""
+    try:
+        import netCDF4
+
+        with netCDF4.Dataset(path, "r") as data:
+            return {str(name): len(dim) for name, dim in data.dimensions.items()}
+    except Exception:  # noqa: BLE001 - no netCDF4 library, or an HDF5 file it cannot read
+        import h5netcdf
+
+        with h5netcdf.File(path, "r") as data:
+            return {str(name): int(dim.size) for name, dim in data.dimensions.items()}
+
+
+def check_declared_size(path: Path, limit: int, what: str) -> None:
+    """Refuse a NetCDF file declaring a dimension longer than ``limit`` before xarray reads
+    anything: it loads every dimension's coordinate into memory on opening (a 9.8 KB file
+    declaring 1e9 times took 15 GB)."""
+    for name, size in netcdf_dimensions(path).items():
+        if size > limit:
+            raise SceneError(f"{path.name} declares dimension {name!r} of {size} entries, over "
+                             f"the limit of {limit} {what}", field="terrain.file")
+
+
+def check_grid_size(shape: tuple[int, ...], name: str, limit: int,
+                    field: str = "terrain.file") -> None:
+    """Refuse a grid whose declared shape has more than ``limit`` nodes, before its values are
+    read (a 1.6 MB NetCDF declaring 100000 x 100000 asked for 37 GiB)."""
+    nodes = 1
+    for n in shape:
+        nodes *= int(n)
+    if nodes > limit:
+        raise SceneError(f"{name} declares {' x '.join(map(str, shape))} = {nodes} grid nodes, "
+                         f"at most {limit}: cut the grid to the scene's region", field=field)

@@ -15,8 +15,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
-from uuvkit.errors import ParameterError
-from uuvkit.scene.field import CompiledField, Guarantee, SolidField, box_gap
+from uuvkit.errors import ParameterError, SceneError
+from uuvkit.scene.field import CompiledField, Guarantee, SolidField, box_gap, no_nan
 from uuvkit.scene.primitives.index import INDEX_MIN, compile_primitives, split_indexable
 from uuvkit.scene.primitives.obstacles import PARAM_WIDTH, Obstacle, as_points
 
@@ -24,7 +24,15 @@ from uuvkit.scene.primitives.obstacles import PARAM_WIDTH, Obstacle, as_points
 def _pack(obstacles: Sequence[Obstacle]) -> tuple[NDArray[np.int64], FloatArray]:
     codes = np.array([o.packed()[0] for o in obstacles], dtype=np.int64)
     params = np.array([o.packed()[1] for o in obstacles], dtype=np.float64)
-    return codes, params.reshape(len(obstacles), PARAM_WIDTH)
+    params = params.reshape(len(obstacles), PARAM_WIDTH)
+    # every derived number must be finite (an infinite cylinder's half length is the one inf):
+    # a NaN parameter makes every comparison false, and the obstacle drops out of the field
+    bad = np.isnan(params) | (np.isinf(params) & (np.arange(PARAM_WIDTH) != PARAM_WIDTH - 1))
+    if bad.any():
+        index = int(np.flatnonzero(bad.any(axis=1))[0])
+        raise SceneError(f"a {obstacles[index].kind} whose packed parameters are not finite "
+                         f"({params[index].tolist()})", field=f"obstacles[{index}]")
+    return codes, params
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -95,13 +103,13 @@ class SceneField:
         distance = distance - self.clearance
         if self.box:
             distance = np.minimum(distance, box_gap(array, self.lower, self.upper))
-        return distance
+        return no_nan(distance, array)
 
     def __call__(self, points: ArrayLike) -> FloatArray:
         """The field at points ``(..., 3)`` through the compiled kernel (same values)."""
         from uuvkit.scene.kernels import field_distance
 
-        return field_distance(self._compiled, points)
+        return no_nan(field_distance(self._compiled, points), points)
 
     def compiled(self) -> CompiledField:
         """The arrays of :class:`CompiledField` (shared, read them only)."""

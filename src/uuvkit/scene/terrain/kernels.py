@@ -162,7 +162,7 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
             value = tight_value(x[k], y[k], z[k], value, cap, u0, du, v0, dv, elevation,
                                 geographic, rotation, ecef0, tops, block, bend)
         d = value - clearance
-        if d < out[k]:
+        if d < out[k] or d != d:  # a NaN stays: the wrapper refuses it
             out[k] = d
 
 

@@ -21,7 +21,13 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import SceneError
-from uuvkit.scene.files import check_file, one_line, open_netcdf
+from uuvkit.scene.files import (
+    check_declared_size,
+    check_file,
+    check_grid_size,
+    one_line,
+    open_netcdf,
+)
 from uuvkit.scene.geodesy.frame import LocalFrame
 from uuvkit.scene.terrain.field import MAX_GRID_NODES, TerrainGrid
 
@@ -78,7 +84,9 @@ def read_terrain(path: str | os.PathLike[str], variable: str | None = None,
     except SceneError as exc:
         if exc.field in (path.name, None):
             exc.field = field
-            exc.args = (exc.message,)
+        if path.name not in exc.problem:  # the scene names its own file: say the grid's too
+            exc.problem = f"{path.name}: {exc.problem}"
+        exc.args = (exc.message,)
         raise
     except (OSError, ValueError, KeyError, IndexError, TypeError, RuntimeError) as exc:
         raise SceneError(f"cannot read {path.name!r} as {kind}: {one_line(exc)}",
@@ -126,6 +134,7 @@ def _ascending_layers(u: np.ndarray, v: np.ndarray, layers: list[np.ndarray]
 
 
 def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
+    check_declared_size(path, MAX_GRID_NODES, "grid nodes")
     with open_netcdf(path) as data:
         names = [n for n, a in data.data_vars.items() if a.ndim == 2]
         if variable is None:
@@ -137,6 +146,7 @@ def _read_netcdf(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool,
             raise SceneError(f"no variable {variable!r} in {path.name}; 2-D variables: "
                              f"{', '.join(map(str, names))}", field="terrain.variable")
         array = data[variable]
+        check_grid_size(tuple(array.shape), path.name, MAX_GRID_NODES)
         dims = [str(d) for d in array.dims]
         positive = array.attrs.get("positive")
         positive = str(positive).strip().lower() if positive is not None else None
@@ -194,6 +204,7 @@ def _read_geotiff(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool
         geographic = bool(crs is not None and crs.is_geographic)
         info = GridInfo(crs=crs.to_wkt() if crs is not None and not geographic else None)
         band = array.isel(band=0)
+        check_grid_size(tuple(band.shape), path.name, MAX_GRID_NODES)
         return band["x"].values, band["y"].values, band.values, geographic, info
     finally:
         array.close()
@@ -212,11 +223,8 @@ def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, 
                 break
             header[parts[0].lower()] = float(parts[1])
             lines += 1
+        ncols, nrows, cell = _ascii_header(header, path.name)
         rest = np.loadtxt(handle, dtype=np.float64, ndmin=2)
-    for key in ("ncols", "nrows", "cellsize"):
-        if key not in header:
-            raise SceneError(f"ESRI ASCII header has no {key}", field="terrain.file")
-    ncols, nrows, cell = int(header["ncols"]), int(header["nrows"]), header["cellsize"]
     if rest.shape != (nrows, ncols):
         raise SceneError(f"ESRI ASCII data is {rest.shape[0]} x {rest.shape[1]}, the header "
                          f"says {nrows} x {ncols}", field="terrain.file")
@@ -235,7 +243,43 @@ def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, 
     return x, y, rest, False, GridInfo()
 
 
+def _ascii_header(header: dict[str, float], name: str) -> tuple[int, int, float]:
+    """ncols, nrows, cellsize of an ESRI ASCII header, checked before the data is read."""
+    for key in ("ncols", "nrows", "cellsize"):
+        if key not in header:
+            raise SceneError(f"ESRI ASCII header has no {key}", field="terrain.file")
+    for key in ("ncols", "nrows"):
+        value = header[key]
+        if not (np.isfinite(value) and value == int(value) and value >= 2):
+            raise SceneError(f"ESRI ASCII header: {key} must be an integer >= 2, got {value}",
+                             field="terrain.file")
+    ncols, nrows, cell = int(header["ncols"]), int(header["nrows"]), header["cellsize"]
+    check_grid_size((nrows, ncols), name, MAX_GRID_NODES)
+    if not (np.isfinite(cell) and cell > 0.0 and np.isfinite(cell * max(ncols, nrows))):
+        raise SceneError(f"ESRI ASCII header: cellsize must be a finite number > 0 whose grid "
+                         f"extent is finite, got {cell}", field="terrain.file")
+    for key in ("xllcorner", "yllcorner", "xllcenter", "yllcenter", "nodata_value"):
+        if key in header and not np.isfinite(header[key]):
+            raise SceneError(f"ESRI ASCII header: {key} must be finite, got {header[key]}",
+                             field="terrain.file")
+    return ncols, nrows, cell
+
+
+def _count_rows(path: Path, limit: int) -> None:
+    """Refuse a text file of more than ``limit`` lines before parsing it (counted in chunks:
+    no more than 1 MiB held)."""
+    lines = 0
+    with open(path, "rb") as handle:
+        while chunk := handle.read(1 << 20):
+            lines += chunk.count(b"\n")
+            if lines > limit:
+                raise SceneError(f"{path.name} has more than {limit} lines (one grid node "
+                                 "each): cut the grid to the scene's region",
+                                 field="terrain.file")
+
+
 def _read_xyz(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
+    _count_rows(path, MAX_GRID_NODES + 1000)  # comment lines besides the nodes
     rows = np.loadtxt(path, dtype=np.float64, ndmin=2, comments="#")
     if rows.shape[1] != 3:
         raise SceneError(f"XYZ rows must hold 3 numbers, got {rows.shape[1]}",
