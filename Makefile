@@ -24,6 +24,9 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	$(BYTECODE)
+	@# numba's cache checks a kernel's own file, not the modules it calls: after an upgrade
+	@# that moves modules (issue 26 moved scene/ into subpackages) a stale entry fails to load
+	rm -rf .cache/numba
 	touch $(STAMP)
 
 test: venv system-deps

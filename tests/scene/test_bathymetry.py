@@ -299,3 +299,23 @@ def test_terrain_keys_round_trip_through_save(tmp_path):
     assert again.terrain == scene.terrain
     assert np.array_equal(again.terrain.data.elevation, scene.terrain.data.elevation,
                           equal_nan=True)
+
+
+def test_bag_declaring_a_huge_grid_is_refused_before_its_values_are_read(tmp_path):
+    """Issue 27: an HDF5 shape is metadata; a 100000 x 100000 layer that holds no chunks is a
+    few KB on disk and must be refused from its shape, not after a 75 GB read."""
+    import resource
+
+    import h5py
+
+    path = tmp_path / "huge.bag"
+    with h5py.File(path, "w") as handle:
+        root = handle.create_group("BAG_root")
+        root.create_dataset("elevation", shape=(100_000, 100_000), dtype="f4",
+                            chunks=(100, 100), fillvalue=0.0)
+    assert path.stat().st_size < 1_000_000
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    with pytest.raises(SceneError, match="100000 x 100000 = 10000000000 grid nodes"):
+        read_bag(path)
+    grown_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
+    assert grown_kib < 200_000

@@ -210,7 +210,7 @@ class TrackResult:
 
         if not isinstance(data, dict) or data.get("format") != TRACK_FORMAT:
             raise bad(f"not a uuvkit track.json (format must be {TRACK_FORMAT!r})", "format")
-        validation.format_version(data, 1, source)
+        validation.format_version(data, TRACK_VERSION, source)
         for name in ("scene", "knots", "speed_m_s", "runs", "trajectory"):
             if name not in data:
                 raise bad("missing", name)

@@ -21,6 +21,10 @@ from uuvkit.scene.geodesy.frame import LocalFrame
 #: Largest distance (m) the cover is searched to: the field is ``max(slope bound, min(D_S,
 #: COVER_CAP))``, tight within 10 m of the seabed and bounded work above.
 COVER_CAP = 12.0
+#: Most cells (per axis, each side) the cover is searched over: the cap shrinks to this many
+#: cells on a grid finer than 12 m / 256 = 4.7 cm, so a query's work stays bounded on any grid
+#: (a 1e-6 m grid asked for 1e13 cells); the slope bound still holds beyond it.
+COVER_CELLS = 256
 #: Largest height (m) of a cell's cover above the bilinear seabed once subdivided.
 TWIST_TOLERANCE = 0.005
 #: Most sub-cells per axis of one cell (a 5 m twist is then covered within 1 cm).

@@ -37,6 +37,7 @@ from uuvkit.scene.primitives.obstacles import as_points
 from uuvkit.scene.terrain.cover import (
     COVER_BLOCK,
     COVER_CAP,
+    COVER_CELLS,
     cover_distance_reference,
     cover_tops,
     placement_bend,
@@ -137,6 +138,12 @@ class TerrainGrid:
                     np.max(np.abs(step - step.mean())) > 1e-6 * abs(step.mean()) + 1e-12:
                 raise SceneError(f"{label} coordinates must be increasing and equally spaced",
                                  field=self.name)
+            # no survey grid is finer than a millimetre (1e-8 degree ~ 1.1 mm); finer spacings
+            # are a units mistake, and the cover's cell search and its Jacobian lose meaning
+            finest, unit = (1e-8, "degree") if self.geographic else (1e-3, "m")
+            if step.mean() < finest:
+                raise SceneError(f"{label} spacing {step.mean():.3g} {unit} is below "
+                                 f"{finest:g} {unit}: wrong units?", field=self.name)
         if self.uncertainty is not None:
             uncertainty = np.asarray(self.uncertainty, dtype=np.float64)
             if uncertainty.shape != elevation.shape:
@@ -371,7 +378,7 @@ class TerrainField:
         ecef0 = frame.ecef_origin() if frame is not None else np.zeros(3)
         finite = self.grid.elevation[np.isfinite(self.grid.elevation)]
         bx0, by0, bsize, blocks = block_ranges(self.grid, frame, lower, upper)
-        cap = min(COVER_CAP, float(reach))
+        cap = min(COVER_CAP, float(reach), COVER_CELLS * min(self.resolution()))
         cells = max(self.resolution())
         bend = placement_bend(frame if self.grid.geographic else None, lower - reach,
                               upper + reach, cap + 2.0 * math.sqrt(2.0) * cells)
