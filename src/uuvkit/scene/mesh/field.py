@@ -158,6 +158,10 @@ def _edges(triangles: IntArray) -> IntArray:
     return np.stack([triangles, np.roll(triangles, -1, axis=1)], axis=-1).reshape(-1, 2)
 
 
+#: The smallest mesh accepted, m across (its largest axis extent).
+MIN_EXTENT = 1e-3
+
+
 def check_closed(mesh: Mesh) -> Mesh:
     """Refuse degenerate triangles and bodies that are not closed and consistently oriented.
 
@@ -166,6 +170,11 @@ def check_closed(mesh: Mesh) -> Mesh:
     Returns the mesh (possibly with flipped bodies).
     """
     corners = mesh.corners
+    extent = float(np.max(np.ptp(mesh.vertices, axis=0)))
+    if not extent >= MIN_EXTENT:  # a units mistake: no structure is under a millimetre, and
+        # the voxel cover's edge (extent / 400) would underflow (scale 1e-28 divided by zero)
+        raise SceneError(f"the mesh is {extent:.3g} m across, under {MIN_EXTENT:g} m: wrong "
+                         "units? check its scale key", field=mesh.name)
     ab, ac = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
     area2 = np.linalg.norm(np.cross(ab, ac), axis=1)
     longest = np.max(np.linalg.norm(corners - np.roll(corners, 1, axis=1), axis=2), axis=1)

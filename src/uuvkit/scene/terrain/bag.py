@@ -108,9 +108,9 @@ def read_bag(path: Path) -> BagGrid:
             if root is None or "elevation" not in root:
                 raise SceneError(f"{path.name!r} has no BAG_root/elevation: not a BAG",
                                  field="terrain.file")
-            for layer in ("elevation", "uncertainty"):
-                if layer in root:  # an HDF5 shape is metadata: checked before any value is read
-                    check_grid_size(tuple(root[layer].shape), path.name, MAX_GRID_NODES)
+            for name in ("elevation", "uncertainty"):
+                if name in root:  # an HDF5 shape is metadata: checked before any value is read
+                    check_grid_size(tuple(root[name].shape), path.name, MAX_GRID_NODES)
             elevation = np.asarray(root["elevation"][...], dtype=np.float64)
             if "uncertainty" in root:
                 uncertainty = np.asarray(root["uncertainty"][...], dtype=np.float64)

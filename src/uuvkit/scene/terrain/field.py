@@ -142,8 +142,12 @@ class TerrainGrid:
             # are a units mistake, and the cover's cell search and its Jacobian lose meaning
             finest, unit = (1e-8, "degree") if self.geographic else (1e-3, "m")
             if step.mean() < finest:
+                hint = ("; the coordinates look like longitude/latitude degrees read as metres: "
+                        'name the axes lon/lat, or set [terrain] crs = "EPSG:4326"'
+                        if not self.geographic and -180.0 <= u[0] and u[-1] <= 360.0
+                        and -90.0 <= v[0] and v[-1] <= 90.0 else ": wrong units?")
                 raise SceneError(f"{label} spacing {step.mean():.3g} {unit} is below "
-                                 f"{finest:g} {unit}: wrong units?", field=self.name)
+                                 f"{finest:g} {unit}{hint}", field=self.name)
         if self.uncertainty is not None:
             uncertainty = np.asarray(self.uncertainty, dtype=np.float64)
             if uncertainty.shape != elevation.shape:
