@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import os
-import resource
 import subprocess
 import sys
 from dataclasses import dataclass, field
@@ -142,21 +141,33 @@ DOCUMENT_CASES = [
 ]
 
 
+#: The measuring launcher: a small Python process forks the case's uuvkit, caps its address
+#: space and reports its rusage. Measured from the pytest worker directly, a forked child's
+#: peak RSS starts at the worker's own (Linux keeps the pre-exec image's high-water mark in
+#: ru_maxrss: a worker grown to 550 MB made every case read 554 MB).
+LAUNCHER = """
+import json, os, resource, subprocess, sys
+cap, out, err, argv = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4:]
+def limit():
+    resource.setrlimit(resource.RLIMIT_AS, (cap, cap))
+with open(out, "wb") as o, open(err, "wb") as e:
+    proc = subprocess.Popen(argv, stdout=o, stderr=e, preexec_fn=limit)
+    _, status, usage = os.wait4(proc.pid, 0)
+print(json.dumps([os.waitstatus_to_exitcode(status), usage.ru_utime + usage.ru_stime,
+                  usage.ru_maxrss / 1024.0]))
+"""
+
+
 def run(folder: Path, argv: list[str]) -> tuple[int, str, str, float, float]:
     """``uuvkit argv`` in ``folder`` with the address space capped: exit code, stdout,
-    stderr, CPU seconds and peak resident MB."""
-    def cap() -> None:
-        resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE, ADDRESS_SPACE))
-
+    stderr, CPU seconds and peak resident MB (of the uuvkit process alone)."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     out, err = folder / ".stdout", folder / ".stderr"
-    with open(out, "wb") as o, open(err, "wb") as e:
-        proc = subprocess.Popen([UUVKIT, *argv], cwd=folder, stdout=o, stderr=e, env=env,
-                                preexec_fn=cap)
-        _, status, usage = os.wait4(proc.pid, 0)
-        proc.returncode = os.waitstatus_to_exitcode(status)
-    return (proc.returncode, out.read_text(), err.read_text(),
-            usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0)
+    report = subprocess.run([sys.executable, "-c", LAUNCHER, str(ADDRESS_SPACE), str(out),
+                             str(err), UUVKIT, *argv], cwd=folder, env=env, check=True,
+                            capture_output=True, text=True)
+    code, cpu, rss = json.loads(report.stdout)
+    return int(code), out.read_text(), err.read_text(), float(cpu), float(rss)
 
 
 def _materialise(folder: Path, case: Case) -> None:
