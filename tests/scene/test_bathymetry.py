@@ -8,7 +8,9 @@ import math
 import warnings
 
 import numpy as np
+import pyproj  # the seabed extra (in dev): never skipped
 import pytest
+import rasterio
 from tests.scene.seabed_helpers import box_scene_toml, write_asc
 
 from uuvkit.errors import SceneError
@@ -16,9 +18,6 @@ from uuvkit.scene import load_scene
 from uuvkit.scene.geodesy.frame import LocalFrame
 from uuvkit.scene.terrain.bag import bag_bytes, read_bag
 from uuvkit.scene.terrain.reader import read_terrain
-
-pyproj = pytest.importorskip("pyproj")
-rasterio = pytest.importorskip("rasterio")
 
 FRAME = LocalFrame(latitude=54.33, longitude=10.15)
 UTM = pyproj.CRS.from_epsg(32632)
