@@ -1,23 +1,31 @@
-"""A toy solid kind for the registry test: a flat floor, solid below ``z = height``.
+"""A toy solid kind for the registry tests: a flat floor, solid below ``z = height``.
 
 Everything a kind needs in one module: the compiled arrays (a NamedTuple ending in ``kind``),
-its two kernels (numba, the signatures of :mod:`uuvkit.scene.solids`) and its distance field
-(guarantee, numpy definition, compiled call). ``tests/scene/test_solid_registry.py`` adds it
-with one :func:`uuvkit.scene.solids.register_solid` line.
+its two kernels (numba, the signatures of :mod:`uuvkit.scene.solids`), its distance field
+(guarantee, numpy definition, compiled call), its source in a scene (:class:`ToyFloor`, the
+``[toy_floor]`` table: reader and writer) and its 3-D view. ``tests/scene/test_solid_registry.py``
+and ``tests/scene/test_solid_scene_file.py`` add it with one
+:func:`uuvkit.scene.solids.register_solid` line (and its view with one
+:func:`uuvkit.report.solid_views.register_solid_view` line).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import NamedTuple
+from pathlib import Path
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike
 
+from uuvkit.scene.checks import as_float
 from uuvkit.scene.field import Guarantee
+from uuvkit.scene.tables import SceneTable, SolidSite, TableContext, check_table_keys
 
 KIND = "toy-floor"
+TABLE = "toy_floor"
 
 
 class CompiledFloor(NamedTuple):
@@ -62,3 +70,42 @@ class FloorField:
 
     def compiled(self) -> CompiledFloor:
         return CompiledFloor(height=float(self.height))
+
+
+@dataclass(frozen=True, kw_only=True)
+class ToyFloor:
+    """The floor as a scene holds it (the ``[toy_floor]`` table): its height, m."""
+
+    height: float
+    solid_kind = KIND
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "height", as_float(self.height, f"{TABLE}.height"))
+
+    @property
+    def label(self) -> str:
+        return "toy floor"
+
+    def solid_field(self, site: SolidSite) -> FloorField:
+        return FloorField(height=self.height)
+
+
+def floor_from_table(table: Mapping[str, Any], context: TableContext) -> ToyFloor:
+    check_table_keys(table, ("height",), (), context.field, f"[{TABLE}]")
+    return ToyFloor(height=table["height"])
+
+
+def floor_to_table(floor: ToyFloor, base: Path | None) -> dict[str, Any]:
+    return {"height": floor.height}
+
+
+def floor_traces(go: Any, source: ToyFloor, solid: FloorField, lower: Any, upper: Any
+                 ) -> list[Any]:
+    """The floor as a flat square over the bounds."""
+    x, y = [lower[0], upper[0]], [lower[1], upper[1]]
+    return [go.Surface(x=x, y=y, z=[[source.height] * 2] * 2, name=source.label,
+                       showscale=False)]
+
+
+#: The floor's table in a scene file.
+FLOOR_TABLE = SceneTable(key=TABLE, read=floor_from_table, write=floor_to_table)

@@ -17,116 +17,36 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from uuvkit.arrays import FloatArray
-from uuvkit.report.layers import DEPTH_SCALE, layer_names, seabed_grid
+from uuvkit.report.footprint import (  # noqa: F401 - the names this module always offered
+    FOOTPRINT_COLOR,
+    convex_hull_2d,
+    footprint_trace,
+    footprints,
+)
+from uuvkit.report.solid_views import solid_chart_traces
+from uuvkit.scene.solids import is_solid_entry
 
 #: Colours of a path's depth (or speed) markers: another scale than the seabed's.
 PATH_SCALE = "Plasma"
 #: Most markers drawn per path.
 MAX_PATH_MARKERS = 600
-FOOTPRINT_COLOR = "rgba(90, 100, 120, 0.55)"
-
-
-def _cross(a: FloatArray, b: FloatArray) -> float:
-    """z of the cross product of two plane vectors (> 0: b is counter-clockwise of a)."""
-    return float(a[0] * b[1] - a[1] * b[0])
-
-
-def convex_hull_2d(points: ArrayLike) -> FloatArray:
-    """``(m, 2)`` the convex hull of ``(n, 2)`` points, counter-clockwise (Andrew's monotone
-    chain), first point not repeated."""
-    p = np.unique(np.asarray(points, dtype=float), axis=0)
-    if len(p) < 3:
-        return p
-
-    def half(rows: FloatArray) -> list[FloatArray]:
-        out: list[FloatArray] = []
-        for q in rows:
-            while len(out) >= 2 and _cross(out[-1] - out[-2], q - out[-2]) <= 0:
-                out.pop()
-            out.append(q)
-        return out
-
-    lower, upper = half(p), half(p[::-1])
-    return np.array(lower[:-1] + upper[:-1])
-
-
-def footprints(vertices: ArrayLike, triangles: ArrayLike) -> list[FloatArray]:
-    """One ``(m, 2)`` convex footprint per connected piece of a triangle mesh (20 pilings give
-    20 footprints, not one hull around all of them)."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    v = np.asarray(vertices, dtype=float)
-    t = np.asarray(triangles, dtype=np.int64)
-    rows = np.concatenate([t[:, 0], t[:, 1]])
-    cols = np.concatenate([t[:, 1], t[:, 2]])
-    graph = coo_matrix((np.ones(rows.size), (rows, cols)), shape=(len(v), len(v)))
-    count, label = connected_components(graph, directed=False)
-    used = np.zeros(len(v), dtype=bool)
-    used[t.ravel()] = True
-    return [convex_hull_2d(v[(label == k) & used, :2]) for k in range(count)
-            if np.any((label == k) & used)]
-
-
-def _footprint_trace(go: Any, hulls: list[FloatArray], name: str) -> Any:
-    """Polygons as one filled trace (``None`` between them), one legend entry."""
-    xs: list[float | None] = []
-    ys: list[float | None] = []
-    for hull in hulls:
-        if len(hull) < 3:
-            continue
-        xs += [*hull[:, 0].tolist(), float(hull[0, 0]), None]
-        ys += [*hull[:, 1].tolist(), float(hull[0, 1]), None]
-    return go.Scatter(x=xs, y=ys, mode="lines", fill="toself", fillcolor=FOOTPRINT_COLOR,
-                      line={"color": "#4a5363", "width": 1}, name=name, legendgroup=name,
-                      hoverinfo="name")
 
 
 def obstacle_footprint_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
-    """Footprints of the primitive obstacles (one entry) and of each mesh file (its stem)."""
+    """Footprints of the primitive obstacles (one entry), then the chart traces of the solids
+    (each mesh's footprints under its file's stem) by their kinds' views."""
     from uuvkit.report.view3d import obstacle_mesh, read_scene
 
     spec = read_scene(scene)
     hulls = []
     for j, obstacle in enumerate(spec["obstacles"]):
-        if isinstance(obstacle, Mapping) and obstacle.get("type") == "mesh":
+        if is_solid_entry(obstacle):
             continue
         mesh = obstacle_mesh(obstacle, spec["bounds_min"], spec["bounds_max"], f"obstacles[{j}]")
         if mesh is not None:
             hulls.append(convex_hull_2d(mesh.vertices[:, :2]))
-    traces = [_footprint_trace(go, hulls, "obstacles")] if hulls else []
-    if any(isinstance(o, Mapping) and o.get("type") == "mesh" for o in spec["obstacles"]):
-        from uuvkit.scene import scene_from_mapping
-
-        names = layer_names(scene)
-        for j, solid in enumerate(scene_from_mapping(scene).meshes):
-            traces.append(_footprint_trace(go, footprints(solid.data.vertices,
-                                                          solid.data.triangles),
-                                           names.get(f"mesh {j}", f"mesh {j + 1}")))
-    return traces
-
-
-def seabed_contour_trace(go: Any, scene: Mapping[str, Any]) -> Any:
-    """Depth contours of the scene's seabed (None without one), labelled, with a colour bar."""
-    if "terrain" not in scene:
-        return None
-    from uuvkit.scene import scene_from_mapping
-
-    sc = scene_from_mapping(scene)
-    solid = next((s for s in sc.solids if hasattr(s, "height")), None)
-    if solid is None:
-        return None
-    lower, upper = np.asarray(sc.bounds_min), np.asarray(sc.bounds_max)
-    xs, ys, gz = seabed_grid(solid, lower, upper)
-    name = layer_names(scene).get("seabed", "seabed")
-    return go.Contour(
-        x=xs.astype(np.float32), y=ys.astype(np.float32), z=(-gz).astype(np.float32),
-        colorscale=[list(c) for c in DEPTH_SCALE], name=name, showlegend=True,
-        contours={"showlabels": True, "labelfont": {"size": 10, "color": "#1f2430"}},
-        line={"width": 0.6, "color": "#5d7f99"}, opacity=0.9,
-        colorbar={"title": {"text": "depth (m)"}, "x": 1.0, "len": 0.45, "y": 0.75,
-                  "thickness": 14},
-        hovertemplate="depth %{z:.2f} m<extra></extra>")
+    traces = [footprint_trace(go, hulls, "obstacles")] if hulls else []
+    return traces + solid_chart_traces(go, scene)
 
 
 def _geo_ticks(scene: Mapping[str, Any], lower: FloatArray, upper: FloatArray
@@ -218,11 +138,7 @@ def chart_figure(scene: Mapping[str, Any], paths: Mapping[str, ArrayLike] | None
 
     spec = read_scene(scene)
     lower, upper = spec["bounds_min"], spec["bounds_max"]
-    traces: list[Any] = []
-    contour = seabed_contour_trace(go, scene)
-    if contour is not None:
-        traces.append(contour)
-    traces += obstacle_footprint_traces(go, scene)
+    traces: list[Any] = obstacle_footprint_traces(go, scene)
     for k, (name, polyline) in enumerate((paths or {}).items()):
         xyz = np.asarray(polyline, dtype=float)
         given = (values or {}).get(name)

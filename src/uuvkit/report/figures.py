@@ -14,6 +14,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.io import write_figure
+from uuvkit.report.solid_views import draw_solids
 
 _CHANNELS = ("x (m)", "y (m)", "z (m)", "roll (rad)", "pitch (rad)", "yaw (rad)")
 _THRUSTS = ("F_XR", "F_XL", "F_Y", "F_ZR", "F_ZFR", "F_ZFL")
@@ -86,44 +87,6 @@ def _draw_obstacles(ax: Any, scene: Mapping[str, Any]) -> None:
                         ax.plot(*zip(p, q, strict=True), color="grey", linewidth=0.7)
 
 
-#: Nodes per side of the seabed drawn in a static figure, and most mesh triangles drawn.
-FIGURE_SEABED_NODES = 30
-FIGURE_MAX_TRIANGLES = 6000
-
-
-def _draw_file_layers(ax: Any, scene: Mapping[str, Any]) -> None:
-    """The seabed (chart-like depth colours) and the mesh obstacles (pilings, hull) of a scene
-    mapping, each named after its file in the legend."""
-    has_mesh = any(isinstance(o, Mapping) and o.get("type") == "mesh"
-                   for o in scene.get("obstacles", []) or [])
-    if "terrain" not in scene and not has_mesh:
-        return
-    from matplotlib.colors import LinearSegmentedColormap
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-    from uuvkit.report.layers import DEPTH_SCALE, OBSTACLE_COLOR, layer_names, seabed_grid
-    from uuvkit.scene import scene_from_mapping
-
-    sc = scene_from_mapping(scene)
-    names = layer_names(scene)
-    lower, upper = np.asarray(sc.bounds_min), np.asarray(sc.bounds_max)
-    depth_map = LinearSegmentedColormap.from_list("depth", [c for _, c in DEPTH_SCALE])
-    for solid in sc.solids:
-        if hasattr(solid, "height"):
-            xs, ys, gz = seabed_grid(solid, lower, upper, FIGURE_SEABED_NODES)
-            gx, gy = np.meshgrid(xs, ys)
-            depth = -gz
-            colours = depth_map(depth / max(float(np.max(depth)), 1e-9))
-            ax.plot_surface(gx, gy, gz, facecolors=colours, linewidth=0, alpha=0.8,
-                            shade=False, label=names.get("seabed", "seabed"))
-    for j, mesh in enumerate(sc.meshes):
-        tri = mesh.data.triangles[::max(1, mesh.data.triangles.shape[0]
-                                        // FIGURE_MAX_TRIANGLES)]
-        ax.add_collection3d(Poly3DCollection(
-            mesh.data.vertices[tri], facecolor=OBSTACLE_COLOR, edgecolor="none", alpha=0.7,
-            label=names.get(f"mesh {j}", f"mesh {j + 1}")))
-
-
 def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path: str | Path,
                 *, trajectories: Mapping[str, FloatArray] | None = None,
                 title: str = "", extra_paths: Sequence[str | Path] = ()) -> Path:
@@ -132,7 +95,7 @@ def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path:
     fig = plt.figure(figsize=(7, 5.5))
     ax = fig.add_subplot(projection="3d")
     _draw_obstacles(ax, scene)
-    _draw_file_layers(ax, scene)
+    draw_solids(ax, scene)
     for name, pts in paths.items():
         pts = np.asarray(pts)
         ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], linewidth=2, label=name)

@@ -1,5 +1,8 @@
 """The file-backed layers of a 3-D view: seabed, mesh obstacles, current and its land.
 
+The solids' traces are drawn through their kinds' views (:mod:`uuvkit.report.solid_views`);
+the functions here are the drawings those views use.
+
 Each layer is drawn by one small function and carries a **real name** in the legend (the stem
 of the file it came from: ``harbour-seabed``, ``pier``, ``tidal-channel current``), with
 ``showlegend`` on, so a reader can hide it (plotly hides surface and mesh legends by default).
@@ -157,14 +160,10 @@ def land_trace(go: Any, land: Any, lower: FloatArray, upper: FloatArray, name: s
 
 def current_traces(go: Any, sc: Any, name: str = "current") -> list[Any]:
     """Cones of the scene's current at a few depths (:func:`current_arrows`), one trace per
-    depth, sized in metres against the arrow spacing and coloured by speed (one colour bar),
-    and the land cells of its grid inside the bounds."""
-    traces = []
-    land = next((solid for solid in sc.solids if hasattr(solid, "boxes_within")), None)
-    if land is not None:
-        trace = land_trace(go, land, sc.bounds_min, sc.bounds_max, "land (current grid)")
-        if trace is not None:
-            traces.append(trace)
+    depth, sized in metres against the arrow spacing and coloured by speed (one colour bar).
+    The land cells of its grid are a solid, drawn by their view
+    (:mod:`uuvkit.report.solid_views`)."""
+    traces: list[Any] = []
     arrows = current_arrows(sc)
     if not arrows:
         return traces
@@ -182,24 +181,4 @@ def current_traces(go: Any, sc: Any, name: str = "current") -> list[Any]:
             opacity=0.85, name=f"{name} at z = {z:.3g} m", showlegend=True,
             legendgroup=name,
             hovertemplate="current %{u:.3f}, %{v:.3f}, %{w:.3f} m/s<extra></extra>"))
-    return traces
-
-
-def file_layer_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
-    """Every file-backed layer of a scene mapping (seabed, meshes, current, land), named."""
-    has_mesh = any(isinstance(o, Mapping) and o.get("type") == "mesh"
-                   for o in scene.get("obstacles", []) or [])
-    if "terrain" not in scene and not has_mesh and "current" not in scene:
-        return []
-    from uuvkit.scene import scene_from_mapping
-
-    sc = scene_from_mapping(scene)
-    names = layer_names(scene)
-    lower, upper = np.asarray(sc.bounds_min), np.asarray(sc.bounds_max)
-    traces: list[Any] = current_traces(go, sc, names.get("current", "current"))
-    for solid in sc.solids:
-        if hasattr(solid, "height"):
-            traces.append(seabed_trace(go, solid, lower, upper, names.get("seabed", "seabed")))
-    for j, mesh in enumerate(sc.meshes):
-        traces.append(mesh_trace(go, mesh, names.get(f"mesh {j}", f"mesh {j + 1}")))
     return traces

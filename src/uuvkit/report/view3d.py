@@ -30,10 +30,11 @@ from uuvkit.report.layers import (  # noqa: F401 - the names this module always 
     SEABED_NODES,
     current_arrows,
     current_traces,
-    file_layer_traces,
 )
 from uuvkit.report.meshes import DEFAULT_SEGMENTS, TriangleMesh
 from uuvkit.report.obstacle_views import OBSTACLE_VIEWS
+from uuvkit.report.solid_views import file_layer_traces
+from uuvkit.scene.solids import is_solid_entry
 
 #: Most vertices drawn per polyline; longer ones are thinned evenly (ends kept). A 100 Hz
 #: trajectory of 60 s has 6000 samples, more than a screen shows, and each costs page size.
@@ -206,12 +207,13 @@ HIGHLIGHT_COLOR = "#ff00aa"
 
 def obstacle_traces(go: Any, spec: Mapping[str, Any], segments: int = DEFAULT_SEGMENTS
                     ) -> list[Any]:
-    """The primitive obstacles (not mesh files) as closed surfaces, one legend entry."""
+    """The primitive obstacles (not solids such as mesh files) as closed surfaces, one legend
+    entry."""
     traces: list[Any] = []
     first_obstacle = True
     for j, obstacle in enumerate(spec["obstacles"]):
-        if isinstance(obstacle, Mapping) and obstacle.get("type") == "mesh":
-            continue  # drawn from the file by layers.mesh_trace
+        if is_solid_entry(obstacle):
+            continue  # drawn by its kind's view (report.solid_views)
         mesh = obstacle_mesh(
             obstacle, spec["bounds_min"], spec["bounds_max"], f"obstacles[{j}]", segments
         )

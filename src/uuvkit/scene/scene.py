@@ -25,6 +25,8 @@ from uuvkit.scene.geodesy.frame import LocalFrame
 from uuvkit.scene.mesh.solid import MeshObstacle
 from uuvkit.scene.primitives.obstacles import Obstacle, as_points
 from uuvkit.scene.scene_field import SceneField
+from uuvkit.scene.solids import SOLIDS
+from uuvkit.scene.tables import SolidSite, SolidSource
 from uuvkit.scene.terrain.solid import Terrain
 
 #: Most obstacles a scene may hold (a guard against runaway files; the kernels loop over all).
@@ -80,6 +82,10 @@ class Scene:
     current
         The water's velocity (``[current]``), or None (still water); a grid must cover the
         bounds.
+    layers
+        Solids of the other registered kinds (:data:`uuvkit.scene.solids.SOLIDS`), each a
+        :class:`~uuvkit.scene.tables.SolidSource` (its scene file table is its kind's
+        :class:`~uuvkit.scene.tables.SceneTable`).
     """
 
     name: str
@@ -94,6 +100,7 @@ class Scene:
     terrain: Terrain | None = None
     meshes: tuple[MeshObstacle, ...] = ()
     current: CurrentField | None = None
+    layers: tuple[SolidSource, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "name", as_name(self.name, "name"))
@@ -128,6 +135,7 @@ class Scene:
                 raise SceneError("a lat/lon current grid must be read in the scene's [origin] "
                                  "frame", field="current")
             check_current_covers(self.current, self.bounds_min, self.bounds_max)
+        object.__setattr__(self, "layers", _layer_tuple(self.layers))
         for label in ("start", "goal"):
             self._check_free(label, getattr(self, label))
 
@@ -148,40 +156,38 @@ class Scene:
                     f"{distance:.6g} m (clearance {self.clearance} m included)",
                     field=label,
                 )
-        if self.solids:
-            for name, solid in zip(self._solid_names(), self.solids, strict=True):
-                distance = float(solid(np.asarray(point))) - self.clearance
-                if distance < 0.0:
-                    raise SceneError(f"inside the {name}: distance {distance:.6g} m (clearance "
-                                     f"{self.clearance} m included)", field=label)
-
-    def _solid_names(self) -> list[str]:
-        names = ["seabed"] if self.terrain is not None else []
-        names += [f"mesh {m.file}" for m in self.meshes]
-        return names + (["land of the current field"] if self._has_land else [])
+        for source, solid in zip(self._sources, self.solids, strict=True):
+            distance = float(solid(np.asarray(point))) - self.clearance
+            if distance < 0.0:
+                raise SceneError(f"inside the {source.label}: distance {distance:.6g} m "
+                                 f"(clearance {self.clearance} m included)", field=label)
 
     @property
-    def _has_land(self) -> bool:
-        return self.current is not None and bool(np.any(self.current.land))
+    def solid_sources(self) -> tuple[SolidSource, ...]:
+        """The solids the scene's file names, in its order: the seabed, the meshes, the
+        layers (what :func:`~uuvkit.scene.serialize.scene_to_mapping` writes)."""
+        return ((self.terrain,) if self.terrain is not None else ()) + self.meshes + self.layers
+
+    @cached_property
+    def _sources(self) -> tuple[SolidSource, ...]:
+        """:attr:`solid_sources` and the land of the current grid, if it has any."""
+        if self.current is None or not np.any(self.current.land):
+            return self.solid_sources
+        from uuvkit.scene.land.field import CurrentLand
+
+        return (*self.solid_sources, CurrentLand(current=self.current))
 
     @cached_property
     def solids(self) -> tuple[SolidField, ...]:
-        """The distance fields of the seabed, the meshes and the current grid's land (built
-        once)."""
-        from uuvkit.scene.terrain.field import TerrainField
+        """The distance fields of the seabed, the meshes, the layers and the current grid's
+        land (built once, each by its source)."""
+        site = SolidSite(origin=self.origin, lower=self.bounds_min, upper=self.bounds_max)
+        return tuple(source.solid_field(site) for source in self._sources)
 
-        out: list[SolidField] = []
-        if self.terrain is not None:
-            out.append(TerrainField(grid=self.terrain.data, frame=self.origin,
-                                    lower=self.bounds_min, upper=self.bounds_max))
-        out.extend(m.distance_field for m in self.meshes)
-        if self._has_land:
-            from uuvkit.scene.land.field import LandField
-
-            assert self.current is not None
-            out.append(LandField(current=self.current, lower=self.bounds_min,
-                                 upper=self.bounds_max))
-        return tuple(out)
+    def solid_parts(self) -> tuple[tuple[SolidSource, SolidField], ...]:
+        """Each solid's source with its field, in the order of :attr:`solids` (the land of
+        the current grid included): what a view draws."""
+        return tuple(zip(self._sources, self.solids, strict=True))
 
     # ----------------------------------------------------------------- geometry (numpy)
 
@@ -237,6 +243,18 @@ class Scene:
     def packed(self) -> PackedScene:
         """The scene (obstacles and bounds) as arrays for :mod:`uuvkit.scene.kernels`."""
         return self.field().compiled()
+
+
+def _layer_tuple(layers: Any) -> tuple[SolidSource, ...]:
+    """The layers, each a solid source of a registered kind."""
+    if isinstance(layers, str | bytes) or not isinstance(layers, Sequence):
+        raise SceneError("must be a sequence of solid sources", field="layers")
+    for j, layer in enumerate(layers):
+        if not isinstance(layer, SolidSource):
+            raise SceneError(f"must be a solid source (solid_kind, label, solid_field), got "
+                             f"{type(layer).__name__}", field=f"layers[{j}]")
+        SOLIDS.get(layer.solid_kind, field=f"layers[{j}].solid_kind")
+    return tuple(layers)
 
 
 def _obstacle_tuple(obstacles: Any) -> tuple[Obstacle, ...]:

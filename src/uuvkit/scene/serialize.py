@@ -11,72 +11,39 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from uuvkit import validation
 from uuvkit.errors import SceneError
 from uuvkit.io import atomic_write_text, load_with_source
 from uuvkit.scene.checks import describe
 from uuvkit.scene.current.field import CurrentField
 from uuvkit.scene.geodesy.frame import LocalFrame
-from uuvkit.scene.mesh.solid import MeshObstacle, check_mesh_units
 from uuvkit.scene.primitives.obstacles import OBSTACLE_TYPES, REQUIRED, Obstacle, obstacle_fields
 from uuvkit.scene.scene import MAX_OBSTACLES, Scene
-from uuvkit.scene.terrain.solid import Terrain
+from uuvkit.scene.solids import SOLIDS, obstacle_table, scene_tables
+from uuvkit.scene.tables import (
+    LAYERS,
+    SceneTable,
+    SolidSource,
+    TableContext,
+    as_table,
+    check_table_keys,
+    resolve_path,
+    written_path,
+)
+from uuvkit.scene.terrain.solid import TERRAIN_OPTIONAL  # noqa: F401 - its old home
 
 _SCENE_REQUIRED = ("name", "start", "goal", "bounds")
-#: Optional keys of ``[terrain]`` (see :class:`~uuvkit.scene.terrain.solid.Terrain`).
-TERRAIN_OPTIONAL = ("variable", "uncertainty", "positive", "crs")
-_SCENE_OPTIONAL = ("description", "clearance", "obstacles", "origin", "terrain", "current")
 _BOUNDS_FIELDS = ("min", "max")
-_MESH_REQUIRED = ("type", "file")
-_MESH_OPTIONAL = ("translate", "rotate_deg", "scale")
-
-
-def _dotted(prefix: str, key: str) -> str:
-    return f"{prefix}.{key}" if prefix else key
-
-
-def _check_keys(
-    data: Mapping[str, Any], required: Iterable[str], optional: Iterable[str], prefix: str,
-    what: str,
-) -> None:
-    """Refuse unknown and missing keys of one table, naming the first one."""
-    validation.check_keys(data, required, optional, error=SceneError, prefix=prefix, what=what)
-
-
-def _table(value: Any, field: str) -> Mapping[str, Any]:
-    if not isinstance(value, Mapping):
-        raise SceneError(f"must be a table, got {describe(value)}", field=field)
-    return value
-
-
-def _resolve(value: Any, base: Path | None, field: str) -> str:
-    """A file path from a scene file, relative to the scene file's folder ``base``."""
-    if not isinstance(value, str) or not value.strip():
-        raise SceneError(f"must be a file path, got {describe(value)}", field=field)
-    path = Path(value).expanduser()
-    if not path.is_absolute() and base is not None:
-        path = base / path
-    return os.path.normpath(os.path.abspath(path))
-
-
-def mesh_from_mapping(data: Mapping[str, Any], field: str, base: Path | None) -> MeshObstacle:
-    """One ``type = "mesh"`` obstacle table (file relative to ``base``)."""
-    _check_keys(data, _MESH_REQUIRED, _MESH_OPTIONAL, field, "a mesh")
-    try:
-        return MeshObstacle(file=_resolve(data["file"], base, "file"),
-                            **{k: data[k] for k in _MESH_OPTIONAL if k in data})
-    except SceneError as exc:
-        raise exc.with_prefix(field) from None
 
 
 def obstacle_from_mapping(data: Any, field: str = "obstacle") -> Obstacle:
     """Build one obstacle from its table (``type`` plus the class's fields)."""
-    table = _table(data, field)
-    known = ", ".join([*OBSTACLE_TYPES, "mesh"])
+    table = as_table(data, field)
+    known = ", ".join([*OBSTACLE_TYPES, *(t.key for t in scene_tables() if t.in_obstacles)])
     if "type" not in table:
         raise SceneError(f"missing; one of {known}", field=f"{field}.type")
     kind = table["type"]
@@ -87,7 +54,7 @@ def obstacle_from_mapping(data: Any, field: str = "obstacle") -> Obstacle:
     fields = obstacle_fields(cls)
     required = ["type"] + [name for name, default in fields.items() if default is REQUIRED]
     optional = [name for name, default in fields.items() if default is not REQUIRED]
-    _check_keys(table, required, optional, field, f"a {kind}")
+    check_table_keys(table, required, optional, field, f"a {kind}")
     try:
         return cls(**{name: table[name] for name in fields if name in table})
     except SceneError as exc:
@@ -109,48 +76,19 @@ def scene_from_mapping(data: Mapping[str, Any], base: str | os.PathLike[str] | N
     """Build a :class:`Scene` from a parsed TOML mapping in the schema of ``docs/scenes.md``.
 
     ``base`` is the folder that relative data file paths (``[terrain].file``, mesh ``file``)
-    are taken from: the scene file's folder (None: the working folder).
+    are taken from: the scene file's folder (None: the working folder). Each solid table is
+    read by its kind's reader (:func:`uuvkit.scene.solids.scene_tables`).
     """
     folder = Path(base) if base is not None else None
-    table = _table(data, "scene")
-    _check_keys(table, _SCENE_REQUIRED, _SCENE_OPTIONAL, "", "a scene")
-    bounds = _table(table["bounds"], "bounds")
-    _check_keys(bounds, _BOUNDS_FIELDS, (), "bounds", "bounds")
-    raw_obstacles = table.get("obstacles", [])
-    if not isinstance(raw_obstacles, list):
-        raise SceneError(
-            f"must be an array of tables ([[obstacles]]), got {describe(raw_obstacles)}",
-            field="obstacles",
-        )
-    if len(raw_obstacles) > MAX_OBSTACLES:
-        raise SceneError(
-            f"at most {MAX_OBSTACLES} obstacles, got {len(raw_obstacles)}", field="obstacles"
-        )
-    primitives: list[Obstacle] = []
-    meshes: list[MeshObstacle] = []
-    for j, item in enumerate(raw_obstacles):
-        if isinstance(item, Mapping) and item.get("type") == "mesh":
-            meshes.append(mesh_from_mapping(item, f"obstacles[{j}]", folder))
-            check_mesh_units(meshes[-1], bounds.get("min"), bounds.get("max"),
-                             f"obstacles[{j}]")
-        else:
-            primitives.append(obstacle_from_mapping(item, f"obstacles[{j}]"))
-    obstacles = tuple(primitives)
-    origin = None
-    if "origin" in table:
-        raw = _table(table["origin"], "origin")
-        _check_keys(raw, ("latitude", "longitude"), (), "origin", "[origin]")
-        origin = LocalFrame(latitude=raw["latitude"], longitude=raw["longitude"])
-    terrain = None
-    if "terrain" in table:
-        raw = _table(table["terrain"], "terrain")
-        _check_keys(raw, ("file",), TERRAIN_OPTIONAL, "terrain", "[terrain]")
-        terrain = Terrain(file=_resolve(raw["file"], folder, "terrain.file"),
-                          variable=raw.get("variable"), uncertainty=raw.get("uncertainty", 0.0),
-                          positive=raw.get("positive"), crs=raw.get("crs"), origin=origin)
-        if terrain.data.geographic and origin is None:
-            raise SceneError("a lat/lon grid needs an [origin] table (latitude, longitude)",
-                             field="terrain.file")
+    table = as_table(data, "scene")
+    _check_scene_keys(table)
+    bounds = as_table(table["bounds"], "bounds")
+    check_table_keys(bounds, _BOUNDS_FIELDS, (), "bounds", "bounds")
+    origin = _origin(table)
+    context = TableContext(base=folder, origin=origin, bounds_min=bounds.get("min"),
+                           bounds_max=bounds.get("max"), field="")
+    primitives, found = _obstacles(table.get("obstacles", []), context)
+    found += _solid_tables(table, context)
     current = current_from_mapping(table["current"], folder, origin) if "current" in table \
         else None
     return Scene(
@@ -161,19 +99,100 @@ def scene_from_mapping(data: Mapping[str, Any], base: str | os.PathLike[str] | N
         bounds_min=bounds["min"],
         bounds_max=bounds["max"],
         clearance=table.get("clearance", 0.0),
-        obstacles=obstacles,
+        obstacles=primitives,
         origin=origin,
-        terrain=terrain,
-        meshes=tuple(meshes),
         current=current,
+        **_slots(found),
     )
+
+
+def _check_scene_keys(table: Mapping[str, Any]) -> None:
+    """The scene's keys: the fixed ones and the registered kinds' tables; an unknown table is
+    refused as a table (``toy_floor: unknown table; ...``)."""
+    tables = [t.key for t in scene_tables() if not t.in_obstacles]
+    optional = ("description", "clearance", "obstacles", "origin", *tables, "current")
+    for key, value in table.items():
+        if key not in (*_SCENE_REQUIRED, *optional) and _is_table(value):
+            known = ", ".join(("bounds", "origin", *tables, "current", "obstacles"))
+            raise SceneError(f"unknown table; a scene's tables are {known}", field=str(key))
+    check_table_keys(table, _SCENE_REQUIRED, optional, "", "a scene")
+
+
+def _is_table(value: Any) -> bool:
+    """A TOML table or array of tables."""
+    return isinstance(value, Mapping) or (
+        isinstance(value, list) and bool(value) and all(isinstance(v, Mapping) for v in value))
+
+
+def _origin(table: Mapping[str, Any]) -> LocalFrame | None:
+    """The ``[origin]`` table's frame, or None."""
+    if "origin" not in table:
+        return None
+    raw = as_table(table["origin"], "origin")
+    check_table_keys(raw, ("latitude", "longitude"), (), "origin", "[origin]")
+    return LocalFrame(latitude=raw["latitude"], longitude=raw["longitude"])
+
+
+Found = list[tuple[SceneTable, SolidSource]]
+
+
+def _obstacles(raw: Any, context: TableContext) -> tuple[tuple[Obstacle, ...], Found]:
+    """The ``[[obstacles]]``: the primitives, and the solids of kinds kept there (meshes)."""
+    if not isinstance(raw, list):
+        raise SceneError(f"must be an array of tables ([[obstacles]]), got {describe(raw)}",
+                         field="obstacles")
+    if len(raw) > MAX_OBSTACLES:
+        raise SceneError(f"at most {MAX_OBSTACLES} obstacles, got {len(raw)}",
+                         field="obstacles")
+    primitives: list[Obstacle] = []
+    found: Found = []
+    for j, item in enumerate(raw):
+        field = f"obstacles[{j}]"
+        kind = obstacle_table(item.get("type")) if isinstance(item, Mapping) else None
+        if kind is None:
+            primitives.append(obstacle_from_mapping(item, field))
+        else:
+            found.append((kind, kind.reader()(item, replace(context, field=field))))
+    return tuple(primitives), found
+
+
+def _solid_tables(table: Mapping[str, Any], context: TableContext) -> Found:
+    """The top-level solid tables present (``[terrain]``, ``[[key]]`` of a ``many`` kind),
+    each read by its kind's reader."""
+    found: Found = []
+    for kind in scene_tables():
+        if kind.in_obstacles or kind.key not in table:
+            continue
+        value = table[kind.key]
+        if not kind.many:
+            items = [(kind.key, as_table(value, kind.key))]
+        elif isinstance(value, list):
+            items = [(f"{kind.key}[{i}]", as_table(v, f"{kind.key}[{i}]"))
+                     for i, v in enumerate(value)]
+        else:
+            raise SceneError(f"must be an array of tables ([[{kind.key}]]), got "
+                             f"{describe(value)}", field=kind.key)
+        found += [(kind, kind.reader()(item, replace(context, field=field)))
+                  for field, item in items]
+    return found
+
+
+def _slots(found: Found) -> dict[str, Any]:
+    """The ``Scene`` keyword arguments holding the sources read (each kind's ``slot``)."""
+    slots: dict[str, Any] = {}
+    for kind, source in found:
+        if kind.slot == LAYERS or kind.many:
+            slots[kind.slot] = (*slots.get(kind.slot, ()), source)
+        else:
+            slots[kind.slot] = source
+    return slots
 
 
 def current_from_mapping(data: Any, base: Path | None, origin: LocalFrame | None
                          ) -> CurrentField:
     """The ``[current]`` table: ``velocity = [x, y, z]`` (m/s) or ``file = "..."``."""
-    raw = _table(data, "current")
-    _check_keys(raw, (), ("velocity", "file"), "current", "[current]")
+    raw = as_table(data, "current")
+    check_table_keys(raw, (), ("velocity", "file"), "current", "[current]")
     if ("velocity" in raw) == ("file" in raw):
         raise SceneError("give exactly one of velocity = [x, y, z] (m/s) or file = \"...\"",
                          field="current")
@@ -181,23 +200,15 @@ def current_from_mapping(data: Any, base: Path | None, origin: LocalFrame | None
         return CurrentField.constant(raw["velocity"])
     from uuvkit.scene.current.reader import read_current
 
-    return read_current(_resolve(raw["file"], base, "current.file"), frame=origin)
-
-
-def _written_path(path: str, base: Path | None) -> str:
-    if base is None:
-        return str(Path(path).resolve())
-    try:
-        return os.path.relpath(Path(path).resolve(), base.resolve())
-    except ValueError:  # another drive (Windows)
-        return str(Path(path).resolve())
+    return read_current(resolve_path(raw["file"], base, "current.file"), frame=origin)
 
 
 def scene_to_mapping(scene: Scene, base: str | os.PathLike[str] | None = None
                      ) -> dict[str, Any]:
     """The scene as a mapping in the TOML schema (inverse of :func:`scene_from_mapping`).
 
-    Data file paths are written absolute, or relative to ``base`` (a folder) when given.
+    Data file paths are written absolute, or relative to ``base`` (a folder) when given; each
+    solid is written by its kind's writer.
     """
     folder = Path(base) if base is not None else None
     out: dict[str, Any] = {"name": scene.name}
@@ -210,33 +221,39 @@ def scene_to_mapping(scene: Scene, base: str | os.PathLike[str] | None = None
     if scene.origin is not None:
         out["origin"] = {"latitude": scene.origin.latitude,
                          "longitude": scene.origin.longitude}
-    if scene.terrain is not None:
-        out["terrain"] = {"file": _written_path(scene.terrain.file, folder)}
-        for key in TERRAIN_OPTIONAL:
-            value = getattr(scene.terrain, key)
-            if value is not None and (key != "uncertainty" or value != 0.0):
-                out["terrain"][key] = value
+    obstacles = [obstacle_to_mapping(o) for o in scene.obstacles]
+    for source in scene.solid_sources:
+        _write_source(source, folder, out, obstacles)
     if scene.current is not None:
         out["current"] = current_to_mapping(scene.current, folder)
-    obstacles = [obstacle_to_mapping(o) for o in scene.obstacles]
-    for mesh in scene.meshes:
-        entry: dict[str, Any] = {"type": "mesh", "file": _written_path(mesh.file, folder)}
-        if mesh.translate != (0.0, 0.0, 0.0):
-            entry["translate"] = list(mesh.translate)
-        if mesh.rotate_deg != (0.0, 0.0, 0.0):
-            entry["rotate_deg"] = list(mesh.rotate_deg)
-        if mesh.scale != 1.0:
-            entry["scale"] = mesh.scale
-        obstacles.append(entry)
     if obstacles:
         out["obstacles"] = obstacles
     return out
 
 
+def _write_source(source: SolidSource, base: Path | None, out: dict[str, Any],
+                  obstacles: list[dict[str, Any]]) -> None:
+    """Add one solid's table to ``out`` (or its entry to ``obstacles``) by its kind's writer."""
+    kind = SOLIDS.get(source.solid_kind).table
+    if kind is None:
+        raise SceneError(f"solid kind {source.solid_kind!r} has no scene-file table to write "
+                         "(register its SolidKind with a SceneTable)", field="layers")
+    entry = kind.writer()(source, base)
+    if kind.in_obstacles:
+        obstacles.append({"type": kind.key, **entry})
+    elif kind.many:
+        out.setdefault(kind.key, []).append(entry)
+    elif kind.key in out:
+        raise SceneError(f"a scene file holds one [{kind.key}] table, the scene has more",
+                         field="layers")
+    else:
+        out[kind.key] = entry
+
+
 def current_to_mapping(current: CurrentField, base: Path | None) -> dict[str, Any]:
     """The ``[current]`` table of a field (a constant's velocity, or its file)."""
     if current.file is not None:
-        return {"file": _written_path(current.file, base)}
+        return {"file": written_path(current.file, base)}
     if not current.is_constant:
         raise SceneError("a gridded current built in memory has no file to name: write it "
                          "with uuvkit.scene.current.reader.write_current first",

@@ -36,6 +36,7 @@ from uuvkit.scene.current.field import CurrentField
 from uuvkit.scene.field import Guarantee
 from uuvkit.scene.geodesy.frame import WGS84_A, WGS84_E2
 from uuvkit.scene.primitives.obstacles import as_points
+from uuvkit.scene.tables import SolidSite
 from uuvkit.scene.terrain.field import JACOBIAN_MARGIN, MIN_REACH
 
 
@@ -243,3 +244,25 @@ class LandField:
     def compiled(self) -> CompiledLand:
         """The kernel's arguments (shared; read them only)."""
         return self._compiled
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class CurrentLand:
+    """The land of a scene's current grid as the land kind's solid source.
+
+    A scene file names it only through ``[current]`` (the land kind has no table of its own).
+    """
+
+    current: CurrentField
+
+    #: Its kind in :data:`uuvkit.scene.solids.SOLIDS`.
+    solid_kind = "land"
+
+    @property
+    def label(self) -> str:
+        """How messages name it."""
+        return "land of the current field"
+
+    def solid_field(self, site: SolidSite) -> LandField:
+        """The land's field over the scene's bounds."""
+        return LandField(current=self.current, lower=site.lower, upper=site.upper)

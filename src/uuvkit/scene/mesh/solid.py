@@ -3,11 +3,14 @@
 
 :class:`MeshObstacle` holds what the file says (a path, already resolved against the scene
 file's folder, and the placement) and the mesh read from it. Equality compares what the file
-says, not the arrays.
+says, not the arrays. It is the mesh kind's :class:`~uuvkit.scene.tables.SolidSource`;
+:func:`mesh_from_table` and :func:`mesh_to_table` read and write its ``[[obstacles]]`` entry
+(registered in :mod:`uuvkit.scene.solids`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -18,6 +21,16 @@ import numpy as np
 from uuvkit.errors import SceneError
 from uuvkit.scene.checks import Vector3, as_path, as_vector3, positive
 from uuvkit.scene.mesh.field import Mesh, MeshField, check_closed, transform
+from uuvkit.scene.tables import (
+    SolidSite,
+    TableContext,
+    check_table_keys,
+    resolve_path,
+    written_path,
+)
+
+_MESH_REQUIRED = ("type", "file")
+_MESH_OPTIONAL = ("translate", "rotate_deg", "scale")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -45,6 +58,8 @@ class MeshObstacle:
     mesh: Mesh | None = field(default=None, compare=False, repr=False)
 
     kind = "mesh"
+    #: Its kind in :data:`uuvkit.scene.solids.SOLIDS`.
+    solid_kind = "mesh"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "file", as_path(self.file, "file"))
@@ -73,6 +88,15 @@ class MeshObstacle:
     def distance_field(self) -> MeshField:
         """The exact distance field of the bodies (BVH built once)."""
         return MeshField(mesh=self.data)
+
+    @property
+    def label(self) -> str:
+        """How messages name it."""
+        return f"mesh {self.file}"
+
+    def solid_field(self, site: SolidSite) -> MeshField:
+        """Its field (the mesh is placed already: the site does not enter)."""
+        return self.distance_field
 
     def summary(self) -> str:
         """Triangle count and bounding box, one line."""
@@ -111,3 +135,28 @@ def check_mesh_units(mesh: MeshObstacle, lower: Any, upper: Any, field: str) -> 
         warnings.warn(f"{field}: {Path(mesh.file).name} lies wholly outside the bounds (box "
                       f"[{fmt(f'{v:.6g}' for v in lo)}] .. [{fmt(f'{v:.6g}' for v in hi)}] m): "
                       "check translate, and scale (units)", UserWarning, stacklevel=2)
+
+
+def mesh_from_table(table: Mapping[str, Any], context: TableContext) -> MeshObstacle:
+    """One ``type = "mesh"`` obstacle entry (file relative to the scene's folder), its units
+    checked against the scene's bounds (:func:`check_mesh_units`)."""
+    check_table_keys(table, _MESH_REQUIRED, _MESH_OPTIONAL, context.field, "a mesh")
+    try:
+        mesh = MeshObstacle(file=resolve_path(table["file"], context.base, "file"),
+                            **{k: table[k] for k in _MESH_OPTIONAL if k in table})
+    except SceneError as exc:
+        raise exc.with_prefix(context.field) from None
+    check_mesh_units(mesh, context.bounds_min, context.bounds_max, context.field)
+    return mesh
+
+
+def mesh_to_table(mesh: MeshObstacle, base: Path | None) -> dict[str, Any]:
+    """The entry of :func:`mesh_from_table` without its ``type`` (defaults left out)."""
+    entry: dict[str, Any] = {"file": written_path(mesh.file, base)}
+    if mesh.translate != (0.0, 0.0, 0.0):
+        entry["translate"] = list(mesh.translate)
+    if mesh.rotate_deg != (0.0, 0.0, 0.0):
+        entry["rotate_deg"] = list(mesh.rotate_deg)
+    if mesh.scale != 1.0:
+        entry["scale"] = mesh.scale
+    return entry

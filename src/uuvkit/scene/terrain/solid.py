@@ -2,20 +2,34 @@
 
 :class:`Terrain` holds what the file says (a path, already resolved against the scene file's
 folder, and the options) and the grid read from it. Equality compares what the file says, not
-the arrays.
+the arrays. It is the terrain kind's :class:`~uuvkit.scene.tables.SolidSource`;
+:func:`terrain_from_table` and :func:`terrain_to_table` are its table's reader and writer
+(registered in :mod:`uuvkit.scene.solids`).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from uuvkit.errors import SceneError
 from uuvkit.scene.checks import as_path, non_negative
+from uuvkit.scene.tables import (
+    SolidSite,
+    TableContext,
+    check_table_keys,
+    resolve_path,
+    written_path,
+)
 from uuvkit.scene.terrain.field import TerrainField, TerrainGrid
+
+#: Optional keys of ``[terrain]`` (see :class:`Terrain`).
+TERRAIN_OPTIONAL = ("variable", "uncertainty", "positive", "crs")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -70,6 +84,43 @@ class Terrain:
         """The grid (always set after construction)."""
         assert self.grid is not None
         return self.grid
+
+    #: Its kind in :data:`uuvkit.scene.solids.SOLIDS`.
+    solid_kind = "terrain"
+
+    @property
+    def label(self) -> str:
+        """How messages name it."""
+        return "seabed"
+
+    def solid_field(self, site: SolidSite) -> TerrainField:
+        """The seabed's field in the scene's frame, clipped to its bounds."""
+        return TerrainField(grid=self.data, frame=site.origin, lower=site.lower,
+                            upper=site.upper)
+
+
+def terrain_from_table(table: Mapping[str, Any], context: TableContext) -> Terrain:
+    """The ``[terrain]`` table: ``file`` (relative to the scene's folder) and the options of
+    :data:`TERRAIN_OPTIONAL`; a lat/lon grid needs the scene's ``[origin]``."""
+    check_table_keys(table, ("file",), TERRAIN_OPTIONAL, context.field, "[terrain]")
+    terrain = Terrain(file=resolve_path(table["file"], context.base, "terrain.file"),
+                      variable=table.get("variable"), uncertainty=table.get("uncertainty", 0.0),
+                      positive=table.get("positive"), crs=table.get("crs"),
+                      origin=context.origin)
+    if terrain.data.geographic and context.origin is None:
+        raise SceneError("a lat/lon grid needs an [origin] table (latitude, longitude)",
+                         field="terrain.file")
+    return terrain
+
+
+def terrain_to_table(terrain: Terrain, base: Path | None) -> dict[str, Any]:
+    """The ``[terrain]`` table of :func:`terrain_from_table` (defaults left out)."""
+    out: dict[str, Any] = {"file": written_path(terrain.file, base)}
+    for key in TERRAIN_OPTIONAL:
+        value = getattr(terrain, key)
+        if value is not None and (key != "uncertainty" or value != 0.0):
+            out[key] = value
+    return out
 
 
 def terrain_summary(grid: TerrainGrid, frame: Any, lower: Any, upper: Any) -> str:
