@@ -14,7 +14,9 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.io import write_figure
+from uuvkit.report.obstacle_views import OBSTACLE_VIEWS
 from uuvkit.report.solid_views import draw_solids
+from uuvkit.scene.solids import is_solid_entry
 
 _CHANNELS = ("x (m)", "y (m)", "z (m)", "roll (rad)", "pitch (rad)", "yaw (rad)")
 _THRUSTS = ("F_XR", "F_XL", "F_Y", "F_ZR", "F_ZFR", "F_ZFL")
@@ -39,52 +41,14 @@ def _save(fig: Any, path: str | Path, paths: Sequence[str | Path] = ()) -> Path:
 
 
 def _draw_obstacles(ax: Any, scene: Mapping[str, Any]) -> None:
-    """Wireframes of the scene's obstacles, clipped to its bounds."""
+    """Wireframes of the scene's primitive obstacles (each type's
+    :class:`~uuvkit.report.obstacle_views.ObstacleView`), clipped to its bounds; solids such as
+    meshes are drawn by their kinds' views (:func:`~uuvkit.report.solid_views.draw_solids`)."""
     lo = np.asarray(scene["bounds"]["min"], float)
     hi = np.asarray(scene["bounds"]["max"], float)
-    for ob in scene.get("obstacles", []):
-        kind = ob["type"]
-        if kind == "sphere":
-            u, v = np.mgrid[0:2 * np.pi:24j, 0:np.pi:12j]
-            c, r = np.asarray(ob["center"], float), float(ob["radius"])
-            ax.plot_wireframe(c[0] + r * np.cos(u) * np.sin(v), c[1] + r * np.sin(u) * np.sin(v),
-                              c[2] + r * np.cos(v), color="grey", alpha=0.4, linewidth=0.5)
-        elif kind in ("cylinder", "disk"):
-            c = np.asarray(ob["center"], float)
-            axis = np.asarray(ob.get("axis", [0, 0, 1]), float)
-            axis = axis / np.linalg.norm(axis)
-            e1 = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
-            e1 /= np.linalg.norm(e1)
-            e2 = np.cross(axis, e1)
-            theta = np.linspace(0, 2 * np.pi, 48)
-            if kind == "cylinder":
-                half = 0.5 * float(ob["length"]) if ob.get("length") else float(np.max(hi - lo))
-                radii, along = [float(ob["radius"])], np.linspace(-half, half, 12)
-            else:
-                half = 0.5 * float(ob["thickness"])
-                radii = [float(ob["radius"])]
-                if ob.get("hole_radius"):
-                    radii.append(float(ob["hole_radius"]))
-                along = np.array([-half, half])
-            for r in radii:
-                for s in along:
-                    ring = (c + s * axis)[:, None] + r * (np.outer(e1, np.cos(theta))
-                                                          + np.outer(e2, np.sin(theta)))
-                    inside = np.all((ring >= lo[:, None] - 1e-9) & (ring <= hi[:, None] + 1e-9),
-                                    axis=0)
-                    ring = np.where(inside, ring, np.nan)
-                    ax.plot(ring[0], ring[1], ring[2], color="grey", alpha=0.5, linewidth=0.7)
-        elif kind == "box":
-            b0, b1 = np.asarray(ob["min"], float), np.asarray(ob["max"], float)
-            for i in range(3):
-                for j in (0, 1):
-                    for k in (0, 1):
-                        p, q = b0.copy(), b0.copy()
-                        others = [a for a in range(3) if a != i]
-                        p[others[0]] = q[others[0]] = (b0, b1)[j][others[0]]
-                        p[others[1]] = q[others[1]] = (b0, b1)[k][others[1]]
-                        q[i] = b1[i]
-                        ax.plot(*zip(p, q, strict=True), color="grey", linewidth=0.7)
+    for j, ob in enumerate(scene.get("obstacles", [])):
+        if not is_solid_entry(ob):
+            OBSTACLE_VIEWS.get(ob["type"], field=f"obstacles[{j}].type").wireframe(ax, ob, lo, hi)
 
 
 def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path: str | Path,

@@ -57,22 +57,12 @@ def _escape(text: str) -> str:
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-def layer_names(scene: Mapping[str, Any]) -> dict[str, str]:
-    """Legend names of a scene mapping's file layers: ``seabed``, ``current`` and one per mesh
-    obstacle (``mesh 0``, ``mesh 1`` ... in file order) -> the stem of its file."""
-    names: dict[str, str] = {}
-    terrain = scene.get("terrain")
-    if isinstance(terrain, Mapping):
-        names["seabed"] = _stem(terrain.get("file"), "seabed")
+def current_name(scene: Mapping[str, Any]) -> str:
+    """The legend name of a scene mapping's current: ``<file stem> current``, or ``current``."""
     current = scene.get("current")
-    if isinstance(current, Mapping):
-        names["current"] = (f"{_stem(current.get('file'), '')} current".strip()
-                            if current.get("file") else "current")
-    meshes = [o for o in scene.get("obstacles", []) or []
-              if isinstance(o, Mapping) and o.get("type") == "mesh"]
-    for j, mesh in enumerate(meshes):
-        names[f"mesh {j}"] = _stem(mesh.get("file"), f"mesh {j + 1}")
-    return names
+    if isinstance(current, Mapping) and current.get("file"):
+        return f"{_stem(current.get('file'), '')} current".strip()
+    return "current"
 
 
 def seabed_grid(solid: Any, lower: FloatArray, upper: FloatArray, nodes: int = SEABED_NODES

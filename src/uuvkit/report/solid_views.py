@@ -26,9 +26,9 @@ from uuvkit.report.footprint import footprint_trace, footprints
 from uuvkit.report.layers import (
     DEPTH_SCALE,
     OBSTACLE_COLOR,
+    current_name,
     current_traces,
     land_trace,
-    layer_names,
     mesh_trace,
     seabed_grid,
     seabed_trace,
@@ -186,7 +186,7 @@ def file_layer_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
     traces: list[Any] = []
     for view, source, solid, lower, upper in _parts(sc):
         traces += view.traces(go, source, solid, lower, upper)
-    return traces + current_traces(go, sc, layer_names(scene).get("current", "current"))
+    return traces + current_traces(go, sc, current_name(scene))
 
 
 def draw_solids(ax: Any, scene: Mapping[str, Any]) -> None:

@@ -27,14 +27,11 @@ from numpy.typing import ArrayLike, NDArray
 from uuvkit.arrays import FloatArray
 from uuvkit.scene.field import CompiledField, CompiledSolid
 from uuvkit.scene.primitives.gaps import (
-    axisymmetric_gaps,
-    box_gaps,
     gaps_signed_distance,
     gaps_within,
     packed_gaps,
-    sphere_gaps,
 )
-from uuvkit.scene.primitives.obstacles import BOX_CODE, SPHERE_CODE, as_points
+from uuvkit.scene.primitives.obstacles import AXISYMMETRIC_CODE, as_points
 from uuvkit.scene.solids import kernel_arguments, solid_kind
 
 # Every primitive is written once, as its "gaps" (:mod:`uuvkit.scene.primitives.gaps`); the signed
@@ -82,15 +79,9 @@ def mark_collisions(
     for q in range(codes.shape[0]):
         p = params[q]
         c0, c1, c2, c3, c4, c5, c6, c7, c8 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8]
-        if codes[q] == SPHERE_CODE:
-            for i in range(n):
-                g1, g2, g3 = sphere_gaps(x[i], y[i], z[i], c0, c1, c2, c3)
-                hit[i] |= gaps_within(g1, g2, g3, clearance)
-        elif codes[q] == BOX_CODE:
-            for i in range(n):
-                g1, g2, g3 = box_gaps(x[i], y[i], z[i], c0, c1, c2, c3, c4, c5)
-                hit[i] |= gaps_within(g1, g2, g3, clearance)
-        elif clearance == 0.0 and c3 == 0.0 and c4 == 0.0 and c5 == 1.0:
+        code = codes[q]
+        if code == AXISYMMETRIC_CODE and clearance == 0.0 and c3 == 0.0 and c4 == 0.0 \
+                and c5 == 1.0:
             # a vertical axis (every preset's cylinders): the projection below reduces to
             # axial = dz and radial^2 = dx^2 + dy^2 exactly (its other terms are +-0), in half
             # the operations
@@ -100,7 +91,7 @@ def mark_collisions(
                 radial2 = dx * dx + dy * dy
                 hit[i] |= ((radial2 < outer2) & ((c6 <= 0.0) | (radial2 > inner2))
                            & (abs(z[i] - c2) < c8))
-        elif clearance == 0.0:
+        elif code == AXISYMMETRIC_CODE and clearance == 0.0:
             # strictly inside, without the square root: radial^2 against the radii squared
             inner2, outer2 = c6 * c6, c7 * c7
             for i in range(n):
@@ -110,11 +101,10 @@ def mark_collisions(
                 radial2 = rx * rx + ry * ry + rz * rz
                 hit[i] |= ((radial2 < outer2) & ((c6 <= 0.0) | (radial2 > inner2))
                            & (abs(axial) < c8))
-        else:
+        else:  # the one switch on the type codes is packed_gaps' (the code is loop-invariant)
             for i in range(n):
-                g1, g2, g3 = axisymmetric_gaps(
-                    x[i], y[i], z[i], c0, c1, c2, c3, c4, c5, c6, c7, c8
-                )
+                g1, g2, g3 = packed_gaps(code, c0, c1, c2, c3, c4, c5, c6, c7, c8,
+                                         x[i], y[i], z[i])
                 hit[i] |= gaps_within(g1, g2, g3, clearance)
 
 

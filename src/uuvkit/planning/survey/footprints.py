@@ -18,10 +18,12 @@ grown footprint is at least the clearance from the solid horizontally.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
+from uuvkit.registry import Registry
 from uuvkit.scene import Scene
 
 #: Points on each circle whose projections bound a cylinder or disk footprint; the hull is
@@ -52,22 +54,40 @@ def _axisymmetric(center: Any, axis: Any, radius: float, half: float) -> Any:
     return hull.buffer(radius * (1.0 - math.cos(math.pi / CIRCLE_POINTS)) + 1e-9)
 
 
-def primitive_footprint(obstacle: Any) -> Any:
-    """The horizontal footprint of one primitive obstacle (shapely polygon, m)."""
-    from shapely.geometry import Point, box
+def _sphere_footprint(sphere: Any) -> Any:
+    from shapely.geometry import Point
 
-    kind = obstacle.kind
-    if kind == "sphere":
-        return Point(obstacle.center[0], obstacle.center[1]).buffer(obstacle.radius, 64)
-    if kind == "box":
-        return box(obstacle.min[0], obstacle.min[1], obstacle.max[0], obstacle.max[1])
-    if kind == "cylinder":
-        half = obstacle.half_length if math.isfinite(obstacle.half_length) else INFINITE_LENGTH
-        return _axisymmetric(obstacle.center, obstacle.axis, obstacle.radius, half)
-    if kind == "disk":
-        return _axisymmetric(obstacle.center, obstacle.axis, obstacle.radius,
-                             0.5 * obstacle.thickness)
-    raise NotImplementedError(f"no footprint for obstacle kind {kind!r}")  # pragma: no cover
+    return Point(sphere.center[0], sphere.center[1]).buffer(sphere.radius, 64)
+
+
+def _box_footprint(box: Any) -> Any:
+    from shapely.geometry import box as rectangle
+
+    return rectangle(box.min[0], box.min[1], box.max[0], box.max[1])
+
+
+def _cylinder_footprint(cylinder: Any) -> Any:
+    half = cylinder.half_length if math.isfinite(cylinder.half_length) else INFINITE_LENGTH
+    return _axisymmetric(cylinder.center, cylinder.axis, cylinder.radius, half)
+
+
+def _disk_footprint(disk: Any) -> Any:
+    return _axisymmetric(disk.center, disk.axis, disk.radius, 0.5 * disk.thickness)
+
+
+#: Primitive obstacle type (``obstacle.kind``) -> its footprint (shapely polygon, m); an
+#: unknown type raises ``UnknownKindError``.
+PRIMITIVE_FOOTPRINTS: Registry[Callable[[Any], Any]] = Registry("obstacle type", field="type")
+PRIMITIVE_FOOTPRINTS.register("sphere", _sphere_footprint)
+PRIMITIVE_FOOTPRINTS.register("box", _box_footprint)
+PRIMITIVE_FOOTPRINTS.register("cylinder", _cylinder_footprint)
+PRIMITIVE_FOOTPRINTS.register("disk", _disk_footprint)
+
+
+def primitive_footprint(obstacle: Any) -> Any:
+    """The horizontal footprint of one primitive obstacle (shapely polygon, m), by its type's
+    entry in :data:`PRIMITIVE_FOOTPRINTS`."""
+    return PRIMITIVE_FOOTPRINTS.get(obstacle.kind)(obstacle)
 
 
 def mesh_footprint(mesh: Any) -> Any:
