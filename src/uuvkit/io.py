@@ -43,6 +43,7 @@ MAX_TOML_BYTES = 2 * 1024 * 1024
 #: Deepest nesting of lists/tables accepted in an input file (uuvkit's own files use <= 4).
 MAX_NESTING = 64
 _INT_MIN, _INT_MAX = -(2**63), 2**63 - 1
+_FLOATS = {float}
 #: Ending of the temporary files of :func:`atomic_write_bytes`, named
 #: ``.<name>.<pid>.<random>.uuvkit.tmp``: the writer's process id says whether it is still
 #: running (its file is then not stale), and the ending tells uuvkit's files from a user's.
@@ -246,37 +247,56 @@ def _field_name(path: tuple[str | int, ...]) -> str | None:
     return out or None
 
 
-def check_data(obj: Any, source: str, *, max_depth: int = MAX_NESTING) -> Any:
+def check_data(obj: Any, source: str, *, max_depth: int = MAX_NESTING,
+               finite: bool = False) -> Any:
     """Refuse parsed data that downstream code could not handle safely; return ``obj``.
 
     Checked without recursion (so that no nesting can exhaust the stack): nesting deeper than
     ``max_depth`` lists/tables, integers outside the 64-bit range (TOML's; larger ones overflow
-    ``float``), and strings holding lone UTF-16 surrogates (JSON's ``"\\ud800"``, which
-    cannot even be printed).
+    ``float``), strings holding lone UTF-16 surrogates (JSON's ``"\\ud800"``, which
+    cannot even be printed) and, with ``finite``, numbers that are not finite (JSON's ``1e999``
+    overflows to infinity). Numbers, the bulk of a path's 10^5 knots, are looked at where
+    they stand; only containers go on the stack.
     """
+    if not isinstance(obj, dict | list):
+        _check_leaf(obj, source, (), finite)
+        return obj
     stack: list[tuple[Any, int, tuple[str | int, ...]]] = [(obj, 0, ())]
     while stack:
         value, depth, path = stack.pop()
-        if isinstance(value, dict):
-            items: Any = value.items()
-        elif isinstance(value, list):
-            items = enumerate(value)
-        else:
-            if isinstance(value, int) and not isinstance(value, bool) and not (
-                    _INT_MIN <= value <= _INT_MAX):
-                raise InvalidInputError("integer out of the 64-bit range", source=source,
-                                        field=_field_name(path))
-            if isinstance(value, str):
-                _check_string(value, source, path)
-            continue
+        items: Any = value.items() if isinstance(value, dict) else enumerate(value)
         if depth >= max_depth:
             raise InvalidInputError(f"nested more than {max_depth} levels deep", source=source,
                                     field=_field_name(path))
         for key, item in items:
             if isinstance(key, str):
                 _check_string(key, source, path)
-            stack.append((item, depth + 1, (*path, key)))
+            if isinstance(item, dict | list):
+                if not (depth + 1 < max_depth and _plain_floats(item, finite)):
+                    stack.append((item, depth + 1, (*path, key)))
+            elif not isinstance(item, float) or (finite and item - item != 0.0):
+                _check_leaf(item, source, (*path, key), finite)  # (inf - inf is NaN)
     return obj
+
+
+def _plain_floats(value: list[Any] | dict[str, Any], finite: bool) -> bool:
+    """Whether ``value`` is a list of floats only (finite ones, with ``finite``), looked at in C
+    (a point's coordinates: 10^5 of them in a survey's path.json; a finite sum: all finite)."""
+    return (type(value) is list and set(map(type, value)) == _FLOATS
+            and (not finite or math.isfinite(sum(value))))
+
+
+def _check_leaf(value: Any, source: str, path: tuple[str | int, ...], finite: bool) -> None:
+    if finite and isinstance(value, float) and not math.isfinite(value):
+        raise InvalidInputError(f"malformed JSON: a number out of the floating-point range "
+                                f"(read as {value})",
+                                source=source, field=_field_name(path))
+    if isinstance(value, int) and not isinstance(value, bool) and not (
+            _INT_MIN <= value <= _INT_MAX):
+        raise InvalidInputError("integer out of the 64-bit range", source=source,
+                                field=_field_name(path))
+    if isinstance(value, str):
+        _check_string(value, source, path)
 
 
 def _check_string(text: str, source: str, path: tuple[str | int, ...]) -> None:
@@ -313,13 +333,6 @@ def _reject_constant(name: str) -> Any:
     raise ValueError(f"{name} is not allowed in uuvkit JSON")
 
 
-def _finite_float(literal: str) -> float:
-    value = float(literal)
-    if not math.isfinite(value):
-        raise ValueError(f"number {literal[:40]} is out of the floating-point range")
-    return value
-
-
 def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in pairs:
@@ -333,14 +346,16 @@ def parse_json(text: str, source: str) -> Any:
     """Parse JSON text safely: NaN/Infinity literals, numbers that overflow to infinity,
     duplicated keys and the problems of :func:`check_data` are refused, naming ``source``."""
     try:
+        # floats parsed by json's C scanner (a Python hook per number took 0.2 s on a
+        # survey path): an overflow to infinity is refused by check_data, naming the field
         data = json.loads(text, object_pairs_hook=_no_duplicates,
-                          parse_constant=_reject_constant, parse_float=_finite_float)
+                          parse_constant=_reject_constant)
     except RecursionError:
         raise InvalidInputError(f"malformed JSON: nested more than {MAX_NESTING} levels deep",
                                 source=source) from None
     except (json.JSONDecodeError, ValueError) as exc:
         raise InvalidInputError(f"malformed JSON: {exc}", source=source) from None
-    return check_data(data, source)
+    return check_data(data, source, finite=True)
 
 
 def read_json(path: str | os.PathLike[str], *, max_bytes: int = MAX_INPUT_BYTES) -> Any:

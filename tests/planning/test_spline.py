@@ -224,3 +224,45 @@ def test_horner_evaluation_equals_the_spline_matrix(n_knots):
         expected = spline_matrix(n_knots, k, order) @ knots
         got = path.position(k) if order == 0 else path.derivative(k, order)
         np.testing.assert_allclose(got, expected, rtol=1e-11, atol=1e-11, err_msg=str(order))
+
+
+@pytest.mark.parametrize("n_knots", [257, 5000])
+def test_long_splines_are_scipys_not_a_knot_cubics(n_knots):
+    """Beyond BANDED_KNOTS the moments come from the compiled tridiagonal solve."""
+    knots = np.random.default_rng(n_knots).normal(size=(n_knots, 3))
+    coefficients, _ = SplinePath(knots).piece_coefficients()
+    reference = CubicSpline(np.linspace(0, 1, n_knots), knots, bc_type="not-a-knot", axis=0)
+    scale = np.abs(reference.c).max(axis=(0, 1))
+    np.testing.assert_allclose(coefficients / scale, reference.c / scale, atol=1e-12)
+
+
+def _survey_like(n_knots: int) -> np.ndarray:
+    """A smooth winding path of ``n_knots`` knots about a metre apart (as a survey's)."""
+    t = np.linspace(0.0, 1.0, n_knots)
+    return np.column_stack([400.0 * np.cos(7.0 * t) + 30.0 * np.sin(90.0 * t),
+                            300.0 * np.sin(5.0 * t), -20.0 + 5.0 * np.sin(40.0 * t)])
+
+
+def test_length_of_a_path_of_many_knots_against_a_fine_polyline():
+    # 40000 knots: the arc-length table has fewer sub-intervals per knot interval
+    knots = _survey_like(40_000)
+    path = SplinePath(knots)
+    fine = CubicSpline(knot_parameters(len(knots)), knots, bc_type="not-a-knot")(
+        np.linspace(0, 1, 4_000_001))
+    polyline = np.linalg.norm(np.diff(fine, axis=0), axis=1).sum()
+    assert path.length == pytest.approx(polyline, rel=1e-9)
+    lo, hi = 0.123456, 0.7654321
+    assert path.arc_length(0, lo) + path.arc_length(lo, hi) + path.arc_length(hi, 1) == (
+        pytest.approx(path.length, rel=1e-12))
+
+
+def test_resample_of_a_path_of_many_knots():
+    path = SplinePath(_survey_like(40_000))
+    spacing = path.length / 50_000
+    k = path.resample_parameters(spacing)
+    points = path.position(k)
+    assert len(points) - 1 == math.ceil(path.length / spacing * (1 + 1e-9))
+    assert np.linalg.norm(np.diff(points, axis=0), axis=1).max() <= spacing
+    some = np.random.default_rng(0).choice(len(k) - 1, 200, replace=False)
+    arcs = np.array([path.arc_length(k[i], k[i + 1]) for i in some])
+    np.testing.assert_allclose(arcs, path.length / (len(k) - 1), rtol=1e-8)

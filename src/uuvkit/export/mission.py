@@ -210,7 +210,7 @@ def plan_mission(plan: PlanResult, format: str, *,
                             ParameterError, low=0.0, low_open=True)
     max_items = validation.integer(max_items, "max_items", ParameterError, low=2)
     stops, distances = survey_stops(plan)
-    waypoints = certified_waypoints(plan.knots, scene.field(clearance=clearance),
+    waypoints = certified_waypoints(plan.path(), scene.field(clearance=clearance),
                                     clearance=clearance, tolerance=tolerance,
                                     stops=stops if distances else None)
     legs = leg_speeds(waypoints.points, _arc_lengths(waypoints),

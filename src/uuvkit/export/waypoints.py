@@ -18,8 +18,9 @@ solid along the field's gradient by up to ``tolerance``: the legs then circumscr
 a polygon circumscribes a circle, instead of inscribing it.
 
 The choice is greedy and farthest-reaching: from the last waypoint, the farthest point of the
-spline that a certified, tolerant leg can reach (found by bisection over the dense samples, for
-each of a few push distances) becomes the next waypoint. Greedy farthest reach gives the
+spline that a certified, tolerant leg can reach (found by galloping then bisection over the
+dense samples, for each of a few push distances: first the farthest the tolerance allows, then
+the certificate within that) becomes the next waypoint. Greedy farthest reach gives the
 fewest waypoints when reachability is monotone along the path (if a leg to a point is
 feasible, so is a leg to any earlier one), which holds for the tolerance and nearly always for
 the clearance; every leg it returns is checked whatever the case. When no leg leaves a
@@ -29,7 +30,9 @@ where.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TypeVar
 
 import numpy as np
 
@@ -40,6 +43,8 @@ from uuvkit.planning.certify import certify_curve
 from uuvkit.planning.result import DENSE_SPACING
 from uuvkit.planning.spline import SplinePath
 from uuvkit.scene.field import DistanceField, evaluate, require_certifiable, value_and_gradient
+
+T = TypeVar("T")
 
 #: Fractions of the tolerance a waypoint may be pushed off the spline (0: on it).
 PUSH_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
@@ -117,12 +122,18 @@ class Waypoints:
 
 def segment_distances(points: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
     """Distance (m) of points ``(k, 3)`` from the segment ``a``-``b`` (exact)."""
-    ab = b - a
-    length2 = float(ab @ ab)
-    if length2 == 0.0:
-        return np.linalg.norm(points - a, axis=1)
-    t = np.clip((points - a) @ ab / length2, 0.0, 1.0)
-    return np.linalg.norm(points - (a + t[:, None] * ab), axis=1)
+    return _segments_distances(points, a, np.asarray(b, dtype=np.float64)[None])[:, 0]
+
+
+def _segments_distances(points: FloatArray, a: FloatArray, ends: FloatArray) -> FloatArray:
+    """Distance (m) of points ``(k, 3)`` from each segment ``a``-``ends[e]``: ``(k, e)``."""
+    ab = ends - a  # (e, 3)
+    length2 = np.einsum("ed,ed->e", ab, ab)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.clip((points - a) @ ab.T / length2, 0.0, 1.0)  # (k, e)
+    t = np.where(length2 > 0.0, t, 0.0)  # a segment of no length is its point a
+    gap = (points - a)[:, None, :] - t[:, :, None] * ab[None]
+    return np.sqrt(np.einsum("ked,ked->ke", gap, gap))
 
 
 def certify_leg(a: FloatArray, b: FloatArray, field: DistanceField) -> tuple[bool, float]:
@@ -142,14 +153,17 @@ def _normals(field: DistanceField, points: FloatArray) -> FloatArray:
     return np.where(norm > 0.0, grad / np.where(norm > 0.0, norm, 1.0), 0.0)
 
 
-def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: float,
-                        tolerance: float = 0.5, stops: FloatArray | None = None) -> Waypoints:
+def certified_waypoints(knots: FloatArray | SplinePath, field: DistanceField, *,
+                        clearance: float, tolerance: float = 0.5,
+                        stops: FloatArray | None = None) -> Waypoints:
     """The fewest waypoints (greedy, module docstring) whose legs are certified and tolerant.
 
     Parameters
     ----------
     knots
-        ``(n + 2, 3)`` the spline's knots (start, control points, goal), m.
+        ``(n + 2, 3)`` the spline's knots (start, control points, goal), m; or the spline
+        itself (a :class:`~uuvkit.planning.spline.SplinePath`, whose arc lengths are then
+        not computed again).
     field
         The scene's field *with the clearance in it* (``scene.field(clearance=...)``): a leg
         is certified when this field stays > 0 along it.
@@ -170,7 +184,8 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
     require_certifiable(field, "field")
     tolerance = validation.real(tolerance, "tolerance", ParameterError, low=0.0, low_open=True)
     clearance = validation.real(clearance, "clearance", ParameterError, low=0.0)
-    path = SplinePath(np.asarray(knots, dtype=np.float64))
+    path = knots if isinstance(knots, SplinePath) else SplinePath(
+        np.asarray(knots, dtype=np.float64))
     samples = path.resample(max(DENSE_SPACING, float(path.length) / 100_000))
     normals = _normals(field, samples)
     last = samples.shape[0] - 1
@@ -182,17 +197,9 @@ def certified_waypoints(knots: FloatArray, field: DistanceField, *, clearance: f
     reached: dict[int, int] = {0: 0}
     i = 0
     while i < last:
-        best: tuple[int, FloatArray, float, float] | None = None
         ahead = forced[forced > i]
-        low, high = i + 1, int(ahead[0]) if ahead.size else last
-        while low <= high:  # bisection on the farthest reachable sample
-            j = (low + high) // 2
-            found = _leg_to(points[-1], samples, normals, i, j, last, field, tolerance)
-            if found is not None:
-                best = (j, *found)
-                low = j + 1
-            else:
-                high = j - 1
+        best = _next_waypoint(points[-1], samples, normals, i,
+                              int(ahead[0]) if ahead.size else last, last, field, tolerance)
         if best is None:
             where = ", ".join(f"{v:.3f}" for v in samples[i])
             raise InfeasibleError(
@@ -226,18 +233,78 @@ def _stop_samples(samples: FloatArray, stops: FloatArray | None) -> np.ndarray:
     return np.asarray(out, dtype=np.int64)
 
 
+def _farthest(low: int, high: int, test: Callable[[int], T | None]) -> tuple[int, T] | None:
+    """The largest j in [low, high] with ``test(j)`` not None, and its result (None if
+    none), for a ``test`` that holds up to some j and fails beyond it: galloping (low, low + 1,
+    low + 3, low + 7, ...) then bisection. A leg's cost is then O(its own samples x log), not
+    O(the whole path's): bisection over all samples left took 23 s on a 100 km survey."""
+    best: tuple[int, T] | None = None
+    step, j = 1, low
+    while True:
+        j = min(j, high)
+        found = test(j)
+        if found is None:
+            break
+        best = (j, found)
+        if j == high:
+            return best
+        low, j, step = j + 1, j + step, 2 * step
+    high = j - 1
+    while low <= high:
+        mid = (low + high) // 2
+        found = test(mid)
+        if found is None:
+            high = mid - 1
+        else:
+            best, low = (mid, found), mid + 1
+    return best
+
+
+def _next_waypoint(start: FloatArray, samples: FloatArray, normals: FloatArray, i: int,
+                   high: int, last: int, field: DistanceField, tolerance: float
+                   ) -> tuple[int, FloatArray, float, float] | None:
+    """The farthest sample in (i, high] a certified, tolerant leg from ``start`` reaches:
+    ``(j, point, proven clearance, deviation)``, or None. The tolerance (cheap) bounds the
+    search first; the certificate (a field evaluation per piece) is asked only within it,
+    first at its end: in open water that one leg is the answer."""
+    from uuvkit.export.reach_kernels import reach
+
+    top = reach(samples, normals, start, i, high, last, tolerance, PUSH_FRACTIONS)
+    if top is None:
+        return None
+    found = _leg_to(start, samples, normals, i, top, last, field, tolerance)
+    if found is not None:
+        return (top, *found)
+    below = _farthest(i + 1, top - 1, lambda j: _leg_to(start, samples, normals, i, j, last,
+                                                        field, tolerance))
+    return None if below is None else (below[0], *below[1])
+
+
+def _tolerant_ends(start: FloatArray, samples: FloatArray, normals: FloatArray, i: int, j: int,
+                   last: int, tolerance: float) -> list[tuple[FloatArray, float]]:
+    """The ends near sample j (pushed off by :data:`PUSH_FRACTIONS` of the tolerance, in their
+    order) whose leg from ``start`` keeps the samples ``i..j`` within ``tolerance``, each with
+    that largest distance. The goal is never pushed."""
+    pushes = np.array((0.0,) if j == last else PUSH_FRACTIONS) * tolerance
+    ends = samples[j] + pushes[:, None] * normals[j]
+    section = samples[i:j + 1]
+    on_curve = float(np.max(segment_distances(section, start, ends[0])))
+    # moving an end by d moves every point of the leg by at most d, so no push of d can bring
+    # a leg deviating by more than tolerance + d within the tolerance
+    keep = on_curve - pushes <= tolerance
+    if not np.any(keep[1:]):
+        return [(ends[0], on_curve)] if keep[0] else []
+    deviations = np.max(_segments_distances(section, start, ends[keep]), axis=0)
+    return [(end, float(d)) for end, d in zip(ends[keep], deviations, strict=True)
+            if d <= tolerance]
+
+
 def _leg_to(start: FloatArray, samples: FloatArray, normals: FloatArray, i: int, j: int,
             last: int, field: DistanceField, tolerance: float
             ) -> tuple[FloatArray, float, float] | None:
     """A waypoint near sample j reached from ``start`` by a certified, tolerant leg:
-    ``(point, proven clearance, deviation)``, or None. The goal is never pushed."""
-    pushes = (0.0,) if j == last else PUSH_FRACTIONS
-    section = samples[i:j + 1]
-    for fraction in pushes:
-        end = samples[j] + fraction * tolerance * normals[j]
-        deviation = float(np.max(segment_distances(section, start, end)))
-        if deviation > tolerance:
-            continue
+    ``(point, proven clearance, deviation)``, or None (the first push that works)."""
+    for end, deviation in _tolerant_ends(start, samples, normals, i, j, last, tolerance):
         clear, bound = certify_leg(start, end, field)
         if clear:
             return end, bound, deviation

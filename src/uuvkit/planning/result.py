@@ -9,6 +9,7 @@ obstacle between them).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -225,7 +226,12 @@ class PlanResult:
         return read_plan(cls, data, source)
 
     def path(self) -> SplinePath:
-        """The curve as a :class:`uuvkit.planning.spline.SplinePath`."""
+        """The curve as a :class:`uuvkit.planning.spline.SplinePath` (made once: a survey
+        path's 10^5 knots take a banded solve and a table of arc lengths)."""
+        return self._path
+
+    @cached_property
+    def _path(self) -> SplinePath:
         return SplinePath(self.knots)
 
 

@@ -27,11 +27,12 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from uuvkit.arrays import FloatArray
+from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.errors import ParameterError
 
 #: Largest spacing between the dense samples written with a path, m (at most 5 cm).
@@ -40,8 +41,14 @@ DENSE_SPACING = 0.02
 _GAUSS_NODES = 8
 #: Sub-intervals per knot interval for arc length and arc-length resampling.
 _SUBDIVISIONS = 32
+#: Most Gauss nodes in a path's table of arc lengths: a path of more than 16385 knots (a
+#: survey's, whose knot intervals are a metre or less) gets fewer sub-intervals per knot
+#: interval, at least one (8 nodes on a metre of a smooth cubic are still exact to ~1e-12).
+_TABLE_NODES = 1 << 22
 #: Newton steps that invert arc length in :meth:`SplinePath.resample_parameters`.
 _NEWTON_STEPS = 6
+#: A Newton step (in k) below which the inversion has converged: a few ulps of k in [0, 1].
+_CONVERGED = 1e-15
 #: Pieces integrated (and targets inverted) at once by :meth:`SplinePath._integrate_speed` and
 #: :meth:`SplinePath.resample_parameters`: about 30 MB of scratch, whatever the path's length.
 _BLOCK = 1 << 16
@@ -100,22 +107,15 @@ def _knot_moments(knots: FloatArray) -> FloatArray:
     """Moments ``(N, 3)`` of the not-a-knot spline through ``knots (N, 3)``.
 
     The same equations as :func:`moment_matrix` (module docstring); for N > :data:`BANDED_KNOTS`
-    solved as the banded system they are (2 sub- and 2 super-diagonals: the not-a-knot rows
-    reach two neighbours), O(N), with scipy.
+    solved in O(N) as the tridiagonal system they reduce to
+    (:func:`uuvkit.planning.spline_kernels.not_a_knot_moments`).
     """
     n = knots.shape[0]
     if n <= BANDED_KNOTS:
         return moment_matrix(n) @ knots
-    from scipy.linalg import solve_banded
+    from uuvkit.planning.spline_kernels import not_a_knot_moments
 
-    h = 1.0 / (n - 1)
-    bands = np.zeros((5, n))  # row 2 + i - j holds lhs[i, j]
-    bands[2, 1:-1], bands[1, 2:], bands[3, :-2] = 4.0, 1.0, 1.0
-    bands[2, 0], bands[1, 1], bands[0, 2] = 1.0, -2.0, 1.0  # lhs[0, :3]
-    bands[2, -1], bands[3, -2], bands[4, -3] = 1.0, -2.0, 1.0  # lhs[-1, -3:]
-    rhs = np.zeros_like(knots)
-    rhs[1:-1] = (knots[:-2] - 2.0 * knots[1:-1] + knots[2:]) * (6.0 / h**2)
-    return np.asarray(solve_banded((2, 2), bands, rhs), dtype=np.float64)
+    return np.asarray(not_a_knot_moments(np.ascontiguousarray(knots)), dtype=np.float64)
 
 
 def spline_matrix(n_knots: int, params: ArrayLike, order: int = 0) -> FloatArray:
@@ -338,10 +338,16 @@ class SplinePath:
 
     # ------------------------------------------------------------ arc length
 
+    @property
+    def _subdivisions(self) -> int:
+        """Sub-intervals of every knot interval in the arc-length table."""
+        per_interval = _TABLE_NODES // (_GAUSS_NODES * (len(self.knots) - 1))
+        return max(1, min(_SUBDIVISIONS, per_interval))
+
     def _grid(self) -> FloatArray:
         """Parameters splitting every knot interval into equal sub-intervals (no node spans a
         knot, where f''' jumps)."""
-        return np.linspace(0.0, 1.0, (len(self.knots) - 1) * _SUBDIVISIONS + 1)
+        return np.linspace(0.0, 1.0, (len(self.knots) - 1) * self._subdivisions + 1)
 
     def _integrate_speed(self, a: FloatArray, b: FloatArray) -> FloatArray:
         """Gauss-Legendre integral of the speed over each [a_i, b_i] (one polynomial piece)."""
@@ -353,28 +359,60 @@ class SplinePath:
         k = mid[:, None] + half[:, None] * nodes
         return half * (self.speed(k) @ weights)
 
+    @cached_property
+    def _cumulative(self) -> FloatArray:
+        """Arc length (m) from the start to every :meth:`_grid` parameter, ``(S (N - 1) + 1,)``.
+
+        Computed once per path (length, arc lengths and resampling all read it). The knots are
+        uniform, so the Gauss nodes sit at the same offsets ``s`` within every knot interval
+        and f' = 3 c3 s^2 + 2 c2 s + c1 at all of them is one matrix product per block of
+        intervals, without a search or a gather.
+        """
+        nodes, weights = np.polynomial.legendre.leggauss(_GAUSS_NODES)
+        coefficients, _ = self._pieces
+        sub = self._subdivisions
+        intervals = coefficients.shape[1]
+        width = 1.0 / (intervals * sub)
+        s = ((np.arange(sub)[:, None] + 0.5 * (nodes + 1.0)) * width).ravel()
+        basis = np.stack([3.0 * s * s, 2.0 * s, np.ones_like(s)])  # (3, S G)
+        slopes = np.ascontiguousarray(coefficients[:3].transpose(1, 2, 0))  # (N - 1, 3, 3)
+        block = max(1, _BLOCK // sub)
+        pieces = np.empty((intervals, sub))
+        for i in range(0, intervals, block):
+            first = slopes[i:i + block] @ basis  # (B, 3 axes, S G): f' at every node
+            speed = np.sqrt(np.einsum("bas,bas->bs", first, first))
+            pieces[i:i + block] = speed.reshape(-1, sub, _GAUSS_NODES) @ weights
+        cumulative = np.concatenate([[0.0], np.cumsum(0.5 * width * pieces.ravel())])
+        cumulative.setflags(write=False)
+        return cumulative
+
     def _cumulative_length(self) -> tuple[FloatArray, FloatArray]:
-        grid = self._grid()
-        pieces = self._integrate_speed(grid[:-1], grid[1:])
-        return grid, np.concatenate([[0.0], np.cumsum(pieces)])
+        return self._grid(), self._cumulative
 
     def arc_length(self, k0: float = 0.0, k1: float = 1.0) -> float:
         """Arc length (m) from parameter ``k0`` to ``k1`` (negative if k1 < k0).
 
-        Composite Gauss-Legendre (8 nodes on 32 sub-intervals of every knot interval):
-        relative error below 1e-12 for paths without cusps.
+        Composite Gauss-Legendre (8 nodes on 32 sub-intervals of every knot interval, fewer
+        beyond 16385 knots: :data:`_TABLE_NODES`): relative error below 1e-12 for paths
+        without cusps. The whole sub-intervals come from
+        the path's table of cumulative lengths; the two partial ones at the ends are
+        integrated.
         """
         lo, hi = (float(k0), float(k1)) if k0 <= k1 else (float(k1), float(k0))
-        grid = self._grid()
-        inner = grid[(grid > lo) & (grid < hi)]
-        cuts = np.concatenate([[lo], inner, [hi]])
-        total = float(np.sum(self._integrate_speed(cuts[:-1], cuts[1:])))
+        grid, cumulative = self._cumulative_length()
+        first = int(np.searchsorted(grid, lo, side="left"))  # first node >= lo
+        last = int(np.searchsorted(grid, hi, side="right")) - 1  # last node <= hi
+        if first > last:
+            total = float(np.sum(self._integrate_speed(np.array([lo]), np.array([hi]))))
+        else:
+            ends = self._integrate_speed(np.array([lo, grid[last]]), np.array([grid[first], hi]))
+            total = float(ends[0] + (cumulative[last] - cumulative[first]) + ends[1])
         return total if k0 <= k1 else -total
 
     @property
     def length(self) -> float:
         """Arc length (m) of the whole path."""
-        return self.arc_length(0.0, 1.0)
+        return float(self._cumulative[-1])
 
     def resample_parameters(self, spacing: float) -> FloatArray:
         """Parameters of points equally spaced by arc length, at most ``spacing`` (m) apart.
@@ -397,18 +435,43 @@ class SplinePath:
 
     def _invert_length(self, grid: FloatArray, cumulative: FloatArray,
                        targets: FloatArray) -> FloatArray:
-        """Parameters at arc lengths ``targets`` (m): Newton on each grid piece."""
+        """Parameters at arc lengths ``targets`` (m): Newton on each grid piece.
+
+        Each target stays in its grid piece, so the coefficients of its knot interval are
+        gathered once and every step is arithmetic on them (a search and a gather per Gauss
+        node per step took a second on a survey path's 10^5 targets)."""
         piece = np.clip(np.searchsorted(cumulative, targets, side="right") - 1, 0, len(grid) - 2)
         a, b = grid[piece], grid[piece + 1]
+        segment = piece // self._subdivisions  # the grid piece's knot interval
+        coefficients, breaks = self._pieces
+        slope = (3.0 * coefficients[0][segment], 2.0 * coefficients[1][segment],
+                 coefficients[2][segment])  # f' = (3 c3 s + 2 c2) s + c1, each (M, 3)
+        base = breaks[segment][:, None]
+
+        def speed(rows: IntArray, k: FloatArray) -> FloatArray:  # |f'| at k (len(rows), q)
+            s = (k - base[rows])[..., None]
+            first = ((slope[0][rows, None] * s + slope[1][rows, None]) * s
+                     + slope[2][rows, None])
+            return np.sqrt(np.einsum("mqa,mqa->mq", first, first))
+
+        nodes, weights = np.polynomial.legendre.leggauss(_GAUSS_NODES)
         span = cumulative[piece + 1] - cumulative[piece]
         with np.errstate(divide="ignore", invalid="ignore"):
             fraction = np.where(span > 0, (targets - cumulative[piece]) / span, 0.0)
         k = a + fraction * (b - a)
+        rows = np.arange(k.size)  # the targets not converged yet
         for _ in range(_NEWTON_STEPS):
-            error = cumulative[piece] + self._integrate_speed(a, k) - targets
-            speed = self.speed(k)
-            step = np.divide(error, speed, out=np.zeros_like(error), where=speed > 0)
-            k = np.clip(k - step, a, b)
+            start, at = a[rows], k[rows]
+            half = 0.5 * (at - start)
+            along = half * (speed(rows, (start + half)[:, None] + half[:, None] * nodes)
+                            @ weights)
+            error = cumulative[piece[rows]] + along - targets[rows]
+            rate = speed(rows, at[:, None])[:, 0]
+            step = np.divide(error, rate, out=np.zeros_like(error), where=rate > 0)
+            k[rows] = np.clip(at - step, start, b[rows])
+            rows = rows[np.abs(step) > _CONVERGED]  # quadratic: 2-3 steps for most
+            if not rows.size:
+                break
         return k
 
     def resample(self, spacing: float) -> FloatArray:
