@@ -200,6 +200,58 @@ def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path
         assert (tmp_path / "u" / ".backup.tmp").read_bytes() == b"x\n"
 
 
+def survey_document(knots: int) -> dict[str, object]:
+    """A path.json of ``knots`` knots about 0.9 m apart: 100 lines of 900 m, 9 m apart (a
+    survey's path of 91 km, as `uuvkit survey` writes them), a sphere on the seabed."""
+    t = np.linspace(0.0, 1.0, knots) * 100
+    row = np.clip(np.floor(t), 0, 99)
+    along = np.where(row % 2 == 0, t - row, 1.0 - (t - row))
+    points = np.column_stack([50.0 + 900.0 * along, 50.0 + 9.0 * row, np.full(knots, -20.0)])
+    scene = {"name": "survey", "start": points[0].tolist(), "goal": points[-1].tolist(),
+             "bounds": {"min": [0.0, 0.0, -40.0], "max": [1000.0, 1000.0, 0.0]},
+             "origin": {"latitude": 54.33, "longitude": 10.15},
+             "obstacles": [{"type": "sphere", "center": [500.0, 500.0, -35.0],
+                            "radius": 5.0}]}
+    return {"format": "uuvkit.path", "version": 1, "scene": scene, "algorithm": "survey",
+            "seed": 0, "knots": points.tolist(), "samples": points[::10].tolist()}
+
+
+#: command -> (argv with the output folder as {out}, exit code): export and view give a
+#: result, track refuses the 5 days its reference would last at 0.2 m/s (the issue: all three
+#: asked for 74.5 GiB).
+LONG_PATH = {
+    "export": (["export", "long.json", "--format", "qgc-plan", "--out", "{out}"], 0),
+    "view": (["view", "long.json", "--out", "{out}/view.html"], 0),
+    "track": (["track", "long.json", "--controller", "pid", "--out", "{out}"], 2),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command", LONG_PATH)
+def test_a_path_of_100k_knots_within_2_s_and_500_mb(command: str, tmp_path: Path):
+    write_json(tmp_path / "long.json", survey_document(100_000))
+    argv, expected = LONG_PATH[command]
+    code, out, err, cpu, rss = run(tmp_path, [a.format(out="o") for a in argv])
+    assert code == expected, (code, err)
+    if expected:
+        assert len(err.splitlines()) == 1 and "--speed" in err and "samples" in err, err
+        assert not (tmp_path / "o").exists()
+    elif command == "export":
+        from uuvkit.export.formats import read_mission
+
+        mission = read_mission(tmp_path / "o" / "mission.plan")
+        assert 200 <= len(mission.latitude) <= 1000, out  # two or more per line, not 10^5
+        assert "every leg certified" in out
+    else:
+        assert (tmp_path / "o" / "view.html").stat().st_size > 0
+    for again in range(2):  # a loaded machine's cache misses: the best of three runs counts
+        if cpu < MAX_CPU_S:
+            break
+        cpu = min(cpu, run(tmp_path, [a.format(out=f"again{again}") for a in argv])[3])
+    assert cpu < MAX_CPU_S, f"{cpu:.2f} s of CPU"
+    assert rss < MAX_RSS_MB, f"{rss:.0f} MB resident"
+
+
 def _leg_file(folder: Path, axis: str) -> Path:
     """A scene whose cylinder (axis ``axis``) stands across the middle leg of a mission."""
     from uuvkit.export.formats import Mission, qgc_wpl
