@@ -6,8 +6,8 @@ is needed only to change them. Each file is one fuzz input: its first byte picks
 
 * ``fuzz/corpus/<target>-*``: small valid files (the fuzzer starts from deep coverage);
 * ``fuzz/crashes/issue27-*``: the inputs of issue 27 that once broke the promise (an
-  allocation bomb, an internal error, a NaN accepted); ``tests/hardening/test_fuzz_crashes.py``
-  replays them through the oracle and ``tests/hardening/test_issue27_cases.py`` through the CLI.
+  allocation bomb, an internal error, a NaN accepted, a hang);
+  ``tests/hardening/test_fuzz_crashes.py`` replays them through the oracle and ``tests/hardening/test_issue27_cases.py`` through the CLI.
 """
 
 from __future__ import annotations
@@ -174,6 +174,21 @@ def point(coordinates: object) -> dict[str, object]:
     return {"type": "Feature", "geometry": {"type": "Point", "coordinates": coordinates}}
 
 
+def heap_free_space_of_size_0(data: bytes) -> bytes:
+    """A netCDF-4 file with the fuzzer's one-byte change: the last object of its first HDF5
+    global heap made 249 bytes long, so the heap's walk lands on zeros (free space of size 0)
+    and the HDF5 library never returns (found by fuzz/run.sh; uuvkit.scene.hdf5_check)."""
+    out = bytearray(data)
+    start = out.find(b"GCOL")
+    p, last = start + 16, None
+    while int.from_bytes(out[p:p + 2], "little") > 0:  # objects until the free space
+        last = p
+        p += 16 + (int.from_bytes(out[p + 8:p + 16], "little") + 7) // 8 * 8
+    assert last is not None
+    out[last + 8] = 249
+    return bytes(out)
+
+
 SEEDS: dict[str, Callable[[], bytes]] = {
     "terrain-netcdf": lambda: b"n" + netcdf_grid(),
     "terrain-geotiff": lambda: b"g" + geotiff_grid(),
@@ -214,6 +229,7 @@ CASES: dict[str, Callable[[], bytes]] = {
     "issue27-geojson-altitude-null": lambda: b"j" + geojson(
         [point([LON, LAT, None]), point([LON + 1e-4, LAT, None])]),
     "issue27-geojson-features-7": lambda: b"j" + geojson(7),
+    "issue27-hdf5-heap-free-space-0": lambda: b"u" + heap_free_space_of_size_0(current()),
 }
 
 

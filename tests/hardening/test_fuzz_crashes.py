@@ -80,7 +80,8 @@ def test_the_oracle_catches_what_it_must(monkeypatch):
 @pytest.mark.slow
 def test_short_coverage_guided_fuzz_run(tmp_path):
     """fuzz/run.sh over every reader for 60 s (FUZZ_SECONDS to change it), the address space
-    capped (an allocation bomb is a finding), finds no crash."""
+    capped (an allocation bomb is a finding) and 10 s per input (a hang is one), finds
+    nothing."""
     seconds = os.environ.get("FUZZ_SECONDS", "60")
     shutil.copytree(FUZZ, tmp_path / "fuzz", ignore=shutil.ignore_patterns("crashes"))
     (tmp_path / "fuzz" / "crashes").mkdir()
@@ -89,13 +90,7 @@ def test_short_coverage_guided_fuzz_run(tmp_path):
                          capture_output=True, text=True, timeout=int(seconds) + 120)
     crashes = tmp_path / "fuzz" / "crashes"
     found = sorted(p.name for p in crashes.iterdir())
-    # A known finding outside uuvkit: the netCDF-C library hangs opening some corrupt HDF5
-    # headers (fuzz/hangs/netcdf-c-open-hang-*: netCDF4.Dataset() never returns). A timeout
-    # is tolerated only for an input that goes to a NetCDF reader (first byte n or u); any
-    # crash, out-of-memory or other timeout fails.
-    hangs = [name for name in found if name.startswith("timeout-")
-             and (crashes / name).read_bytes()[:1] in (b"n", b"u")]
-    assert [name for name in found if name not in hangs] == [], (found, run.stderr[-3000:])
-    if not hangs:
-        assert run.returncode == 0, run.stderr[-3000:]
-        assert "Done" in run.stderr and "stat::number_of_executed_units" in run.stderr
+    # no tolerance: a timeout (a hang) is a finding like a crash or running out of memory
+    assert found == [], (found, run.stderr[-3000:])
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert "Done" in run.stderr and "stat::number_of_executed_units" in run.stderr

@@ -7,7 +7,8 @@ The inputs are the regression corpus ``fuzz/crashes/issue27-*`` (written by
 (``RLIMIT_AS``, :data:`ADDRESS_SPACE`), so an allocation bomb dies as a MemoryError (exit 70,
 an internal error: a failure here), and its peak resident memory and CPU time come from
 ``os.wait4``. CPU time, not wall time: the suite shares two cores with others, and a process
-waiting for a core is not slow.
+waiting for a core is not slow (a loaded machine's cache misses still add some: the best of
+three runs counts).
 """
 
 from __future__ import annotations
@@ -67,6 +68,17 @@ def terrain_case(name: str, file: str) -> Case:
                                                                        corpus(name)))
 
 
+def geotiff_case(name: str, cut: slice, flip: tuple[int, ...] = ()) -> Case:
+    """A corrupt copy of the GeoTIFF seed: ``cut`` of its bytes, bytes ``flip`` inverted. GDAL
+    printed its own "Warning 1: TIFFReadDirectory..." lines besides uuvkit's one."""
+    data = bytearray((FUZZ.parent / "corpus" / "terrain-geotiff").read_bytes()[1:][cut])
+    for at in flip:
+        data[at] ^= 0xFF
+    return Case(f"geotiff-{name}", ["scene", "check", "scene.toml"],
+                ["scene.toml", "terrain.file", "bad.tif"],
+                files=scene_with(TERRAIN, "bad.tif", bytes(data)))
+
+
 def mission_case(name: str, file: str, field_name: str) -> Case:
     return Case(f"mission-{name}", ["check-mission", file, "--scene", "holed-wall",
                                     "--origin", ORIGIN], [file, field_name],
@@ -77,12 +89,20 @@ CASES = [
     terrain_case("netcdf-100000x100000", "big.nc"),
     terrain_case("netcdf-20000x20000", "big.nc"),
     terrain_case("geotiff-100000x100000", "big.tif"),
+    geotiff_case("data-cut", slice(0, -30)),  # printed "Warning 1: ...StripByteCounts"
+    geotiff_case("header-only", slice(0, 100)),
+    geotiff_case("tags-garbled", slice(None), flip=tuple(range(20, 200, 7))),
     terrain_case("asc-ncols-inf", "grid.asc"),
     terrain_case("asc-100000x100000", "grid.asc"),
     terrain_case("asc-cellsize-1e308", "grid.asc"),
     Case("current-1e9-times", ["scene", "check", "scene.toml"],
          ["scene.toml", "current.file", "declares dimension 'time'"],
          files=scene_with(CURRENT, "c.nc", corpus("current-1e9-times"))),
+    # a one-byte change in a netCDF-4 file hung the HDF5 library (netCDF4 and h5py alike)
+    terrain_case("hdf5-heap-free-space-0", "seabed.nc"),
+    Case("current-hdf5-heap-free-space-0", ["scene", "check", "scene.toml"],
+         ["scene.toml", "current.file", "c.nc", "corrupt HDF5"],
+         files=scene_with(CURRENT, "c.nc", corpus("hdf5-heap-free-space-0"))),
     Case("current-1e300", ["scene", "check", "scene.toml"],
          ["scene.toml", "current.file", "c.nc"],
          files=scene_with(CURRENT, "c.nc", corpus("current-1e300"))),
@@ -190,7 +210,9 @@ def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path
     assert "internal error" not in err and "Warning" not in err, err
     for text in case.expect:
         assert text in lines[0], (text, lines[0])
-    if cpu >= MAX_CPU_S:  # a loaded machine's cache misses: the better of two runs counts
+    for _ in range(2):  # a loaded machine's cache misses: the best of three runs counts
+        if cpu < MAX_CPU_S:
+            break
         cpu = min(cpu, run(tmp_path, case.argv)[3])
     assert cpu < MAX_CPU_S, f"{cpu:.2f} s of CPU"
     assert rss < MAX_RSS_MB, f"{rss:.0f} MB resident"

@@ -33,8 +33,11 @@ def check_file(path: Path, field: str) -> None:
 
 
 def one_line(exc: BaseException) -> str:
-    """A reader's exception as one line of at most 300 characters."""
+    """A reader's exception as one line of at most 300 characters (with the cause that
+    rasterio's "Read failed. See previous exception for details." points to)."""
     text = " ".join(str(exc).split())
+    if "previous exception" in text and exc.__cause__ is not None:
+        text = f"{text.split('See previous exception')[0].strip()} {one_line(exc.__cause__)}"
     return text[:300] or type(exc).__name__
 
 
@@ -48,8 +51,13 @@ def open_netcdf(path: Path) -> Any:
         return xr.open_dataset(path, engine="h5netcdf")
 
 
-def netcdf_dimensions(path: Path) -> dict[str, int]:
-    """The dimensions a NetCDF file declares (name -> length), read from its header only."""
+def netcdf_dimensions(path: Path, field: str = "terrain.file") -> dict[str, int]:
+    """The dimensions a NetCDF file declares (name -> length), read from its header only,
+    after :func:`uuvkit.scene.hdf5_check.check_hdf5_heaps` (a corrupt heap of a netCDF-4 file
+    hangs the HDF5 library)."""
+    from uuvkit.scene.hdf5_check import check_hdf5_heaps
+
+    check_hdf5_heaps(path, field)
     try:
         import netCDF4
 

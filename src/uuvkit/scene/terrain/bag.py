@@ -102,6 +102,9 @@ def read_bag(path: Path) -> BagGrid:
     """Read a BAG's elevation and uncertainty layers and georeferencing (one-line errors)."""
     import h5py
 
+    from uuvkit.scene.hdf5_check import check_hdf5_heaps
+
+    check_hdf5_heaps(path, "terrain.file")  # before any HDF5 code: a corrupt heap hangs it
     try:
         with h5py.File(path, "r") as handle:
             root = handle.get("BAG_root")

@@ -196,18 +196,23 @@ def _read_bag(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, Gr
 
 
 def _read_geotiff(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
+    import rasterio
     import rioxarray
 
-    array: Any = rioxarray.open_rasterio(path, masked=True)
-    try:
-        crs = array.rio.crs
-        geographic = bool(crs is not None and crs.is_geographic)
-        info = GridInfo(crs=crs.to_wkt() if crs is not None and not geographic else None)
-        band = array.isel(band=0)
-        check_grid_size(tuple(band.shape), path.name, MAX_GRID_NODES)
-        return band["x"].values, band["y"].values, band.values, geographic, info
-    finally:
-        array.close()
+    # in a rasterio environment GDAL's messages go to rasterio's handler (Python logging, not
+    # shown) instead of GDAL's own, which printed "Warning 1: TIFFReadDirectory..." lines
+    # besides the one-line error; what a failure says comes with the exception
+    with rasterio.Env():
+        array: Any = rioxarray.open_rasterio(path, masked=True)
+        try:
+            crs = array.rio.crs
+            geographic = bool(crs is not None and crs.is_geographic)
+            info = GridInfo(crs=crs.to_wkt() if crs is not None and not geographic else None)
+            band = array.isel(band=0)
+            check_grid_size(tuple(band.shape), path.name, MAX_GRID_NODES)
+            return band["x"].values, band["y"].values, band.values, geographic, info
+        finally:
+            array.close()
 
 
 def _read_ascii(path: Path, variable: str | None) -> tuple[Any, Any, Any, bool, GridInfo]:
