@@ -173,3 +173,41 @@ def test_table7_run_uses_its_stored_speed_and_reports_the_transient() -> None:
                 "saturated_fraction", "peak_yaw_rate_demand_rad_s"):
         assert rows[0][key] == slow[key]
     assert rows[0]["paper_J"] == paper.PAPER_TABLE7["pid"][0]
+
+
+def test_the_reproductions_anti_windup_switch_reaches_table4_table7_and_robustness() -> None:
+    # a PID with a large surge integral asked for 1 m/s, which the 3 N jets cannot give: they
+    # sit at their limits, and the plain and the held integral then give different J
+    from dataclasses import replace
+
+    from uuvkit import vehicle
+    from uuvkit.control.params import PIDGains
+    from uuvkit.experiments.robustness import RobustnessSetup, describe
+    from uuvkit.guidance import path_reference
+    from uuvkit.planning.spline import SplinePath
+    from uuvkit.simulation.closed_loop import SimulationOptions, simulate
+    from uuvkit.simulation.tuning import shipped_params
+
+    model = vehicle.preset("mUUV-WJ-1")
+    shipped = shipped_params("pid", model)
+    windy = replace(shipped, surge=PIDGains(kp=shipped.surge.kp, ki=20.0, kd=shipped.surge.kd))
+    base = {"scene": "open-water", "controller": "pid", "knots": KNOTS,
+            "controller_params": windy.to_mapping()}
+    runs = {held: paper.table7_run({**base, **paper.table7_settings(
+        speed=1.0, hold=3.0, anti_windup=held)}, 0, 0) for held in (True, False)}
+    reference = path_reference(SplinePath(np.asarray(KNOTS)), speed=1.0, hold=3.0)
+    for held, run in runs.items():
+        direct = simulate(model, windy, reference, options=SimulationOptions(anti_windup=held))
+        assert run["J"] == pytest.approx(direct.summary()["J"], rel=1e-12)
+        assert run["saturated_fraction"] > 0.0
+    assert runs[True]["J"] < 0.98 * runs[False]["J"]  # the wound-up integral costs 4 %
+    # the robustness study and Table 4's tuning run with the switch's option
+    setup = RobustnessSetup(anti_windup=False)
+    assert setup.options().anti_windup is False
+    assert RobustnessSetup.from_mapping(setup.to_mapping()) == setup
+    assert "integral not held" in describe(setup)
+    with pytest.raises(ParameterError, match="anti_windup"):
+        RobustnessSetup(anti_windup="no")  # type: ignore[arg-type]
+    tuned = paper.table4_run({"controller": "pid", "evaluations": 1, "anti_windup": False},
+                             0, 0)
+    assert tuned["document"]["setup"]["anti_windup"] is False

@@ -4,8 +4,8 @@ registry, origins, check-mission's limits and both rosbag2 versions."""
 from __future__ import annotations
 
 import json
-import resource
 import time
+import tracemalloc
 
 import numpy as np
 import pytest
@@ -215,20 +215,48 @@ def test_check_mission_of_a_1000_km_leg_is_fast_small_and_unsafe(tmp_path, capsy
     frame = LocalFrame(latitude=ORIGIN[0], longitude=ORIGIN[1])
     scene = preset("holed-wall")
     points = np.array([scene.start, [1.0e6, 0.0, -12.0], scene.goal])  # a mistyped waypoint
-    file = tmp_path / "far.waypoints"
+    file, near = tmp_path / "far.waypoints", tmp_path / "near.waypoints"
     file.write_text(qgc_wpl(Mission(points=points, frame=frame, speed=0.2)))
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    near.write_text(qgc_wpl(Mission(points=np.array([scene.start, scene.goal]), frame=frame,
+                                    speed=0.2)))
+    # the same command on a mission inside the scene first: what is timed is the long leg,
+    # not the first import and the loading of the compiled kernels
+    cli(capsys, "check-mission", near, "--scene", "holed-wall", "--origin", "54.33,10.15")
+    tracemalloc.start()  # numpy's buffers are traced: 1e8 samples a cm would be 2.4 GB
     start = time.perf_counter()
     code, out, _ = cli(capsys, "check-mission", file, "--scene", "holed-wall", "--origin",
                        "54.33,10.15")
     elapsed = time.perf_counter() - start
-    grown_mb = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) / 1024
-    assert code == 1 and elapsed < 2.0 and grown_mb < 200
+    peak_mb = tracemalloc.get_traced_memory()[1] / 1e6
+    tracemalloc.stop()
+    assert code == 1 and elapsed < 2.0 and peak_mb < 200
     assert "leg 0 (waypoint 0 -> 1): UNSAFE (leaves the scene's bounds)" in out
     assert "unsafe: leg 0 (waypoint 0 -> 1), leg 1 (waypoint 1 -> 2)" in out
     # the sampling of a leg inside the bounds is capped too (100 000 samples)
     _, legs = check_mission(file, scene, origin=ORIGIN)
     assert [leg.outside for leg in legs] == [True, True]
+
+
+def test_check_mission_of_a_1000_km_leg_inside_the_bounds_samples_a_capped_number(tmp_path):
+    frame = LocalFrame(latitude=ORIGIN[0], longitude=ORIGIN[1])
+    scene = Scene(name="a long channel", start=(0.0, 0.0, -20.0), goal=(1.0e6, 0.0, -20.0),
+                  bounds_min=(-100.0, -100.0, -40.0), bounds_max=(1.0001e6, 100.0, 0.0),
+                  origin=frame)
+    short, long = tmp_path / "short.waypoints", tmp_path / "long.waypoints"
+    short.write_text(qgc_wpl(Mission(points=np.array([scene.start, [50.0, 0.0, -20.0]]),
+                                     frame=frame, speed=0.2)))
+    long.write_text(qgc_wpl(Mission(points=np.array([scene.start, scene.goal]), frame=frame,
+                                    speed=0.2)))
+    check_mission(short, scene)  # the compiled field and certificate are loaded first
+    tracemalloc.start()  # numpy's buffers are traced: 1e8 samples a cm would be 2.4 GB
+    start = time.perf_counter()
+    _, (leg,) = check_mission(long, scene)
+    elapsed = time.perf_counter() - start
+    peak_mb = tracemalloc.get_traced_memory()[1] / 1e6
+    tracemalloc.stop()
+    assert not leg.outside and np.linalg.norm(leg.end - leg.start) > 0.98e6
+    assert leg.safe and leg.min_clearance == pytest.approx(20.0, abs=1e-6)  # 20 m to z = 0
+    assert elapsed < 2.0 and peak_mb < 200
 
 
 def test_a_swapped_origin_is_refused_in_one_line(tmp_path, capsys):

@@ -19,9 +19,12 @@ def test_the_tidal_channel_time_plan_flies_as_planned(tmp_path):
                        vehicle="BlueROV2", seed=0)
     assert plan.travel_time_s is not None and plan.shortest_path_travel_time_s is not None
     done = export_mission(plan, "qgc-plan", tmp_path)
-    document = json.loads(done.path.read_text())["mission"]
-    assert document["cruiseSpeed"] == 0.5  # the BlueROV2's speed through the water
+    document = json.loads(done.path.read_text())
+    assert document["mission"]["cruiseSpeed"] == 0.5  # the BlueROV2's speed through the water
+    # the departure the leg speeds assume and the vehicle travel with the mission
+    assert document["uuvkit"]["departure_time_s"] == plan.travel.start_time_s
     back = read_mission(done.path)
+    assert back.departure_time == plan.travel.start_time_s and back.vehicle == "BlueROV2"
     points = mission_points(back, plan.scene, None, str(done.path))
     speeds = back.leg_speeds(0.5)
     # straight-leg re-timing in the plan's current: each leg at its commanded ground speed,
@@ -38,9 +41,11 @@ def test_the_tidal_channel_time_plan_flies_as_planned(tmp_path):
     retimed = times[-1] - times[0]
     assert retimed == pytest.approx(plan.travel_time_s, rel=0.05)
     assert retimed < plan.shortest_path_travel_time_s
-    flight = uuvkit.fly(done.path, scene=plan.scene, vehicle="BlueROV2",
-                        start_time=plan.travel.start_time_s, planned_time=plan.travel_time_s)
+    # flown with the vehicle and departure the file records
+    flight = uuvkit.fly(done.path, scene=plan.scene, planned_time=plan.travel_time_s)
+    assert flight.vehicle == "BlueROV2" and flight.start_time_s == plan.travel.start_time_s
     assert flight.success and flight.clearance_kind == "certified"
+    assert flight.clearance_bound_m is not None and flight.clearance_bound_m >= 0.0
     assert flight.arrival_time_s == pytest.approx(plan.travel_time_s, rel=0.05)
 
 

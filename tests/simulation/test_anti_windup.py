@@ -69,3 +69,21 @@ def test_the_option_is_checked():
 
     with pytest.raises(ParameterError, match="anti_windup"):
         SimulationOptions(anti_windup="yes")  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("family", ["t1", "it2"])
+def test_the_fuzzy_controllers_have_no_integral_to_hold(family):
+    # eq. 40-46: their rule bases read the error and its rate only, so an integral (wound up
+    # or held) cannot change their command; only the PID needs the anti-windup
+    from uuvkit.control.kernels import channel_outputs
+
+    params = shipped_params(family, preset("mUUV-WJ-1"))
+    rng = np.random.default_rng(5)
+    errors, rates = rng.normal(0.0, 0.5, 200), rng.normal(0.0, 0.5, 200)
+    for channel in range(6):
+        none = channel_outputs(params.kind_code, params.packed(), channel, errors, rates,
+                               np.zeros(200))
+        wound = channel_outputs(params.kind_code, params.packed(), channel, errors, rates,
+                                rng.normal(0.0, 1e3, 200))
+        np.testing.assert_array_equal(none, wound)
+        assert np.ptp(none) > 0  # the commands do depend on the error and its rate

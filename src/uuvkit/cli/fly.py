@@ -14,7 +14,7 @@ from uuvkit.cli.options import force_option, vehicle_option
 @click.command("fly")
 @click.argument("mission", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--scene", "scene_ref", required=True, help="Preset name or scene TOML.")
-@vehicle_option()
+@vehicle_option(default=None)
 @click.option("--controller", type=click.Choice(["pid", "t1", "it2"]), default="it2",
               show_default=True, help="The vehicle's shipped controller of this family.")
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path),
@@ -24,37 +24,46 @@ from uuvkit.cli.options import force_option, vehicle_option
               help="Latitude and longitude of the local origin [default: the scene's].")
 @click.option("--clearance", type=float, default=0.0, show_default=True,
               help="Clearance the flown track must keep beyond the scene's, m.")
-@click.option("--start-time", type=float, default=0.0, show_default=True,
-              help="Field time of the start in a time-varying current, s.")
+@click.option("--start-time", type=float, default=None,
+              help="Field time of the start in a time-varying current, s [default: the "
+                   "mission's departure (a .plan or GeoJSON of ours records it), else the "
+                   "--plan's start time, else 0].")
 @click.option("--plan", "plan_json", type=click.Path(dir_okay=False, path_type=Path),
               default=None, help="The path.json the mission came from: compare the arrival "
-                                 "with its travel time and start at its start time.")
+                                 "with its travel time (and start at its start time when the "
+                                 "mission records none).")
 @click.option("--acceptance", type=float, default=None,
               help="Radius of the circle of acceptance, m [default: 2].")
 @click.option("--lookahead", type=float, default=None,
               help="LOS lookahead distance, m [default: 2].")
 @force_option()
-def fly(mission: Path, scene_ref: str, vehicle_ref: str, controller: str, out: Path,
-        origin: str | None, clearance: float, start_time: float, plan_json: Path | None,
-        acceptance: float | None, lookahead: float | None, force: bool) -> None:
+def fly(mission: Path, scene_ref: str, vehicle_ref: str | None, controller: str, out: Path,
+        origin: str | None, clearance: float, start_time: float | None,
+        plan_json: Path | None, acceptance: float | None, lookahead: float | None,
+        force: bool) -> None:
     """Fly MISSION (.plan, .waypoints or GeoJSON) in SCENE: straight legs at each leg's
-    ground speed, LOS guidance, the scene's current, thrust limits. Exit 0 when the vehicle
-    arrives and the flown track keeps the clearance, 1 when not, 2 for bad input."""
+    ground speed, LOS guidance, the scene's current, thrust limits. Without --vehicle: the
+    vehicle preset the mission names, else mUUV-WJ-1. Exit 0 when the vehicle arrives and the
+    flown track keeps the clearance, 1 when not, 2 for bad input."""
     from uuvkit.experiments.flight import fly as run_fly
+    from uuvkit.experiments.flight import mission_vehicle
+    from uuvkit.export.formats import read_mission
     from uuvkit.guidance.los import DEFAULT_ACCEPTANCE, DEFAULT_LOOKAHEAD
     from uuvkit.io import atomic_write_json, check_output_dir, prepare_output_dir
 
     latlon = parse_origin(origin)
-    planned_time = None
+    foreign = read_mission(mission)
+    planned_time, plan_start = None, None
     if plan_json is not None:
         from uuvkit.export.mission import plan_start_time
         from uuvkit.io import read_json
         from uuvkit.planning.result import PlanResult
 
         plan = PlanResult.from_json(read_json(plan_json), source=str(plan_json))
-        planned_time = plan.travel_time_s
-        start_time = plan_start_time(plan) if start_time == 0.0 else start_time
+        planned_time, plan_start = plan.travel_time_s, plan_start_time(plan)
+    start_time, origin_of_start = _start_time(start_time, foreign.departure_time, plan_start)
     check_output_dir(out, "fly", force=force)
+    vehicle_ref = vehicle_ref or mission_vehicle(foreign)
     result = run_fly(mission, scene=scene_ref, vehicle=vehicle_ref, controller=controller,
                      origin=latlon, clearance=clearance, start_time=start_time,
                      planned_time=planned_time,
@@ -70,7 +79,8 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str, controller: str, out: P
 
     view_report([read_result(out / "flight.json")],
                 title=f"uuvkit fly: {mission.name}").write_html(out / "view.html")
-    click.echo(f"{result.vehicle}, {controller}: {result.message}")
+    click.echo(f"{result.vehicle}, {controller}, departing at field time {start_time:g} s "
+               f"({origin_of_start}): {result.message}")
     click.echo(f"cross-track error RMS {result.cross_track_rms_m:.3f} m, max "
                f"{result.cross_track_max_m:.3f} m; thrusters saturated "
                f"{100 * result.saturated_fraction:.1f} % of the time")
@@ -82,3 +92,19 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str, controller: str, out: P
         click.echo("every leg's commanded ground speed held")
     click.echo(f"written: {out / 'flight.json'}, {out / 'view.html'}")
     raise click.exceptions.Exit(0 if result.success else 1)
+
+
+def _start_time(given: float | None, mission: float | None, plan: float | None
+                ) -> tuple[float, str]:
+    """The field time of the start and where it came from: ``--start-time``, else the
+    mission's departure, else the ``--plan``'s start, else 0."""
+    if given is not None:
+        return given, "--start-time"
+    if mission is not None:
+        if plan is not None and abs(plan - mission) > 1e-6:
+            click.echo(f"note: the mission departs at field time {mission:g} s, the plan at "
+                       f"{plan:g} s; flying the mission's (--start-time chooses)", err=True)
+        return mission, "the mission's departure"
+    if plan is not None:
+        return plan, "the plan's start"
+    return 0.0, "no departure recorded"

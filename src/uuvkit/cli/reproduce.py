@@ -16,10 +16,14 @@ from uuvkit.cli.options import execution_options, make_execution, out_option, po
               "(about 2 minutes on 2 cores).")
 @click.option("--runs", type=int, default=None,
               help="Runs per environment and optimiser (default 25; 5 with --quick).")
+@click.option("--anti-windup/--no-anti-windup", default=True, show_default=True,
+              help="Hold the PID's integral while the thrusters are at their limits "
+                   "(docs/controllers.md); --no-anti-windup: the plain integral, to compare "
+                   "the verdicts (docs/reproduction.md).")
 @execution_options
 @out_option("results/reproduce")
-def reproduce(quick: bool, runs: int | None, workers: int | None, scheduler: str | None,
-              seed: int, force: bool, out: Path) -> None:
+def reproduce(quick: bool, runs: int | None, anti_windup: bool, workers: int | None,
+              scheduler: str | None, seed: int, force: bool, out: Path) -> None:
     """Tune, plan and track as the paper does, then write report.html and report.md."""
     from uuvkit.experiments.reproduce import ReproduceSettings
     from uuvkit.experiments.reproduce import reproduce as run_all
@@ -28,8 +32,8 @@ def reproduce(quick: bool, runs: int | None, workers: int | None, scheduler: str
 
     positive_int("--runs", runs)
     check_output_dir(out, "reproduce", force=force)
-    settings = ReproduceSettings.quick_settings(runs) if quick else ReproduceSettings(
-        runs=runs or 25)
+    settings = ReproduceSettings.quick_settings(runs, anti_windup=anti_windup) if quick \
+        else ReproduceSettings(runs=runs or 25, anti_windup=anti_windup)
     execution = make_execution(workers, scheduler, seed, force)
     prepare_output_dir(out, "reproduce", force=force)
     results = run_all(out, settings, execution, log=lambda m: click.echo(m, err=True))

@@ -21,11 +21,14 @@ from uuvkit.simulation.closed_loop import SimulationOptions
 from uuvkit.simulation.flight import FlightResult, fly_route
 
 MissionLike = str | os.PathLike[str] | Mission | Export | ForeignMission
+#: The vehicle flown when neither the caller nor the mission names a preset.
+DEFAULT_VEHICLE = "mUUV-WJ-1"
 
 
 def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
         controller: Any = "it2", origin: tuple[float, float] | None = None,
-        clearance: float = 0.0, start_time: float = 0.0, planned_time: float | None = None,
+        clearance: float = 0.0, start_time: float | None = None,
+        planned_time: float | None = None,
         lookahead: float = DEFAULT_LOOKAHEAD, acceptance: float = DEFAULT_ACCEPTANCE,
         sample_time: float = DEFAULT_SAMPLE_TIME,
         options: SimulationOptions | None = None) -> FlightResult:
@@ -40,7 +43,8 @@ def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
     scene
         A :class:`uuvkit.scene.Scene`, a preset name or a scene TOML.
     vehicle
-        A vehicle preset name, TOML file or model (default mUUV-WJ-1).
+        A vehicle preset name, TOML file or model (default: the preset the mission names,
+        :func:`mission_vehicle`).
     controller
         ``"pid"``, ``"t1"``, ``"it2"`` (the vehicle's shipped parameters) or parameters.
     origin
@@ -49,7 +53,8 @@ def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
     clearance
         Extra clearance beyond the scene's the flown track must keep, m.
     start_time
-        Field time of the start in a time-varying current, s since its first time.
+        Field time of the start in a time-varying current, s since its first time (default:
+        the mission's departure, :func:`departure_time`).
     planned_time
         The plan's travel time to compare the arrival with, s (default the mission's
         commanded time).
@@ -72,25 +77,48 @@ def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
     from uuvkit.vehicle import resolve_vehicle
 
     world = resolve_scene(scene)
-    model = resolve_vehicle(vehicle)
-    points, speeds = _legs(mission, world, origin, float(model.params.cruise_speed))
+    source = str(mission) if isinstance(mission, str | os.PathLike) else "mission"
+    loaded = load_mission(mission)
+    model = resolve_vehicle(mission_vehicle(loaded) if vehicle is None else vehicle)
+    points, speeds = _legs(loaded, world, origin, float(model.params.cruise_speed), source)
     guidance = WaypointGuidance(points=points, ground_speeds=speeds, lookahead=lookahead,
                                 acceptance=acceptance)
+    start = departure_time(loaded) if start_time is None else start_time
     return fly_route(guidance, scene=world, vehicle=model, controller=controller,
-                     start_time=start_time, sample_time=sample_time, clearance=clearance,
+                     start_time=start, sample_time=sample_time, clearance=clearance,
                      planned_time=planned_time, options=options)
 
 
-def _legs(mission: MissionLike, scene: Scene, origin: tuple[float, float] | None,
-          cruise: float) -> tuple[Any, Any]:
-    """Waypoints ``(m, 3)`` in the scene's frame and each leg's ground speed ``(m - 1,)``."""
+def load_mission(mission: MissionLike) -> Mission | ForeignMission:
+    """A mission file read (:func:`~uuvkit.export.formats.read_mission`), an export's
+    mission, or the mission itself."""
     if isinstance(mission, Export):
-        mission = mission.mission
+        return mission.mission
+    if isinstance(mission, str | os.PathLike):
+        return read_mission(Path(mission))
+    return mission
+
+
+def departure_time(mission: Mission | ForeignMission) -> float:
+    """The field time (s) the mission departs at: the one it records, else 0 (a
+    ``.waypoints`` records none)."""
+    recorded = mission.departure_time
+    return 0.0 if recorded is None else float(recorded)
+
+
+def mission_vehicle(mission: Mission | ForeignMission) -> str:
+    """The vehicle preset the mission names, else the default vehicle (mUUV-WJ-1): a name
+    that is no preset (a vehicle file's) is not guessed at."""
+    from uuvkit.vehicle import preset_names
+
+    name = mission.vehicle
+    return name if name is not None and name in preset_names() else DEFAULT_VEHICLE
+
+
+def _legs(mission: Mission | ForeignMission, scene: Scene,
+          origin: tuple[float, float] | None, cruise: float, source: str) -> tuple[Any, Any]:
+    """Waypoints ``(m, 3)`` in the scene's frame and each leg's ground speed ``(m - 1,)``."""
     if isinstance(mission, Mission):
         return mission.points, mission.ground_speeds
-    source = "mission"
-    if isinstance(mission, str | os.PathLike):
-        source = str(mission)
-        mission = read_mission(Path(mission))
     points = mission_points(mission, scene, origin, source)
     return points, mission.leg_speeds(cruise)

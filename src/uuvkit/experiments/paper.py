@@ -256,9 +256,12 @@ def best_knots(records: Sequence[Mapping[str, Any]], env: str, algorithm: str = 
 # --------------------------------------------------------------------------- Table 4
 def table4_run(params: Mapping[str, Any], seed: int, index: int) -> dict[str, Any]:
     """Nelder-Mead tuning of one controller family (deterministic: the seed is unused)."""
+    from uuvkit.simulation.closed_loop import SimulationOptions
     from uuvkit.simulation.tuning import TuningSetup, params_document, tune
 
-    setup = TuningSetup(evaluations=int(params["evaluations"]))
+    # records from before the anti-windup option ran with it on (the library's default)
+    options = SimulationOptions(anti_windup=bool(params.get("anti_windup", True)))
+    setup = TuningSetup(evaluations=int(params["evaluations"]), options=options)
     result = tune(params["controller"], setup=setup)
     return {"initial_J": result.initial_J, "J": result.J, "nfev": result.nfev,
             "wall_time_s": result.wall_time_s, "history": result.history.tolist(),
@@ -284,10 +287,12 @@ def table4_rows(records: Sequence[Mapping[str, Any]]) -> list[dict[str, Any]]:
 # --------------------------------------------------------------------------- Table 7
 def table7_settings(*, vehicle: str = DEFAULT_VEHICLE, speed: float | None = None,
                     sample_time: float | None = None, hold: float | None = None,
-                    max_yaw_rate: float | None = None, substeps: int = 1) -> dict[str, Any]:
+                    max_yaw_rate: float | None = None, substeps: int = 1,
+                    anti_windup: bool = True) -> dict[str, Any]:
     """The tracking settings a Table 7 run stores in its parameters (None: the library's
     default): vehicle preset, cruise speed V_d (m/s), controller sample time T_c (s), time
-    held at the goal (s), the guidance's yaw-rate limit (rad/s) and RK4 steps per sample."""
+    held at the goal (s), the guidance's yaw-rate limit (rad/s), RK4 steps per sample and
+    whether the PID's integral is held at the thrust limits (docs/controllers.md)."""
     from uuvkit.guidance.path import DEFAULT_MAX_YAW_RATE, DEFAULT_SAMPLE_TIME, DEFAULT_SPEED
     from uuvkit.simulation.tracking import DEFAULT_HOLD
 
@@ -297,7 +302,7 @@ def table7_settings(*, vehicle: str = DEFAULT_VEHICLE, speed: float | None = Non
             "hold": DEFAULT_HOLD if hold is None else float(hold),
             "max_yaw_rate": DEFAULT_MAX_YAW_RATE if max_yaw_rate is None
             else float(max_yaw_rate),
-            "substeps": int(substeps)}
+            "substeps": int(substeps), "anti_windup": bool(anti_windup)}
 
 
 def table7_run(params: Mapping[str, Any], seed: int, index: int) -> dict[str, Any]:
@@ -317,7 +322,8 @@ def table7_run(params: Mapping[str, Any], seed: int, index: int) -> dict[str, An
                                speed=settings["speed"], sample_time=settings["sample_time"],
                                hold=settings["hold"], max_yaw_rate=settings["max_yaw_rate"])
     res = simulate(vehicle.preset(settings["vehicle"]), controller, reference,
-                   options=SimulationOptions(substeps=settings["substeps"]))
+                   options=SimulationOptions(substeps=settings["substeps"],
+                                             anti_windup=bool(settings["anti_windup"])))
     every = max(1, int(round(0.1 / res.reference.dt)))  # keep 10 Hz series for the figures
     return {**res.summary(),
             "series": {"t": res.t[::every].tolist(),

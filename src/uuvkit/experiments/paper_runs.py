@@ -79,12 +79,14 @@ def run_table6(out: Path, *, runs: int, iterations: int, population: int | None,
     return {"rows": rows, "records": records, "failed": result.failed, "variant": variant}
 
 
-def run_table4(out: Path, *, evaluations: int, execution: Execution) -> dict[str, Any]:
+def run_table4(out: Path, *, evaluations: int, execution: Execution,
+               anti_windup: bool = True) -> dict[str, Any]:
     """Table 4 into ``out``: tune every controller family (Fig. 13 is drawn from the
-    records)."""
+    records); ``anti_windup`` False tunes with the PID's plain integral."""
     from uuvkit.io import atomic_write_json
 
-    params = [{"controller": c, "evaluations": evaluations} for c in paper.CONTROLLERS]
+    params = [{"controller": c, "evaluations": evaluations, "anti_windup": anti_windup}
+              for c in paper.CONTROLLERS]
     result = execution.run("table4", paper.table4_run, params, out)
     records = [r for r in result.records if r.get("status") == "ok"]
     _runs_csv(result, out)

@@ -52,6 +52,11 @@ class ReproduceSettings:
         default :data:`uuvkit.optimize.BEST_ICA_VARIANT`), or None for none.
     optimizer_study
         Run the optimiser study (at :func:`study_size`) and report it; False: leave it out.
+    anti_windup
+        Hold the PID's integral while the thrusters are at their limits (conditional
+        integration, docs/controllers.md) in Table 4's tuning, Table 7's tracking and the
+        robustness study; False: the plain integral (how the verdicts were before it:
+        docs/reproduction.md lists what changes). The optimiser runs do not simulate.
     """
 
     runs: int = 25
@@ -63,6 +68,14 @@ class ReproduceSettings:
     speed: float = DEFAULT_SPEED
     ica_variant: str | None = BEST_ICA_VARIANT
     optimizer_study: bool = True
+    anti_windup: bool = True
+
+    def __post_init__(self) -> None:
+        from uuvkit.errors import ParameterError
+
+        if not isinstance(self.anti_windup, bool):
+            raise ParameterError(f"must be true or false, got {self.anti_windup!r}",
+                                 field="anti_windup")
 
     def study_size(self) -> StudySize:
         """The optimiser study's size in a reproduction: ``StudySize.quick()`` (5 held-out
@@ -73,10 +86,11 @@ class ReproduceSettings:
                                tuning_evaluations=1_000)
 
     @classmethod
-    def quick_settings(cls, runs: int | None = None) -> ReproduceSettings:
+    def quick_settings(cls, runs: int | None = None, *,
+                       anti_windup: bool = True) -> ReproduceSettings:
         """The ``--quick`` sizes: the same pipeline, small enough for 2 minutes on 2 cores."""
         return cls(runs=runs or 5, iterations=300, evaluations=150, robustness_runs=10,
-                   quick=True)
+                   quick=True, anti_windup=anti_windup)
 
 
 def reproduce(out: Path, settings: ReproduceSettings, execution: Execution,
@@ -93,7 +107,8 @@ def reproduce(out: Path, settings: ReproduceSettings, execution: Execution,
         log(f"[{name}] done in {timings[name]:.1f} s")
         return result
 
-    table4 = step("table4", run_table4, evaluations=settings.evaluations)
+    table4 = step("table4", run_table4, evaluations=settings.evaluations,
+                  anti_windup=settings.anti_windup)
     table6 = step("table6", run_table6, runs=settings.runs, iterations=settings.iterations,
                   population=settings.population)
     variant = None
@@ -103,7 +118,8 @@ def reproduce(out: Path, settings: ReproduceSettings, execution: Execution,
                        algorithms=("ica",), variant=settings.ica_variant)
     knots = {env: paper.best_knots(table6["records"], env) for env in paper.ENVIRONMENTS}
     table7 = step("table7", run_table7, knots=knots, controller_params=table4["params"],
-                  settings=paper.table7_settings(speed=settings.speed))
+                  settings=paper.table7_settings(speed=settings.speed,
+                                                 anti_windup=settings.anti_windup))
     study = None
     if settings.optimizer_study:
         from uuvkit.experiments.optimizer_study import run_optimizer_study
@@ -114,7 +130,8 @@ def reproduce(out: Path, settings: ReproduceSettings, execution: Execution,
         from uuvkit.experiments.robustness import RobustnessSetup, run_robustness
 
         robustness = step("robustness", run_robustness,
-                          setup=RobustnessSetup(runs=settings.robustness_runs),
+                          setup=RobustnessSetup(runs=settings.robustness_runs,
+                                                anti_windup=settings.anti_windup),
                           knots=knots["two-cylinders"])
     return {"settings": asdict(settings), "execution": asdict(execution),
             "table4": table4, "table6": table6, "ica_variant": variant, "table7": table7,

@@ -83,6 +83,10 @@ class RobustnessSetup:
         at the goal (s) of the reference.
     seed
         Study seed: the disturbances of draw i derive from (seed, i) only.
+    anti_windup
+        Hold the PID's integral while a jet is at its limit (conditional integration,
+        docs/controllers.md; :class:`~uuvkit.simulation.SimulationOptions`); False: the plain
+        integral.
     """
 
     controllers: tuple[str, ...] = CONTROLLERS
@@ -102,6 +106,7 @@ class RobustnessSetup:
     speed: float | None = None
     hold: float = 5.0
     seed: int = 0
+    anti_windup: bool = True
 
     def __post_init__(self) -> None:
         from uuvkit.vehicle.uncertainty import check_fraction
@@ -132,6 +137,9 @@ class RobustnessSetup:
                         low_open=True, allow_inf=True)
         validation.choice(self.saturation, ("auto", "scale", "clip", "constrained"),
                           "saturation", ParameterError)
+        if not isinstance(self.anti_windup, bool):
+            raise ParameterError(f"must be true or false, got {self.anti_windup!r}",
+                                 field="anti_windup")
 
     # -- JSON form (run parameters) ---------------------------------------------------------
 
@@ -176,7 +184,7 @@ class RobustnessSetup:
 
         return SimulationOptions(thrust_limit=self.thrust_limit, thrust_lag=self.thrust_lag,
                                  saturation=self.saturation,  # type: ignore[arg-type]
-                                 measurement_delay=self.delay)
+                                 measurement_delay=self.delay, anti_windup=self.anti_windup)
 
 
 def _check_number(value: Any, name: str, *, minimum: float, strict: bool = False) -> None:
@@ -427,7 +435,9 @@ def describe(setup: RobustnessSetup) -> str:
             f"{setup.current_time_constant:g} s. Model error: mass, volume, added mass and "
             f"damping uniform within +-{100 * setup.uncertainty:g} %. Sensor noise: "
             f"{setup.position_noise:g} m (position), {setup.attitude_noise:g} rad (attitude); "
-            f"delay {setup.delay} samples. Jet limit: {limit}; lag {setup.thrust_lag:g} s. "
+            f"delay {setup.delay} samples. Jet limit: {limit}; lag {setup.thrust_lag:g} s; "
+            f"the PID's integral {'held' if setup.anti_windup else 'not held'} at the "
+            "limits. "
             f"Errors over the whole run; corridor {setup.corridor:g} m; impulse = integral of "
             "sum |F_i| dt (N s).")
 

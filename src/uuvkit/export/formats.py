@@ -20,6 +20,12 @@ Speeds: every leg carries the ground speed the plan assumed on it (:mod:`uuvkit.
 a ``DO_CHANGE_SPEED`` item (ground speed, frame 2) where it changes; ``cruiseSpeed`` of a
 ``.plan`` is the vehicle's speed through the water.
 
+**Departure**: the leg speeds hold for a departure at the plan's start time in a time-varying
+current, so the mission carries that field time (and the plan's vehicle) where the format
+allows: a ``.plan``'s top-level :data:`QGC_PLAN_KEY` block, the GeoJSON path feature's
+properties, the CSV's ``field_time_s`` column (departure + ``time_s``); a QGC WPL
+(``.waypoints``) has no place for it. ``uuvkit fly`` departs at it by default.
+
 The ROS 2 bag holds one ``nav_msgs/msg/Path`` in frame ``map`` (ENU, the local frame) with poses
 along the spline at a fixed spacing, each oriented along the tangent (yaw from the horizontal
 tangent, pitch from its climb, no roll), written with the pure-Python ``rosbags``.
@@ -64,6 +70,14 @@ QGC_ALTITUDE_MODE_RELATIVE = 1
 QGC_ALTITUDE_MODE_TERRAIN_FRAME = 4
 #: ``DO_CHANGE_SPEED`` param 1: the speed is a ground speed (0 would be air/water speed).
 SPEED_TYPE_GROUND = 1.0
+#: The top-level key of uuvkit's block in a ``.plan`` (departure time, vehicle, speed through
+#: the water). QGroundControl ignores it: ``PlanMasterController::loadFromFile`` checks only
+#: ``groundStation``, ``fileType``, ``version`` and the ``mission``, ``geoFence`` and
+#: ``rallyPoints`` objects (``JsonHelper::validateKeys`` looks at the keys it is given, no
+#: others), then loads those three (mavlink/qgroundcontrol,
+#: src/MissionManager/PlanMasterController.cc and src/Utilities/JsonHelper.cc, commit
+#: 00d5b5e). A plan saved again by QGroundControl loses the block.
+QGC_PLAN_KEY = "uuvkit"
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -88,6 +102,11 @@ class Mission:
     triggers
         ``((waypoint index, distance m), ...)``: a ``MAV_CMD_DO_SET_CAM_TRIGG_DIST`` item after
         that waypoint (distance 0 stops the camera), in order.
+    departure_time
+        Field time of the start in the scene's current, s (the plan's start time: the leg
+        speeds assume it; 0: the field's first time, or a steady current).
+    vehicle
+        The name of the vehicle the mission is for (None: not known).
     """
 
     points: FloatArray
@@ -97,6 +116,8 @@ class Mission:
     terrain_height: FloatArray | None = None
     leg_speeds: FloatArray | None = None
     triggers: tuple[tuple[int, float], ...] = ()
+    departure_time: float = 0.0
+    vehicle: str | None = None
 
     def __post_init__(self) -> None:
         points = np.asarray(self.points, dtype=np.float64)
@@ -105,6 +126,9 @@ class Mission:
             raise ParameterError("must be at least two finite [x, y, z]", field="points")
         if not (math.isfinite(self.speed) and self.speed > 0):
             raise ParameterError(f"must be > 0 m/s, got {self.speed}", field="speed")
+        if not math.isfinite(self.departure_time):
+            raise ParameterError(f"must be a finite field time, s, got {self.departure_time}",
+                                 field="departure_time")
         if self.altitude_frame == "terrain" and self.terrain_height is None:
             raise ParameterError("the terrain frame needs a seabed in the scene",
                                  field="altitude_frame")
@@ -155,6 +179,15 @@ class Mission:
     def arrival_times(self) -> FloatArray:
         """``(m,)`` time of each waypoint from the start at the commanded ground speeds, s."""
         return np.concatenate([[0.0], np.cumsum(self.leg_lengths() / self.ground_speeds)])
+
+    def metadata(self) -> dict[str, Any]:
+        """What travels with the mission beside its items (:data:`QGC_PLAN_KEY`): the
+        departure's field time (s), the speed through the water (m/s) and the vehicle."""
+        data: dict[str, Any] = {"departure_time_s": float(self.departure_time),
+                                "speed_through_water_m_s": float(self.speed)}
+        if self.vehicle is not None:
+            data["vehicle"] = self.vehicle
+        return data
 
 
 def _speed_item(speed: float) -> tuple[int, int, list[float]]:
@@ -221,6 +254,7 @@ def qgc_plan(mission: Mission) -> dict[str, Any]:
             "plannedHomePosition": [mission.frame.latitude, mission.frame.longitude, 0.0],
             "items": items,
         },
+        QGC_PLAN_KEY: mission.metadata(),
     }
 
 
@@ -264,8 +298,7 @@ def geojson(mission: Mission, samples: FloatArray) -> dict[str, Any]:
         "geometry": {"type": "LineString",
                      "coordinates": [[float(a), float(b), float(z)]
                                      for a, b, z in zip(lon, lat, samples[:, 2], strict=True)]},
-        "properties": {"name": "planned path",
-                       "speed_through_water_m_s": float(mission.speed)}}]
+        "properties": {"name": "planned path", **mission.metadata()}}]
     for k, point in enumerate(mission.points):
         features.append({
             "type": "Feature",
@@ -280,8 +313,10 @@ def geojson(mission: Mission, samples: FloatArray) -> dict[str, Any]:
 
 
 #: The CSV's columns; the leg of a row is the one arriving at its waypoint (none at row 0).
+#: ``time_s`` counts from the departure, ``field_time_s`` is the current's time (departure +
+#: ``time_s``: row 0 holds the departure).
 CSV_COLUMNS = ("index", "x_m", "y_m", "z_m", "latitude_deg", "longitude_deg", "depth_m",
-               "leg_length_m", "leg_ground_speed_m_s", "time_s")
+               "leg_length_m", "leg_ground_speed_m_s", "time_s", "field_time_s")
 
 
 def waypoints_csv(mission: Mission) -> str:
@@ -292,7 +327,8 @@ def waypoints_csv(mission: Mission) -> str:
     rows = [",".join(CSV_COLUMNS)]
     for k, (x, y, z) in enumerate(mission.points):
         rows.append(",".join([str(k), *(repr(float(v)) for v in (
-            x, y, z, lat[k], lon[k], -z, legs[k], speeds[k], times[k]))]))
+            x, y, z, lat[k], lon[k], -z, legs[k], speeds[k], times[k],
+            mission.departure_time + times[k]))]))
     return "\n".join(rows) + "\n"
 
 
@@ -404,6 +440,11 @@ class ForeignMission:
         none (``DO_CHANGE_SPEED`` items, or GeoJSON's ``leg_ground_speed_m_s``).
     cruise_speed
         A ``.plan``'s ``cruiseSpeed``, m/s (None: not given).
+    departure_time
+        The field time of the start the file records, s (a ``.plan``'s :data:`QGC_PLAN_KEY`
+        block, GeoJSON properties); None: it records none (a ``.waypoints`` never does).
+    vehicle
+        The vehicle the file names (the same places), or None.
     """
 
     latitude: FloatArray
@@ -412,6 +453,8 @@ class ForeignMission:
     frame: int
     ground_speeds: FloatArray | None = None
     cruise_speed: float | None = None
+    departure_time: float | None = None
+    vehicle: str | None = None
 
     def local(self, frame: LocalFrame) -> FloatArray:
         """``(m, 3)`` waypoints in the local frame; z is the relative altitude (the inverse of
@@ -464,6 +507,8 @@ class _Waypoints:
     fields: list[str] = field(default_factory=list)
     speeds: _SpeedTracker = field(default_factory=_SpeedTracker)
     cruise: float | None = None
+    departure: float | None = None
+    vehicle: str | None = None
 
     def add(self, where: str, lat: float, lon: float, alt: float, frame: int) -> None:
         self.lat.append(lat)
@@ -474,6 +519,24 @@ class _Waypoints:
 
     def error(self, problem: str, field_name: str) -> InvalidInputError:
         return InvalidInputError(problem, source=self.source, field=field_name)
+
+    def metadata(self, block: Any, where: str) -> None:
+        """The departure time and vehicle of :meth:`Mission.metadata`'s block (either may be
+        missing; present, each must be what it says)."""
+        if not isinstance(block, dict):
+            raise self.error("must be an object", where)
+        departure = block.get("departure_time_s")
+        if departure is not None:
+            if not (_number(departure) and math.isfinite(departure)):
+                raise self.error(f"must be a finite field time, s, got "
+                                 f"{json.dumps(departure)[:40]}", f"{where}.departure_time_s")
+            self.departure = float(departure)
+        vehicle = block.get("vehicle")
+        if vehicle is not None:
+            if not (isinstance(vehicle, str) and vehicle.strip()):
+                raise self.error(f"must be a vehicle name, got {json.dumps(vehicle)[:40]}",
+                                 f"{where}.vehicle")
+            self.vehicle = vehicle
 
 
 def _checked(found: _Waypoints) -> ForeignMission:
@@ -506,7 +569,8 @@ def _checked(found: _Waypoints) -> ForeignMission:
                               "speed")
     return ForeignMission(latitude=np.array(found.lat), longitude=np.array(found.lon),
                           altitude=np.array(found.alt, dtype=np.float64),
-                          frame=found.frames[0], ground_speeds=legs, cruise_speed=found.cruise)
+                          frame=found.frames[0], ground_speeds=legs, cruise_speed=found.cruise,
+                          departure_time=found.departure, vehicle=found.vehicle)
 
 
 def _number(value: Any) -> bool:
@@ -574,6 +638,8 @@ def _read_plan(data: dict[str, Any], found: _Waypoints) -> None:
     cruise = data["mission"].get("cruiseSpeed")
     found.cruise = float(cruise) if _number(cruise) and math.isfinite(cruise) and cruise > 0 \
         else None
+    if QGC_PLAN_KEY in data:
+        found.metadata(data[QGC_PLAN_KEY], QGC_PLAN_KEY)
 
 
 def _read_geojson(data: dict[str, Any], found: _Waypoints) -> None:
@@ -591,6 +657,10 @@ def _read_geojson(data: dict[str, Any], found: _Waypoints) -> None:
             continue
         if not isinstance(geometry, dict):
             raise found.error("must be a geometry object or null", f"features[{k}].geometry")
+        properties = feature.get("properties")
+        if geometry.get("type") == "LineString" and isinstance(properties, dict) \
+                and "departure_time_s" in properties:  # our path feature
+            found.metadata(properties, f"features[{k}].properties")
         if geometry.get("type") != "Point":
             continue
         coords = geometry.get("coordinates")
@@ -600,7 +670,6 @@ def _read_geojson(data: dict[str, Any], found: _Waypoints) -> None:
                               f"features[{k}].geometry.coordinates")
         found.add(f"features[{k}]", float(coords[1]), float(coords[0]), float(coords[2]),
                   relative)
-        properties = feature.get("properties")
         speed: Any = properties.get("leg_ground_speed_m_s") if isinstance(properties,
                                                                           dict) else None
         found.speeds.arriving.append(float(speed) if _number(speed) and speed > 0

@@ -225,7 +225,8 @@ def plan_mission(plan: PlanResult, format: str, *,
                                                                         longitude=0.0),
                       speed=speed, altitude_frame=altitude_frame,
                       terrain_height=terrain_height, leg_speeds=legs.ground_speeds,
-                      triggers=triggers)
+                      triggers=triggers, departure_time=plan_start_time(plan),
+                      vehicle=None if plan.vehicle is None else plan.vehicle.name)
     items = item_count(mission)
     if format in ("qgc-plan", "qgc-wpl") and items > max_items:
         raise ParameterError(f"the mission has {items} items, more than {max_items} (about what "

@@ -509,6 +509,13 @@ def _tracking_choices(report: Any, params: Mapping[str, Any]) -> None:
                       "the whole thrust vector",
                       "An assumption: the paper gives no limit; a micro water jet of this size "
                       "delivers a few newtons (vehicle file, docs/vehicle.md).")
+    held = bool(params.get("anti_windup", True))
+    report.add_choice("PID integral at the thrust limits",
+                      "held (conditional integration)" if held else "plain (integrates on)",
+                      "Not in the paper. Held: the integral stops while a jet is at its limit "
+                      "and the error would drive it further (Astrom & Hagglund 2006, sec. "
+                      "3.5; docs/controllers.md); the fuzzy controllers have no integral. "
+                      "The verdicts with it on and off: docs/reproduction.md.")
     report.add_choice("controller output", "tau in N (surge, sway, heave) and N m (roll, "
                       "pitch, yaw), allocated to the jets with unit channel gains",
                       "Eq. 37-38 with unit gains: the achieved wrench equals tau when the "

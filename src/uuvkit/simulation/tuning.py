@@ -84,6 +84,7 @@ class TuningSetup:
             "Q_thrust": used.thrust, "P_off_axes": list(getattr(used, "off", ())),
             "evaluations": self.evaluations,
             "initial_step": self.initial_step,
+            "anti_windup": self.options.anti_windup,
         }
 
 
