@@ -83,6 +83,7 @@ def test_the_departure_and_vehicle_are_written_and_read_back(tmp_path):
     assert wpl.departure_time is None and wpl.vehicle is None
 
 
+@pytest.mark.slow
 def test_fly_departs_at_the_missions_time_unless_told_otherwise(tmp_path, capsys):
     files = _files(tmp_path)
     code, out, err = cli(capsys, "fly", files["plan"], "--scene", "tidal-channel",
