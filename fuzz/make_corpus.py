@@ -7,7 +7,8 @@ is needed only to change them. Each file is one fuzz input: its first byte picks
 * ``fuzz/corpus/<target>-*``: small valid files (the fuzzer starts from deep coverage);
 * ``fuzz/crashes/issue27-*``: the inputs of issue 27 that once broke the promise (an
   allocation bomb, an internal error, a NaN accepted, a hang);
-  ``tests/hardening/test_fuzz_crashes.py`` replays them through the oracle and ``tests/hardening/test_issue27_cases.py`` through the CLI.
+  ``tests/hardening/test_fuzz_crashes.py`` replays them through the oracle and
+  ``tests/hardening/test_issue27_cases.py`` through the CLI.
 """
 
 from __future__ import annotations
