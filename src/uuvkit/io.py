@@ -253,10 +253,11 @@ def check_data(obj: Any, source: str, *, max_depth: int = MAX_NESTING,
 
     Checked without recursion (so that no nesting can exhaust the stack): nesting deeper than
     ``max_depth`` lists/tables, integers outside the 64-bit range (TOML's; larger ones overflow
-    ``float``), strings holding lone UTF-16 surrogates (JSON's ``"\\ud800"``, which
-    cannot even be printed) and, with ``finite``, numbers that are not finite (JSON's ``1e999``
-    overflows to infinity). Numbers, the bulk of a path's 10^5 knots, are looked at where
-    they stand; only containers go on the stack.
+    ``float``; in a long table of numbers, only those beyond the float range), strings holding
+    lone UTF-16 surrogates (JSON's ``"\\ud800"``, which cannot even be printed) and, with
+    ``finite``, numbers that are not finite (JSON's ``1e999`` overflows to infinity). Numbers,
+    the bulk of a path's 10^5 knots, are looked at where they stand (a table of them by
+    numpy); only containers go on the stack.
     """
     if not isinstance(obj, dict | list):
         _check_leaf(obj, source, (), finite)
@@ -272,7 +273,8 @@ def check_data(obj: Any, source: str, *, max_depth: int = MAX_NESTING,
             if isinstance(key, str):
                 _check_string(key, source, path)
             if isinstance(item, dict | list):
-                if not (depth + 1 < max_depth and _plain_floats(item, finite)):
+                if not (depth + 2 < max_depth and _float_rows(item, finite)) and not (
+                        depth + 1 < max_depth and _plain_floats(item, finite)):
                     stack.append((item, depth + 1, (*path, key)))
             elif not isinstance(item, float) or (finite and item - item != 0.0):
                 _check_leaf(item, source, (*path, key), finite)  # (inf - inf is NaN)
@@ -284,6 +286,24 @@ def _plain_floats(value: list[Any] | dict[str, Any], finite: bool) -> bool:
     (a point's coordinates: 10^5 of them in a survey's path.json; a finite sum: all finite)."""
     return (type(value) is list and set(map(type, value)) == _FLOATS
             and (not finite or math.isfinite(sum(value))))
+
+
+def _float_rows(value: list[Any] | dict[str, Any], finite: bool) -> bool:
+    """Whether ``value`` is a long list of rows of numbers (a path's knots or samples), looked
+    at by numpy: such a table comes out as one float64 2-D array (an integer in it taken as
+    the float it is: only one beyond the float range fails), while strings, None, deeper
+    lists or ragged rows come out otherwise (or fail) and are walked."""
+    if type(value) is not list or len(value) < 64 or type(value[0]) is not list:
+        return False
+    import numpy as np
+
+    try:
+        table = np.array(value)
+    except (ValueError, OverflowError):
+        return False
+    if table.dtype != np.float64 or table.ndim != 2:
+        return False
+    return not finite or bool(np.isfinite(table).all())
 
 
 def _check_leaf(value: Any, source: str, path: tuple[str | int, ...], finite: bool) -> None:

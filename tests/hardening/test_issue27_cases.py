@@ -139,6 +139,66 @@ CASES = [
 ]
 
 
+def _wpl(*points: tuple[float, float, float]) -> bytes:
+    """A QGC WPL mission: home, then ``(latitude, longitude, altitude)`` waypoints."""
+    rows = ["QGC WPL 110", "0\t1\t0\t16\t0\t0\t0\t0\t54.33\t10.15\t0\t1"]
+    rows += [f"{k}\t0\t3\t16\t0\t0\t0\t0\t{lat}\t{lon}\t{alt}\t1"
+             for k, (lat, lon, alt) in enumerate(points, start=1)]
+    return ("\n".join(rows) + "\n").encode()
+
+
+MISSION = _wpl((54.33, 10.15, -5.0), (54.33, 10.1501, -5.0))
+FLY = ["fly", "m.waypoints", "--scene", "holed-wall", "--origin", ORIGIN, "--out", "o"]
+SURVEY = ["survey", "ridge-crossing", "--area", "0,0 10,0 10,10", "--altitude", "10", "--fov",
+          "70", "--out", "o"]
+
+
+def _with(argv: list[str], option: str, value: str) -> list[str]:
+    """``argv`` with ``option``'s value replaced (or the option added)."""
+    out = list(argv)
+    if option in out:
+        out[out.index(option) + 1] = value
+    else:
+        out[-2:-2] = [option, value]
+    return out
+
+
+#: uuvkit fly and survey (added after the issue): bad inputs refused before any work, and
+#: nothing written
+FLY_SURVEY_CASES = [
+    Case("fly-nan-altitude", FLY, ["m.waypoints", "line 4.altitude"],
+         files={"m.waypoints": corpus("waypoints-nan-altitude")}),
+    Case("fly-plan-frame-null", ["fly", "m.plan", *FLY[2:]],
+         ["m.plan", "mission.items[0].frame"], files={"m.plan": corpus("plan-frame-null")}),
+    Case("fly-a-leg-of-1000-km", FLY, ["m.waypoints", "legs", "longer than"],
+         files={"m.waypoints": _wpl((54.33, 10.15, -5.0), (63.33, 10.15, -5.0))}),
+    Case("fly-lookahead-0", _with(FLY, "--lookahead", "0"), ["--lookahead", "> 0"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-acceptance-nan", _with(FLY, "--acceptance", "nan"), ["--acceptance", "finite"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-start-time-inf", _with(FLY, "--start-time", "inf"), ["--start-time", "finite"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-bad-vehicle", _with(FLY, "--vehicle", "boat.toml"), ["boat.toml", "TOML"],
+         files={"m.waypoints": MISSION, "boat.toml": b"mass = [\n"}),
+    Case("fly-plan-version-99", _with(FLY, "--plan", "v99.json"), ["v99.json", "version"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-out-below-a-file", _with(FLY, "--out", "f/sub"), ["f/sub", "below the file"],
+         files={"m.waypoints": MISSION, "f": b"x"}),
+    Case("survey-altitude-1e308", _with(SURVEY, "--altitude", "1e308"),
+         ["--altitude", "not within the scene's bounds"]),
+    Case("survey-overlap-0.999999", _with(SURVEY, "--overlap", "0.999999"),
+         ["--area", "knots", "path.json"]),
+    Case("survey-fov-1e-9", _with(SURVEY, "--fov", "1e-9"), ["--area", "more than"]),
+    Case("survey-area-nan", _with(SURVEY, "--area", "0,0 nan,0 10,10"), ["--area", "finite"]),
+    Case("survey-area-geometry-null", _with(SURVEY, "--area", "a.geojson"), ["a.geojson"],
+         files={"a.geojson": corpus("geojson-geometry-null")}),
+    Case("survey-bad-vehicle", _with(SURVEY, "--vehicle", "boat.toml"), ["boat.toml", "TOML"],
+         files={"boat.toml": b"mass = [\n"}),
+    Case("survey-out-below-a-file", _with(SURVEY, "--out", "f/sub"), ["f/sub", "below the file"],
+         files={"f": b"x"}),
+]
+
+
 def _documents(folder: Path) -> None:
     """The path/track/params documents of the version and bad-obstacle cases."""
     write_json(folder / "v99.json", path_document(version=99))
@@ -197,7 +257,8 @@ def _materialise(folder: Path, case: Case) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", CASES + DOCUMENT_CASES, ids=lambda c: c.name)
+@pytest.mark.parametrize("case", CASES + DOCUMENT_CASES + FLY_SURVEY_CASES,
+                         ids=lambda c: c.name)
 def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path: Path):
     _materialise(tmp_path, case)
     _documents(tmp_path)

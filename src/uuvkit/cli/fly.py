@@ -52,6 +52,7 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str | None, controller: str,
     from uuvkit.io import atomic_write_json, check_output_dir, prepare_output_dir
 
     latlon = parse_origin(origin)
+    _check_numbers(clearance, start_time, acceptance, lookahead)
     foreign = read_mission(mission)
     planned_time, plan_start = None, None
     if plan_json is not None:
@@ -92,6 +93,21 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str | None, controller: str,
         click.echo("every leg's commanded ground speed held")
     click.echo(f"written: {out / 'flight.json'}, {out / 'view.html'}")
     raise click.exceptions.Exit(0 if result.success else 1)
+
+
+def _check_numbers(clearance: float, start_time: float | None, acceptance: float | None,
+                   lookahead: float | None) -> None:
+    """The numeric options checked before the scene, mission and vehicle are loaded (the
+    harbour's meshes took seconds before a --lookahead of 0 was refused)."""
+    from uuvkit import validation
+    from uuvkit.errors import ParameterError
+
+    validation.real(clearance, "--clearance", ParameterError, low=0.0)
+    if start_time is not None:
+        validation.real(start_time, "--start-time", ParameterError)
+    for name, value in (("--acceptance", acceptance), ("--lookahead", lookahead)):
+        if value is not None:
+            validation.real(value, name, ParameterError, low=0.0, low_open=True)
 
 
 def _start_time(given: float | None, mission: float | None, plan: float | None

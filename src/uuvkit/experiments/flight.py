@@ -76,17 +76,34 @@ def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
     """
     from uuvkit.vehicle import resolve_vehicle
 
-    world = resolve_scene(scene)
     source = str(mission) if isinstance(mission, str | os.PathLike) else "mission"
     loaded = load_mission(mission)
     model = resolve_vehicle(mission_vehicle(loaded) if vehicle is None else vehicle)
+    world = resolve_scene(scene)  # last: a scene with meshes and a seabed takes the longest
     points, speeds = _legs(loaded, world, origin, float(model.params.cruise_speed), source)
     guidance = WaypointGuidance(points=points, ground_speeds=speeds, lookahead=lookahead,
                                 acceptance=acceptance)
+    _check_duration(guidance, sample_time, source)
     start = departure_time(loaded) if start_time is None else start_time
     return fly_route(guidance, scene=world, vehicle=model, controller=controller,
                      start_time=start, sample_time=sample_time, clearance=clearance,
                      planned_time=planned_time, options=options)
+
+
+def _check_duration(guidance: WaypointGuidance, sample_time: float, source: str) -> None:
+    """Refuse, naming the mission, legs that take longer than the loop can run (a leg of
+    1000 km: 8e8 samples), before any vehicle or controller is set up."""
+    from uuvkit.errors import InvalidInputError
+    from uuvkit.guidance.reference import MAX_SAMPLES
+    from uuvkit.simulation.flight import flight_duration
+
+    longest = MAX_SAMPLES * sample_time
+    if flight_duration(guidance) > longest:
+        raise InvalidInputError(
+            f"its legs take {guidance.nominal_time:.4g} s at their ground speeds; the flight "
+            f"(up to {flight_duration(guidance):.4g} s) would be longer than the {longest:g} s "
+            f"the closed loop runs ({MAX_SAMPLES} samples of {sample_time:g} s)",
+            source=source, field="legs")
 
 
 def load_mission(mission: MissionLike) -> Mission | ForeignMission:

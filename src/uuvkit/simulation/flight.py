@@ -193,6 +193,12 @@ class FlightResult:
         }
 
 
+def flight_duration(guidance: WaypointGuidance) -> float:
+    """The longest the loop runs for ``guidance``'s legs, s: :data:`TIME_FACTOR` times their
+    commanded time plus :data:`TIME_ALLOWANCE`."""
+    return TIME_FACTOR * guidance.nominal_time + TIME_ALLOWANCE
+
+
 def fly_route(guidance: WaypointGuidance, *, scene: Any, vehicle: Any = None,
               controller: Any = "it2", current: Any = "scene", start_time: float = 0.0,
               sample_time: float = DEFAULT_SAMPLE_TIME, clearance: float = 0.0,
@@ -232,7 +238,7 @@ def fly_route(guidance: WaypointGuidance, *, scene: Any, vehicle: Any = None,
     start_time = validation.finite_real(start_time, "start_time", ParameterError)
     field = scene.current if isinstance(current, str) and current == "scene" else current
     commanded = guidance.nominal_time
-    duration = TIME_FACTOR * commanded + TIME_ALLOWANCE
+    duration = flight_duration(guidance)
     n = check_sample_count(duration, sample_time, "sample_time")
     placeholder = np.zeros((n, 3))
     reference = Reference(t=np.arange(n, dtype=np.float64) * sample_time, position=placeholder,

@@ -59,8 +59,13 @@ class Sensor:
 
 
 def check_clearance(sensor: Sensor, scene: Any, clearance: Any) -> float:
-    """The extra clearance (m, >= 0); the altitude must exceed it plus the scene's."""
+    """The extra clearance (m, >= 0); the altitude must exceed it plus the scene's, and fit in
+    the bounds' z range (an altitude of 1e308 m made an infinite line spacing)."""
     value = validation.real(clearance, "clearance", ParameterError, low=0.0)
+    column = float(scene.bounds_max[2] - scene.bounds_min[2])
+    if sensor.altitude >= column:
+        raise ParameterError(f"{sensor.altitude:g} m is not within the scene's bounds, "
+                             f"{column:g} m from bottom to top", field="altitude")
     total = value + float(scene.clearance)
     if sensor.altitude <= total:
         raise ParameterError(f"{sensor.altitude:g} m is not above the clearance {total:g} m "
@@ -86,3 +91,28 @@ def check_angle(angle: Any) -> float | None:
     if angle is None:
         return None
     return math.fmod(validation.real(angle, "angle", ParameterError), 180.0) % 180.0
+
+
+def check_work(area_m2: float, box: tuple[float, float, float, float], spacing: float,
+               step: float, grid_step: float) -> None:
+    """Refuse a survey whose lines, ``spacing`` (m) apart over ``area_m2``, would make more
+    knots (one per ``step`` m) than a path.json holds, or whose coverage grid (``grid_step``
+    over the area's bounding ``box`` (x0, y0, x1, y1), m) more cells than it may have: before
+    any line is laid (a field of view of 1e-9 degrees asked for 6 TiB, an overlap of 0.999999
+    ran for minutes)."""
+    from uuvkit.planning.path_json import MAX_KNOTS
+    from uuvkit.planning.survey.coverage import MAX_CENTRES
+
+    length = area_m2 / spacing  # the lines' total length
+    why = (f"lines {spacing:.3g} m apart (from the altitude, field of view and overlap) over "
+           f"{area_m2:.3g} m^2")
+    if length / step > MAX_KNOTS:
+        raise ParameterError(f"{why} make about {length / 1000.0:.3g} km of path, "
+                             f"{length / step:.3g} knots, more than the {MAX_KNOTS} a path.json "
+                             "holds: survey a smaller area or space the lines wider",
+                             field="area")
+    cells = math.ceil((box[2] - box[0]) / grid_step) * math.ceil((box[3] - box[1]) / grid_step)
+    if cells > MAX_CENTRES:
+        raise ParameterError(f"{why} need a coverage grid of {cells:.3g} cells, more than "
+                             f"{MAX_CENTRES}: survey a smaller area or space the lines wider",
+                             field="area")

@@ -29,7 +29,13 @@ import numpy as np
 from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
-from uuvkit.planning.survey.checks import Sensor, check_angle, check_clearance, check_depth
+from uuvkit.planning.survey.checks import (
+    Sensor,
+    check_angle,
+    check_clearance,
+    check_depth,
+    check_work,
+)
 from uuvkit.planning.survey.connect import FreePlane, free_plane, robust_connector
 from uuvkit.planning.survey.layout import Layout, Polyline, layout, polyline, resample_knots
 from uuvkit.planning.survey.lines import line_spacing
@@ -142,6 +148,8 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
     plane = free_plane(scene.bounds_min, scene.bounds_max, forbidden)
     spacing = line_spacing(sensor.altitude, sensor.fov_deg, sensor.overlap)
     step = float(np.clip(spacing / 4.0, 0.1, 1.0))
+    grid = _grid_step(spacing, grid_step)
+    check_work(float(polygon.area), polygon.bounds, spacing, step, grid)
     current = scene.current
     travel = TravelModel(speed=speed, current=current,
                          start_time=start_seconds(current, start_time))
@@ -149,7 +157,7 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
                        plane=plane, spacing=spacing, step=step, height=height,
                        ceiling=float(scene.bounds_max[2]) - SURFACE_MARGIN,
                        gradient=climb_gradient(vehicle, speed), depth=depth, travel=travel,
-                       grid_step=_grid_step(spacing, grid_step), vehicle=vehicle)
+                       grid_step=grid, vehicle=vehicle)
     return setting, polygon, surveyable
 
 
