@@ -14,7 +14,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from benchmarks.harness import Row, command_time
+from benchmarks.harness import Row, command_time, compile_uuvkit
 
 #: Largest wall time of each command, as a multiple of the baseline's.
 TARGETS = {"plan": 2.0, "track": 2.5}
@@ -26,12 +26,7 @@ def _uuvkit() -> list[str]:
 
 
 def run(repeat: int = 5) -> list[Row]:
-    import compileall
-    from importlib.util import find_spec
-
-    spec = find_spec("uuvkit")
-    if spec is not None and spec.origin is not None:
-        compileall.compile_dir(Path(spec.origin).parent, quiet=1)
+    compile_uuvkit()
     env = {**os.environ, "MPLBACKEND": "Agg"}
     baseline_argv = [sys.executable, "-c", "import numpy, scipy.optimize"]
     rows = []

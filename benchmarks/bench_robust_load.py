@@ -4,7 +4,11 @@ core.
 * ``uuvkit.plan("holed-wall", mode="robust")`` in-process, the kernels compiled: the median of
   5 runs idle and with one busy core beside it; target <= 0.5 s with the busy core;
 * ``uuvkit plan holed-wall --mode robust --no-figures`` against ``python -c "import numpy,
-  scipy.optimize"``, both measured with the busy core: target <= 2x that start-up.
+  scipy.optimize"``, both measured with the busy core: target <= 2x that start-up; beside
+  them the floor of any command that runs a cached numba kernel: numpy, scipy.optimize and
+  numba imported and numba's CPU target initialised (what loading the first cached kernel
+  does), with no uuvkit code at all. uuvkit's bytecode is compiled first, as an installed
+  package has it (:func:`benchmarks.harness.compile_uuvkit`).
 
 ``benchmarks.run`` runs this section in both thread environments; the target is the one of the
 ``default`` environment (no thread variables set), where the robust polish's small SLSQP work
@@ -25,11 +29,16 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from benchmarks.bench_cli import _uuvkit
-from benchmarks.harness import Row, command_time
+from benchmarks.harness import Row, command_time, compile_uuvkit
 
 #: Seconds of a robust env-3 plan in-process with a busy core, and the CLI's multiple of start-up.
 IN_PROCESS_TARGET = 0.5
 CLI_TARGET = 2.0
+#: numpy, scipy.optimize and numba with its CPU target initialised: the start-up every process
+#: pays before its first cached kernel runs (numba's ``load_overload`` refreshes the target,
+#: installing every typing and lowering registry), before any uuvkit code.
+NUMBA_FLOOR = ("import numpy, scipy.optimize, numba; "
+               "from numba.core.registry import cpu_target; cpu_target.target_context.refresh()")
 
 
 @contextmanager
@@ -71,6 +80,7 @@ def run(repeat: int = 5) -> list[Row]:
             target=f"<= {IN_PROCESS_TARGET:g} s", met=loaded <= IN_PROCESS_TARGET,
             note=f"OPENBLAS_NUM_THREADS={threads}")]
     env = {**os.environ, "MPLBACKEND": "Agg"}
+    compile_uuvkit()
     with tempfile.TemporaryDirectory() as tmp:
         argv = [*_uuvkit(), "plan", "holed-wall", "--mode", "robust", "--no-figures",
                 "--out", str(Path(tmp) / "plan"), "--force"]
@@ -78,6 +88,7 @@ def run(repeat: int = 5) -> list[Row]:
         with busy_core():
             baseline = command_time([sys.executable, "-c", "import numpy, scipy.optimize"],
                                     repeat=repeat, env=env)
+            floor = command_time([sys.executable, "-c", NUMBA_FLOOR], repeat=repeat, env=env)
             wall = command_time(argv, repeat=repeat, env=env)
     rows.append(Row("robust-load", "uuvkit plan holed-wall --mode robust --no-figures, one "
                     "busy core beside it", wall, "s",
@@ -85,4 +96,11 @@ def run(repeat: int = 5) -> list[Row]:
                     peer_value=baseline, higher_is_better=False,
                     target=f"<= {CLI_TARGET:g}x baseline", met=wall <= CLI_TARGET * baseline,
                     note=f"{wall / baseline:.2f}x the start-up"))
+    rows.append(Row("robust-load", "python -c 'import numpy, scipy.optimize, numba' with "
+                    "numba's CPU target initialised (the floor of a command running a cached "
+                    "kernel), one busy core beside it", floor, "s",
+                    peer="python -c 'import numpy, scipy.optimize' (same load)",
+                    peer_value=baseline, higher_is_better=False,
+                    note=f"{floor / baseline:.2f}x the start-up; the CLI spends "
+                         f"{wall - floor:.2f} s beyond it"))
     return rows

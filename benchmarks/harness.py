@@ -68,6 +68,19 @@ def best_time(fn: Callable[[], object], *, repeat: int = 5, number: int = 1) -> 
     return best
 
 
+def compile_uuvkit() -> None:
+    """Compile uuvkit's bytecode, as an installed package has it: an editable install run under
+    ``PYTHONDONTWRITEBYTECODE`` (this machine sets it) would compile every module from source
+    in every process, about 0.1 s of each CLI command that no user pays."""
+    import compileall
+    from importlib.util import find_spec
+    from pathlib import Path
+
+    spec = find_spec("uuvkit")
+    if spec is not None and spec.origin is not None:
+        compileall.compile_dir(Path(spec.origin).parent, quiet=1)
+
+
 def command_time(argv: Sequence[str], *, repeat: int = 5,
                  env: Mapping[str, str] | None = None) -> float:
     """Best wall time of running the command ``argv`` (a fresh process each time), seconds.

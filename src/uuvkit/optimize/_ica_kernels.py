@@ -374,15 +374,21 @@ def settle_kernel(positions, costs, empire, imperialists, k, index, moved, new_c
 @njit(cache=True)
 def step_kernel(positions, costs, empire, imperialists, k, index, moved, new_costs,  # type: ignore[no-untyped-def]
                 settle_uniform, uniform, tan_theta, side, row, beta, lower, upper, rate, zeta,
-                unite_distance, competition_probability, code, stop_at_one):
+                unite_distance, competition_probability, code, stop_at_one, settle, advance):
     """One call between two evaluations: :func:`settle_kernel` for the decade just evaluated
-    (random numbers ``settle_uniform``), then :func:`advance_kernel` for the next one (row
-    ``row`` of the drawn ``uniform``, ``tan_theta`` and ``side``), unless ``stop_at_one`` and a
-    single empire is left. Returns the number of empires after the settling.
+    (random numbers ``settle_uniform``; with ``settle``), then :func:`advance_kernel` for the
+    next one (row ``row`` of the drawn ``uniform``, ``tan_theta`` and ``side``; with
+    ``advance``), unless ``stop_at_one`` and the settling left a single empire. Returns the
+    number of empires.
+
+    The first decade's advance (``settle`` False) and the last decade's settling (``advance``
+    False) are calls of this kernel too: a command then loads one cached kernel for the
+    decades instead of three (each cache load costs milliseconds of a CLI start-up).
     """
-    k = settle_kernel(positions, costs, empire, imperialists, k, index, moved, new_costs,
-                      settle_uniform, zeta, unite_distance, competition_probability, code)
-    if not (stop_at_one and k == 1):
+    if settle:
+        k = settle_kernel(positions, costs, empire, imperialists, k, index, moved, new_costs,
+                          settle_uniform, zeta, unite_distance, competition_probability, code)
+    if advance and not (settle and stop_at_one and k == 1):
         advance_kernel(positions, empire, imperialists, k, uniform[row], tan_theta[row],
                        side[row], beta, lower, upper, rate, index, moved)
     return k

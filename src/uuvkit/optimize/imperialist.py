@@ -10,6 +10,7 @@ The operators live in :mod:`uuvkit.optimize.empires`.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import Any, Literal
@@ -338,16 +339,19 @@ def _compiled_decades(
     row = 0
     if rate > 0.0:
         rate *= opts.revolution_damping
-    kern.advance_kernel(positions, empire, rulers, k, uniform[row], tan_theta[row], side[row],
-                        opts.beta, lower, upper, rate, index, moved)
+    step = functools.partial(kern.step_kernel, positions, costs, empire, rulers)
+    no_costs = costs[:0]  # the first call settles nothing (the same argument types: one kernel)
+    step(k, index, moved, no_costs, uniform[row], uniform, tan_theta, side, row, opts.beta,
+         lower, upper, rate, zeta, unite, compete, code, stop_at_one, False, True)
     while True:
         new_costs = task.evaluate(moved[: n - k], inside=True)  # the kernel clipped them
         settle_uniform = uniform[row]
         row += 1
         task.end_iteration()
         if task.done:
-            k = kern.settle_kernel(positions, costs, empire, rulers, k, index, moved, new_costs,
-                                   settle_uniform, zeta, unite, compete, code)
+            k = step(k, index, moved, new_costs, settle_uniform, uniform, tan_theta, side, 0,
+                     opts.beta, lower, upper, rate, zeta, unite, compete, code, stop_at_one,
+                     True, False)
             empires_history.append(k)
             return empires_history, ("one empire left" if stop_at_one and k == 1 else None)
         if row == ops.DRAW_CHUNK:
@@ -355,9 +359,9 @@ def _compiled_decades(
             row = 0
         if rate > 0.0:
             rate *= opts.revolution_damping
-        k = kern.step_kernel(positions, costs, empire, rulers, k, index, moved, new_costs,
-                             settle_uniform, uniform, tan_theta, side, row, opts.beta, lower,
-                             upper, rate, zeta, unite, compete, code, stop_at_one)
+        k = step(k, index, moved, new_costs, settle_uniform, uniform, tan_theta, side, row,
+                 opts.beta, lower, upper, rate, zeta, unite, compete, code, stop_at_one, True,
+                 True)
         empires_history.append(k)
         if stop_at_one and k == 1:
             return empires_history, "one empire left"
