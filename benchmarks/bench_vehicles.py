@@ -102,7 +102,7 @@ def tuning_rows(model) -> list[Row]:  # type: ignore[no-untyped-def]
 
     rows = []
     start = time.perf_counter()
-    tuned = tune("it2", setup=TuningSetup(evaluations=1000), model=model,
+    tuned = tune("it2", setup=TuningSetup(evaluations=1000), vehicle=model,
                  start=control.IT2Params.hand_tuned(model))
     elapsed = time.perf_counter() - start
     rows.append(Row("vehicles", "BlueROV2-Heavy IT2FLC Nelder-Mead tuning, 1000 evaluations",

@@ -81,3 +81,49 @@ def test_the_track_command_flies_the_plans_vehicle(tmp_path, capsys) -> None:
     assert main(["track", str(plan_dir / "path.json"), "--controller", "it2", "--out",
                  str(track_dir), "--no-figures"]) == 0
     assert capsys.readouterr().out.startswith("BlueROV2 at 0.5 m/s")
+
+
+def test_tune_takes_vehicle_like_plan_and_model_is_deprecated() -> None:
+    from uuvkit.errors import ParameterError
+    from uuvkit.guidance import TuningReferenceSpec
+    from uuvkit.simulation.tuning import TuningSetup
+
+    setup = TuningSetup(reference=TuningReferenceSpec(duration=2.0), evaluations=3)
+    heavy = uuvkit.tune("pid", setup=setup, vehicle="BlueROV2-Heavy")
+    default = uuvkit.tune("pid", setup=setup)
+    assert heavy.vehicle == "BlueROV2-Heavy" and default.vehicle == "mUUV-WJ-1"
+    assert heavy.initial_J != default.initial_J  # another vehicle really was tuned
+    with pytest.warns(DeprecationWarning, match=r"tune\(model=\) is deprecated: use vehicle="):
+        old = uuvkit.tune("pid", setup=setup, model="BlueROV2-Heavy")
+    np.testing.assert_array_equal(old.history, heavy.history)
+    with pytest.warns(DeprecationWarning), pytest.raises(ParameterError, match="vehicle= only"):
+        uuvkit.tune("pid", setup=setup, vehicle="BlueROV2", model="BlueROV2-Heavy")
+
+
+def test_simulate_names_its_vehicles_vehicle_and_nominal_vehicle() -> None:
+    from uuvkit import vehicle
+    from uuvkit.control import PIDParams
+    from uuvkit.guidance import TuningReferenceSpec, tuning_reference
+
+    model = vehicle.preset("mUUV-WJ-1")
+    reference = tuning_reference(TuningReferenceSpec(duration=2.0))
+    pid = PIDParams.hand_tuned(model)
+    run = uuvkit.simulate(vehicle=model, controller=pid, reference=reference,
+                          nominal_vehicle=model)
+    with pytest.warns(DeprecationWarning, match="use nominal_vehicle="):
+        old = uuvkit.simulate(model, pid, reference, nominal_model=model)
+    np.testing.assert_array_equal(old.states, run.states)
+    with pytest.raises(TypeError, match="'model'"):
+        uuvkit.simulate(model=model, controller=pid, reference=reference)
+
+
+def test_no_entry_point_names_the_vehicle_model() -> None:
+    import inspect
+
+    for name in ("plan", "track", "tune", "fly", "survey", "simulate"):
+        signature = inspect.signature(getattr(uuvkit, name))
+        assert "vehicle" in signature.parameters, name
+        for old in (p for p in signature.parameters.values() if "model" in p.name):
+            # only the deprecated spellings remain: keyword-only, unset, documented as such
+            assert old.kind is inspect.Parameter.KEYWORD_ONLY and old.default is None, name
+            assert f"{old.name}\n        Deprecated name of" in getattr(uuvkit, name).__doc__

@@ -184,3 +184,21 @@ def format_version(data: dict[str, Any], supported: int, source: str | None,
         raise error(f"this uuvkit reads versions 1 to {supported}, got {version!r}; a newer "
                     "uuvkit wrote it?", source=source, field="version")
     return version
+
+
+def renamed_keyword(value: Any, old: Any, function: str, *, name: str = "vehicle",
+                    old_name: str = "model",
+                    error: type[InvalidInputError] = InvalidInputError) -> Any:
+    """``value`` of the keyword ``name``, or the value given under its old name ``old_name``
+    with a :class:`DeprecationWarning` (kept one release: docs/simulation.md). Both given is
+    refused (which one was meant?)."""
+    if old is None:
+        return value
+    import warnings
+
+    warnings.warn(f"{function}({old_name}=) is deprecated: use {name}= (one name for it across "
+                  "uuvkit)",
+                  DeprecationWarning, stacklevel=3)
+    if value is not None:
+        raise error(f"give {name}= only ({old_name}= is its deprecated name)", field=old_name)
+    return old

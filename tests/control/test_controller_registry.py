@@ -48,7 +48,7 @@ def test_a_toy_controller_is_tuned_and_run_by_name(toy) -> None:
     np.testing.assert_array_equal(ours.states, same.states)
     assert not np.array_equal(ours.states, simulate(model, pid, reference).states)
     # tuning finds it by name and keeps its class
-    result = tune(toy_controller.NAME, model=model,
+    result = tune(toy_controller.NAME, vehicle=model,
                   setup=TuningSetup(reference=TuningReferenceSpec(duration=2.0, seed=5),
                                     evaluations=12))
     assert type(result.params) is toy_controller.SoftPIDParams

@@ -111,7 +111,7 @@ def test_the_disturbed_compiled_loop_equals_a_plain_loop(family, saturation):
                                 measurement_delay=3)
     weights = CostWeights(position=2.0, attitude=0.5, thrust=0.01)
     run = simulate(model, params, reference, options=options, weights=weights, current=current,
-                   measurement_noise=noise, nominal_model=nominal)
+                   measurement_noise=noise, nominal_vehicle=nominal)
     states, thrusts, costs = plain_loop(model, nominal, params, reference, current, noise,
                                         options, weights)
     assert np.max(np.abs(thrusts)) == pytest.approx(0.7, rel=1e-4)  # the limits are active
@@ -132,7 +132,7 @@ def test_no_disturbance_is_the_nominal_loop_bit_for_bit():
                         options=SimulationOptions(thrust_limit=0.5, thrust_lag=0.0,
                                                   measurement_delay=0),
                         current=np.zeros((n, 3)), measurement_noise=np.zeros((n, 6)),
-                        nominal_model=model)
+                        nominal_vehicle=model)
     np.testing.assert_array_equal(explicit.states, nominal.states)
     np.testing.assert_array_equal(explicit.thrusts, nominal.thrusts)
     assert explicit.J == nominal.J

@@ -79,7 +79,7 @@ def test_tuning_a_vehicle_without_pitch_authority_leaves_its_pitch_gains_alone()
     assert weights.thrust == pytest.approx(1e-3 * (3.0 / (5.25 * 9.80665)) ** 2)
     assert vehicle_weights(vehicle.preset()).thrust == 1e-3  # mUUV-WJ-1 unchanged
     setup = TuningSetup(evaluations=40, reference=TuningReferenceSpec(duration=2.0))
-    result = tune("pid", setup=setup, model=model)
+    result = tune("pid", setup=setup, vehicle=model)
     start = PIDParams.hand_tuned(model)
     assert result.params.pitch == start.pitch
     assert result.params.surge != start.surge

@@ -72,7 +72,7 @@ def tune(controller: str, evaluations: int, derivative_weight: float, vehicle_re
     for name in names:
         folder = out if len(names) == 1 else out / name
         click.echo(f"tuning {name} on {model.params.name} ({evaluations} evaluations) ...")
-        result = run_tuning(name, setup=setup, model=model,
+        result = run_tuning(name, setup=setup, vehicle=model,
                             start=pid_start if name == "pid" else None)
         atomic_write_json(folder / "params.json", params_document(result, setup))
         rows = "\n".join(f"{i + 1},{j!r}" for i, j in enumerate(result.history))

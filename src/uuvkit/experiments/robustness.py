@@ -283,7 +283,7 @@ def _simulate(controller: str, setup: RobustnessSetup, reference: Any,
     return simulate(true_model, shipped_params(controller, nominal), reference,
                     options=setup.options(),
                     current=disturbance.current, measurement_noise=disturbance.noise,
-                    nominal_model=nominal)
+                    nominal_vehicle=nominal)
 
 
 def simulate_draw(params: Mapping[str, Any]) -> tuple[Any, Disturbance]:

@@ -8,8 +8,8 @@ Disturbances (issue 8), all off by default:
   ``simulate(..., current_field=...)``, a :class:`uuvkit.scene.current.field.CurrentField` (a
   scene's ``[current]``) evaluated inside the compiled loop at the vehicle's position and
   time at every control step and held over it; the two add;
-* model error: pass a perturbed ``model`` (:mod:`uuvkit.vehicle.uncertainty`) and the nominal one
-  as ``nominal_model``, from which the thrust allocation is built;
+* model error: pass a perturbed ``vehicle`` (:mod:`uuvkit.vehicle.uncertainty`) and the nominal
+  one as ``nominal_vehicle``, from which the thrust allocation is built;
 * sensors: ``measurement_noise`` (N, 6) added to the measured pose (:class:`SensorNoise` draws
   one) and ``SimulationOptions.measurement_delay`` (whole samples);
 * thrusters: per-jet limits (``Thruster.max_thrust`` of the vehicle, tightened by
@@ -277,7 +277,7 @@ def initial_state_for(reference: Reference) -> FloatArray:
 
 
 def simulate(
-    model: Vehicle,
+    vehicle: Vehicle,
     controller: ControllerParams,
     reference: Reference,
     *,
@@ -286,16 +286,17 @@ def simulate(
     options: SimulationOptions | None = None,
     current: FloatArray | None = None,
     measurement_noise: FloatArray | None = None,
-    nominal_model: Vehicle | None = None,
+    nominal_vehicle: Vehicle | None = None,
     current_field: CurrentField | None = None,
     start_time: float = 0.0,
     guidance: WaypointGuidance | None = None,
+    nominal_model: Vehicle | None = None,
 ) -> ClosedLoopResult:
-    """Track ``reference`` with ``controller`` on ``model`` (compiled loop).
+    """Track ``reference`` with ``controller`` on ``vehicle`` (compiled loop).
 
     Parameters
     ----------
-    model
+    vehicle
         The simulated vehicle (:class:`uuvkit.vehicle.interface.Vehicle`, e.g. a
         :class:`uuvkit.vehicle.VehicleModel`).
     controller
@@ -318,15 +319,17 @@ def simulate(
     measurement_noise
         (N, 6) added to the pose [x, y, z, roll, pitch, yaw] (m, rad) the controller measures
         at each instant (default none; :class:`SensorNoise` draws one).
-    nominal_model
-        The model the controllers were designed on: the allocator is built from it (default
-        ``model``), with ``options.saturation`` and ``options.thrust_limit``. ``model`` is the
-        simulated, possibly perturbed, vehicle, whose thrust range limits the applied thrusts.
+    nominal_vehicle
+        The vehicle the controllers were designed on: the allocator is built from it (default
+        ``vehicle``), with ``options.saturation`` and ``options.thrust_limit``. ``vehicle`` is
+        the simulated, possibly perturbed, one, whose thrust range limits the applied thrusts.
     guidance
         Waypoint legs flown by LOS guidance (:mod:`uuvkit.guidance.los`): each reference row
         is then computed in the loop from the measured position (``reference`` only sets the
         sample time and the longest run), the run stops once the last waypoint is reached,
         and the result holds the reference flown and ``legs``, the active leg of each sample.
+    nominal_model
+        Deprecated name of ``nominal_vehicle`` (a :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -341,6 +344,9 @@ def simulate(
     """
     from uuvkit.simulation.kernels import closed_loop
 
+    nominal_vehicle = validation.renamed_keyword(nominal_vehicle, nominal_model, "simulate",
+                                                 name="nominal_vehicle",
+                                                 old_name="nominal_model", error=ParameterError)
     weights = weights or CostWeights()
     options = options or SimulationOptions()
     state0 = initial_state_for(reference) if initial_state is None else np.array(
@@ -350,10 +356,10 @@ def simulate(
     sample_time = reference.dt
     if sample_time <= 0:
         raise ParameterError("the reference needs at least two samples", field="reference")
-    allocator = (nominal_model or model).allocator(saturation=options.saturation,
-                                                   limit=options.thrust_limit).compiled()
+    allocator = (nominal_vehicle or vehicle).allocator(saturation=options.saturation,
+                                                       limit=options.thrust_limit).compiled()
     n_thr = allocator.matrix.shape[0]
-    lower, upper = thrust_limits(model, options)
+    lower, upper = thrust_limits(vehicle, options)
     n = reference.t.shape[0]
     current_table = _table(current, n, 3, "current", row_allowed=True)
     if current_field is not None and not isinstance(current_field, CurrentField):
@@ -366,7 +372,7 @@ def simulate(
     thrusts = np.zeros((n, n_thr))
     cost = np.zeros(n)
     lags = np.full(n_thr, options.thrust_lag) if options.thrust_lag else np.broadcast_to(
-        model.thrust_time_constants(), (n_thr,))
+        vehicle.thrust_time_constants(), (n_thr,))
     lag = np.array([1.0 if t == 0 else 1.0 - math.exp(-sample_time / t) for t in lags])
     env = options.envelope
     envelope = np.array([env.max_speed, env.max_rate, env.max_distance, env.max_pitch])
@@ -374,7 +380,7 @@ def simulate(
     route = _NO_ROUTE if guidance is None else (*guidance.packed(), np.zeros(n, dtype=np.int64))
     start = time.perf_counter()
     status = closed_loop(
-        state0, stacked, sample_time, options.substeps, model.packed(),
+        state0, stacked, sample_time, options.substeps, vehicle.packed(),
         controller.kind_code, np.ascontiguousarray(controller.packed(), dtype=float),
         allocator.kind, allocator.matrix, allocator.lower, allocator.upper,
         weights.p_diagonal(), weights.q_diagonal(n_thr), lower, upper, lag,

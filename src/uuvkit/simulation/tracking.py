@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
+from uuvkit import validation
 from uuvkit.arrays import FloatArray
 from uuvkit.errors import ParameterError
 from uuvkit.guidance import path_reference
@@ -91,15 +92,7 @@ def track_path(
     from uuvkit.planning.spline import SplinePath
     from uuvkit.simulation.tuning import reference_for, shipped_params
 
-    if model is not None:
-        import warnings
-
-        warnings.warn("track_path(model=) is deprecated: use vehicle= (as uuvkit.plan does)",
-                      DeprecationWarning, stacklevel=2)
-        if vehicle is not None:
-            raise ParameterError("give vehicle= only (model= is its deprecated name)",
-                                 field="model")
-        vehicle = model
+    vehicle = validation.renamed_keyword(vehicle, model, "track_path", error=ParameterError)
     vehicle_model = _plan_vehicle(knots, vehicle)
     params: ControllerParams
     if isinstance(controller, str):

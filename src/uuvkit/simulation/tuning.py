@@ -7,7 +7,7 @@ simplex of eq. 49: ``P_i = P_0 + lambda e_i`` with ``lambda = initial_step`` (0.
 coordinates, i.e. about +28 % on a log-scaled gain). The tolerances are zero so the whole
 budget is spent, as in the paper's Fig. 13.
 
-Any vehicle (``model``): the start is the family's ``hand_tuned(model)`` (derived from that
+Any vehicle (``vehicle``): the start is the family's ``hand_tuned(vehicle)`` (derived from that
 vehicle's mass, inertia and damping), and on an axis without authority (BlueROV2: pitch) the
 reference holds the level attitude, since no controller can follow it there
 (:func:`reference_for`). ``make tuned-params`` tunes every family on every preset with the
@@ -199,8 +199,9 @@ def tune(
     controller: str,
     *,
     setup: TuningSetup | None = None,
-    model: Any = None,
+    vehicle: Any = None,
     start: Any = None,
+    model: Any = None,
 ) -> TuningResult:
     """Tune one controller family with Nelder-Mead on J (eq. 48).
 
@@ -210,10 +211,13 @@ def tune(
         ``pid``, ``t1`` or ``it2``.
     setup
         Reference, weights, loop options and budget (defaults: :class:`TuningSetup`).
-    model
-        The vehicle: a model, a preset name or a vehicle TOML file (default mUUV-WJ-1).
+    vehicle
+        The vehicle: a model, a preset name or a vehicle TOML file (default mUUV-WJ-1; the
+        same keyword as :func:`uuvkit.plan` and :func:`uuvkit.track`).
     start
-        Start parameters (default the family's ``hand_tuned(model)``).
+        Start parameters (default the family's ``hand_tuned(vehicle)``).
+    model
+        Deprecated name of ``vehicle`` (a :class:`DeprecationWarning`).
 
     Returns
     -------
@@ -222,11 +226,12 @@ def tune(
     """
     from scipy.optimize import minimize
 
-    from uuvkit import vehicle
+    from uuvkit.vehicle import resolve_vehicle
 
+    vehicle = validation.renamed_keyword(vehicle, model, "tune", error=ParameterError)
     setup = setup or TuningSetup()
     cls = params_type(controller)
-    model = vehicle.resolve_vehicle(model)
+    model = resolve_vehicle(vehicle)
     weights = setup.weights or vehicle_weights(model)
     initial = start if start is not None else cls.hand_tuned(model)
     reference = reference_for(tuning_reference(setup.reference), model)
