@@ -127,6 +127,41 @@ def test_clearance_is_certified_on_relief_with_pilings_inside_the_area(tmp_path)
     assert result.coverage > 0.97
 
 
+def test_survey_names_its_three_clearances_apart_in_the_cli_and_survey_json(tmp_path, capsys):
+    import json
+
+    from uuvkit.cli.main import main
+
+    def relief(x, y):
+        return -18.0 + 2.0 * np.sin(x / 6.0) * np.cos(y / 5.0) + 0.05 * x
+
+    scene = survey_scene(tmp_path, relief, obstacles=PILINGS, clearance=0.3)
+    out = tmp_path / "out"
+    assert main(["survey", str(scene), "--area", RECTANGLE, "--altitude", "3", "--fov", "70",
+                 "--clearance", "0.5", "--angle", "0", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    document = json.loads((out / "survey.json").read_text())
+    path = json.loads((out / "path.json").read_text())
+    assert document["version"] == 2
+    assert not {"certified", "min_clearance_m", "clearance_m"} & set(document)
+    cert = document["certification"]
+    assert cert == path["certification"]  # one record, the path's own
+    assert (cert["scene_clearance_m"], cert["extra_clearance_m"]) == (0.3, 0.5)
+    assert cert["certified_distance_m"] == pytest.approx(0.8)
+    assert cert["certified"] and cert["proven_min_margin_m"] >= 0.5
+    # the measured margin, independently: the scene's field on 2 cm samples of the spline
+    loaded = uuvkit.scene.resolve_scene(str(scene))
+    samples = uuvkit.planning.SplinePath(np.asarray(path["knots"])).resample(0.02)
+    measured = float(np.min(loaded.field()(samples)))
+    assert cert["measured_min_margin_m"] == pytest.approx(measured, abs=2e-3)
+    assert cert["proven_min_margin_m"] <= cert["measured_min_margin_m"]
+    # the CLI line says each by its name, as `uuvkit plan` does
+    assert ("certified) at 0.8 m from every obstacle and the seabed (scene clearance 0.3 m + "
+            "extra clearance (--clearance) 0.5 m); proven margin >= ") in text
+    assert f"measured margin {cert['measured_min_margin_m']:.4f} m beyond the scene" in text
+    assert "min_clearance" not in text and "smallest margin" not in text
+
+
 def test_envelope_is_the_lowest_climbable_curve_above_the_target():
     rng = np.random.default_rng(0)
     s = np.cumsum(rng.uniform(0.1, 1.0, 300))

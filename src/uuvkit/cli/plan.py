@@ -119,12 +119,13 @@ def plan(scene_ref: str, algorithm: str, iterations: int, evaluations: int | Non
     click.echo(f"written: {', '.join(map(str, written))}")
 
 
-def certification_line(cert: Any) -> str:
+def certification_line(cert: Any, obstacles: str = "every obstacle") -> str:
     """The verdict with the three clearances named apart: the certified distance (the scene's
-    clearance + the extra ``--clearance``), the proven and the measured margin beyond the
-    scene's clearance (:class:`uuvkit.planning.records.Certification`)."""
+    clearance + the extra ``--clearance``) from ``obstacles``, the proven and the measured
+    margin beyond the scene's clearance (:class:`uuvkit.planning.records.Certification`; the
+    plan's and the survey's line)."""
     verdict = "collision-free (certified)" if cert.certified else "NOT collision-free"
-    verdict += (f" at {cert.certified_distance_m:g} m from every obstacle (scene clearance "
+    verdict += (f" at {cert.certified_distance_m:g} m from {obstacles} (scene clearance "
                 f"{cert.scene_clearance_m:g} m + extra clearance (--clearance) "
                 f"{cert.extra_clearance_m:g} m)")
     beyond = (f" beyond the scene clearance {cert.scene_clearance_m:g} m"

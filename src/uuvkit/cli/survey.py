@@ -71,8 +71,9 @@ def survey(scene_ref: str, area: str, altitude: float, fov: float, overlap: floa
 
 
 def _summary(result: Any) -> str:
+    from uuvkit.cli.plan import certification_line
+
     band = f"{result.altitude:g} +- {result.altitude_tolerance:g} m"
-    scene = result.path.certification.scene_clearance_m
     how = f"constant depth {result.depth:g} m" if result.depth is not None else \
         f"terrain following at {result.altitude:g} m"
     return (f"survey ({how}): coverage {result.coverage:.2%} of {result.surveyable_area_m2:.1f} "
@@ -81,7 +82,5 @@ def _summary(result: Any) -> str:
             f"in {result.cells} cells; length {result.length:.1f} m, travel time "
             f"{result.travel_time_s:.1f} s at {result.speed_m_s:g} m/s; "
             f"{len(result.gaps)} gap(s); "
-            + ("certified" if result.certified else "NOT certified")
-            + f" at {scene + result.clearance:g} m from every obstacle and the seabed (scene "
-            f"clearance {scene:g} m + --clearance {result.clearance:g} m; smallest margin "
-            f"beyond the scene's {result.min_clearance:.3f} m); {result.wall_time_s:.1f} s")
+            f"{certification_line(result.certification, 'every obstacle and the seabed')}; "
+            f"{result.wall_time_s:.1f} s")

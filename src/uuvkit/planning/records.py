@@ -74,6 +74,11 @@ class Certification:
         """The distance from every obstacle the certificate is about, m (scene + extra)."""
         return self.scene_clearance_m + self.extra_clearance_m
 
+    def to_json(self) -> dict[str, Any]:
+        """Its fields and the ``certified_distance_m`` they add up to (the ``certification``
+        object of ``path.json`` and ``survey.json``)."""
+        return {**record_to_json(self), "certified_distance_m": self.certified_distance_m}
+
 
 @dataclass(frozen=True, kw_only=True)
 class GroundSpeedProfile:

@@ -172,8 +172,6 @@ class PlanResult:
         def optional(record: Any) -> dict[str, Any] | None:
             return None if record is None else record_to_json(record)
 
-        certification = record_to_json(self.certification)
-        certification["certified_distance_m"] = self.certification.certified_distance_m
         return {
             "format": "uuvkit.path",
             "version": PATH_VERSION,
@@ -188,7 +186,7 @@ class PlanResult:
             "message": self.message,
             "cost": self.cost,
             "length": self.length,
-            "certification": certification,
+            "certification": self.certification.to_json(),
             "control_points": self.control_points.tolist(),
             "knots": self.knots.tolist(),
             "samples": self.samples.tolist(),

@@ -54,8 +54,8 @@ def parameter_samples(path: Any, spacing: float, most: int) -> FloatArray:
 
 
 def _message(certified: bool, coverage: float, gaps: tuple[Gap, ...], connectors: dict) -> str:
-    words = [f"coverage {coverage:.2%}",
-             "certified" if certified else "NOT certified at the clearance"]
+    verdict = "certified" if certified else "NOT certified at the scene's plus the extra clearance"
+    words = [f"coverage {coverage:.2%}", verdict]
     if gaps:
         words.append(f"{len(gaps)} gap(s) outside the altitude band "
                      f"({sum(g.length for g in gaps):.1f} m of line)")
@@ -79,7 +79,7 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     dense = parameter_samples(path, DENSE_SPACING, MAX_DENSE_SAMPLES)
     length = float(np.sum(np.linalg.norm(np.diff(dense, axis=0), axis=1)))
     certificate = certify_curve(knots, scene.field(clearance=clearance), margin=0.0)
-    min_clearance = float(np.min(scene.field()(dense)))
+    measured = float(np.min(scene.field()(dense)))  # the margin beyond the scene's clearance
     grid_step = setting.grid_step  # the definition: at most a quarter of the spacing
     samples = parameter_samples(path, sample_spacing(grid_step, sensor.altitude, sensor.band,
                                                       sensor.fov_deg), MAX_DENSE_SAMPLES)
@@ -98,7 +98,7 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         certified=certified, scene_clearance_m=float(scene.clearance),
         extra_clearance_m=clearance,
         proven_min_margin_m=clearance + float(certificate.lower_bound) if certified else None,
-        measured_min_margin_m=min_clearance)
+        measured_min_margin_m=measured)
     model = setting.vehicle
     planned = with_travel(PlanResult(
         scene=scene, algorithm="boustrophedon", seed=int(seed), mode=Mode.SURVEY,
@@ -121,6 +121,5 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         spacing_m=setting.spacing, angle_deg=angle, angle_times_s=tuple(times),
         cells=plan.cells, lines=plan.lines, connectors=connectors, length=length,
         travel_time_s=seconds, speed_m_s=setting.travel.speed, gaps=gaps,
-        certified=certified, min_clearance=min_clearance, clearance=clearance,
-        climb_gradient=setting.gradient, coverage_map=grid, region=surveyable, path=planned,
+        certification=certification, climb_gradient=setting.gradient, coverage_map=grid, region=surveyable, path=planned,
         wall_time_s=wall)

@@ -8,9 +8,16 @@ from typing import Any
 import numpy as np
 
 from uuvkit.arrays import FloatArray
+from uuvkit.planning.records import Certification
 from uuvkit.planning.result import PlanResult
 from uuvkit.planning.survey.coverage import CoverageMap, coverage_map, sample_spacing
 from uuvkit.planning.survey.profile import Gap
+
+
+#: ``survey.json``'s version: 2 has the path's ``certification`` record (the scene's and the
+#: extra clearance, the proven and the measured smallest margin) where version 1 had
+#: ``certified``, ``min_clearance_m`` (the measured margin) and ``clearance_m`` (the extra).
+SURVEY_VERSION = 2
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -40,9 +47,11 @@ class SurveyResult:
         Path length (m), travel time in the scene's current (s), speed through the water (m/s).
     gaps
         Stretches of lines flown outside the altitude band.
-    certified, min_clearance, clearance
-        The certificate of the whole path at ``clearance`` (m, on top of the scene's own) against
-        the seabed, obstacles, meshes and bounds; the smallest sampled distance, m.
+    certification
+        The certificate of the whole path against the seabed, obstacles, meshes and bounds, with
+        the three clearances named apart (:class:`uuvkit.planning.records.Certification`, the
+        path's own record): the scene's clearance, the extra clearance (``clearance=``, m, on
+        top of the scene's), the proven and the measured smallest margin beyond the scene's.
     climb_gradient
         The steepest dz/ds the profile allows.
     coverage_map
@@ -77,14 +86,17 @@ class SurveyResult:
     travel_time_s: float
     speed_m_s: float
     gaps: tuple[Gap, ...]
-    certified: bool
-    min_clearance: float
-    clearance: float
+    certification: Certification
     climb_gradient: float
     coverage_map: CoverageMap
     region: Any
     path: PlanResult
     wall_time_s: float
+
+    @property
+    def certified(self) -> bool:
+        """True when the whole path is certified (``certification.certified``)."""
+        return self.certification.certified
 
     def coverage_of(self, track: FloatArray) -> CoverageMap:
         """The coverage, by the same definition and on the same grid, of another track
@@ -108,7 +120,7 @@ class SurveyResult:
     def to_json(self) -> dict[str, Any]:
         """The ``survey.json`` document (docs/survey.md: the schema)."""
         return {
-            "format": "uuvkit.survey", "version": 1,
+            "format": "uuvkit.survey", "version": SURVEY_VERSION,
             "success": self.success, "message": self.message,
             "coverage": self.coverage, "surveyable_area_m2": self.surveyable_area_m2,
             "area_m2": self.area_m2, "covered_area_m2": self.covered_area_m2,
@@ -120,8 +132,8 @@ class SurveyResult:
             "cells": self.cells, "lines": self.lines, "connectors": dict(self.connectors),
             "length_m": self.length, "travel_time_s": self.travel_time_s,
             "speed_m_s": self.speed_m_s, "gaps": [g.to_json() for g in self.gaps],
-            "certified": self.certified, "min_clearance_m": self.min_clearance,
-            "clearance_m": self.clearance, "climb_gradient": self.climb_gradient,
+            "certification": self.certification.to_json(),
+            "climb_gradient": self.climb_gradient,
             "wall_time_s": self.wall_time_s,
             "coverage_grid": self.coverage_map.to_json(),
         }
