@@ -13,7 +13,14 @@ import pytest
 
 import uuvkit
 from uuvkit.errors import ParameterError
-from uuvkit.planning.objective import LENGTH, OBJECTIVES, TIME, LengthObjective, resolve_objective
+from uuvkit.planning.objective import (
+    COVERAGE,
+    LENGTH,
+    OBJECTIVES,
+    TIME,
+    LengthObjective,
+    resolve_objective,
+)
 from uuvkit.planning.pipeline import (
     RobustSteps,
     candidates_step,
@@ -45,14 +52,28 @@ def test_no_function_in_planning_is_longer_than_80_lines() -> None:
 
 def test_objectives_are_resolved_by_name_and_unknown_ones_refused() -> None:
     assert resolve_objective("length") is LENGTH and resolve_objective("time") is TIME
-    assert resolve_objective(TIME) is TIME and set(OBJECTIVES) == {"length", "time"}
-    with pytest.raises(ParameterError, match="must be one of length, time") as info:
-        resolve_objective("coverage")
+    assert resolve_objective(TIME) is TIME and resolve_objective("coverage") is COVERAGE
+    assert list(OBJECTIVES) == ["length", "time", "coverage"]
+    with pytest.raises(ParameterError, match="must be one of length, time, coverage") as info:
+        resolve_objective("energy")
+    assert info.value.field == "objective"
+    # coverage is an area's objective: plan() points to the survey
+    with pytest.raises(ParameterError, match="planned by uuvkit.survey") as info:
+        uuvkit.plan("env2", mode="robust", objective="coverage", speed=0.5)
     assert info.value.field == "objective"
     request = build_request("env2", mode="robust", objective="length")
     assert request.objective is LENGTH and request.mode == "robust"
     with pytest.raises(ParameterError, match="needs mode 'robust'"):
         build_request("env2", objective="time", speed=0.5)
+
+
+def test_the_coverage_objective_keeps_the_fastest_sweep_and_the_first_of_equals() -> None:
+    sweeps = [(0.0, 30.0), (15.0, 20.5), (30.0, 20.5), (45.0, math.inf)]
+    assert COVERAGE.best_sweep(sweeps) == (15.0, 20.5)
+    assert COVERAGE.best_sweep([(90.0, math.inf)]) == (90.0, math.inf)  # the survey refuses it
+    knots = np.zeros((3, 3))
+    fast = Candidate("a", knots, 12.0, True, 0.1, 0.01, None, 3, 40.0, "time")
+    assert COVERAGE.score(fast) == 40.0 and COVERAGE.cost(fast) == 40.0
 
 
 def test_the_seed_step_fits_the_roadmap_route_with_each_control_point_count() -> None:

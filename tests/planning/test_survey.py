@@ -160,6 +160,12 @@ def test_survey_names_its_three_clearances_apart_in_the_cli_and_survey_json(tmp_
             "extra clearance (--clearance) 0.5 m); proven margin >= ") in text
     assert f"measured margin {cert['measured_min_margin_m']:.4f} m beyond the scene" in text
     assert "min_clearance" not in text and "smallest margin" not in text
+    # the survey goes through the coverage objective: its path says so and its angle is the
+    # objective's choice among the measured sweeps
+    assert path["objective"] == "coverage" and path["cost"] == document["travel_time_s"]
+    times = [tuple(t) for t in document["angle_times_s"]]
+    assert document["angle_deg"] == min(times, key=lambda t: t[1])[0] == 0.0
+    assert uuvkit.planning.PlanResult.from_json(path).objective == "coverage"
 
 
 def test_envelope_is_the_lowest_climbable_curve_above_the_target():

@@ -2,9 +2,11 @@
 
 An objective tells each step of :mod:`uuvkit.planning.pipeline` what "better" means: which
 travel model the roadmap, the global search and the polish work on, which extra candidates are
-worth polishing, how candidates are scored and what the result's ``cost`` is. Two are built in,
-:data:`LENGTH` (the shortest path) and :data:`TIME` (the fastest through the scene's current,
-issue 16); another (a survey's coverage) is one subclass and one line in :data:`OBJECTIVES`.
+worth polishing, how candidates are scored and what the result's ``cost`` is. Three are built
+in: :data:`LENGTH` (the shortest path) and :data:`TIME` (the fastest through the scene's current,
+issue 16), which the robust pipeline plans from a start to a goal, and :data:`COVERAGE` (an
+area covered, in the least time: :func:`uuvkit.survey`, issue 24), which the survey plans; another
+is one subclass and one line in :data:`OBJECTIVES`.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, ClassVar, Protocol
 
 import numpy as np
@@ -60,6 +63,10 @@ class Objective(ABC):
         True when it needs the vehicle's speed through the water.
     paper_mode
         True when paper mode (eq. 63-67, a length cost) can minimise it.
+    planner
+        What plans it: ``"uuvkit.plan"`` (a path from the scene's start to its goal, robust
+        mode's pipeline) or another entry point (the coverage objective: ``"uuvkit.survey"``),
+        to which :func:`uuvkit.plan` points.
     global_ratio
         The global search's curve is polished when its cost is below this many times
         :meth:`reference_cost`.
@@ -68,6 +75,7 @@ class Objective(ABC):
     name: ClassVar[str]
     needs_speed: ClassVar[bool] = False
     paper_mode: ClassVar[bool] = False
+    planner: ClassVar[str] = "uuvkit.plan"
     global_ratio: ClassVar[float] = GLOBAL_CANDIDATE_RATIO
 
     def __repr__(self) -> str:
@@ -197,10 +205,47 @@ def infeasible_message(travel: TravelModel, scene: Scene, best: Candidate) -> st
             f"{report.worst_excess_m_s:.3g} m/s near ({x:.1f}, {y:.1f}, {z:.1f}) m")
 
 
+class CoverageObjective(Objective):
+    """An area covered (docs/survey.md): every line of the boustrophedon at the sensor's
+    spacing flown, in the least measured travel time in the scene's current.
+
+    :func:`uuvkit.survey` plans it (``path.json``'s ``objective = "coverage"``): each sweep
+    angle's layout flies every line of the area, so the coverage does not decide between them
+    and the time does (:meth:`best_sweep`); the result's ``cost`` is the travel time, s. It has
+    no start and goal, so the point-to-point pipeline does not plan it (:func:`uuvkit.plan`
+    refuses it, naming the survey).
+    """
+
+    name = "coverage"
+    needs_speed = True
+    planner = "uuvkit.survey"
+
+    def search_model(self, travel: TravelModel | None) -> TravelModel | None:
+        raise ParameterError("the coverage objective is an area's: plan it with uuvkit.survey "
+                             "(`uuvkit survey`)", field="objective")
+
+    def score(self, candidate: Candidate) -> float:
+        return candidate.travel_time
+
+    def reference_cost(self, ctx: RobustContext, candidates: list[Candidate],
+                       shortest: Candidate | None) -> float:
+        return math.inf  # no global curve: the survey has no global search
+
+    def cost(self, best: Candidate) -> float:
+        return float(best.travel_time)
+
+    def best_sweep(self, sweeps: Sequence[tuple[float, float]]) -> tuple[float, float]:
+        """The sweep ``(angle deg, measured travel time s)`` the survey keeps: the fastest (the
+        first of equals); every sweep covers the same lines."""
+        return min(sweeps, key=lambda sweep: sweep[1])
+
+
 LENGTH = LengthObjective()
 TIME = TimeObjective()
-#: Objective name -> the objective (the API's and the CLI's ``objective`` choices).
-OBJECTIVES: dict[str, Objective] = {o.name: o for o in (LENGTH, TIME)}
+COVERAGE = CoverageObjective()
+#: Objective name -> the objective (the API's ``objective`` choices; ``path.json``'s
+#: ``objective``). :func:`uuvkit.plan` plans those whose ``planner`` is ``"uuvkit.plan"``.
+OBJECTIVES: dict[str, Objective] = {o.name: o for o in (LENGTH, TIME, COVERAGE)}
 
 
 def resolve_objective(objective: str | Objective) -> Objective:

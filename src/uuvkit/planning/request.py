@@ -105,6 +105,9 @@ def build_request(scene: Scene | str | os.PathLike[str], *, mode: Any = "paper",
     goal = resolve_objective(objective)
     if mode not in tuple(Mode):
         raise ParameterError(f"unknown mode {mode!r}; choose paper or robust", field="mode")
+    if goal.planner != "uuvkit.plan":
+        raise ParameterError(f"the {goal.name} objective is planned by {goal.planner}, not "
+                             "from a start to a goal", field="objective")
     if not goal.paper_mode and mode != Mode.ROBUST:
         raise ParameterError(f"the {goal.name} objective needs mode 'robust' (paper mode "
                              "minimises the paper's length cost, eq. 63-67, only)",

@@ -70,6 +70,7 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
            ) -> SurveyResult:
     """Spline, certificate, coverage and the results (see the module docstring)."""
     from uuvkit.planning.certify import certify_curve
+    from uuvkit.planning.objective import COVERAGE
     from uuvkit.planning.spline import SplinePath
     from uuvkit.planning.travel import travel_report
     from uuvkit.planning.travel_result import with_travel
@@ -106,11 +107,11 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         control_points=knots[1:-1], knots=knots,
         samples=parameter_samples(path, max(SAMPLE_SPACING, length / 50_000),
                                   MAX_DENSE_SAMPLES),
-        history=np.zeros(0), wall_time_s=wall, message=message, objective="time",
+        history=np.zeros(0), wall_time_s=wall, message=message, objective=COVERAGE.name,
         vehicle=PlannedVehicle(name=str(model.params.name),
                                cruise_speed_m_s=float(model.params.cruise_speed),
                                speed_through_water_m_s=setting.travel.speed),
-        survey=report), setting.travel, "time", model)
+        survey=report), setting.travel, COVERAGE.name, model)
     return SurveyResult(
         success=certified, message=message, coverage=grid.coverage,
         surveyable_area_m2=float(surveyable.area), area_m2=area_m2,

@@ -85,13 +85,16 @@ def _time(setting: _Setting, xyz: FloatArray) -> float:
 
 
 def _best_angle(setting: _Setting, angles: list[float]) -> tuple[float, list[tuple[float, float]]]:
-    """The angle of least measured travel time, and every angle's time (s)."""
+    """The angle the coverage objective keeps (the least measured travel time), and every
+    angle's time (s)."""
+    from uuvkit.planning.objective import COVERAGE
+
     times = []
     for angle in angles:
         plan = layout(setting.region, setting.plane, angle, setting.spacing, starts=1)
         seconds = _time(setting, _profiled(setting, plan).xyz) if plan.pieces else math.inf
         times.append((float(angle), seconds))
-    best = min(times, key=lambda item: item[1])
+    best = COVERAGE.best_sweep(times)
     if not math.isfinite(best[1]):
         raise ParameterError("no survey line fits in the surveyable area (the area is "
                              "narrower than the footprints and margins leave)", field="area")
