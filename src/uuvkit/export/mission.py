@@ -210,7 +210,7 @@ def plan_mission(plan: PlanResult, format: str, *,
                             ParameterError, low=0.0, low_open=True)
     max_items = validation.integer(max_items, "max_items", ParameterError, low=2)
     stops, distances = survey_stops(plan)
-    waypoints = certified_waypoints(plan.knots, scene.field(clearance=clearance),
+    waypoints = certified_waypoints(plan.path(), scene.field(clearance=clearance),
                                     clearance=clearance, tolerance=tolerance,
                                     stops=stops if distances else None)
     legs = leg_speeds(waypoints.points, _arc_lengths(waypoints),
@@ -225,7 +225,8 @@ def plan_mission(plan: PlanResult, format: str, *,
                                                                         longitude=0.0),
                       speed=speed, altitude_frame=altitude_frame,
                       terrain_height=terrain_height, leg_speeds=legs.ground_speeds,
-                      triggers=triggers)
+                      triggers=triggers, departure_time=plan_start_time(plan),
+                      vehicle=None if plan.vehicle is None else plan.vehicle.name)
     items = item_count(mission)
     if format in ("qgc-plan", "qgc-wpl") and items > max_items:
         raise ParameterError(f"the mission has {items} items, more than {max_items} (about what "
