@@ -122,5 +122,5 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
         spacing_m=setting.spacing, angle_deg=angle, angle_times_s=tuple(times),
         cells=plan.cells, lines=plan.lines, connectors=connectors, length=length,
         travel_time_s=seconds, speed_m_s=setting.travel.speed, gaps=gaps,
-        certification=certification, climb_gradient=setting.gradient, coverage_map=grid, region=surveyable, path=planned,
-        wall_time_s=wall)
+        certification=certification, climb_gradient=setting.gradient, coverage_map=grid,
+        region=surveyable, path=planned, wall_time_s=wall)

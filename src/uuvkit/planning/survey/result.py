@@ -13,7 +13,6 @@ from uuvkit.planning.result import PlanResult
 from uuvkit.planning.survey.coverage import CoverageMap, coverage_map, sample_spacing
 from uuvkit.planning.survey.profile import Gap
 
-
 #: ``survey.json``'s version: 2 has the path's ``certification`` record (the scene's and the
 #: extra clearance, the proven and the measured smallest margin) where version 1 had
 #: ``certified``, ``min_clearance_m`` (the measured margin) and ``clearance_m`` (the extra).
