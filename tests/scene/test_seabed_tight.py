@@ -139,3 +139,40 @@ def test_lipschitz_and_lower_bound_on_random_grids(seed, cell, relief):
     above = p[(field(p) > 0.05)][:5]
     for point in above:
         assert field(point[None])[0] <= surface_distance(field, point) + 1e-6
+
+
+def test_gentle_grid_uses_the_slope_bound_alone_and_stays_99_percent_tight():
+    """L <= 0.1425 (1 / sqrt(1 + L^2) >= SLOPE_TIGHT): no cover search, the field is the slope
+    bound, and that is still >= 99 % of the brute-force distance (the gap bounds it)."""
+    from uuvkit.scene.terrain.field import SLOPE_TIGHT
+
+    field = _local(lambda x, y: -20.0 + 0.02 * y + 1.5 * np.sin(x / 17.0) * np.cos(y / 23.0))
+    assert 1.0 / math.sqrt(1.0 + field.slope**2) >= SLOPE_TIGHT
+    assert field.compiled().cover_cap == 0.0
+    points = _points_near(field, 40)
+    gap = points[:, 2] - field.height(points[:, 0], points[:, 1])
+    value = field(points)
+    assert np.allclose(value, gap / math.sqrt(1.0 + field.slope**2), rtol=0, atol=1e-12)
+    exact = np.array([surface_distance(field, p) for p in points])
+    assert np.all(value <= exact + 1e-6)
+    assert (value / exact).min() >= SLOPE_TIGHT
+    steeper = _local(lambda x, y: -20.0 + 0.2 * x)  # L = 0.2: the cover is searched
+    assert steeper.compiled().cover_cap > 0.0
+
+
+def test_pyramid_search_is_the_unpruned_definition_across_levels_and_edges():
+    """Fine rough cells (0.25 m, a 9-level pyramid) and points also past the grid's edges
+    (clamped cells): the compiled pyramid search equals the numpy definition that takes every
+    cell within the radius."""
+    rng = np.random.default_rng(5)
+    u = 0.25 * np.arange(-60, 61)
+    gu, gv = np.meshgrid(u, u)
+    elevation = -10.0 + 2.0 * np.sin(gu / 3.0) * np.cos(gv / 2.0) + 0.3 * rng.uniform(-1, 1,
+                                                                                       gu.shape)
+    grid = TerrainGrid(u=u, v=u, elevation=elevation)
+    field = TerrainField(grid=grid, frame=None, lower=(-14, -14, -30), upper=(14, 14, 0))
+    assert field.compiled().levels.shape[0] >= 5
+    xy = rng.uniform(-21.0, 21.0, (150, 2))  # the grid ends at +-15 m
+    z = field.height(xy[:, 0], xy[:, 1]) + rng.uniform(0.05, 12.0, 150)
+    points = np.column_stack([xy, z])
+    assert np.allclose(field(points), field.signed_distance(points), rtol=0, atol=1e-9)

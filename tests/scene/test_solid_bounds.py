@@ -116,7 +116,7 @@ def test_terrain_block_ranges_leave_counts_and_values_exact(geographic):
     # definition to 1e-9, tested with the terrain)
     exact = np.empty(points.shape[0])
     terrain_rows(xyz[0], xyz[1], xyz[2], np.ones(points.shape[0], dtype=bool), *c[:10],
-                 c.cover_cap, c.tops, c.block, c.bend, exact)
+                 c.cover_cap, c.pyramid, c.levels, c.block, c.bend, exact)
     some = RNG.choice(points.shape[0], 300, replace=False)  # numpy searches every cell: a sample
     assert np.allclose(exact[some], field.signed_distance(points[some]), rtol=0, atol=1e-7)
     for clearance in (0.0, 0.5):

@@ -90,6 +90,28 @@ def cover_tops(elevation: FloatArray, block: int = COVER_BLOCK) -> FloatArray:
     return np.ascontiguousarray(padded.reshape(rows, block, cols, block).max(axis=(1, 3)))
 
 
+def cover_pyramid(elevation: FloatArray, block: int = COVER_BLOCK) -> tuple[FloatArray, IntArray]:
+    """The min/max pyramid the kernels prune with: level 0 is :func:`cover_tops` (blocks of
+    ``block x block`` cells), level l the highest of the 2 x 2 nodes of level l - 1 under it
+    (blocks of ``block 2^l`` cells; a node past the edge is -inf), up to one node.
+
+    Returns ``pyramid``, the levels' nodes row by row one after the other (m), and ``levels
+    (n, 3)``: each level's offset into it, rows and columns."""
+    top = cover_tops(elevation, block)
+    parts, levels, offset = [], [], 0
+    while True:
+        parts.append(top.ravel())
+        levels.append((offset, top.shape[0], top.shape[1]))
+        offset += top.size
+        if top.shape == (1, 1):
+            break
+        rows, cols = -(-top.shape[0] // 2), -(-top.shape[1] // 2)
+        padded = np.full((2 * rows, 2 * cols), -np.inf)
+        padded[:top.shape[0], :top.shape[1]] = top
+        top = padded.reshape(rows, 2, cols, 2).max(axis=(1, 3))
+    return np.ascontiguousarray(np.concatenate(parts)), np.array(levels, dtype=np.int64)
+
+
 def _segments(p: FloatArray, start: FloatArray, step: FloatArray) -> FloatArray:
     """Nearest points ``(n, 3)`` of segments ``start + r step`` (r in [0, 1]) to p ``(3,)``."""
     length2 = np.maximum(np.sum(step * step, axis=1), 1e-300)

@@ -22,7 +22,7 @@ import math
 
 from numba import njit
 
-from uuvkit.arrays import FloatArray
+from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.scene.terrain.cover import MAX_SUBDIVISIONS, TOP_TOLERANCE, TWIST_TOLERANCE
 
 
@@ -141,44 +141,80 @@ def blend(s: float, t: float, e00: float, e01: float, e10: float, e11: float) ->
 @njit(cache=True)
 def cover_distance(u: float, v: float, j00: float, j01: float, j10: float, j11: float,
                    z: float, cap: float, u0: float, du: float, v0: float, dv: float,
-                   elevation: FloatArray, tops: FloatArray, block: int, bend: float) -> float:
+                   elevation: FloatArray, pyramid: FloatArray, levels: IntArray, block: int,
+                   bend: float, stack: IntArray) -> float:
     """``min(D_S(p), cap)`` (m) for p at grid coordinates (u, v) and height z.
 
-    The cells within ``cap`` (horizontally) of p are visited, the one under p first (its
-    distance bounds the search); a block of ``block x block`` cells is skipped when the box of
-    its cover (``tops``: the highest cover top of each block, m) is no nearer than the best
-    distance so far, and so is a cell. Cells off the grid repeat its edge nodes (the clamped
-    interpolation; their block is the nearest real one, whose top bounds theirs). The cells are
-    placed around p by the Jacobian ``d(u, v)/d(x, y)`` at p (exact for a local grid, the
-    identity); for a lat/lon grid ``bend`` (m, the largest error of that affine placement
-    within ``cap``) is subtracted."""
-    nbv, nbu = tops.shape
+    The cell under p is visited first (its distance bounds the search); then the nodes of the
+    min/max pyramid (``pyramid``, ``levels``: :func:`~uuvkit.scene.terrain.cover.cover_pyramid`,
+    the highest cover point of blocks of ``block 2^l`` cells) that cover the cells within the
+    best distance so far, depth first from the coarsest level whose nodes span that square in
+    at most 2 x 2: a node is skipped when the box of its cover is no nearer than the best
+    distance so far, and so is a cell (``stack (3 * levels + 4, 3)``: scratch). Cells off the
+    grid repeat its edge nodes (the clamped interpolation; their node is the nearest real one,
+    whose top bounds theirs). The cells are placed around p by the Jacobian ``d(u, v)/d(x, y)``
+    at p (exact for a local grid, the identity); for a lat/lon grid ``bend`` (m, the largest
+    error of that affine placement within ``cap``) is subtracted."""
     det = j00 * j11 - j01 * j10
     m00, m01, m10, m11 = j11 / det, -j01 / det, -j10 / det, j00 / det  # (u, v) -> (x, y), m/unit
     ax, ay, bx, by = m00 * du, m10 * du, m01 * dv, m11 * dv
-    best = cap + bend
     fu, fv = (u - u0) / du, (v - v0) / dv
     ic, jc = int(math.floor(fu)), int(math.floor(fv))
-    best = visit_cell(ic, jc, fu, fv, z, best, m00, m01, m10, m11, ax, ay, bx, by, du, dv,
-                      elevation)
+    best = visit_cell(ic, jc, fu, fv, z, cap + bend, m00, m01, m10, m11, ax, ay, bx, by, du,
+                      dv, elevation)
     reach_u = best * math.hypot(j00, j01) / du + 1.0
     reach_v = best * math.hypot(j10, j11) / dv + 1.0
     i_lo, i_hi = int(math.floor(fu - reach_u)), int(math.floor(fu + reach_u))
     j_lo, j_hi = int(math.floor(fv - reach_v)), int(math.floor(fv + reach_v))
-    for bj in range(j_lo // block, j_hi // block + 1):
-        for bi in range(i_lo // block, i_hi // block + 1):
-            ox = m00 * (bi * block - fu) * du + m01 * (bj * block - fv) * dv
-            oy = m10 * (bi * block - fu) * du + m11 * (bj * block - fv) * dv
-            rise = max(z - tops[min(max(bj, 0), nbv - 1), min(max(bi, 0), nbu - 1)], 0.0)
-            flat = cell_gap(ox, oy, block * ax, block * ay, block * bx, block * by)
-            if flat * flat + rise * rise >= best * best:
-                continue  # no point of the block's cover is nearer than best
-            for j in range(max(bj * block, j_lo), min(bj * block + block - 1, j_hi) + 1):
-                for i in range(max(bi * block, i_lo), min(bi * block + block - 1, i_hi) + 1):
+    level, size = 0, block
+    while level < levels.shape[0] - 1 and (i_hi // size - i_lo // size > 1
+                                           or j_hi // size - j_lo // size > 1):
+        level, size = level + 1, 2 * size
+    for bj in range(j_lo // size, j_hi // size + 1):
+        for bi in range(i_lo // size, i_hi // size + 1):
+            stack[0, 0], stack[0, 1], stack[0, 2] = level, bi, bj
+            best = search_nodes(stack, ic, jc, fu, fv, z, best, m00, m01, m10, m11, ax, ay,
+                                bx, by, du, dv, elevation, pyramid, levels, block)
+    return min(best - bend, cap)
+
+
+@njit(cache=True)
+def search_nodes(stack: IntArray, ic: int, jc: int, fu: float, fv: float, z: float,
+                 best: float, m00: float, m01: float, m10: float, m11: float, ax: float,
+                 ay: float, bx: float, by: float, du: float, dv: float, elevation: FloatArray,
+                 pyramid: FloatArray, levels: IntArray, block: int) -> float:
+    """``min(best, distance to the cover of the cells under the pyramid node stack[0])``
+    (level, column, row), depth first, the child nearest p first; cell (ic, jc) is skipped
+    (visited already). See :func:`cover_distance`."""
+    n = 1
+    while n > 0:
+        n -= 1
+        level, bi, bj = stack[n, 0], stack[n, 1], stack[n, 2]
+        size = block << level
+        offset, rows, cols = levels[level, 0], levels[level, 1], levels[level, 2]
+        top = pyramid[offset + min(max(bj, 0), rows - 1) * cols + min(max(bi, 0), cols - 1)]
+        ox = m00 * (bi * size - fu) * du + m01 * (bj * size - fv) * dv
+        oy = m10 * (bi * size - fu) * du + m11 * (bj * size - fv) * dv
+        rise = max(z - top, 0.0)
+        flat = cell_gap(ox, oy, size * ax, size * ay, size * bx, size * by)
+        if flat * flat + rise * rise >= best * best:
+            continue  # no point of the node's cover is nearer than best
+        if level == 0:
+            for j in range(bj * block, bj * block + block):
+                for i in range(bi * block, bi * block + block):
                     if i != ic or j != jc:
                         best = visit_cell(i, j, fu, fv, z, best, m00, m01, m10, m11, ax, ay,
                                           bx, by, du, dv, elevation)
-    return min(best - bend, cap)
+            continue
+        half = size // 2  # the children, pushed farthest first so that the nearest pops first
+        ci = 1 if fu >= bi * size + half else 0
+        cj = 1 if fv >= bj * size + half else 0
+        for k in range(4):
+            stack[n, 0] = level - 1
+            stack[n, 1] = 2 * bi + (ci ^ (1 - (k & 1)))
+            stack[n, 2] = 2 * bj + (cj ^ (1 - (k >> 1)))
+            n += 1
+    return best
 
 
 @njit(cache=True)

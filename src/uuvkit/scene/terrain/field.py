@@ -18,6 +18,11 @@ seabed, either |p - q| >= R >= f, or q lies within R of p, so h is L-Lipschitz b
 *1-Lipschitz*: ``|d(z - h)| <= |dz| + L |dxy| <= sqrt(1 + L^2) |dp|``, and the clamp keeps it.
 So the guarantee is ``Guarantee.lower_bound(1.0)``, the same constant the certificate uses
 for exact fields; the tests sample it.
+
+Above the seabed the field is raised to ``min(D_S, cover_cap)``, the distance to a cover of the
+bilinear cells (:mod:`uuvkit.scene.terrain.cover_kernels`; also a 1-Lipschitz lower bound, and
+so is the max of both), unless ``1 / sqrt(1 + L^2) >= SLOPE_TIGHT``: then the slope bound alone
+is within 1 % of the exact distance (which is at most the vertical gap) and the cover cap is 0.
 """
 
 from __future__ import annotations
@@ -29,7 +34,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from uuvkit.arrays import FloatArray
+from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.errors import SceneError
 from uuvkit.scene.field import Guarantee
 from uuvkit.scene.geodesy.frame import LocalFrame
@@ -39,7 +44,7 @@ from uuvkit.scene.terrain.cover import (
     COVER_CAP,
     COVER_CELLS,
     cover_distance_reference,
-    cover_tops,
+    cover_pyramid,
     placement_bend,
 )
 
@@ -47,6 +52,11 @@ from uuvkit.scene.terrain.cover import (
 MAX_GRID_NODES = 25_000_000
 #: Smallest reach R of the terrain field, m (see the module docstring); also >= 10 cells.
 MIN_REACH = 25.0
+#: Slope-bound factor ``1 / sqrt(1 + L^2)`` from which the cover is not searched (cover cap 0):
+#: the exact distance is at most the vertical gap, so for L <= 0.1425 the slope bound alone is
+#: at least 99 % of it wherever the reach allows, and the search (microseconds a point, most of
+#: a robust plan's time on a 2000 x 2000 grid) could raise the field by less than 1 %.
+SLOPE_TIGHT = 0.99
 #: Most blocks per axis of the elevation-range lattice (:func:`block_ranges`).
 MAX_BLOCKS = 256
 #: Widening of each block's elevation range, m: far above the rounding of a bilinear value
@@ -64,8 +74,9 @@ class CompiledTerrain(NamedTuple):
     ``top`` is the grid's highest elevation (m); ``blocks (nby, nbx, 2)`` the elevation range
     (m, widened by :data:`BLOCK_TOLERANCE`) over each square block of edge ``bsize`` (m) of
     a lattice in local (x, y) from ``(bx0, by0)`` (:func:`block_ranges`); ``cover_cap`` (m) the
-    distance the cell cover is searched to, ``tops`` the highest cover point (m) of each block
-    of ``block x block`` cells (:func:`~uuvkit.scene.terrain.cover.cover_tops`) and ``bend`` (m)
+    distance the cell cover is searched to, ``pyramid`` and ``levels`` the highest cover point
+    (m) of blocks of ``block 2^l x block 2^l`` cells, level by level
+    (:func:`~uuvkit.scene.terrain.cover.cover_pyramid`) and ``bend`` (m)
     the allowance for placing lat/lon cells by the local Jacobian
     (:mod:`uuvkit.scene.terrain.cover_kernels`).
     """
@@ -86,7 +97,8 @@ class CompiledTerrain(NamedTuple):
     bsize: float
     blocks: FloatArray
     cover_cap: float
-    tops: FloatArray
+    pyramid: FloatArray
+    levels: IntArray
     block: int
     bend: float
     kind: str = "terrain"
@@ -383,7 +395,11 @@ class TerrainField:
         finite = self.grid.elevation[np.isfinite(self.grid.elevation)]
         bx0, by0, bsize, blocks = block_ranges(self.grid, frame, lower, upper)
         cap = min(COVER_CAP, float(reach), COVER_CELLS * min(self.resolution()))
+        cover = self.grid.elevation
+        if 1.0 / math.sqrt(1.0 + slope * slope) >= SLOPE_TIGHT:
+            cap, cover = 0.0, np.zeros((2, 2))  # tight enough: no cover search, no pyramid
         cells = max(self.resolution())
+        pyramid, levels = cover_pyramid(cover, COVER_BLOCK)
         bend = placement_bend(frame if self.grid.geographic else None, lower - reach,
                               upper + reach, cap + 2.0 * math.sqrt(2.0) * cells)
         object.__setattr__(self, "_compiled", CompiledTerrain(
@@ -392,8 +408,8 @@ class TerrainField:
             rotation=np.ascontiguousarray(rotation), ecef0=ecef0,
             inv_scale=1.0 / math.sqrt(1.0 + slope * slope), reach=float(reach),
             top=float(finite.max()) if finite.size else 0.0, bx0=bx0, by0=by0, bsize=bsize,
-            blocks=blocks, cover_cap=cap, tops=cover_tops(self.grid.elevation),
-            block=COVER_BLOCK, bend=bend))
+            blocks=blocks, cover_cap=cap, pyramid=pyramid, levels=levels, block=COVER_BLOCK,
+            bend=bend))
 
     @property
     def slope(self) -> float:

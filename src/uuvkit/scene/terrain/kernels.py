@@ -87,21 +87,21 @@ def local_jacobian(x: float, y: float, geographic: bool, rotation: FloatArray,
 @njit(cache=True)
 def tight_value(x: float, y: float, z: float, old: float, cap: float, u0: float, du: float,
                 v0: float, dv: float, elevation: FloatArray, geographic: bool,
-                rotation: FloatArray, ecef0: FloatArray, tops: FloatArray, block: int,
-                bend: float) -> float:
+                rotation: FloatArray, ecef0: FloatArray, pyramid: FloatArray, levels: IntArray,
+                block: int, bend: float, stack: IntArray) -> float:
     """``max(old, min(D_S(p), cap))`` (m) for p above the seabed with slope-bound value ``old``
     (:mod:`uuvkit.scene.terrain.cover_kernels`); called only where the search can raise ``old``."""
     u, v, j00, j01, j10, j11 = local_jacobian(x, y, geographic, rotation, ecef0)
     return max(old, cover_distance(u, v, j00, j01, j10, j11, z, cap, u0, du, v0, dv,
-                                   elevation, tops, block, bend))
+                                   elevation, pyramid, levels, block, bend, stack))
 
 
 @njit(cache=True)
 def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.bool_],
                  u0: float, du: float, v0: float, dv: float, elevation: FloatArray,
                  geographic: bool, rotation: FloatArray, ecef0: FloatArray, inv_scale: float,
-                 reach: float, cover_cap: float, tops: FloatArray, block: int, bend: float,
-                 value: FloatArray) -> None:
+                 reach: float, cover_cap: float, pyramid: FloatArray, levels: IntArray,
+                 block: int, bend: float, value: FloatArray) -> None:
     """``value[k]`` = the field (m) where ``need[k]``: ``old = min((z - h(x, y)) / sqrt(1 + L^2),
     reach)`` (``inv_scale = 1 / sqrt(1 + L^2)``) below the seabed, ``max(old, min(D_S,
     cover_cap))`` above it (:func:`tight_value`): the exact value, which the kernels below
@@ -112,6 +112,7 @@ def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.b
     r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
     r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
     e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    stack = np.empty((3 * levels.shape[0] + 4, 3), dtype=np.int64)  # the cover search's
     for k in range(x.shape[0]):
         if not need[k]:
             continue
@@ -122,7 +123,8 @@ def terrain_rows(x: FloatArray, y: FloatArray, z: FloatArray, need: NDArray[np.b
         old = min((z[k] - h) * inv_scale, reach)
         if z[k] > h and old < cover_cap and inv_scale < 1.0:
             old = tight_value(x[k], y[k], z[k], old, cover_cap, u0, du, v0, dv, elevation,
-                              geographic, rotation, ecef0, tops, block, bend)
+                              geographic, rotation, ecef0, pyramid, levels, block, bend,
+                              stack)
         value[k] = old
 
 
@@ -131,8 +133,8 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
                 dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
                 ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
                 by0: float, bsize: float, blocks: FloatArray, cover_cap: float,
-                tops: FloatArray, block: int, bend: float, clearance: float,
-                out: FloatArray) -> None:
+                pyramid: FloatArray, levels: IntArray, block: int, bend: float,
+                clearance: float, out: FloatArray) -> None:
     """``out[i] = min(out[i], terrain value - clearance)``; a point whose value cannot be below
     ``out[i]`` (``(z - high) / sqrt(1 + L^2)`` already above it, ``high`` the highest elevation
     of its block, or of the grid) is skipped without a look-up, and the cover is searched only
@@ -141,6 +143,7 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
     r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
     r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
     e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    stack = np.empty((3 * levels.shape[0] + 4, 3), dtype=np.int64)  # the cover search's
     nby, nbx = blocks.shape[0], blocks.shape[1]
     for k in range(x.shape[0]):
         limit = out[k] + clearance
@@ -160,7 +163,8 @@ def terrain_min(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: floa
         cap = min(cover_cap, limit)
         if z[k] > h and value < cap and inv_scale < 1.0:
             value = tight_value(x[k], y[k], z[k], value, cap, u0, du, v0, dv, elevation,
-                                geographic, rotation, ecef0, tops, block, bend)
+                                geographic, rotation, ecef0, pyramid, levels, block, bend,
+                                stack)
         d = value - clearance
         if d < out[k] or d != d:  # a NaN stays: the wrapper refuses it
             out[k] = d
@@ -171,8 +175,8 @@ def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: flo
                  dv: float, elevation: FloatArray, geographic: bool, rotation: FloatArray,
                  ecef0: FloatArray, inv_scale: float, reach: float, top: float, bx0: float,
                  by0: float, bsize: float, blocks: FloatArray, cover_cap: float,
-                 tops: FloatArray, block: int, bend: float, clearance: float,
-                 hit: NDArray[np.bool_]) -> None:
+                 pyramid: FloatArray, levels: IntArray, block: int, bend: float,
+                 clearance: float, hit: NDArray[np.bool_]) -> None:
     """``hit[i] |= terrain value < clearance``. Points already hit, or above their block's
     highest elevation plus the margin, are skipped; points below the block's lowest elevation
     are hit (the value is negative there); only the rest are looked up, and the cover is
@@ -182,6 +186,7 @@ def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: flo
     r00, r01, r02 = rotation[0, 0], rotation[0, 1], rotation[0, 2]
     r10, r11, r12 = rotation[1, 0], rotation[1, 1], rotation[1, 2]
     e0, e1, e2 = ecef0[0], ecef0[1], ecef0[2]
+    stack = np.empty((3 * levels.shape[0] + 4, 3), dtype=np.int64)  # the cover search's
     above = top + clearance / inv_scale
     nby, nbx = blocks.shape[0], blocks.shape[1]
     for k in range(x.shape[0]):
@@ -203,7 +208,8 @@ def terrain_mark(x: FloatArray, y: FloatArray, z: FloatArray, u0: float, du: flo
         cap = min(cover_cap, clearance)
         if z[k] - h >= clearance and value < cap and inv_scale < 1.0:
             value = tight_value(x[k], y[k], z[k], value, cap, u0, du, v0, dv, elevation,
-                                geographic, rotation, ecef0, tops, block, bend)
+                                geographic, rotation, ecef0, pyramid, levels, block, bend,
+                                stack)
         hit[k] = value < clearance
 
 
