@@ -9,6 +9,7 @@ obstacle between them).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -172,8 +173,6 @@ class PlanResult:
         def optional(record: Any) -> dict[str, Any] | None:
             return None if record is None else record_to_json(record)
 
-        certification = record_to_json(self.certification)
-        certification["certified_distance_m"] = self.certification.certified_distance_m
         return {
             "format": "uuvkit.path",
             "version": PATH_VERSION,
@@ -188,7 +187,7 @@ class PlanResult:
             "message": self.message,
             "cost": self.cost,
             "length": self.length,
-            "certification": certification,
+            "certification": self.certification.to_json(),
             "control_points": self.control_points.tolist(),
             "knots": self.knots.tolist(),
             "samples": self.samples.tolist(),
@@ -225,7 +224,12 @@ class PlanResult:
         return read_plan(cls, data, source)
 
     def path(self) -> SplinePath:
-        """The curve as a :class:`uuvkit.planning.spline.SplinePath`."""
+        """The curve as a :class:`uuvkit.planning.spline.SplinePath` (made once: a survey
+        path's 10^5 knots take a banded solve and a table of arc lengths)."""
+        return self._path
+
+    @cached_property
+    def _path(self) -> SplinePath:
         return SplinePath(self.knots)
 
 
