@@ -18,7 +18,7 @@ from uuvkit.scene import Sphere
 from uuvkit.scene.field import CompiledField
 from uuvkit.scene.kernels import field_distance, planes_hits
 from uuvkit.scene.scene_field import SceneField
-from uuvkit.scene.solids import SOLIDS, SolidKind, register_solid, solid_kind
+from uuvkit.scene.solids import SOLIDS, SolidKind, register_solid, scene_tables, solid_kind
 
 LOWER, UPPER = (-10.0, -10.0, -10.0), (10.0, 10.0, 0.0)
 FLOOR = -6.0
@@ -55,6 +55,15 @@ def test_the_shipped_kinds_are_registered_with_their_compiled_types() -> None:
                      "primitives": "CompiledPrimitives", "mesh": "CompiledMesh"}
     # the collision pass runs the cheap kinds first
     assert sorted(SOLIDS, key=lambda name: SOLIDS.get(name).order) == list(SOLIDS.names())
+    # a scene file names the seabed by its table and meshes by their obstacle type; land comes
+    # with [current] and the primitives are the obstacles themselves
+    tables = {name: SOLIDS.get(name).table for name in SOLIDS}
+    assert tables["land"] is None and tables["primitives"] is None
+    assert (tables["terrain"].key, tables["terrain"].in_obstacles, tables["terrain"].slot) \
+        == ("terrain", False, "terrain")
+    assert (tables["mesh"].key, tables["mesh"].in_obstacles, tables["mesh"].slot) \
+        == ("mesh", True, "meshes")
+    assert scene_tables() == (tables["terrain"], tables["mesh"])
 
 
 def test_a_toy_kind_registered_in_one_line_works_through_the_compiled_field(toy_kind) -> None:
