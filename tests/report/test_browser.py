@@ -189,9 +189,9 @@ def test_a_view_with_bad_data_is_caught(tmp_path, browser):
 
 def test_a_view_without_webgl_library_is_caught(tmp_path, browser):
     """Without plotly (as if scripts failed), the reader is told and the page is marked bad."""
-    from uuvkit.report.html import plotly_js
+    from uuvkit.report.library import packed_plotly
 
-    page = broken_view_page(tmp_path, lambda text: text.replace(plotly_js(), "", 1))
+    page = broken_view_page(tmp_path, lambda text: text.replace(packed_plotly(), "", 1))
     load = browser.load(page)
     assert load.status_state == "error"
     assert any("Plotly is not defined" in e for e in load.status["errors"])

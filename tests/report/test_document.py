@@ -16,7 +16,7 @@ import pytest
 from uuvkit.errors import InvalidInputError
 from uuvkit.report import Report, Verdict, scene_figure
 from uuvkit.report.environment import environment_info
-from uuvkit.report.html import plotly_js
+from uuvkit.report.library import packed_plotly
 
 matplotlib.use("Agg")
 
@@ -128,7 +128,7 @@ def test_html_is_self_contained_and_escapes_text(tmp_path):
     assert csp and "default-src 'none'" in (csp[0]["content"] or "")
     assert "<title>A &lt;test&gt; report</title>" in page
     # plotly.js inlined exactly once, whatever the number of views
-    assert page.count(plotly_js()[:2000]) == 1
+    assert page.count(packed_plotly()[:2000]) == 1
     # the view's JSON survives a hostile path name and parses back to the figure
     specs = [text for attrs, text in parsed.scripts if attrs.get("type") == "application/json"]
     assert len(specs) == 1
@@ -141,7 +141,7 @@ def test_html_is_self_contained_and_escapes_text(tmp_path):
 def test_html_without_views_has_no_plotly(tmp_path):
     report, _ = small_report(tmp_path, with_view=False)
     page = report.write_html(tmp_path / "report.html").read_text()
-    assert plotly_js()[:2000] not in page
+    assert packed_plotly()[:2000] not in page
     assert len(page) < 200_000
 
 
@@ -151,7 +151,7 @@ def test_html_claims_choices_figures_and_provenance(tmp_path):
     verdicts = re.findall(r'<tr class="claim" data-verdict="([^"]+)"', page)
     assert verdicts == ["reproduced", "no data"]
     assert "2 claims checked: 1 reproduced, 0 not reproduced, 1 no data." in page  # no tie
-    assert 'data-value="10000000000.0">1e+10<' in page  # evidence keeps its exact value
+    assert 'data-value="10000000000.0">1.00e+10<' in page  # evidence keeps its exact value
     assert "<code>[1, 1, 1, 0.1]</code>" in page
     assert "uuvkit reproduce --quick --out results" in page
     assert platform.python_version() in page
@@ -196,8 +196,8 @@ def test_markdown_has_the_same_content(tmp_path):
     out = report.write_markdown(tmp_path / "out" / "report.md")
     text = out.read_text()
     assert "| algorithm | best | mean | PR |" in text
-    assert "| ICA | 10.0312 | 10.4 | 0.92 |" in text
-    assert "| PSO | 10.61 | 1e+10 | 0.04 |" in text
+    assert "| ICA | 10.03 | 10.4 | 0.92 |" in text
+    assert "| PSO | 10.61 | 1.00e+10 | 0.04 |" in text
     assert "| Signals settle within 2 s |  | **no data** |  | not measured |" in text
     assert "| P | `[1, 1, 1, 0.1]` | the paper gives none |" in text
     assert "![Fig. 16](../figs/track.png)" in text  # a file figure is linked, not copied

@@ -22,12 +22,13 @@ from uuvkit.report.tables import (
 finite = st.floats(allow_nan=False, allow_infinity=False)
 
 
-@given(finite)
-def test_exact_cell_round_trips_and_shown_text_has_six_digits(x):
+@given(st.floats(allow_nan=False, min_value=-1e300, max_value=1e300))
+def test_exact_cell_round_trips_and_shown_text_is_its_rounding(x):
     assert float(exact_cell(x)) == x
     assert parse_cell(exact_cell(x)) == x
-    shown = float(format_cell(x))
-    assert shown == pytest.approx(x, rel=5e-6, abs=0.0) or (x == 0.0 and shown == 0.0)
+    shown = float(format_cell(x))  # a unitless number: 4 significant digits, 3 from 1e6
+    assert shown == pytest.approx(x, rel=5e-3 if abs(x) >= 1e6 else 5e-4, abs=0.0) or (
+        x == 0.0 and shown == 0.0)
 
 
 def test_parse_cell_types():

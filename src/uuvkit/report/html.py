@@ -1,7 +1,8 @@
 """One self-contained HTML page from a :class:`~uuvkit.report.document.Report`.
 
 The page opens offline and makes no network request: styles are inline, images are data URIs,
-plotly.js is inlined once in the head (only if the page has views), and a Content Security
+plotly.js is inlined once in the head, gzip-packed (only if the page has views;
+:mod:`uuvkit.report.library`), and a Content Security
 Policy forbids loading anything from elsewhere (so a stray reference fails loudly instead of
 phoning out). Each view's figure is a JSON block (``<script type="application/json">``) that one
 small script plots.
@@ -20,7 +21,8 @@ import json
 from collections.abc import Iterable
 
 from uuvkit.report.content import Claim, Figure, Provenance, ReportContent, Verdict, View
-from uuvkit.report.tables import Cell, Table, exact_cell, format_cell, slug
+from uuvkit.report.library import library_html
+from uuvkit.report.tables import Cell, Table, cell_names, exact_cell, format_cell, slug
 
 #: No network at all: only inline scripts/styles and data:/blob: images. plotly compiles its
 #: WebGL shaders with ``new Function`` (hence 'unsafe-eval').
@@ -112,6 +114,12 @@ _RENDERER = """
 (function () {
   var state = window.__uuvkit, status = document.getElementById('uuvkit-status');
   var views = Array.prototype.slice.call(document.querySelectorAll('.uuvkit-view'));
+  var library = window.__uuvkitLibrary || Promise.resolve(), reason = '';
+  library.catch(function (err) {
+    reason = String(err && err.message ? err.message : err);
+    state.errors.push('plotting library: ' + reason);
+  }).then(draw);
+  function draw() {
   var jobs = views.map(function (el) {
     try {
       var spec = JSON.parse(document.getElementById(el.getAttribute('data-spec')).textContent);
@@ -127,11 +135,12 @@ _RENDERER = """
   Promise.all(jobs).then(function () {
     var canvases = views.map(function (el) {
       var n = el.querySelectorAll('.gl-container canvas').length;
-      if (el.getAttribute('data-webgl') !== '1') { return n; }
-      if (n === 0) {
+      var webgl = el.getAttribute('data-webgl') === '1';
+      if ((webgl && n === 0) || (reason && !el.querySelector('.main-svg'))) {
         var note = document.createElement('p');
         note.className = 'no-webgl';
-        note.textContent = 'This 3-D view could not be drawn: it needs WebGL and JavaScript.';
+        note.textContent = 'This view could not be drawn: ' + (reason ||
+          'it needs WebGL and JavaScript') + '.';
         el.appendChild(note);
       }
       return n;
@@ -145,6 +154,7 @@ _RENDERER = """
       errors: state.errors, warnings: state.warnings, external: external});
     status.setAttribute('data-state', ok ? 'ready' : 'error');
   });
+  }
 })();
 """
 
@@ -156,13 +166,6 @@ def _e(text: object) -> str:
 def script_json(text: str) -> str:
     """JSON text made safe inside ``<script>``: no ``</script>`` or ``<!--`` can appear."""
     return text.replace("<", "\\u003c")
-
-
-def plotly_js() -> str:
-    """plotly.js, minified, from the installed plotly package (no network)."""
-    from plotly.offline import get_plotlyjs
-
-    return str(get_plotlyjs())
 
 
 def _is_number(value: Cell) -> bool:
@@ -182,11 +185,11 @@ def render_table(table: Table) -> str:
     """A table as HTML; every cell carries ``data-column`` and its exact ``data-value``."""
     head = "".join(f'<th data-column="{_e(c)}">{_breakable(c)}</th>' for c in table.columns)
     body = []
-    for row in table.rows:
+    for row, names in zip(table.rows, cell_names(table), strict=True):
         cells = "".join(
             f'<td data-column="{_e(c)}" data-value="{_e(exact_cell(v))}"'
-            f'{_NUMERIC if _is_number(v) else ""}>{_e(format_cell(v))}</td>'
-            for c, v in zip(table.columns, row, strict=True)
+            f'{_NUMERIC if _is_number(v) else ""}>{_e(format_cell(v, name))}</td>'
+            for c, v, name in zip(table.columns, row, names, strict=True)
         )
         body.append(f"<tr>{cells}</tr>")
     source = (f'<p class="source">From <code>{_e(table.source)}</code>.</p>'
@@ -209,7 +212,7 @@ def _badge(verdict: Verdict) -> str:
 def _evidence_items(evidence: Iterable[tuple[str, Cell]]) -> str:
     return "".join(
         f'<li><span class="name">{_e(k)}</span> = '
-        f'<span class="value" data-value="{_e(exact_cell(v))}">{_e(format_cell(v))}</span></li>'
+        f'<span class="value" data-value="{_e(exact_cell(v))}">{_e(format_cell(v, k))}</span></li>'
         for k, v in evidence
     )
 
@@ -244,8 +247,12 @@ def render_claims(claims: Iterable[Claim]) -> str:
 
 
 def render_figure(figure: Figure, index: int) -> str:
-    """A static figure as an ``<img>`` with a data URI (SVG ids cannot clash that way)."""
-    data = base64.b64encode(figure.data).decode("ascii")
+    """A static figure as an ``<img>`` with a data URI (SVG ids cannot clash that way); a PNG
+    is embedded with a 256-colour palette (:func:`uuvkit.report.images.compact_png`)."""
+    from uuvkit.report.images import compact_png
+
+    raw = compact_png(figure.data) if figure.media_type == "image/png" else figure.data
+    data = base64.b64encode(raw).decode("ascii")
     caption = f"<figcaption>{_e(figure.caption)}</figcaption>" if figure.caption else ""
     return (
         f'<figure id="figure-{index}"><h3>{_e(figure.title)}</h3>'
@@ -283,7 +290,7 @@ def render_view(view: View, index: int) -> str:
 def _pairs_table(pairs: Iterable[tuple[str, Cell]], id_: str, names: tuple[str, str]) -> str:
     rows = "".join(
         f'<tr><th scope="row">{_e(k)}</th><td data-value="{_e(exact_cell(v))}">'
-        f"{_e(format_cell(v))}</td></tr>"
+        f"{_e(format_cell(v, k))}</td></tr>"
         for k, v in pairs
     )
     return (f'<table id="{id_}"><thead><tr><th>{_e(names[0])}</th><th>{_e(names[1])}</th>'
@@ -372,7 +379,7 @@ def render_html(report: ReportContent) -> str:
         intro = ""
         body += (f'<p class="source muted">{_e(report.introduction)}</p>'
                  if report.introduction else "")
-    library = f"<script>{plotly_js()}</script>" if report.views else ""
+    library = library_html() if report.views else ""
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         f'<meta http-equiv="Content-Security-Policy" content="{CONTENT_SECURITY_POLICY}">'

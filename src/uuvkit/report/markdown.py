@@ -13,7 +13,7 @@ from pathlib import Path
 
 from uuvkit.io import atomic_write_bytes, atomic_write_text
 from uuvkit.report.content import Figure, ReportContent
-from uuvkit.report.tables import Cell, format_cell, slug
+from uuvkit.report.tables import Cell, cell_names, format_cell, slug
 
 #: Folder (beside the Markdown file) for figures that have no file of their own.
 FIGURE_FOLDER = "figures"
@@ -24,9 +24,12 @@ def _text(value: object) -> str:
     return str(value).replace("|", "\\|").replace("\r", " ").replace("\n", " ")
 
 
-def pipe_table(columns: Sequence[str], rows: Iterable[Sequence[Cell]]) -> str:
-    """A GitHub-flavoured Markdown table; numbers right-aligned by column if all numeric."""
+def pipe_table(columns: Sequence[str], rows: Iterable[Sequence[Cell]],
+               names: Sequence[Sequence[str]] | None = None) -> str:
+    """A GitHub-flavoured Markdown table; numbers right-aligned by column if all numeric,
+    and rounded as their column's quantity (``names``: per cell, when not the column's)."""
     rows = [list(r) for r in rows]
+    names = names if names is not None else [list(columns)] * len(rows)
 
     def numeric(k: int) -> bool:
         values = [r[k] for r in rows if r[k] is not None]
@@ -36,13 +39,14 @@ def pipe_table(columns: Sequence[str], rows: Iterable[Sequence[Cell]]) -> str:
 
     align = ["---:" if numeric(k) else "---" for k in range(len(columns))]
     lines = ["| " + " | ".join(_text(c) for c in columns) + " |", "| " + " | ".join(align) + " |"]
-    for row in rows:
-        lines.append("| " + " | ".join(_text(format_cell(v)) for v in row) + " |")
+    for row, named in zip(rows, names, strict=True):
+        lines.append("| " + " | ".join(_text(format_cell(v, name))
+                                       for v, name in zip(row, named, strict=True)) + " |")
     return "\n".join(lines)
 
 
 def _evidence(pairs: Iterable[tuple[str, Cell]]) -> str:
-    return "; ".join(f"{k} = {format_cell(v)}" for k, v in pairs)
+    return "; ".join(f"{k} = {format_cell(v, k)}" for k, v in pairs)
 
 
 def _figure_link(figure: Figure, index: int, folder: Path) -> str:
@@ -82,7 +86,7 @@ def render_markdown(report: ReportContent, folder: Path) -> str:
             out += [f"### {table.name}", ""]
             if table.caption:
                 out += [table.caption, ""]
-            out += [pipe_table(table.columns, table.rows), ""]
+            out += [pipe_table(table.columns, table.rows, cell_names(table)), ""]
             if table.source:
                 out += [f"From `{table.source}`.", ""]
     if report.figures:

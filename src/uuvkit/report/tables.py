@@ -1,7 +1,8 @@
 """Tables of a report: rows from Python or a CSV file, and the paper-beside-ours comparison.
 
 A :class:`Table` keeps each cell's exact value (int, float, string, bool or ``None`` for
-missing); renderers show numbers with :func:`format_cell` and the HTML page also carries the
+missing); renderers show numbers with :func:`format_cell` (rounded as their column's
+quantity) and the HTML page also carries the
 exact value (``data-value``), so a test or a reader's script can match the page to its CSV.
 """
 
@@ -9,7 +10,6 @@ from __future__ import annotations
 
 import csv
 import io
-import math
 import os
 import re
 from collections.abc import Mapping, Sequence
@@ -20,23 +20,32 @@ from uuvkit.errors import InvalidInputError
 
 Cell = str | int | float | bool | None
 
-#: Significant digits shown for floats (exact values stay in the page's data attributes).
-SIGNIFICANT_DIGITS = 6
 #: Suffixes of the three columns a comparison makes of one quantity.
 PAPER, OURS, DIFFERENCE = "paper", "ours", "ours - paper"
 
 
-def format_cell(value: Cell) -> str:
-    """Text shown for a cell: floats to 6 significant digits, ``None`` as an em dash."""
+def format_cell(value: Cell, name: str = "") -> str:
+    """Text shown for a cell of column (or field) ``name``: a number to the digits its
+    quantity warrants (:func:`uuvkit.report.numbers.format_number`), ``None`` as an em dash,
+    a bool as yes/no."""
+    from uuvkit.report.numbers import format_number
+
     if value is None:
         return "\u2014"
     if isinstance(value, bool):
         return "yes" if value else "no"
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "NaN"
-        return f"{value:.{SIGNIFICANT_DIGITS}g}"
+    if isinstance(value, int | float):
+        return format_number(value, name=name)
     return str(value)
+
+
+def cell_names(table: Table) -> list[list[str]]:
+    """Per cell, the name that decides its rounding: its column's, except in a table of
+    ``field``/``value`` rows, where a value is rounded as its field (``min_clearance_m``)."""
+    columns = list(table.columns)
+    field = columns.index("field") if "field" in columns and "value" in columns else None
+    return [[str(row[field]) if field is not None and column == "value" else column
+             for column in columns] for row in table.rows]
 
 
 def exact_cell(value: Cell) -> str:

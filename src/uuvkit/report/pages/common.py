@@ -6,37 +6,11 @@ from __future__ import annotations
 import re
 from typing import TYPE_CHECKING, Any
 
+from uuvkit.report.numbers import unit_of
+
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
     from uuvkit.report.result_view import ResultView
-
-#: Units of result fields that do not end in a unit suffix.
-FIELD_UNITS = {
-    "length": "m", "min_clearance": "m", "clearance": "m", "certified_margin": "m",
-    "clearance_lower_bound": "m", "internal_margin": "m", "roadmap_length": "m",
-    "max_curvature": "1/m", "min_turn_radius": "m", "cruise_speed": "m/s",
-    "max_turn_rate": "rad/s", "J": "", "J_first_second": "", "speed": "m/s",
-    "clearance_m": "m",
-}
-#: Unit suffixes of field names (longest first).
-SUFFIX_UNITS = (("_m_s", "m/s"), ("_rad_s", "rad/s"), ("_Ns", "N s"), ("_s", "s"),
-                ("_m", "m"), ("_J", "J"), ("_N", "N"), ("_W", "W"), ("_rad", "rad"),
-                ("_fraction", "fraction"), ("_share", "fraction"))
-
-
-def unit_of(name: str) -> str:
-    """The unit of a result field, from :data:`FIELD_UNITS` or its suffix ("" if none)."""
-    last = name.rsplit(".", 1)[-1]
-    if last in FIELD_UNITS:
-        return FIELD_UNITS[last]
-    return next((unit for suffix, unit in SUFFIX_UNITS if last.endswith(suffix)), "")
-
-
-def words(value: float, unit: str = "", digits: int = 3) -> str:
-    """A number for a sentence: ``digits`` significant digits, thousands kept whole."""
-    text = f"{value:.0f}" if abs(value) >= 10 ** digits else f"{value:.{digits}g}"
-    return f"{text} {unit}".strip()
-
 
 def add_scene_views(report: Report, view: ResultView, *,
                     values: dict[str, tuple[str, Any]] | None = None) -> None:

@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from uuvkit.report.pages.common import add_details, add_scene_views, scalar, words
+from uuvkit.report.numbers import quantity
+from uuvkit.report.pages.common import add_details, add_scene_views, scalar
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -47,18 +48,18 @@ def add_page(report: Report, view: ResultView) -> None:
     data = view.data
     report.banner = verdict(data)
     arrival, planned = scalar(data, "arrival_time_s"), scalar(data, "planned_time_s")
-    line = (f"Arrived after {words(arrival, 's')}" if arrival is not None
+    line = (f"Arrived after {quantity(arrival, 's')}" if arrival is not None
             else "Did not arrive")
     if planned is not None:
-        line += f" (planned {words(planned, 's')})"
+        line += f" (planned {quantity(planned, 's')})"
     report.summary.append(line + ".")
     rms, worst = scalar(data, "cross_track_rms_m"), scalar(data, "cross_track_max_m")
     if rms is not None and worst is not None:
-        report.summary.append(f"Cross-track error RMS {words(rms, 'm')}, largest "
-                              f"{words(worst, 'm')}.")
+        report.summary.append(f"Cross-track error RMS {quantity(rms, 'm')}, largest "
+                              f"{quantity(worst, 'm')}.")
     closest = scalar(data, "min_clearance_m")
     if closest is not None:
-        report.summary.append(f"Smallest clearance of the flown track {words(closest, 'm')} "
+        report.summary.append(f"Smallest clearance of the flown track {quantity(closest, 'm')} "
                               "beyond the required clearance (negative: inside).")
     where = closest_point(view)
     if where is not None:

@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from uuvkit.report.pages.common import add_details, add_scene_views, words
+from uuvkit.report.numbers import format_number, quantity
+from uuvkit.report.pages.common import add_details, add_scene_views
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -19,10 +20,16 @@ def verdict(legs: list[dict[str, Any]], clearance: float) -> tuple[str, str]:
     """``(state, sentence)``: safe when every leg is proven to keep the clearance."""
     unsafe = [leg["leg"] for leg in legs if not leg.get("safe")]
     if not unsafe:
-        return "safe", (f"SAFE: all {len(legs)} legs are certified to keep {words(clearance, 'm')}"
-                        " from every obstacle, the seabed and the bounds.")
+        return "safe", (f"SAFE: all {len(legs)} legs are certified to keep "
+                        f"{quantity(clearance, 'm')} from every obstacle, the seabed and the "
+                        "bounds.")
     return "unsafe", (f"UNSAFE: {len(unsafe)} of {len(legs)} legs cannot be certified at "
-                      f"{words(clearance, 'm')} clearance (leg {', '.join(map(str, unsafe))}).")
+                      f"{quantity(clearance, 'm')} clearance (leg {', '.join(map(str, unsafe))}).")
+
+
+def where_text(point: Any) -> str:
+    """A position ``(x, y, z)`` in m as text, to the centimetre."""
+    return ", ".join(format_number(float(v), "m") for v in point)
 
 
 def leg_rows(legs: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -30,7 +37,7 @@ def leg_rows(legs: list[dict[str, Any]]) -> list[dict[str, Any]]:
     rows = []
     for leg in legs:
         a, b = np.asarray(leg["from"], dtype=float), np.asarray(leg["to"], dtype=float)
-        where = ", ".join(f"{v:.1f}" for v in leg["where"])
+        where = where_text(leg["where"])
         rows.append({"leg": leg["leg"], "length_m": float(np.linalg.norm(b - a)),
                      "smallest_clearance_m": leg["min_clearance_m"], "where (x, y, z m)": where,
                      "safe": bool(leg["safe"])})
@@ -49,9 +56,9 @@ def add_page(report: Report, view: ResultView) -> None:
     if legs:
         closest = min(legs, key=lambda leg: leg["min_clearance_m"])
         report.summary.append(
-            f"{len(legs)} legs, {words(sum(r['length_m'] for r in leg_rows(legs)), 'm')} in "
-            f"all; the closest approach is {words(closest['min_clearance_m'], 'm')} on leg "
-            f"{closest['leg']}, at ({', '.join(f'{v:.1f}' for v in closest['where'])}) m.")
+            f"{len(legs)} legs, {quantity(sum(r['length_m'] for r in leg_rows(legs)), 'm')} in "
+            f"all; the closest approach is {quantity(closest['min_clearance_m'], 'm')} on leg "
+            f"{closest['leg']}, at ({where_text(closest['where'])}) m.")
         view.highlights["closest approach of each leg"] = np.array([leg["where"]
                                                                     for leg in legs])
     add_scene_views(report, view)

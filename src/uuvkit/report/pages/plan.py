@@ -8,7 +8,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from uuvkit.report.pages.common import add_details, add_scene_views, scalar, words
+from uuvkit.report.numbers import quantity
+from uuvkit.report.pages.common import add_details, add_scene_views, scalar
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -81,10 +82,10 @@ def survey_sentence(survey: dict[str, Any]) -> str:
                              ("trigger_distance_m", "camera every", "m")):
         value = scalar(survey, key)
         if value is not None:
-            parts.append(f"{label} {words(value, unit)}")
+            parts.append(f"{label} {quantity(value, unit)}")
     coverage = scalar(survey, "coverage")
     text = ", ".join(parts)
-    return text + (f"; covers {100 * coverage:.1f} % of the area." if coverage is not None
+    return text + (f"; covers {quantity(100 * coverage, '%')} of the area." if coverage is not None
                    else ".")
 
 
@@ -96,29 +97,30 @@ def summary(data: dict[str, Any], scene: dict[str, Any]) -> list[str]:
     start, goal = np.asarray(scene["start"], float), np.asarray(scene["goal"], float)
     straight = float(np.linalg.norm(goal - start))
     if length is not None:
-        lines.append(f"Path length {words(length, 'm')} (straight line start to goal "
-                     f"{words(straight, 'm')}, {100 * (length / straight - 1):.1f} % longer).")
+        longer = quantity(100 * (length / straight - 1), "%")
+        lines.append(f"Path length {quantity(length, 'm')} (straight line start to goal "
+                     f"{quantity(straight, 'm')}, {longer} longer).")
     margin, closest = facts["distance"] or 0.0, facts["closest"]
     if facts["certified"]:
         text = "Certified collision-free, keeping " + (
-            f"at least {words(margin, 'm')} from" if margin > 0 else "clear of")
+            f"at least {quantity(margin, 'm')} from" if margin > 0 else "clear of")
         text += " every obstacle, the seabed and the bounds"
         if closest is not None:
-            text += f"; closest approach {words(closest, 'm')} beyond that"
+            text += f"; closest approach {quantity(closest, 'm')} beyond that"
         lines.append(text + ".")
     else:
         lines.append("NOT certified collision-free" + (
-            f": the path comes within {words(closest, 'm')} of an obstacle (negative: inside)."
+            f": the path comes within {quantity(closest, 'm')} of an obstacle (negative: inside)."
             if closest is not None else "."))
     time_s, energy, speed = facts["travel_time_s"], facts["energy_J"], facts["speed"]
     if time_s is not None and speed is not None:
-        text = f"At {words(speed, 'm/s')} through the water: travel time {words(time_s, 's')}"
+        text = f"At {quantity(speed, 'm/s')} through the water: travel time {quantity(time_s, 's')}"
         if energy is not None:
-            text += f", energy {words(energy, 'J')}"
+            text += f", energy {quantity(energy, 'J')}"
         shortest = facts["shortest_time_s"]
         if shortest is not None and data.get("objective") == "time":
-            text += (f"; the shortest path takes {words(shortest, 's')}, so this one saves "
-                     f"{100 * (1 - time_s / shortest):.1f} %")
+            text += (f"; the shortest path takes {quantity(shortest, 's')}, so this one saves "
+                     f"{quantity(100 * (1 - time_s / shortest), '%')}")
         lines.append(text + ".")
     survey = data.get("survey")
     if isinstance(survey, dict):

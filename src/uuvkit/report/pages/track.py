@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from uuvkit.report.pages.common import add_details, add_scene_views, scalar, words
+from uuvkit.report.numbers import quantity
+from uuvkit.report.pages.common import add_details, add_scene_views, scalar
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -17,20 +18,20 @@ def run_sentence(name: str, run: dict[str, Any]) -> str:
     parts = [f"{name}:"]
     rms, worst = scalar(run, "rms_position_error_m"), scalar(run, "max_position_error_m")
     if rms is not None:
-        parts.append(f"RMS position error after 5 s {words(rms * 100, 'cm')}"
-                     + (f" (largest {words(worst * 100, 'cm')})" if worst is not None else "")
+        parts.append(f"RMS position error after 5 s {quantity(rms * 100, 'cm')}"
+                     + (f" (largest {quantity(worst * 100, 'cm')})" if worst is not None else "")
                      + ",")
     final = scalar(run, "final_position_error_m")
     if final is not None:
-        parts.append(f"final error {words(final * 100, 'cm')},")
+        parts.append(f"final error {quantity(final * 100, 'cm')},")
     j = scalar(run, "J")
     if j is not None:
-        parts.append(f"J {words(j)},")
+        parts.append(f"J {quantity(j)},")
     peak, saturated = scalar(run, "max_abs_thrust_N"), scalar(run, "saturated_fraction")
     if peak is not None:
-        parts.append(f"largest jet force {words(peak, 'N')},")
+        parts.append(f"largest jet force {quantity(peak, 'N')},")
     if saturated is not None:
-        parts.append(f"a thruster at its limit {100 * saturated:.1f} % of the time,")
+        parts.append(f"a thruster at its limit {quantity(100 * saturated, '%')} of the time,")
     return " ".join(parts).rstrip(",") + "."
 
 
@@ -46,7 +47,7 @@ def add_page(report: Report, view: ResultView) -> None:
     speed = scalar(data, "speed_m_s")
     if speed is not None:
         report.summary.append(
-            f"{len(runs) or 1} controller(s) tracked the planned path at {words(speed, 'm/s')}"
+            f"{len(runs) or 1} controller(s) tracked the planned path at {quantity(speed, 'm/s')}"
             + (f" on {data['vehicle']}" if data.get("vehicle") else "") + ".")
     report.summary += [run_sentence(name, run) for name, run in runs.items()]
     add_scene_views(report, view)
