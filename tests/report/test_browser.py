@@ -18,6 +18,7 @@ import pytest
 from uuvkit.cli.main import main
 from uuvkit.report import Report, scene_figure
 from uuvkit.report.tables import format_cell, parse_cell
+from uuvkit.report.colours import SERIES_COLOURS
 from uuvkit.report.view3d import OBSTACLE_COLOR, PALETTE
 
 matplotlib.use("Agg")
@@ -123,7 +124,7 @@ def test_report_page_in_chromium(tmp_path, browser, tables_of):
 
     load = browser.load(page)
     assert_clean_load(load, page, views=1)
-    assert_drawn(load.views[0], [PALETTE[0], PALETTE[1]])  # path ICA, trajectory PID
+    assert_drawn(load.views[0], [SERIES_COLOURS["ica"], SERIES_COLOURS["pid"]])  # their own
     tables = tables_of(load.html)
     assert_table_matches_csv(tables["runs"], runs)
     table7 = {cells[0][1]: {c: parse_cell(v) for c, v, _ in cells} for cells in tables["Table 7"]}
@@ -146,7 +147,8 @@ def test_view_page_in_chromium(tmp_path, browser, tables_of):
 
     load = browser.load(page)
     assert_clean_load(load, page, views=2, webgl=1)  # the 3-D view and the chart
-    assert_drawn(load.views[0], [PALETTE[0], PALETTE[1]])  # planned path, trajectory
+    # the planned path in the first free colour, the IT2FLC trajectory in its own
+    assert_drawn(load.views[0], [PALETTE[0], SERIES_COLOURS["it2"]])
     details = {cells[0][1]: (parse_cell(cells[1][1]), cells[2][1])
                for cells in tables_of(load.html)["Details"]}
     assert details == {"controller": ("IT2FLC", ""), "j_index": (0.205, ""),

@@ -214,7 +214,8 @@ def chart_figure(scene: Mapping[str, Any], paths: Mapping[str, ArrayLike] | None
     """
     import plotly.graph_objects as go
 
-    from uuvkit.report.view3d import GOAL_COLOR, HIGHLIGHT_COLOR, PALETTE, START_COLOR, read_scene
+    from uuvkit.report.colours import assign_colours
+    from uuvkit.report.view3d import GOAL_COLOR, HIGHLIGHT_COLOR, START_COLOR, read_scene
 
     spec = read_scene(scene)
     lower, upper = spec["bounds_min"], spec["bounds_max"]
@@ -223,10 +224,11 @@ def chart_figure(scene: Mapping[str, Any], paths: Mapping[str, ArrayLike] | None
     if contour is not None:
         traces.append(contour)
     traces += obstacle_footprint_traces(go, scene)
+    colours = assign_colours(str(n) for n in paths or {})
     for k, (name, polyline) in enumerate((paths or {}).items()):
         xyz = np.asarray(polyline, dtype=float)
         given = (values or {}).get(name)
-        traces += path_trace(go, str(name), xyz, PALETTE[k % len(PALETTE)],
+        traces += path_trace(go, str(name), xyz, colours[str(name)],
                              None if given is None else (given[0], np.asarray(given[1], float)),
                              show_scale=k == 0)
     for label, cloud in (highlights or {}).items():

@@ -14,6 +14,7 @@ import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.io import write_figure
+from uuvkit.report.colours import assign_colours
 
 _CHANNELS = ("x (m)", "y (m)", "z (m)", "roll (rad)", "pitch (rad)", "yaw (rad)")
 _THRUSTS = ("F_XR", "F_XL", "F_Y", "F_ZR", "F_ZFR", "F_ZFL")
@@ -133,12 +134,14 @@ def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path:
     ax = fig.add_subplot(projection="3d")
     _draw_obstacles(ax, scene)
     _draw_file_layers(ax, scene)
+    colours = assign_colours([*paths, *(trajectories or {})])
     for name, pts in paths.items():
         pts = np.asarray(pts)
-        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], linewidth=2, label=name)
+        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], linewidth=2, label=name, color=colours[name])
     for name, pts in (trajectories or {}).items():
         pts = np.asarray(pts)
-        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], linestyle="--", linewidth=1, label=name)
+        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], linestyle="--", linewidth=1, label=name,
+                color=colours[name])
     start, goal = np.asarray(scene["start"]), np.asarray(scene["goal"])
     ax.scatter(*start, color="green", s=40, label="start")
     ax.scatter(*goal, color="red", s=40, label="goal")
@@ -165,11 +168,12 @@ def convergence_figure(panels: Mapping[str, Mapping[str, Mapping[str, FloatArray
     plt = _pyplot()
     fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.8), squeeze=False)
     for ax, (panel, curves) in zip(axes[0], panels.items(), strict=True):
-        for i, (label, series) in enumerate(curves.items()):
+        colours = assign_colours(curves)
+        for label, series in curves.items():
             for kind, style in (("best", "-"), ("median", "--")):
                 if kind in series:
                     y = np.asarray(series[kind], float)
-                    ax.plot(np.arange(y.size), y, style, color=f"C{i}",
+                    ax.plot(np.arange(y.size), y, style, color=colours[label],
                             label=f"{label} ({kind})")
         ax.set_xlabel("iteration")
         ax.set_ylabel("best cost so far")
@@ -194,12 +198,13 @@ def empires_figure(panels: Mapping[str, Mapping[str, Mapping[str, Any]]], path: 
     fig, axes = plt.subplots(1, len(panels), figsize=(4.5 * len(panels), 3.4), squeeze=False)
     for ax, (panel, curves) in zip(axes[0], panels.items(), strict=True):
         top = 1.0
-        for i, (label, series) in enumerate(curves.items()):
+        colours = assign_colours(curves)
+        for label, series in curves.items():
             y = np.asarray(series["median"], float)
             x = np.arange(y.size)
-            ax.step(x, y, where="post", color=f"C{i}", label=f"{label} (median)")
+            ax.step(x, y, where="post", color=colours[label], label=f"{label} (median)")
             ax.fill_between(x, np.asarray(series["low"], float),
-                            np.asarray(series["high"], float), step="post", color=f"C{i}",
+                            np.asarray(series["high"], float), step="post", color=colours[label],
                             alpha=0.2, label=f"{label} (min-max)")
             top = max(top, float(np.max(series["high"])))
         ax.set_xscale("symlog", linthresh=10)
@@ -218,9 +223,10 @@ def tuning_figure(histories: Mapping[str, FloatArray], path: str | Path, *, titl
     """J per Nelder-Mead evaluation, best so far (Fig. 13)."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.5, 4))
+    colours = assign_colours(histories)
     for label, values in histories.items():
         y = np.minimum.accumulate(np.asarray(values, float))
-        ax.plot(np.arange(1, y.size + 1), y, label=label)
+        ax.plot(np.arange(1, y.size + 1), y, label=label, color=colours[label])
     ax.set_xlabel("function evaluation")
     ax.set_ylabel("J (best so far)")
     ax.set_yscale("log")
@@ -236,10 +242,11 @@ def signals_figure(t: FloatArray, desired: FloatArray, actual: Mapping[str, Floa
     """Desired and tracked pose signals, six panels (like Figs. 16, 18, 20)."""
     plt = _pyplot()
     fig, axes = plt.subplots(3, 2, figsize=(9, 7), sharex=True)
+    colours = assign_colours(actual)
     for c, ax in enumerate(axes.T.ravel()):
         ax.plot(t, desired[:, c], "k-", linewidth=1.5, label="desired")
         for name, states in actual.items():
-            ax.plot(t, states[:, c], linewidth=1, label=name)
+            ax.plot(t, states[:, c], linewidth=1, label=name, color=colours[name])
         ax.set_ylabel(_CHANNELS[c])
         ax.grid(True, alpha=0.3)
     axes[-1, 0].set_xlabel("t (s)")

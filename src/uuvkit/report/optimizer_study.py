@@ -18,6 +18,7 @@ import numpy as np
 
 from uuvkit.experiments import optimizer_study as study_mod
 from uuvkit.experiments import statistics as st
+from uuvkit.report.colours import assign_colours
 from uuvkit.report.document import Report, Verdict
 
 SECTION_TITLE = "Does ICA beat PSO and ABC?"
@@ -42,9 +43,10 @@ def ecdf_figure(panels: Mapping[str, Mapping[str, Any]], path: str | Path) -> Pa
     for ax in axes.reshape(-1)[len(panels):]:
         ax.set_visible(False)
     for ax, (title, panel) in zip(axes.reshape(-1), panels.items(), strict=False):
-        for i, (name, values) in enumerate(panel["ecdf"].items()):
+        colours = assign_colours(panel["ecdf"])
+        for name, values in panel["ecdf"].items():
             style = "-" if name.startswith("ica") or name in study_mod.RIVALS else ":"
-            ax.step(panel["grid"], values, where="post", linestyle=style, color=f"C{i % 10}",
+            ax.step(panel["grid"], values, where="post", linestyle=style, color=colours[name],
                     label=name)
         ax.set_xscale("log")
         ax.set_ylim(-0.02, 1.02)
@@ -69,8 +71,9 @@ def profile_figure(profiles: Mapping[str, Mapping[str, Any]], path: str | Path) 
     fig, axes = plt.subplots(1, max(1, len(profiles)), figsize=(4.8 * max(1, len(profiles)),
                                                                 3.6), squeeze=False)
     for ax, (title, panel) in zip(axes[0], profiles.items(), strict=False):
-        for i, (name, rho) in enumerate(panel["rho"].items()):
-            ax.step(panel["taus"], rho, where="post", color=f"C{i % 10}", label=name)
+        colours = assign_colours(panel["rho"])
+        for name, rho in panel["rho"].items():
+            ax.step(panel["taus"], rho, where="post", color=colours[name], label=name)
         ax.set_xscale("log")
         ax.set_xlabel("tau (cost / best cost of the problem)")
         ax.set_ylabel("fraction of problems")

@@ -22,6 +22,7 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, SceneError
 from uuvkit.report import fields
 from uuvkit.report.camera import aspect_ratio, auto_exaggeration, camera, exaggeration_menu
+from uuvkit.report.colours import OKABE_ITO, assign_colours
 from uuvkit.report.layers import (  # noqa: F401 - the names this module always offered
     CURRENT_ARROWS,
     CURRENT_DEPTHS,
@@ -42,11 +43,9 @@ MAX_POLYLINE_POINTS = 1200
 #: path behind or through them (the env-3 hole).
 OBSTACLE_OPACITY = 0.55
 OBSTACLE_COLOR = "#7f8fa6"
-#: Colours of paths and trajectories in turn (plotly's default qualitative set).
-PALETTE = (
-    "#636efa", "#ef553b", "#00cc96", "#ab63fa", "#ffa15a",
-    "#19d3f3", "#ff6692", "#b6e880", "#ff97ff", "#fecb52",
-)
+#: Colours of paths and trajectories: the one palette of :mod:`uuvkit.report.colours`
+#: (an optimiser's or controller's own colour, else the next free one).
+PALETTE = tuple(OKABE_ITO.values())
 
 
 def decimate(points: ArrayLike, max_points: int = MAX_POLYLINE_POINTS) -> FloatArray:
@@ -234,9 +233,10 @@ def obstacle_traces(go: Any, spec: Mapping[str, Any], segments: int = DEFAULT_SE
 
 def line_traces(go: Any, paths: Mapping[str, ArrayLike] | None,
                 trajectories: Mapping[str, ArrayLike] | None) -> list[Any]:
-    """Paths (solid) and trajectories (dashed), one named trace each, colours in turn."""
+    """Paths (solid) and trajectories (dashed), one named trace each, in the colours of
+    :func:`uuvkit.report.colours.assign_colours`."""
     traces: list[Any] = []
-    colour = iter(PALETTE * 100)
+    colours = assign_colours(str(n) for group in (paths, trajectories) for n in group or {})
     for group, dash, named in (("path", "solid", paths), ("trajectory", "dash", trajectories)):
         for name, polyline in (named or {}).items():
             xyz = decimate(fields.points(_as_list(polyline), f"{group} {name!r}",
@@ -244,7 +244,7 @@ def line_traces(go: Any, paths: Mapping[str, ArrayLike] | None,
             traces.append(
                 go.Scatter3d(
                     x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2], mode="lines", name=str(name),
-                    line={"color": next(colour), "width": 5, "dash": dash},
+                    line={"color": colours[str(name)], "width": 5, "dash": dash},
                     hovertemplate=(
                         f"{group} {_escape(str(name))}<br>x = %{{x:.3f}} m<br>y = %{{y:.3f}} m"
                         "<br>z = %{z:.3f} m<extra></extra>"

@@ -38,8 +38,8 @@ def run_sentence(name: str, run: dict[str, Any]) -> str:
 def add_page(report: Report, view: ResultView) -> None:
     """Scene views, one sentence per controller, time plots, details."""
     from uuvkit.frames import THRUST_NAMES
+    from uuvkit.report.colours import assign_colours
     from uuvkit.report.timeplots import error_attitude_figure, thrust_figure
-    from uuvkit.report.view3d import PALETTE
 
     data = view.data
     found = data.get("runs")
@@ -47,12 +47,14 @@ def add_page(report: Report, view: ResultView) -> None:
     speed = scalar(data, "speed_m_s")
     if speed is not None:
         report.summary.append(
-            f"{len(runs) or 1} controller(s) tracked the planned path at {quantity(speed, 'm/s')}"
+            f"{len(runs) or 1} controller(s) tracked the planned path at "
+            f"{quantity(speed, 'm/s')}"
             + (f" on {data['vehicle']}" if data.get("vehicle") else "") + ".")
     report.summary += [run_sentence(name, run) for name, run in runs.items()]
     add_scene_views(report, view)
-    # the trajectories follow the planned path in the 3-D view's colours
-    colours = PALETTE[len(view.paths):] + PALETTE[:len(view.paths)]
+    # each controller in the colour it has in the 3-D view (its own: report.colours)
+    named = assign_colours([*view.paths, *view.trajectories, *view.series])
+    colours = [named[name] for name in view.series]
     if view.series:
         report.add_view(error_attitude_figure(view.series, colours,
                                               f"{view.name}: tracking error and attitude"),
