@@ -17,8 +17,8 @@ import pytest
 
 from uuvkit.cli.main import main
 from uuvkit.report import Report, scene_figure
-from uuvkit.report.tables import format_cell, parse_cell
 from uuvkit.report.colours import SERIES_COLOURS
+from uuvkit.report.tables import format_cell, parse_cell
 from uuvkit.report.view3d import OBSTACLE_COLOR, PALETTE
 
 matplotlib.use("Agg")

@@ -44,7 +44,7 @@ def test_every_pair_shown_together_differs_by_the_minimum():
         for a, b in itertools.combinations(group, 2):
             assert delta_e76(SERIES_COLOURS[a], SERIES_COLOURS[b]) >= MIN_DELTA_E, (a, b)
             for kind in DICHROMACY:
-                seen = (as_seen_with(SERIES_COLOURS[a], kind), as_seen_with(SERIES_COLOURS[b], kind))
+                seen = [as_seen_with(SERIES_COLOURS[n], kind) for n in (a, b)]
                 assert delta_e76(*seen) >= MIN_DELTA_E_DICHROMAT, (a, b, kind)
     assert set(SERIES_COLOURS.values()) <= set(OKABE_ITO.values())
 
