@@ -32,8 +32,15 @@ $(STAMP): pyproject.toml
 test: venv system-deps
 	$(BIN)/python -m pytest -n 2 --dist loadgroup
 
+# The report must stay a page a browser opens quickly: at most 5 MB (docs/report.md).
+PAGE_LIMIT := 5000000
 demo: venv
 	$(BIN)/uuvkit reproduce --quick --out results/demo
+	@size=$$(wc -c < results/demo/report.html); \
+	  if [ $$size -gt $(PAGE_LIMIT) ]; then \
+	    echo "results/demo/report.html is $$size bytes, over the $(PAGE_LIMIT)-byte page limit"; \
+	    exit 1; fi; \
+	  echo "results/demo/report.html: $$size bytes (limit $(PAGE_LIMIT))"
 
 # Regenerate the tuned controller parameters shipped in src/uuvkit/data/tuned/<vehicle>/ for
 # every preset vehicle (Table 4 setup; deterministic: the same files every time).

@@ -215,3 +215,39 @@ def test_environment_info_names_versions_and_cpus():
     assert info["python"].endswith(platform.python_version())
     assert int(info["cpus"]) >= 1
     assert {"numba", "scipy", "platform", "machine", "processor"} <= set(info)
+
+
+def test_plotly_is_carried_gzip_packed_and_unpacks_to_the_library():
+    import gzip
+
+    from uuvkit.report.library import library_html, plotly_js
+
+    packed = packed_plotly()
+    assert gzip.decompress(base64.b64decode(packed)).decode("utf-8") == plotly_js()
+    assert packed == packed_plotly.__wrapped__()  # the same bytes every time (no time stamp)
+    # a view page pays about 2 MB for plotly, not the 4.8 MB of the plain library
+    assert len(library_html()) < 0.45 * len(plotly_js())
+
+
+def test_png_figures_are_embedded_with_a_palette_and_look_the_same(tmp_path):
+    import io
+
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from uuvkit.report.images import compact_png
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for k in range(6):
+        ax.plot(np.linspace(0, 1, 200), np.sin(np.linspace(0, 6, 200) + k), label=f"s{k}")
+    ax.legend()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=120)
+    plt.close(fig)
+    original = buffer.getvalue()
+    small = compact_png(original)
+    assert len(small) < 0.6 * len(original)
+    a = np.asarray(Image.open(io.BytesIO(original)).convert("RGB"), dtype=float)
+    b = np.asarray(Image.open(io.BytesIO(small)).convert("RGB"), dtype=float)
+    assert a.shape == b.shape and np.abs(a - b).mean() < 2.0  # of 255: the same picture
+    assert compact_png(b"GIF89a...") == b"GIF89a..."  # not a PNG: as it came

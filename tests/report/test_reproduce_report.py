@@ -6,6 +6,7 @@ can be seen to come from the run's stored options."""
 from __future__ import annotations
 
 import csv
+import re
 
 import pytest
 
@@ -14,6 +15,40 @@ from uuvkit.experiments.reproduce import ReproduceSettings, reproduce
 from uuvkit.report.document import Verdict
 from uuvkit.report.paper_report import build_report
 from uuvkit.report.tables import format_cell, parse_cell
+
+#: The page size limit of issue 25 (bytes).
+PAGE_LIMIT = 5_000_000
+#: What a reader sees first: the window of the review tests.
+WIDTH, HEIGHT = 1400, 1000
+#: The verdict table's box and the text of every text node drawn within the first screen.
+FIRST_SCREEN = """JSON.parse(JSON.stringify((function () {
+  var h = window.innerHeight, table = document.getElementById('claims-table');
+  var box = table ? table.getBoundingClientRect() : null, texts = [], node;
+  var walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+  while ((node = walker.nextNode())) {
+    if (!node.textContent.trim()) { continue; }
+    var range = document.createRange();
+    range.selectNodeContents(node);
+    var shown = Array.prototype.some.call(range.getClientRects(), function (r) {
+      return r.width > 0 && r.top < h && r.bottom > 0; });
+    if (shown) { texts.push(node.textContent); }
+  }
+  return {height: h, table: box && {top: box.top, bottom: box.bottom}, texts: texts};
+})()))"""
+_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+def assert_first_screen_is_the_verdict_table(screen: dict) -> None:
+    """The verdict table starts in the top half of the first screen, and no number drawn on
+    that screen is above 1e6 in size (a collision penalty leaking into a mean is 1e10)."""
+    assert screen["table"] is not None, "no verdict table"
+    assert 0 <= screen["table"]["top"] < 0.5 * screen["height"], (
+        f"the verdict table starts at {screen['table']['top']} px, not on the first screen")
+    numbers = [float(m) for text in screen["texts"] for m in _NUMBER.findall(text)]
+    assert len(numbers) >= 10, "no numbers read: the probe is broken"
+    large = [x for x in numbers if abs(x) > 1e6]
+    assert not large, f"numbers above 1e6 on the first screen: {large}"
+
 
 #: Not the defaults (100 and 0.2 m/s): the report must show these.
 POPULATION, SPEED = 30, 0.25
@@ -168,3 +203,51 @@ def test_wide_tables_of_the_report_fit_or_scroll_at_1400_px(reproduction, browse
                  "Table 7: J of each controller on each path"):
         # checked above: it fits its column, or its box scrolls and holds all of it
         assert name in tables and tables[name]["box_right"] <= load.probe["viewport"] + 0.5
+
+
+@pytest.mark.slow
+def test_the_reports_first_screen_is_its_verdict_table_without_runaway_numbers(
+        reproduction, browser):
+    out, _, _ = reproduction
+    load = browser.load(out / "report.html", width=WIDTH, height=HEIGHT, probe=FIRST_SCREEN)
+    assert load.errors == [] and load.status_state == "ready", load.status
+    assert_first_screen_is_the_verdict_table(load.probe)
+
+
+def test_the_first_screen_check_fails_on_reports_built_to_fail_it(tmp_path, browser):
+    """Negative controls: a mean of colliding runs (1e10 penalty) in the verdict table, and
+    a report whose long table comes before its verdicts."""
+    from uuvkit.report import Report
+
+    leaky = Report("leaky means")
+    for k in range(6):
+        leaky.add_claim(f"claim {k}", True, {"ica mean": 9.5 + k, "pso mean": 9.7 + k})
+    leaky.add_claim("ICA beats PSO", False, {"ica mean": 2e9, "ICA below PSO (%)": -1.38e10})
+    got = browser.load(leaky.write_html(tmp_path / "leaky.html"), width=WIDTH, height=HEIGHT,
+                       probe=FIRST_SCREEN)
+    with pytest.raises(AssertionError, match=r"above 1e6.*2000000000\.0"):
+        assert_first_screen_is_the_verdict_table(got.probe)
+    late = Report("late verdicts")
+    late.introduction = " ".join(["A long introduction that says 12.5 things."] * 120)
+    late.add_claim("c", True, {"x": 1.0})
+    got = browser.load(late.write_html(tmp_path / "late.html"), width=WIDTH, height=HEIGHT,
+                       probe=FIRST_SCREEN)
+    with pytest.raises(AssertionError, match="not on the first screen"):
+        assert_first_screen_is_the_verdict_table(got.probe)
+
+
+@pytest.mark.slow
+def test_the_report_fits_the_page_size_limit_and_still_draws_its_figures(reproduction,
+                                                                          browser):
+    """The reproduction report (the demo's, at test sizes: every figure and view the demo
+    has) stays under 5 MB, and its views are drawn from the packed library."""
+    out, _, report = reproduction
+    page = out / "report.html"
+    assert len(report.figures) >= 15 and len(report.views) == 3
+    assert page.stat().st_size <= PAGE_LIMIT, f"{page.stat().st_size} bytes"
+    load = browser.load(page)
+    assert load.status_state == "ready" and load.errors == [], load.status
+    assert load.status["canvases"] == [1, 1, 1]  # plotly ran: a WebGL canvas per view
+    # and it drew the scene: more than a blank box of the views' background
+    for image in load.views:
+        assert (image.std(axis=(0, 1)) > 10).all()

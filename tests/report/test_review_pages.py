@@ -25,8 +25,8 @@ WIDTH, HEIGHT = 1400, 1000
 #: Most time a review page may take to draw (s): the harbour's seabed and meshes in software
 #: WebGL on a loaded 2-core machine take a minute; the limit catches a page that never ends.
 REVIEW_TIMEOUT = 240.0
-#: The page size limit of the issue: 5 MB (plotly.js alone is 4.8 MB of it).
-PAGE_LIMIT = 5 * 2 ** 20
+#: The page size limit of the issue: 5 MB (plotly.js, gzip-packed, is 2 MB of it).
+PAGE_LIMIT = 5_000_000
 
 #: Per view: its box on the page, and the names plotly shows in its legend and its traces'.
 PROBE = """JSON.parse(JSON.stringify(Array.prototype.map.call(
@@ -39,6 +39,18 @@ PROBE = """JSON.parse(JSON.stringify(Array.prototype.map.call(
             traces: (el.data || []).map(function (t) {
               return {name: t.name, type: t.type, showlegend: t.showlegend}; })};
   })))"""
+
+
+#: The verdict banner's box and text, and the first legs table's box and column names.
+VERDICT = """JSON.parse(JSON.stringify((function () {
+  var v = document.getElementById('verdict');
+  var legs = document.querySelector('table[data-table="Legs"]');
+  function box(el) { if (!el) { return null; } var r = el.getBoundingClientRect();
+    return {top: r.top, bottom: r.bottom}; }
+  return {verdict: v && Object.assign(box(v), {text: v.textContent}),
+          legs: legs && Object.assign(box(legs), {columns: Array.prototype.map.call(
+            legs.querySelectorAll('th'), function (th) { return th.textContent; })})};
+})()))"""
 
 
 def rgb(hex_colour: str) -> np.ndarray:
@@ -69,6 +81,27 @@ def assert_start_and_goal_on_screen(image: np.ndarray) -> None:
     scene = image[:, int(0.25 * image.shape[1]):]
     assert pixels_of(scene, START_COLOR) >= 8, "start is not on screen"
     assert pixels_of(scene, GOAL_COLOR) >= 8, "goal is not on screen"
+
+
+def assert_verdict_first(page: dict, views: list[dict]) -> None:
+    """The verdict, in words, is the first thing on the page: above the 3-D view and on the
+    first screen."""
+    verdict = page["verdict"]
+    assert verdict is not None, "no verdict on the page"
+    assert re.match(r"(SAFE|UNSAFE|SUCCESS|FAILED): \w", verdict["text"]), verdict["text"]
+    assert 0 <= verdict["top"] and verdict["bottom"] <= min(views[0]["top"], HEIGHT) + 0.5, (
+        "the verdict is not above the picture on the first screen")
+
+
+LEG_COLUMNS = ["leg", "length_m", "smallest_clearance_m", "where (x, y, z m)", "safe"]
+
+
+def assert_legs_table(page: dict, rows: list, legs: int) -> None:
+    """A table of every leg with its index, length, smallest clearance, where and safe, right
+    under the picture's summary (before the chart)."""
+    assert page["legs"] is not None, "no table of legs"
+    assert page["legs"]["columns"][:5] == LEG_COLUMNS, page["legs"]["columns"]
+    assert [int(row[0][1]) for row in rows] == list(range(legs)), "not one row per leg"
 
 
 def assert_every_controller(views: list[dict], controllers: list[str]) -> None:
@@ -161,7 +194,9 @@ def page_of(result: Path) -> Path:
 
 
 def load(browser, page: Path):
-    got = browser.load(page, REVIEW_TIMEOUT, width=WIDTH, height=HEIGHT, probe=PROBE)
+    got = browser.load(page, REVIEW_TIMEOUT, width=WIDTH, height=HEIGHT,
+                       probe=f"[{PROBE}, {VERDICT}]")
+    got.probe, got.page = got.probe  # the views, and the verdict and legs
     assert got.errors == [] and got.status_state == "ready", got.status
     assert page.stat().st_size <= PAGE_LIMIT, f"{page}: {page.stat().st_size} bytes"
     return got
@@ -183,7 +218,7 @@ def test_plan_page_opens_on_its_picture_with_every_layer_named(tmp_path, browser
     assert_start_and_goal_on_screen(got.views[0])
     # the chart reads latitude and longitude, and the summary is in words with units
     assert "54.3" in got.html and "\u00b0N" in got.html
-    assert re.search(r"Path length 121 m", got.html)
+    assert re.search(r"Path length 120.60 m", got.html)  # to the centimetre
     assert "Certified collision-free" in got.html
 
 
@@ -241,18 +276,85 @@ def test_track_page_shows_every_controller_with_time_plots(tmp_path, browser):
 def test_mission_page_says_the_verdict_first_and_lists_the_legs(tmp_path, browser, tables_of):
     page = page_of(mission_findings(tmp_path))
     got = load(browser, page)
-    verdict = got.html.index('id="verdict"')
-    assert verdict < got.html.index('class="uuvkit-view')  # the verdict before the picture
-    assert "UNSAFE: 1 of 3 legs" in got.html
+    assert_verdict_first(got.page, got.probe)
+    assert "UNSAFE: 1 of 3 legs" in got.page["verdict"]["text"]
     assert_in_first_screen(got.probe[0])
     assert_legend_names(got.probe[0], {"harbour-seabed", "pier", "hull", "UNSAFE leg 0",
                                        "closest approach of each leg"})
     legs = tables_of(got.html)["Legs"]
-    assert [[c for c, _, _ in row] for row in legs][0] == [
-        "leg", "length_m", "smallest_clearance_m", "where (x, y, z m)", "safe"]
-    first = {c: v for c, v, _ in legs[0]}
-    assert float(first["length_m"]) == pytest.approx(np.hypot(60.0, 3.0))
-    assert first["safe"] == "false" and float(first["smallest_clearance_m"]) == 0.0002
+    assert_legs_table(got.page, legs, 3)
+    assert got.page["legs"]["top"] < got.probe[1]["top"]  # the legs before the chart
+    first = {c: (v, text) for c, v, text in legs[0]}
+    assert float(first["length_m"][0]) == pytest.approx(np.hypot(60.0, 3.0))
+    assert first["length_m"][1] == "60.07"  # to the centimetre
+    assert first["safe"][0] == "false" and float(first["smallest_clearance_m"][0]) == 0.0002
+    assert first["where (x, y, z m)"][1] == "-3.00, 47.20, -4.00"
+
+
+@pytest.fixture(scope="module")
+def harbour_flight(tmp_path_factory):
+    """``uuvkit fly``'s flight.json of a mission past the pier, flown by the closed loop
+    (BlueROV2, IT2FLC, 0.5 m/s, 0.5 m clearance): legs 0 and 1 pass too close."""
+    from uuvkit.guidance.los import WaypointGuidance
+    from uuvkit.simulation.flight import fly_route
+
+    scene = resolve_scene("harbour")
+    points = np.array([[-60.0, 50.0, -4.0], [0.0, 47.0, -4.0], [30.0, 46.0, -4.0],
+                       [60.0, 45.0, -4.0]])
+    guidance = WaypointGuidance(points=points, ground_speeds=np.full(3, 0.5))
+    result = fly_route(guidance, scene=scene, vehicle="BlueROV2", controller="it2",
+                       clearance=0.5)
+    path = tmp_path_factory.mktemp("fly") / "flight.json"
+    path.write_text(json.dumps({**result.to_json(), "scene": scene_to_mapping(scene)}))
+    return path
+
+
+@pytest.mark.slow
+def test_fly_page_says_the_verdict_first_and_lists_the_legs(harbour_flight, browser,
+                                                           tables_of):
+    flight = json.loads(harbour_flight.read_text())
+    got = load(browser, page_of(harbour_flight))
+    assert_verdict_first(got.page, got.probe)
+    assert got.page["verdict"]["text"].startswith("FAILED: arrived after 236 s")
+    assert "does NOT keep 1.00 m" in got.page["verdict"]["text"]
+    assert_in_first_screen(got.probe[0])
+    layers = {"harbour-seabed", "pier", "hull", "mission", "flown track",
+              "closest approach on each leg", "start", "goal"}
+    assert_legend_names(got.probe[0], layers)
+    assert_legend_names(got.probe[1], layers)
+    assert_start_and_goal_on_screen(got.views[0])
+    legs = tables_of(got.html)["Legs"]
+    assert_legs_table(got.page, legs, 3)
+    rows = [{c: v for c, v, _ in row} for row in legs]
+    # the legs' smallest clearances, measured at the track's recorded samples (every 0.1 s
+    # at 0.5 m/s: 5 cm apart), come within a centimetre of the flight's own at full rate
+    smallest = min(float(r["smallest_clearance_m"]) for r in rows)
+    assert flight["min_clearance_m"] - 1e-9 <= smallest <= flight["min_clearance_m"] + 0.01
+    assert [r["safe"] for r in rows] == [
+        "true" if float(r["smallest_clearance_m"]) >= 0 else "false" for r in rows]
+    assert rows[0]["safe"] == "false"  # past the pilings
+
+
+@pytest.mark.slow
+def test_the_verdict_and_legs_checks_fail_on_a_page_built_to_fail_them(tmp_path, browser,
+                                                                      tables_of):
+    """Negative controls: the mission page without its verdict, its legs table among the
+    details (after the chart) and without the smallest clearance."""
+    from uuvkit.report.tables import Table
+
+    review = view_report(read_results(mission_findings(tmp_path)))
+    review.banner = None
+    review.lead_tables.clear()
+    legs = next(t for t in review.tables if t.name == "Legs")
+    keep = [c for c in legs.columns if c != "smallest_clearance_m"]
+    review.tables[review.tables.index(legs)] = Table.from_rows(
+        "Legs", [{c: row[c] for c in keep} for row in legs.as_dicts()], columns=keep)
+    got = load(browser, review.write_html(tmp_path / "bad.html"))
+    with pytest.raises(AssertionError, match="no verdict"):
+        assert_verdict_first(got.page, got.probe)
+    with pytest.raises(AssertionError, match="smallest_clearance_m|where"):
+        assert_legs_table(got.page, tables_of(got.html)["Legs"], 3)
+    assert got.page["legs"]["top"] > got.probe[1]["top"]  # below the chart, in the details
 
 
 def test_the_report_opens_on_its_verdict_table():

@@ -126,3 +126,30 @@ def test_decimate_keeps_ends_order_and_limit(n, max_points):
         assert len(kept) <= max_points
         # evenly thinned: no gap more than twice the ideal spacing
         assert np.diff(kept[:, 0]).max() <= 2 * (n - 1) / (max_points - 1) + 1
+
+
+def test_the_chart_draws_the_current_as_arrows_coloured_by_speed():
+    from uuvkit.report.chart import chart_figure
+    from uuvkit.scene import resolve_scene, scene_to_mapping
+
+    scene = resolve_scene("tidal-channel")
+    mapping = scene_to_mapping(scene)
+    path = np.array([scene.start, scene.goal], dtype=float)
+    figure = chart_figure(mapping, {"fastest path": path})
+    arrows = [t for t in figure.data if t.name and t.name.startswith("current at z")]
+    assert len(arrows) == 1
+    arrow = arrows[0]
+    assert arrow.marker.symbol == "arrow" and arrow.marker.showscale
+    assert arrow.marker.colorbar.title.text == "current (m/s)"
+    points = np.column_stack([arrow.x, arrow.y, np.full(len(arrow.x), path[0, 2])])
+    velocity = np.asarray(scene.current.velocity(points, 0.0))[:, :2]
+    speed = np.hypot(velocity[:, 0], velocity[:, 1])
+    assert len(points) >= 100 and np.allclose(arrow.marker.color, speed, rtol=1e-6)
+    assert arrow.marker.cmin == 0.0 and arrow.marker.cmax == pytest.approx(speed.max())
+    # each arrow points downstream: its angle is clockwise from north (plotly's markers)
+    heading = np.radians(np.asarray(arrow.marker.angle, dtype=float))
+    unit = velocity / speed[:, None]
+    assert np.allclose(np.column_stack([np.sin(heading), np.cos(heading)]), unit, atol=1e-5)
+    # a scene without a current has no arrows
+    still = chart_figure(scene_to_mapping(resolve_scene("harbour")), {"p": path})
+    assert not [t for t in still.data if t.name and t.name.startswith("current")]

@@ -3,7 +3,8 @@
 Seabed depth as filled contours (shallow light, deep dark blue: :data:`layers.DEPTH_SCALE`)
 with labelled lines, obstacles' footprints (the convex hull of each connected piece of its
 surface, projected on the horizontal), paths coloured by depth (or by any value given, such as
-speed) with a colour bar, start and goal. Axes are east and north in metres at equal scale;
+speed) with a colour bar, the current as arrows coloured by speed (with its own colour bar),
+start and goal. Axes are east and north in metres at equal scale;
 when the scene has an ``[origin]`` each tick also reads its latitude or longitude (WGS 84,
 through the scene's local tangent plane).
 """
@@ -189,6 +190,54 @@ def path_trace(go: Any, name: str, xyz: FloatArray, colour: str,
     return [line, markers]
 
 
+#: Arrows along the longer side of the chart's current field (as many per metre across).
+CHART_ARROWS = 24
+
+
+def current_chart_trace(go: Any, scene: Mapping[str, Any],
+                        paths: Mapping[str, ArrayLike] | None) -> Any:
+    """The scene's current as arrows on the chart (None without a current): a grid of
+    :data:`CHART_ARROWS` along the longer side, as dense across, at the paths' median depth (the middle of the bounds
+    without a path), at the current's first time, pointing downstream, coloured by speed
+    with a colour bar (the 3-D view's speed scale)."""
+    if "current" not in scene:
+        return None
+    from uuvkit.report.layers import SPEED_SCALE
+    from uuvkit.scene import scene_from_mapping
+
+    sc = scene_from_mapping(scene)
+    if sc.current is None:
+        return None
+    lower, upper = np.asarray(sc.bounds_min, float), np.asarray(sc.bounds_max, float)
+    depths = [np.asarray(p, float)[:, 2] for p in (paths or {}).values()]
+    z = float(np.median(np.concatenate(depths))) if depths else 0.5 * (lower[2] + upper[2])
+    # one spacing both ways: CHART_ARROWS along the longer side
+    step = float(np.max(upper[:2] - lower[:2])) / (CHART_ARROWS + 1)
+    xs, ys = (lower[k] + np.arange(step, upper[k] - lower[k] - 0.5 * step, step)
+              for k in (0, 1))
+    gx, gy = np.meshgrid(xs, ys)
+    points = np.column_stack([gx.ravel(), gy.ravel(), np.full(gx.size, z)])
+    velocity = np.asarray(sc.current.velocity(points, 0.0), dtype=float)
+    speed = np.hypot(velocity[:, 0], velocity[:, 1])
+    moving = speed > 0.0
+    if not np.any(moving):
+        return None
+    # a marker's angle is clockwise from north (up): east is 90 degrees
+    angle = np.degrees(np.arctan2(velocity[moving, 0], velocity[moving, 1]))
+    return go.Scatter(
+        x=points[moving, 0].astype(np.float32), y=points[moving, 1].astype(np.float32),
+        mode="markers", name=f"current at z = {z:.3g} m",
+        marker={"symbol": "arrow", "angle": angle.astype(np.float32), "size": 13,
+                "color": speed[moving].astype(np.float32), "cmin": 0.0,
+                "cmax": float(np.max(speed)), "colorscale": [list(c) for c in SPEED_SCALE],
+                "line": {"width": 0.5, "color": "#5a3a1a"}, "showscale": True,
+                "colorbar": {"title": {"text": "current (m/s)"}, "x": 1.0, "len": 0.45,
+                             "y": 0.25, "thickness": 14}},
+        customdata=np.column_stack([velocity[moving, :2], speed[moving]]).astype(np.float32),
+        hovertemplate="current %{customdata[0]:.3f}, %{customdata[1]:.3f} m/s (speed "
+                      "%{customdata[2]:.3f} m/s)<extra></extra>")
+
+
 def chart_figure(scene: Mapping[str, Any], paths: Mapping[str, ArrayLike] | None = None,
                  *, values: Mapping[str, tuple[str, ArrayLike]] | None = None,
                  highlights: Mapping[str, ArrayLike] | None = None,
@@ -224,6 +273,9 @@ def chart_figure(scene: Mapping[str, Any], paths: Mapping[str, ArrayLike] | None
     if contour is not None:
         traces.append(contour)
     traces += obstacle_footprint_traces(go, scene)
+    current = current_chart_trace(go, scene, paths)
+    if current is not None:
+        traces.append(current)
     colours = assign_colours(str(n) for n in paths or {})
     for k, (name, polyline) in enumerate((paths or {}).items()):
         xyz = np.asarray(polyline, dtype=float)

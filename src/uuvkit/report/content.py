@@ -223,6 +223,9 @@ class ReportContent:
     #: ``(state, text)`` shown before everything (check-mission / fly: ``"safe"`` or
     #: ``"unsafe"`` and the verdict in words), or None.
     banner: tuple[str, str] | None = None
+    #: Names of tables a review page shows under its summary, before the other pictures (the
+    #: legs of check-mission and fly), not among the details.
+    lead_tables: list[str] = field(default_factory=list)
 
     def add_table(
         self,

@@ -332,9 +332,11 @@ def _sections(report: ReportContent) -> list[tuple[str, str, str]]:
              + "".join(render_view(v, i) for i, v in enumerate(report.views, 1)))
     if report.views and report.layout != "review":
         sections.append(views)
-    if report.tables:
+    details = [t for t in report.tables
+               if report.layout != "review" or t.name not in report.lead_tables]
+    if details:
         sections.append(("tables", "Tables" if report.layout != "review" else "Details",
-                         "".join(render_table(t) for t in report.tables)))
+                         "".join(render_table(t) for t in details)))
     if report.figures:
         sections.append(("figures", "Figures", "".join(
             render_figure(f, i) for i, f in enumerate(report.figures, 1))))
@@ -351,7 +353,8 @@ def _sections(report: ReportContent) -> list[tuple[str, str, str]]:
 
 
 def _lead(report: ReportContent) -> str:
-    """What a review page opens on: the verdict banner, the pictures, the summary in words."""
+    """What a review page opens on: the verdict banner, the first picture, the summary in
+    words and the lead tables (legs), then the other pictures."""
     if report.layout != "review":
         return ""
     out = ""
@@ -364,6 +367,7 @@ def _lead(report: ReportContent) -> str:
     if report.summary:
         out += ('<ul class="summary" id="summary">'
                 + "".join(f"<li>{_e(line)}</li>" for line in report.summary) + "</ul>")
+    out += "".join(render_table(t) for t in report.tables if t.name in report.lead_tables)
     return out + "".join(views[1:])
 
 

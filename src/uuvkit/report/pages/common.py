@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 from typing import TYPE_CHECKING, Any
 
-from uuvkit.report.numbers import unit_of
+from uuvkit.report.numbers import format_number, unit_of
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -43,6 +43,11 @@ def scalar(data: dict[str, Any], key: str) -> float | None:
     if isinstance(value, bool) or not isinstance(value, int | float):
         return None
     return float(value)
+
+
+def where_text(point: Any) -> str:
+    """A position ``(x, y, z)`` in m as text, rounded as lengths are (to the centimetre)."""
+    return ", ".join(format_number(float(v), "m") for v in point)
 
 
 def slug_name(text: str) -> str:

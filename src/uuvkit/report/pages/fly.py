@@ -1,6 +1,7 @@
 """The page of a flown mission (``flight.json`` of ``uuvkit fly``): the verdict first, the
-flown track beside the waypoints in the scene, the legs (index, length, commanded and flown
-ground speed, held) and the track's smallest clearance, marked where it happened."""
+flown track beside the waypoints in the scene with each leg's closest approach marked, and a
+table of legs (index, length, smallest clearance, where, safe, commanded and flown ground
+speed, held)."""
 
 from __future__ import annotations
 
@@ -9,50 +10,93 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from uuvkit.report.numbers import quantity
-from uuvkit.report.pages.common import add_details, add_scene_views, scalar
+from uuvkit.report.pages.common import add_details, add_scene_views, scalar, where_text
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
     from uuvkit.report.result_view import ResultView
 
 
-def verdict(data: dict[str, Any]) -> tuple[str, str]:
-    """``(state, sentence)`` from the flight's success and message."""
+def verdict(data: dict[str, Any], scene_clearance: float,
+            rows: list[dict[str, Any]]) -> tuple[str, str]:
+    """``(state, sentence)``: arrived, and whether the flown track kept the required
+    clearance (the scene's plus the flight's), with the margin and the legs that did not."""
     ok = bool(data.get("success"))
-    return ("safe" if ok else "unsafe",
-            ("SUCCESS: " if ok else "FAILED: ") + str(data.get("message", "")))
+    arrival, planned = scalar(data, "arrival_time_s"), scalar(data, "planned_time_s")
+    text = "SUCCESS: " if ok else "FAILED: "
+    if data.get("arrived") and arrival is not None:
+        text += f"arrived after {quantity(arrival, 's')}" + (
+            f" (planned {quantity(planned, 's')})" if planned is not None else "")
+    else:
+        text += "did not arrive"
+    required = scene_clearance + (scalar(data, "clearance_m") or 0.0)
+    bound, smallest = scalar(data, "clearance_bound_m"), scalar(data, "min_clearance_m")
+    margin = bound if bound is not None else smallest
+    if margin is None:
+        return ("safe" if ok else "unsafe"), text + "."
+    kind = str(data.get("clearance_kind") or "sampled")
+    kept = margin >= 0.0
+    text += (f"; the flown track {'keeps' if kept else 'does NOT keep'} "
+             f"{quantity(required, 'm')} from every solid ({kind} margin "
+             f"{quantity(margin, 'm')})")
+    unsafe = [str(r["leg"]) for r in rows if r.get("safe") is False]
+    if unsafe:
+        text += f", not on leg {', '.join(unsafe)}"
+    return ("safe" if ok else "unsafe"), text + "."
 
 
-def leg_rows(data: dict[str, Any]) -> list[dict[str, Any]]:
-    """One row per leg: index, length (m), commanded and flown ground speed (m/s), held."""
-    return [{"leg": leg.get("leg"), "length_m": leg.get("length_m"),
-             "commanded_ground_speed_m_s": leg.get("commanded_ground_speed_m_s"),
-             "flown_ground_speed_m_s": leg.get("flown_ground_speed_m_s"),
-             "held": leg.get("held")} for leg in data.get("legs") or []]
-
-
-def closest_point(view: ResultView) -> Any:
-    """Where the flown track came closest to the solids (None without a scene field)."""
+def track_clearance(view: ResultView) -> Any:
+    """The flown track's distance beyond the required clearance at each sample (m; the
+    scene's clearance plus the flight's ``clearance_m``, as ``uuvkit fly`` measures it), or
+    None without a track."""
     track = view.trajectories.get("flown track")
     if track is None:
         return None
     from uuvkit.scene import scene_from_mapping
 
-    field = scene_from_mapping(view.scene).field()
-    distance = np.asarray(field(track), dtype=float)
-    return track[int(np.argmin(distance))][None]
+    scene = scene_from_mapping(view.scene)
+    extra = scalar(view.data, "clearance_m") or 0.0
+    field = scene.field(clearance=extra) if extra > 0 else scene.field()
+    return np.asarray(field(track), dtype=float)
+
+
+def leg_rows(data: dict[str, Any], track: Any, distance: Any) -> list[dict[str, Any]]:
+    """One row per leg: index, length (m), the flown track's smallest clearance on it (m,
+    beyond the required one), where, safe (clearance kept), commanded and flown ground speed
+    (m/s), held."""
+    legs_of = np.asarray((data.get("track") or {}).get("leg") or [], dtype=float)
+    rows = []
+    for leg in data.get("legs") or []:
+        row: dict[str, Any] = {"leg": leg.get("leg"), "length_m": leg.get("length_m")}
+        on = (np.flatnonzero(legs_of == leg.get("leg")) if distance is not None
+              and legs_of.size == len(distance) else np.array([], dtype=int))
+        if on.size:
+            k = int(on[np.argmin(distance[on])])
+            row |= {"smallest_clearance_m": float(distance[k]),
+                    "where (x, y, z m)": where_text(track[k]),
+                    "safe": bool(distance[k] >= 0.0)}
+        else:
+            row |= {"smallest_clearance_m": None, "where (x, y, z m)": None, "safe": None}
+        rows.append(row | {"commanded_ground_speed_m_s": leg.get("commanded_ground_speed_m_s"),
+                           "flown_ground_speed_m_s": leg.get("flown_ground_speed_m_s"),
+                           "held": leg.get("held")})
+    return rows
+
+
+def closest_points(track: Any, distance: Any, legs_of: Any) -> Any:
+    """``(n, 3)``: where the track came closest on each leg it flew."""
+    points = [track[on[np.argmin(distance[on])]] for leg in np.unique(legs_of)
+              if (on := np.flatnonzero(legs_of == leg)).size]
+    return np.array(points).reshape(-1, 3)
 
 
 def add_page(report: Report, view: ResultView) -> None:
-    """Verdict banner, scene views with the closest approach, summary, legs, details."""
+    """Verdict banner, scene view with each leg's closest approach, summary, legs table,
+    chart, details."""
     data = view.data
-    report.banner = verdict(data)
-    arrival, planned = scalar(data, "arrival_time_s"), scalar(data, "planned_time_s")
-    line = (f"Arrived after {quantity(arrival, 's')}" if arrival is not None
-            else "Did not arrive")
-    if planned is not None:
-        line += f" (planned {quantity(planned, 's')})"
-    report.summary.append(line + ".")
+    track, distance = view.trajectories.get("flown track"), track_clearance(view)
+    rows = leg_rows(data, track, distance)
+    report.banner = verdict(data, float(view.scene.get("clearance") or 0.0), rows)
     rms, worst = scalar(data, "cross_track_rms_m"), scalar(data, "cross_track_max_m")
     if rms is not None and worst is not None:
         report.summary.append(f"Cross-track error RMS {quantity(rms, 'm')}, largest "
@@ -61,9 +105,14 @@ def add_page(report: Report, view: ResultView) -> None:
     if closest is not None:
         report.summary.append(f"Smallest clearance of the flown track {quantity(closest, 'm')} "
                               "beyond the required clearance (negative: inside).")
-    where = closest_point(view)
-    if where is not None:
-        view.highlights["closest approach of the track"] = where
+    legs_of = np.asarray((data.get("track") or {}).get("leg") or [], dtype=float)
+    if distance is not None and legs_of.size == len(distance):
+        view.highlights["closest approach on each leg"] = closest_points(track, distance,
+                                                                         legs_of)
     add_scene_views(report, view)
-    report.add_table("Legs", leg_rows(data))
+    report.add_table("Legs", rows, caption=(
+        "Smallest clearance: the flown track's least distance beyond the required clearance "
+        "on the leg, at the samples flight.json records (negative: inside it); safe: the clearance was kept; held: the commanded "
+        "ground speed was."))
+    report.lead_tables.append("Legs")
     add_details(report, view)

@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from uuvkit.report.numbers import format_number, quantity
-from uuvkit.report.pages.common import add_details, add_scene_views
+from uuvkit.report.numbers import quantity
+from uuvkit.report.pages.common import add_details, add_scene_views, where_text
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -25,11 +25,6 @@ def verdict(legs: list[dict[str, Any]], clearance: float) -> tuple[str, str]:
                         "bounds.")
     return "unsafe", (f"UNSAFE: {len(unsafe)} of {len(legs)} legs cannot be certified at "
                       f"{quantity(clearance, 'm')} clearance (leg {', '.join(map(str, unsafe))}).")
-
-
-def where_text(point: Any) -> str:
-    """A position ``(x, y, z)`` in m as text, to the centimetre."""
-    return ", ".join(format_number(float(v), "m") for v in point)
 
 
 def leg_rows(legs: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -65,4 +60,5 @@ def add_page(report: Report, view: ResultView) -> None:
     report.add_table("Legs", leg_rows(legs), caption=(
         "Smallest clearance: the least distance to the obstacles, seabed and bounds sampled "
         "every 1 cm along the leg; safe: proven (certified) to keep the clearance."))
+    report.lead_tables.append("Legs")
     add_details(report, view)
