@@ -251,3 +251,6 @@ def test_png_figures_are_embedded_with_a_palette_and_look_the_same(tmp_path):
     b = np.asarray(Image.open(io.BytesIO(small)).convert("RGB"), dtype=float)
     assert a.shape == b.shape and np.abs(a - b).mean() < 2.0  # of 255: the same picture
     assert compact_png(b"GIF89a...") == b"GIF89a..."  # not a PNG: as it came
+    clear = io.BytesIO()  # transparency would be lost: as it came
+    Image.new("RGBA", (40, 30), (10, 20, 30, 0)).save(clear, format="PNG")
+    assert compact_png(clear.getvalue()) == clear.getvalue()

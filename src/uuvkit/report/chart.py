@@ -197,9 +197,9 @@ CHART_ARROWS = 24
 def current_chart_trace(go: Any, scene: Mapping[str, Any],
                         paths: Mapping[str, ArrayLike] | None) -> Any:
     """The scene's current as arrows on the chart (None without a current): a grid of
-    :data:`CHART_ARROWS` along the longer side, as dense across, at the paths' median depth (the middle of the bounds
-    without a path), at the current's first time, pointing downstream, coloured by speed
-    with a colour bar (the 3-D view's speed scale)."""
+    :data:`CHART_ARROWS` along the longer side, as dense across, at the paths' median depth
+    (the middle of the bounds without a path), at the current's first time, pointing
+    downstream, coloured by speed with a colour bar (the 3-D view's speed scale)."""
     if "current" not in scene:
         return None
     from uuvkit.report.layers import SPEED_SCALE

@@ -23,7 +23,9 @@ def compact_png(data: bytes) -> bytes:
         return data
     try:
         with Image.open(io.BytesIO(data)) as image:
-            alpha = image.mode in ("RGBA", "LA") and image.getchannel("A").getextrema()[0] < 255
+            lowest = (image.getchannel("A").getextrema()[0]
+                      if image.mode in ("RGBA", "LA") else 255)
+            alpha = isinstance(lowest, int | float) and lowest < 255
             if alpha:  # transparency would be lost: keep the original
                 return data
             reduced = image.convert("RGB").quantize(colors=PALETTE_COLOURS,

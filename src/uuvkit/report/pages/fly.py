@@ -112,7 +112,7 @@ def add_page(report: Report, view: ResultView) -> None:
     add_scene_views(report, view)
     report.add_table("Legs", rows, caption=(
         "Smallest clearance: the flown track's least distance beyond the required clearance "
-        "on the leg, at the samples flight.json records (negative: inside it); safe: the clearance was kept; held: the commanded "
-        "ground speed was."))
+        "on the leg, at the samples flight.json records (negative: inside it); safe: the "
+        "clearance was kept; held: the commanded ground speed was."))
     report.lead_tables.append("Legs")
     add_details(report, view)
