@@ -86,10 +86,10 @@ def assert_table_matches_csv(rows_on_page, csv_path) -> None:
     assert len(rows_on_page) == len(body)
     for cells, record in zip(rows_on_page, body, strict=True):
         assert [c for c, _, _ in cells] == header
-        for (_, value, text), raw in zip(cells, record, strict=True):
+        for (column, value, text), raw in zip(cells, record, strict=True):
             expected = parse_cell(raw)
             assert parse_cell(value) == expected  # the exact value, to the last bit
-            assert text == format_cell(expected)  # and the shown text is its rounding
+            assert text == format_cell(expected, column)  # and the shown text its rounding
 
 
 @pytest.mark.slow

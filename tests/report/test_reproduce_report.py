@@ -124,9 +124,9 @@ def test_report_opens_offline_and_its_tables_equal_the_csv(reproduction, browser
         assert len(rows) == len(body)
         for cells, record in zip(rows, body, strict=True):
             assert [c for c, _, _ in cells] == header
-            for (_, value, text), raw in zip(cells, record, strict=True):
+            for (column, value, text), raw in zip(cells, record, strict=True):
                 assert parse_cell(value) == parse_cell(raw)
-                assert text == format_cell(parse_cell(raw))
+                assert text == format_cell(parse_cell(raw), column)  # rounded as its column
 
 
 @pytest.mark.slow

@@ -70,6 +70,7 @@ tbody tr:hover { background: #fafbfd; }
 .badge.reproduced { background: var(--ok); } .badge.not-reproduced { background: var(--bad); }
 .badge.no-data { background: var(--none); }
 ul.evidence { margin: 0; padding-left: 18px; }
+#claims-table td:nth-child(4) { min-width: 17em; }
 .alternative, .alternative-note, .alternative-evidence { margin-top: 6px; font-size: 13px; }
 figure { margin: 16px 0 28px; }
 figure img { max-width: 100%; height: auto; border: 1px solid var(--line); }

@@ -20,6 +20,7 @@ from uuvkit.experiments import optimizer_study as study_mod
 from uuvkit.experiments import statistics as st
 from uuvkit.report.colours import assign_colours
 from uuvkit.report.document import Report, Verdict
+from uuvkit.report.numbers import format_number
 
 SECTION_TITLE = "Does ICA beat PSO and ABC?"
 _ENV_NAMES = {"env1": "env 1 (open water)", "env2": "env 2 (two cylinders)",
@@ -110,10 +111,11 @@ def performance_profiles(records: Sequence[Mapping[str, Any]], budget: int,
 
 
 def _fmt(value: Any) -> str:
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "n/a"
-        return f"{value:.3g}"
+    """A tuned parameter's value (unitless: :func:`uuvkit.report.numbers.format_number`)."""
+    if isinstance(value, float) and math.isnan(value):
+        return "n/a"
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return format_number(value)
     return str(value)
 
 
@@ -133,14 +135,15 @@ def explain_study_row(row: Mapping[str, Any]) -> str:
     alpha = study_mod.ALPHA
     fried = row.get("friedman_p")
     if isinstance(fried, float) and math.isfinite(fried):
-        overall = (f"Friedman p = {fried:.2g}: the contenders' costs "
+        overall = (f"Friedman p = {format_number(fried, 'p')}: the contenders' costs "
                    + ("differ somewhere" if fried <= alpha else "do not differ detectably"))
     else:
         overall = "too few seeds for Friedman's test"
     if row.get("underpowered"):
         paired = (f"with {row['blocks']} seeds no paired comparison can reach {alpha:g} after "
-                  f"Holm (smallest possible p {row.get('smallest_reachable_p', math.nan):.3g}"
-                  "), so this cell cannot decide the claim")
+                  "Holm (smallest possible p "
+                  f"{format_number(row.get('smallest_reachable_p', math.nan), 'p')}), so this "
+                  "cell cannot decide the claim")
     else:
         paired = (f"paired Wilcoxon tests, Holm-corrected at {alpha:g}: {row['verdict']}")
     return f"{overall}; {paired}. A12 = P(ICA's cost < rival's)."
