@@ -370,3 +370,17 @@ def test_the_report_opens_on_its_verdict_table():
     assert body.index('id="claims"') < body.index('id="tables"')
     assert body.count('<details class="section"') == 2
     assert 'id="toc"' in text and 'href="#claims"' in text
+
+
+@pytest.mark.slow
+def test_a_flight_without_leg_indices_shows_no_clearances_rather_than_wrong_ones(
+        harbour_flight, tmp_path):
+    flight = json.loads(harbour_flight.read_text())
+    for broken in (["a"] * len(flight["track"]["leg"]), flight["track"]["leg"][:-1], None):
+        flight["track"]["leg"] = broken
+        path = tmp_path / "flight.json"
+        path.write_text(json.dumps(flight))
+        review = view_report(read_results(path))
+        legs = next(t for t in review.tables if t.name == "Legs").as_dicts()
+        assert len(legs) == 3 and all(row["smallest_clearance_m"] is None for row in legs)
+        assert "closest approach on each leg" not in review.views[0].spec

@@ -60,16 +60,30 @@ def track_clearance(view: ResultView) -> Any:
     return np.asarray(field(track), dtype=float)
 
 
+def leg_indices(data: dict[str, Any], samples: int) -> Any:
+    """``(samples,)`` the leg of each recorded track sample (``track.leg``), or None when the
+    file has none or they do not match the track (an older or edited file: the legs table
+    then shows no clearances rather than wrong ones)."""
+    track = data.get("track")
+    legs = track.get("leg") if isinstance(track, dict) else None
+    if not isinstance(legs, list) or len(legs) != samples or not all(
+            isinstance(v, int | float) and not isinstance(v, bool) for v in legs):
+        return None
+    return np.asarray(legs, dtype=float)
+
+
 def leg_rows(data: dict[str, Any], track: Any, distance: Any) -> list[dict[str, Any]]:
     """One row per leg: index, length (m), the flown track's smallest clearance on it (m,
     beyond the required one), where, safe (clearance kept), commanded and flown ground speed
     (m/s), held."""
-    legs_of = np.asarray((data.get("track") or {}).get("leg") or [], dtype=float)
+    legs_of = None if distance is None else leg_indices(data, len(distance))
     rows = []
     for leg in data.get("legs") or []:
+        if not isinstance(leg, dict):
+            continue
         row: dict[str, Any] = {"leg": leg.get("leg"), "length_m": leg.get("length_m")}
-        on = (np.flatnonzero(legs_of == leg.get("leg")) if distance is not None
-              and legs_of.size == len(distance) else np.array([], dtype=int))
+        on = (np.flatnonzero(legs_of == leg.get("leg")) if legs_of is not None
+              else np.array([], dtype=int))
         if on.size:
             k = int(on[np.argmin(distance[on])])
             row |= {"smallest_clearance_m": float(distance[k]),
@@ -105,8 +119,8 @@ def add_page(report: Report, view: ResultView) -> None:
     if closest is not None:
         report.summary.append(f"Smallest clearance of the flown track {quantity(closest, 'm')} "
                               "beyond the required clearance (negative: inside).")
-    legs_of = np.asarray((data.get("track") or {}).get("leg") or [], dtype=float)
-    if distance is not None and legs_of.size == len(distance):
+    legs_of = None if distance is None else leg_indices(data, len(distance))
+    if legs_of is not None:
         view.highlights["closest approach on each leg"] = closest_points(track, distance,
                                                                          legs_of)
     add_scene_views(report, view)
