@@ -17,6 +17,7 @@ import pytest
 
 from uuvkit.cli.main import main
 from uuvkit.report import Report, scene_figure
+from uuvkit.report.colours import SERIES_COLOURS
 from uuvkit.report.tables import format_cell, parse_cell
 from uuvkit.report.view3d import OBSTACLE_COLOR, PALETTE
 
@@ -85,10 +86,10 @@ def assert_table_matches_csv(rows_on_page, csv_path) -> None:
     assert len(rows_on_page) == len(body)
     for cells, record in zip(rows_on_page, body, strict=True):
         assert [c for c, _, _ in cells] == header
-        for (_, value, text), raw in zip(cells, record, strict=True):
+        for (column, value, text), raw in zip(cells, record, strict=True):
             expected = parse_cell(raw)
             assert parse_cell(value) == expected  # the exact value, to the last bit
-            assert text == format_cell(expected)  # and the shown text is its rounding
+            assert text == format_cell(expected, column)  # and the shown text its rounding
 
 
 @pytest.mark.slow
@@ -123,7 +124,7 @@ def test_report_page_in_chromium(tmp_path, browser, tables_of):
 
     load = browser.load(page)
     assert_clean_load(load, page, views=1)
-    assert_drawn(load.views[0], [PALETTE[0], PALETTE[1]])  # path ICA, trajectory PID
+    assert_drawn(load.views[0], [SERIES_COLOURS["ica"], SERIES_COLOURS["pid"]])  # their own
     tables = tables_of(load.html)
     assert_table_matches_csv(tables["runs"], runs)
     table7 = {cells[0][1]: {c: parse_cell(v) for c, v, _ in cells} for cells in tables["Table 7"]}
@@ -146,7 +147,8 @@ def test_view_page_in_chromium(tmp_path, browser, tables_of):
 
     load = browser.load(page)
     assert_clean_load(load, page, views=2, webgl=1)  # the 3-D view and the chart
-    assert_drawn(load.views[0], [PALETTE[0], PALETTE[1]])  # planned path, trajectory
+    # the planned path in the first free colour, the IT2FLC trajectory in its own
+    assert_drawn(load.views[0], [PALETTE[0], SERIES_COLOURS["it2"]])
     details = {cells[0][1]: (parse_cell(cells[1][1]), cells[2][1])
                for cells in tables_of(load.html)["Details"]}
     assert details == {"controller": ("IT2FLC", ""), "j_index": (0.205, ""),
@@ -189,9 +191,9 @@ def test_a_view_with_bad_data_is_caught(tmp_path, browser):
 
 def test_a_view_without_webgl_library_is_caught(tmp_path, browser):
     """Without plotly (as if scripts failed), the reader is told and the page is marked bad."""
-    from uuvkit.report.html import plotly_js
+    from uuvkit.report.library import packed_plotly
 
-    page = broken_view_page(tmp_path, lambda text: text.replace(plotly_js(), "", 1))
+    page = broken_view_page(tmp_path, lambda text: text.replace(packed_plotly(), "", 1))
     load = browser.load(page)
     assert load.status_state == "error"
     assert any("Plotly is not defined" in e for e in load.status["errors"])

@@ -18,7 +18,9 @@ import numpy as np
 
 from uuvkit.experiments import optimizer_study as study_mod
 from uuvkit.experiments import statistics as st
+from uuvkit.report.colours import assign_colours
 from uuvkit.report.document import Report, Verdict
+from uuvkit.report.numbers import format_number
 
 SECTION_TITLE = "Does ICA beat PSO and ABC?"
 _ENV_NAMES = {"env1": "env 1 (open water)", "env2": "env 2 (two cylinders)",
@@ -42,9 +44,10 @@ def ecdf_figure(panels: Mapping[str, Mapping[str, Any]], path: str | Path) -> Pa
     for ax in axes.reshape(-1)[len(panels):]:
         ax.set_visible(False)
     for ax, (title, panel) in zip(axes.reshape(-1), panels.items(), strict=False):
-        for i, (name, values) in enumerate(panel["ecdf"].items()):
+        colours = assign_colours(panel["ecdf"])
+        for name, values in panel["ecdf"].items():
             style = "-" if name.startswith("ica") or name in study_mod.RIVALS else ":"
-            ax.step(panel["grid"], values, where="post", linestyle=style, color=f"C{i % 10}",
+            ax.step(panel["grid"], values, where="post", linestyle=style, color=colours[name],
                     label=name)
         ax.set_xscale("log")
         ax.set_ylim(-0.02, 1.02)
@@ -69,8 +72,9 @@ def profile_figure(profiles: Mapping[str, Mapping[str, Any]], path: str | Path) 
     fig, axes = plt.subplots(1, max(1, len(profiles)), figsize=(4.8 * max(1, len(profiles)),
                                                                 3.6), squeeze=False)
     for ax, (title, panel) in zip(axes[0], profiles.items(), strict=False):
-        for i, (name, rho) in enumerate(panel["rho"].items()):
-            ax.step(panel["taus"], rho, where="post", color=f"C{i % 10}", label=name)
+        colours = assign_colours(panel["rho"])
+        for name, rho in panel["rho"].items():
+            ax.step(panel["taus"], rho, where="post", color=colours[name], label=name)
         ax.set_xscale("log")
         ax.set_xlabel("tau (cost / best cost of the problem)")
         ax.set_ylabel("fraction of problems")
@@ -107,10 +111,11 @@ def performance_profiles(records: Sequence[Mapping[str, Any]], budget: int,
 
 
 def _fmt(value: Any) -> str:
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "n/a"
-        return f"{value:.3g}"
+    """A tuned parameter's value (unitless: :func:`uuvkit.report.numbers.format_number`)."""
+    if isinstance(value, float) and math.isnan(value):
+        return "n/a"
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return format_number(value)
     return str(value)
 
 
@@ -130,14 +135,15 @@ def explain_study_row(row: Mapping[str, Any]) -> str:
     alpha = study_mod.ALPHA
     fried = row.get("friedman_p")
     if isinstance(fried, float) and math.isfinite(fried):
-        overall = (f"Friedman p = {fried:.2g}: the contenders' costs "
+        overall = (f"Friedman p = {format_number(fried, 'p')}: the contenders' costs "
                    + ("differ somewhere" if fried <= alpha else "do not differ detectably"))
     else:
         overall = "too few seeds for Friedman's test"
     if row.get("underpowered"):
         paired = (f"with {row['blocks']} seeds no paired comparison can reach {alpha:g} after "
-                  f"Holm (smallest possible p {row.get('smallest_reachable_p', math.nan):.3g}"
-                  "), so this cell cannot decide the claim")
+                  "Holm (smallest possible p "
+                  f"{format_number(row.get('smallest_reachable_p', math.nan), 'p')}), so this "
+                  "cell cannot decide the claim")
     else:
         paired = (f"paired Wilcoxon tests, Holm-corrected at {alpha:g}: {row['verdict']}")
     return f"{overall}; {paired}. A12 = P(ICA's cost < rival's)."
