@@ -8,6 +8,7 @@ baseline is measured in the same run, so the ratios hold on any machine.
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import sys
@@ -15,8 +16,10 @@ import tempfile
 from pathlib import Path
 
 from benchmarks.harness import Row, command_time, compile_uuvkit
+from benchmarks.long_path import survey_document
 
-#: Largest wall time of each command, as a multiple of the baseline's.
+#: Largest wall time of each command, as a multiple of the baseline's (the long export's
+#: target, 2 s of CPU, is asserted by tests/hardening/test_issue27_cases.py).
 TARGETS = {"plan": 2.0, "track": 2.5}
 
 
@@ -45,6 +48,12 @@ def run(repeat: int = 5) -> list[Row]:
             "track-no-figures": ("uuvkit track path.json --controller it2 --no-figures",
                                  [*track, "--no-figures"]),
         }
+        long_path = work / "long.json"
+        long_path.write_text(json.dumps(survey_document(100_000)), encoding="utf-8")
+        commands["export-long"] = (
+            "uuvkit export of a 100 000-knot survey path.json (qgc-plan)",
+            [*uuvkit, "export", str(long_path), "--format", "qgc-plan", "--out",
+             str(work / "export"), "--force"])
         for _, argv in commands.values():  # warm the kernel cache (and write path.json)
             command_time(argv, repeat=1, env=env)
         baseline = command_time(baseline_argv, repeat=repeat, env=env)

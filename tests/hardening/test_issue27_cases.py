@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmarks.long_path import survey_document
 from hardening_helpers import SCENE_TOML, path_document, write_json
 
 FUZZ = Path(__file__).resolve().parents[2] / "fuzz" / "crashes"
@@ -281,22 +282,6 @@ def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path
     assert after == [n for n in before if not n.startswith(".std")]  # nothing written
     if case.name == "out-holding-a-users-tmp":
         assert (tmp_path / "u" / ".backup.tmp").read_bytes() == b"x\n"
-
-
-def survey_document(knots: int) -> dict[str, object]:
-    """A path.json of ``knots`` knots about 0.9 m apart: 100 lines of 900 m, 9 m apart (a
-    survey's path of 91 km, as `uuvkit survey` writes them), a sphere on the seabed."""
-    t = np.linspace(0.0, 1.0, knots) * 100
-    row = np.clip(np.floor(t), 0, 99)
-    along = np.where(row % 2 == 0, t - row, 1.0 - (t - row))
-    points = np.column_stack([50.0 + 900.0 * along, 50.0 + 9.0 * row, np.full(knots, -20.0)])
-    scene = {"name": "survey", "start": points[0].tolist(), "goal": points[-1].tolist(),
-             "bounds": {"min": [0.0, 0.0, -40.0], "max": [1000.0, 1000.0, 0.0]},
-             "origin": {"latitude": 54.33, "longitude": 10.15},
-             "obstacles": [{"type": "sphere", "center": [500.0, 500.0, -35.0],
-                            "radius": 5.0}]}
-    return {"format": "uuvkit.path", "version": 1, "scene": scene, "algorithm": "survey",
-            "seed": 0, "knots": points.tolist(), "samples": points[::10].tolist()}
 
 
 #: command -> (argv with the output folder as {out}, exit code): export and view give a
