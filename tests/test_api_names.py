@@ -98,3 +98,29 @@ def test_the_vehicle_option_help_lists_every_preset() -> None:
     assert result.exit_code == 0
     text = " ".join(result.output.split())
     assert f"Vehicle preset ({', '.join(vehicle.preset_names())}) or TOML file." in text
+
+
+def test_numpy_style_docstrings_of_public_functions_say_what_they_return() -> None:
+    """Every function a stage exports (its ``__all__``) whose docstring has a Parameters
+    section and which returns something has a Returns section; the top-level entry points all
+    have both."""
+    import importlib
+    import inspect
+
+    entry_points = ("plan", "track", "simulate", "tune", "survey", "fly")
+    for name in entry_points:
+        doc = inspect.getdoc(getattr(uuvkit, name)) or ""
+        assert "\nParameters\n----------\n" in doc and "\nReturns\n-------\n" in doc, name
+    missing = []
+    for stage in _stages():
+        package = importlib.import_module(f"uuvkit.{stage}")
+        for name in getattr(package, "__all__", ()):
+            function = getattr(package, name)
+            if not inspect.isfunction(function):
+                continue
+            doc = inspect.getdoc(function) or ""
+            returns = inspect.signature(function).return_annotation
+            if "\nParameters\n" in doc and returns not in (None, "None") \
+                    and "\nReturns\n-------\n" not in doc:
+                missing.append(f"{stage}.{name}")
+    assert missing == []

@@ -251,6 +251,11 @@ def load_records(
         Keep only records of this experiment.
     include_failed
         Keep records of runs that raised (``status == "failed"``).
+
+    Returns
+    -------
+    list of dict
+        The records (each a run's parameters, result, status and provenance), in that order.
     """
     folder = runs_dir(out_dir)
     if not folder.is_dir():
@@ -311,6 +316,11 @@ def records_table(
     lists
         Include list values as JSON text (otherwise list-valued fields are left out, e.g. a
         convergence history that belongs in its own file).
+
+    Returns
+    -------
+    list of dict
+        One row per record, column name -> value (the columns that record has).
     """
     rows = []
     for record in records:

@@ -196,6 +196,12 @@ def plan_mission(plan: PlanResult, format: str, *,
     A survey path (``mode = "survey"``) gets a waypoint at each line's ends and camera
     triggering: ``MAV_CMD_DO_SET_CAM_TRIGG_DIST`` at the line's start (the distance is the line
     spacing: the same overlap along the track as across it), 0 at its end (docs/survey.md).
+
+    Returns
+    -------
+    Export
+        The mission (its certified legs, their checks and speeds) in ``format``, ready for
+        :meth:`Export.write`.
     """
     spec = export_format(format)
     validation.choice(altitude_frame, ("relative", "terrain"), "altitude_frame", ParameterError)

@@ -197,6 +197,12 @@ def leg_speeds(points: FloatArray, arc_lengths: FloatArray, schedule: Schedule, 
         The water's velocity (``velocity(points (n, 3), t (n,)) -> (n, 3)``, m/s), or None.
     margin, min_split
         Allowed excess over V (fraction) and the shortest leg that is split, m.
+
+    Returns
+    -------
+    LegSpeeds
+        The waypoints after splitting, their arc lengths, each leg's ground speed (m/s), the
+        speed through the water it needs and whether it was adjusted.
     """
     limit = (1.0 + margin) * schedule.speed
     out_points = [np.asarray(points[0], dtype=np.float64)]

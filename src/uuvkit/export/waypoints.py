@@ -176,6 +176,12 @@ def certified_waypoints(knots: FloatArray | SplinePath, field: DistanceField, *,
         line's ends, where the camera is switched): the dense sample nearest each (searched
         from the previous one on) ends a leg.
 
+    Returns
+    -------
+    Waypoints
+        ``(m, 3)`` waypoints from start to goal, their clearance and tolerance, and each leg's
+        proven clearance.
+
     Raises
     ------
     InfeasibleError

@@ -106,6 +106,12 @@ def minimize(
 
     The other parameters are those of :func:`uuvkit.optimize.ica`.
 
+    Returns
+    -------
+    OptimizeResult
+        The best point ``x`` (d,), its cost ``fun``, the iterations and evaluations used and the
+        history of the best cost.
+
     Raises
     ------
     ParameterError

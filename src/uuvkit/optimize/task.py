@@ -64,6 +64,11 @@ def parse_bounds(bounds: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]
         A pair ``(lower, upper)`` of array-likes of shape ``(d,)`` (scipy's ``Bounds`` order), or
         any object with ``lb`` and ``ub`` attributes such as ``scipy.optimize.Bounds``.
 
+    Returns
+    -------
+    lower, upper : ndarray
+        ``(d,)`` float arrays with ``lower < upper``.
+
     Raises
     ------
     ParameterError

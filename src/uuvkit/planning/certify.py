@@ -109,6 +109,12 @@ def certify_curve(
     max_splits, max_evaluations
         Limits of the refinement. A curve that touches the margin exactly cannot be certified;
         it is then reported not clear (the check is conservative).
+
+    Returns
+    -------
+    Certificate
+        ``clear`` (proven ``> margin`` along the whole curve), the proven ``lower_bound`` (m),
+        the smallest sampled distance and where it is.
     """
     from uuvkit.planning.spline import SplinePath
 

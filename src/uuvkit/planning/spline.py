@@ -129,6 +129,11 @@ def spline_matrix(n_knots: int, params: ArrayLike, order: int = 0) -> FloatArray
         Curve parameters k (1-D), normally in [0, 1].
     order
         Derivative order with respect to k: 0 (values), 1, 2 or 3.
+
+    Returns
+    -------
+    ndarray
+        ``(len(params), n_knots)``.
     """
     if order not in (0, 1, 2, 3):
         raise ParameterError(f"must be 0, 1, 2 or 3, got {order!r}", field="order")

@@ -107,6 +107,11 @@ def rk4_step(model: VehicleModel, state: FloatArray, thrusts: FloatArray, dt: fl
         (n,) thrusts, N, held over the step.
     dt
         Step, s.
+
+    Returns
+    -------
+    ndarray
+        ``(12,)`` the state after ``dt``.
     """
     s = np.asarray(state, dtype=float)
     k1 = model.derivative(s, thrusts)
@@ -176,6 +181,11 @@ def simulate_open_loop(
         Fixed step, s (default 0.01 s, module docstring).
     envelope
         Divergence limits (default :class:`Envelope()`).
+
+    Returns
+    -------
+    OpenLoopResult
+        Times ``(m + 1,)`` s, states ``(m + 1, 12)`` and thrusts ``(m + 1, n)`` N.
 
     Raises
     ------
