@@ -410,7 +410,7 @@ def simulate(
 
 
 def tracking_cost(
-    model: Vehicle,
+    vehicle: Vehicle,
     controller: ControllerParams,
     reference: Reference,
     *,
@@ -420,6 +420,6 @@ def tracking_cost(
 ) -> float:
     """J of eq. 48 for one run; a run that diverges costs ``diverged_cost`` (for tuning)."""
     try:
-        return simulate(model, controller, reference, weights=weights, options=options).J
+        return simulate(vehicle, controller, reference, weights=weights, options=options).J
     except SimulationDiverged:
         return diverged_cost
