@@ -76,6 +76,19 @@ def test_the_toy_table_is_read_into_the_scene_and_its_field(toy_kind, scene_file
     assert scene_to_mapping(scene)["toy_floor"] == {"height": FLOOR}
 
 
+def test_scene_check_names_the_layer_and_show_prints_its_table(toy_kind, scene_file) -> None:
+    from click.testing import CliRunner
+
+    from uuvkit.cli.main import cli
+
+    checked = CliRunner().invoke(cli, ["scene", "check", str(scene_file)])
+    assert checked.exit_code == 0, checked.output
+    assert "  layers[0]: toy-floor: toy floor\n" in checked.output
+    shown = CliRunner().invoke(cli, ["scene", "show", str(scene_file)])
+    assert shown.exit_code == 0, shown.output
+    assert f"[toy_floor]\nheight = {FLOOR}\n" in shown.output
+
+
 def test_a_start_in_the_toy_floor_is_refused_naming_it(toy_kind, scene_file) -> None:
     scene_file.write_text(SCENE.replace("[-8.0, 0.0, -5.5]", "[-8.0, 0.0, -5.9]"))
     with pytest.raises(SceneError, match=r"floor\.toml: start: inside the toy floor: distance "

@@ -8,8 +8,9 @@ from uuvkit.scene import scene_to_toml
 
 
 def _solid_lines(sc) -> list[str]:  # type: ignore[no-untyped-def]
-    """The seabed's extent, depth range and resolution, each mesh's triangles and box, and the
-    current's extent, depth levels, time span and largest speed."""
+    """The seabed's extent, depth range and resolution, each mesh's triangles and box, each
+    layer's kind and label, and the current's extent, depth levels, time span and largest
+    speed."""
     from uuvkit.scene.terrain.solid import terrain_summary
 
     lines = []
@@ -20,6 +21,8 @@ def _solid_lines(sc) -> list[str]:  # type: ignore[no-untyped-def]
             sc.terrain.data, sc.origin, sc.bounds_min, sc.bounds_max))
     for j, mesh in enumerate(sc.meshes):
         lines.append(f"mesh {j}: {mesh.file}: {mesh.summary()}")
+    for j, layer in enumerate(sc.layers):  # a registered kind's solid (docs/DEVELOPING.md)
+        lines.append(f"layers[{j}]: {layer.solid_kind}: {layer.label}")
     if sc.current is not None:
         where = f"{sc.current.file}: " if sc.current.file else ""
         lines.append(f"current: {where}{sc.current.summary()}")
