@@ -35,7 +35,8 @@ def _mode(call: ast.Call) -> str:
 
 def test_no_module_writes_a_file_except_through_uuvkit_io():
     """Parse every module: no open() for writing, write_text/write_bytes, to_csv, np.save*,
-    json.dump to a file, or savefig to anything but an in-memory buffer, outside uuvkit.io."""
+    json.dump to a file, or savefig / save (np.save, PIL) to anything but an in-memory buffer,
+    outside uuvkit.io."""
     offenders = []
     for path in sorted(SOURCE.rglob("*.py")):
         if path.name == "io.py" and path.parent == SOURCE:
@@ -46,10 +47,10 @@ def test_no_module_writes_a_file_except_through_uuvkit_io():
             if name == "open" and isinstance(call.func, ast.Name) and any(
                     c in _mode(call) for c in "wax+"):
                 offenders.append(where)
-            elif name in ("write_text", "write_bytes", "to_csv", "savetxt", "save", "savez",
-                          "dump", "tofile"):
+            elif name in ("write_text", "write_bytes", "to_csv", "savetxt", "savez", "dump",
+                          "tofile"):
                 offenders.append(where)
-            elif name == "savefig":
+            elif name in ("savefig", "save"):  # to an in-memory buffer only
                 target = call.args[0] if call.args else None
                 if not (isinstance(target, ast.Name) and "buf" in target.id):
                     offenders.append(where)

@@ -30,9 +30,9 @@ def compact_png(data: bytes) -> bytes:
                 return data
             reduced = image.convert("RGB").quantize(colors=PALETTE_COLOURS,
                                                     method=Image.Quantize.MEDIANCUT)
-            out = io.BytesIO()
-            reduced.save(out, format="PNG", optimize=True)
+            buffer = io.BytesIO()  # in memory: the page's copy, not a file
+            reduced.save(buffer, format="PNG", optimize=True)
     except (OSError, ValueError):  # not a PNG Pillow can read: embed it as it came
         return data
-    packed = out.getvalue()
+    packed = buffer.getvalue()
     return packed if len(packed) < len(data) else data
