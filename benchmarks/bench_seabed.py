@@ -3,13 +3,16 @@
 Rows: the seabed field's tightness (issue 23: >= 95 % of the brute-force distance to the
 bilinear surface everywhere within 10 m of the seabed, >= 99 % at the median) on the shipped
 harbour and quay-wall examples, loading and preparing a 2000 x 2000 grid with a 200k-triangle
-mesh (<= 5 s) and its memory (<= 1 GiB), a robust 300 m plan through it (<= 10 s, certified),
+mesh (<= 5 s) and its memory (<= 1 GiB), a robust 300 m plan through it (<= 5 s, certified;
+issue 23) and the same first run in a fresh process with an empty numba cache (compiling
+every kernel: what a new user waits; informational),
 the paper cost on a 100k-triangle mesh over a 1000 x 1000 seabed (>= 200k paths/s, nop = 100)
 and a robust plan among 10,000 primitives (<= 5 s). The data are generated into a temporary folder.
 """
 
 from __future__ import annotations
 
+import math
 import resource
 import tempfile
 import time
@@ -88,6 +91,62 @@ def tightness(name: str, count: int = 200) -> list[Row]:
                 met=bool(np.median(ratio) >= 0.99), note=note)]
 
 
+def cover_searched(scene: Path) -> Row:
+    """Row: the 300 m robust plan with the seabed cover searched although the grid's slope
+    bound (L = 0.09) is within 1 % (``SLOPE_TIGHT`` lifted): the cost of the tight distance
+    on a grid that needs it (a harbour with a quay wall). Informational."""
+    from unittest import mock
+
+    import uuvkit.scene.terrain.field as terrain_field
+    from uuvkit.planning.robust import plan_robust
+    from uuvkit.scene import load_scene
+
+    with mock.patch.object(terrain_field, "SLOPE_TIGHT", math.inf):
+        loaded = load_scene(scene)
+        loaded.field()
+    assert loaded.solids[0].compiled().cover_cap > 0.0  # type: ignore[attr-defined]
+    tick = time.perf_counter()
+    result = plan_robust(loaded, seed=0)
+    wall = time.perf_counter() - tick
+    return Row("seabed", "the same plan with the seabed cover searched (as on a steep grid)",
+               wall, "s", higher_is_better=False,
+               note=f"certified={result.collision_free}, length {result.length:.2f} m")
+
+
+#: The child of :func:`first_run`: import, load + prepare, plan; prints the three times (s).
+_FIRST_RUN = """
+import json, sys, time
+tick = time.perf_counter()
+from uuvkit.planning.robust import plan_robust
+from uuvkit.scene import load_scene
+scene = load_scene(sys.argv[1])
+scene.field()
+loaded = time.perf_counter()
+result = plan_robust(scene, seed=0)
+done = time.perf_counter()
+print(json.dumps([loaded - tick, done - loaded, done - tick, bool(result.collision_free)]))
+"""
+
+
+def first_run(scene: Path) -> Row:
+    """Row: what a new user's first run of the 300 m robust plan costs, numba compiling every
+    kernel (a child process with an empty numba cache in a temporary folder): import, load and
+    prepare the scene, plan. Informational (no target)."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        out = subprocess.run([sys.executable, "-c", _FIRST_RUN, str(scene)], env=env,
+                             check=True, capture_output=True, text=True).stdout
+    load, plan, total, certified = json.loads(out.strip().splitlines()[-1])
+    return Row("seabed", "first run incl. compile (empty numba cache): import + load + robust "
+               "300 m plan", total, "s", higher_is_better=False,
+               note=f"load + prepare {load:.1f} s, plan {plan:.1f} s, certified={certified}")
+
+
 def run() -> list[Row]:
     from uuvkit.planning import PaperCost
     from uuvkit.planning.robust import plan_robust
@@ -117,9 +176,11 @@ def run() -> list[Row]:
         result = plan_robust(scene, seed=0)
         wall = time.perf_counter() - tick
         rows.append(Row("seabed", "robust plan, 300 m route, 2000^2 grid + 200k triangles", wall,
-                        "s", target="<= 10 s, certified",
-                        met=wall <= 10.0 and result.collision_free, higher_is_better=False,
+                        "s", target="<= 5 s, certified",
+                        met=wall <= 5.0 and result.collision_free, higher_is_better=False,
                         note=f"certified={result.collision_free}, length {result.length:.2f} m"))
+        rows.append(cover_searched(big))
+        rows.append(first_run(big))
 
         _spheres(20, 4, centres[::2], 3.0).export(folder / "mid.stl")  # 102,400 triangles
         mid = load_scene(_scene(folder, _grid(folder, 1000, 200.0), folder / "mid.stl", "mid"))

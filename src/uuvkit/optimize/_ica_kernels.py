@@ -122,7 +122,8 @@ def _power_values(values, code):  # type: ignore[no-untyped-def]
     k = values.size
     out = np.empty(k)
     if code == 0:
-        out[:] = values
+        for j in range(k):  # not out[:] = values: that compiles numba's shape-mismatch error
+            out[j] = values[j]  # formatting (3 s CPU on a first run)
     elif code == 1:
         order = np.argsort(values, kind="mergesort")
         start = 0

@@ -91,7 +91,8 @@ def build_bvh(
         for k in range(n):
             keys[k] = centre[part[k], axis]
         part = part[np.argsort(keys, kind="mergesort")]
-        order[s:s + n] = part
+        for k in range(n):  # element by element: a slice assignment compiles numba's shape-
+            order[s + k] = part[k]  # mismatch error formatting (3.6 s CPU on a first run)
         half = n // 2
         a_node, b_node = nodes, nodes + 1
         nodes += 2
