@@ -8,15 +8,18 @@ baseline is measured in the same run, so the ratios hold on any machine.
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import sys
 import tempfile
 from pathlib import Path
 
-from benchmarks.harness import Row, command_time
+from benchmarks.harness import Row, command_time, compile_uuvkit
+from benchmarks.long_path import survey_document
 
-#: Largest wall time of each command, as a multiple of the baseline's.
+#: Largest wall time of each command, as a multiple of the baseline's (the long export's
+#: target, 2 s of CPU, is asserted by tests/hardening/test_issue27_cases.py).
 TARGETS = {"plan": 2.0, "track": 2.5}
 
 
@@ -26,12 +29,7 @@ def _uuvkit() -> list[str]:
 
 
 def run(repeat: int = 5) -> list[Row]:
-    import compileall
-    from importlib.util import find_spec
-
-    spec = find_spec("uuvkit")
-    if spec is not None and spec.origin is not None:
-        compileall.compile_dir(Path(spec.origin).parent, quiet=1)
+    compile_uuvkit()
     env = {**os.environ, "MPLBACKEND": "Agg"}
     baseline_argv = [sys.executable, "-c", "import numpy, scipy.optimize"]
     rows = []
@@ -50,6 +48,12 @@ def run(repeat: int = 5) -> list[Row]:
             "track-no-figures": ("uuvkit track path.json --controller it2 --no-figures",
                                  [*track, "--no-figures"]),
         }
+        long_path = work / "long.json"
+        long_path.write_text(json.dumps(survey_document(100_000)), encoding="utf-8")
+        commands["export-long"] = (
+            "uuvkit export of a 100 000-knot survey path.json (qgc-plan)",
+            [*uuvkit, "export", str(long_path), "--format", "qgc-plan", "--out",
+             str(work / "export"), "--force"])
         for _, argv in commands.values():  # warm the kernel cache (and write path.json)
             command_time(argv, repeat=1, env=env)
         baseline = command_time(baseline_argv, repeat=repeat, env=env)

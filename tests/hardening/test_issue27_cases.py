@@ -7,7 +7,8 @@ The inputs are the regression corpus ``fuzz/crashes/issue27-*`` (written by
 (``RLIMIT_AS``, :data:`ADDRESS_SPACE`), so an allocation bomb dies as a MemoryError (exit 70,
 an internal error: a failure here), and its peak resident memory and CPU time come from
 ``os.wait4``. CPU time, not wall time: the suite shares two cores with others, and a process
-waiting for a core is not slow.
+waiting for a core is not slow (a loaded machine's cache misses still add some: the best of
+three runs counts).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from benchmarks.long_path import survey_document
 from hardening_helpers import SCENE_TOML, path_document, write_json
 
 FUZZ = Path(__file__).resolve().parents[2] / "fuzz" / "crashes"
@@ -67,6 +69,17 @@ def terrain_case(name: str, file: str) -> Case:
                                                                        corpus(name)))
 
 
+def geotiff_case(name: str, cut: slice, flip: tuple[int, ...] = ()) -> Case:
+    """A corrupt copy of the GeoTIFF seed: ``cut`` of its bytes, bytes ``flip`` inverted. GDAL
+    printed its own "Warning 1: TIFFReadDirectory..." lines besides uuvkit's one."""
+    data = bytearray((FUZZ.parent / "corpus" / "terrain-geotiff").read_bytes()[1:][cut])
+    for at in flip:
+        data[at] ^= 0xFF
+    return Case(f"geotiff-{name}", ["scene", "check", "scene.toml"],
+                ["scene.toml", "terrain.file", "bad.tif"],
+                files=scene_with(TERRAIN, "bad.tif", bytes(data)))
+
+
 def mission_case(name: str, file: str, field_name: str) -> Case:
     return Case(f"mission-{name}", ["check-mission", file, "--scene", "holed-wall",
                                     "--origin", ORIGIN], [file, field_name],
@@ -77,12 +90,20 @@ CASES = [
     terrain_case("netcdf-100000x100000", "big.nc"),
     terrain_case("netcdf-20000x20000", "big.nc"),
     terrain_case("geotiff-100000x100000", "big.tif"),
+    geotiff_case("data-cut", slice(0, -30)),  # printed "Warning 1: ...StripByteCounts"
+    geotiff_case("header-only", slice(0, 100)),
+    geotiff_case("tags-garbled", slice(None), flip=tuple(range(20, 200, 7))),
     terrain_case("asc-ncols-inf", "grid.asc"),
     terrain_case("asc-100000x100000", "grid.asc"),
     terrain_case("asc-cellsize-1e308", "grid.asc"),
     Case("current-1e9-times", ["scene", "check", "scene.toml"],
          ["scene.toml", "current.file", "declares dimension 'time'"],
          files=scene_with(CURRENT, "c.nc", corpus("current-1e9-times"))),
+    # a one-byte change in a netCDF-4 file hung the HDF5 library (netCDF4 and h5py alike)
+    terrain_case("hdf5-heap-free-space-0", "seabed.nc"),
+    Case("current-hdf5-heap-free-space-0", ["scene", "check", "scene.toml"],
+         ["scene.toml", "current.file", "c.nc", "corrupt HDF5"],
+         files=scene_with(CURRENT, "c.nc", corpus("hdf5-heap-free-space-0"))),
     Case("current-1e300", ["scene", "check", "scene.toml"],
          ["scene.toml", "current.file", "c.nc"],
          files=scene_with(CURRENT, "c.nc", corpus("current-1e300"))),
@@ -116,6 +137,66 @@ CASES = [
     Case("out-holding-a-users-tmp", ["plan", "s.toml", "--iterations", "5", "--out", "u"],
          ["u", "holds other files (.backup.tmp)"],
          files={"s.toml": SCENE_TOML.encode(), "u/.backup.tmp": b"x\n"}),
+]
+
+
+def _wpl(*points: tuple[float, float, float]) -> bytes:
+    """A QGC WPL mission: home, then ``(latitude, longitude, altitude)`` waypoints."""
+    rows = ["QGC WPL 110", "0\t1\t0\t16\t0\t0\t0\t0\t54.33\t10.15\t0\t1"]
+    rows += [f"{k}\t0\t3\t16\t0\t0\t0\t0\t{lat}\t{lon}\t{alt}\t1"
+             for k, (lat, lon, alt) in enumerate(points, start=1)]
+    return ("\n".join(rows) + "\n").encode()
+
+
+MISSION = _wpl((54.33, 10.15, -5.0), (54.33, 10.1501, -5.0))
+FLY = ["fly", "m.waypoints", "--scene", "holed-wall", "--origin", ORIGIN, "--out", "o"]
+SURVEY = ["survey", "ridge-crossing", "--area", "0,0 10,0 10,10", "--altitude", "10", "--fov",
+          "70", "--out", "o"]
+
+
+def _with(argv: list[str], option: str, value: str) -> list[str]:
+    """``argv`` with ``option``'s value replaced (or the option added)."""
+    out = list(argv)
+    if option in out:
+        out[out.index(option) + 1] = value
+    else:
+        out[-2:-2] = [option, value]
+    return out
+
+
+#: uuvkit fly and survey (added after the issue): bad inputs refused before any work, and
+#: nothing written
+FLY_SURVEY_CASES = [
+    Case("fly-nan-altitude", FLY, ["m.waypoints", "line 4.altitude"],
+         files={"m.waypoints": corpus("waypoints-nan-altitude")}),
+    Case("fly-plan-frame-null", ["fly", "m.plan", *FLY[2:]],
+         ["m.plan", "mission.items[0].frame"], files={"m.plan": corpus("plan-frame-null")}),
+    Case("fly-a-leg-of-1000-km", FLY, ["m.waypoints", "legs", "longer than"],
+         files={"m.waypoints": _wpl((54.33, 10.15, -5.0), (63.33, 10.15, -5.0))}),
+    Case("fly-lookahead-0", _with(FLY, "--lookahead", "0"), ["--lookahead", "> 0"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-acceptance-nan", _with(FLY, "--acceptance", "nan"), ["--acceptance", "finite"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-start-time-inf", _with(FLY, "--start-time", "inf"), ["--start-time", "finite"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-bad-vehicle", _with(FLY, "--vehicle", "boat.toml"), ["boat.toml", "TOML"],
+         files={"m.waypoints": MISSION, "boat.toml": b"mass = [\n"}),
+    Case("fly-plan-version-99", _with(FLY, "--plan", "v99.json"), ["v99.json", "version"],
+         files={"m.waypoints": MISSION}),
+    Case("fly-out-below-a-file", _with(FLY, "--out", "f/sub"), ["f/sub", "below the file"],
+         files={"m.waypoints": MISSION, "f": b"x"}),
+    Case("survey-altitude-1e308", _with(SURVEY, "--altitude", "1e308"),
+         ["--altitude", "not within the scene's bounds"]),
+    Case("survey-overlap-0.999999", _with(SURVEY, "--overlap", "0.999999"),
+         ["--area", "knots", "path.json"]),
+    Case("survey-fov-1e-9", _with(SURVEY, "--fov", "1e-9"), ["--area", "more than"]),
+    Case("survey-area-nan", _with(SURVEY, "--area", "0,0 nan,0 10,10"), ["--area", "finite"]),
+    Case("survey-area-geometry-null", _with(SURVEY, "--area", "a.geojson"), ["a.geojson"],
+         files={"a.geojson": corpus("geojson-geometry-null")}),
+    Case("survey-bad-vehicle", _with(SURVEY, "--vehicle", "boat.toml"), ["boat.toml", "TOML"],
+         files={"boat.toml": b"mass = [\n"}),
+    Case("survey-out-below-a-file", _with(SURVEY, "--out", "f/sub"), ["f/sub", "below the file"],
+         files={"f": b"x"}),
 ]
 
 
@@ -177,7 +258,8 @@ def _materialise(folder: Path, case: Case) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", CASES + DOCUMENT_CASES, ids=lambda c: c.name)
+@pytest.mark.parametrize("case", CASES + DOCUMENT_CASES + FLY_SURVEY_CASES,
+                         ids=lambda c: c.name)
 def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path: Path):
     _materialise(tmp_path, case)
     _documents(tmp_path)
@@ -190,7 +272,9 @@ def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path
     assert "internal error" not in err and "Warning" not in err, err
     for text in case.expect:
         assert text in lines[0], (text, lines[0])
-    if cpu >= MAX_CPU_S:  # a loaded machine's cache misses: the better of two runs counts
+    for _ in range(2):  # a loaded machine's cache misses: the best of three runs counts
+        if cpu < MAX_CPU_S:
+            break
         cpu = min(cpu, run(tmp_path, case.argv)[3])
     assert cpu < MAX_CPU_S, f"{cpu:.2f} s of CPU"
     assert rss < MAX_RSS_MB, f"{rss:.0f} MB resident"
@@ -198,22 +282,6 @@ def test_each_case_is_one_line_exit_2_within_2_s_and_500_mb(case: Case, tmp_path
     assert after == [n for n in before if not n.startswith(".std")]  # nothing written
     if case.name == "out-holding-a-users-tmp":
         assert (tmp_path / "u" / ".backup.tmp").read_bytes() == b"x\n"
-
-
-def survey_document(knots: int) -> dict[str, object]:
-    """A path.json of ``knots`` knots about 0.9 m apart: 100 lines of 900 m, 9 m apart (a
-    survey's path of 91 km, as `uuvkit survey` writes them), a sphere on the seabed."""
-    t = np.linspace(0.0, 1.0, knots) * 100
-    row = np.clip(np.floor(t), 0, 99)
-    along = np.where(row % 2 == 0, t - row, 1.0 - (t - row))
-    points = np.column_stack([50.0 + 900.0 * along, 50.0 + 9.0 * row, np.full(knots, -20.0)])
-    scene = {"name": "survey", "start": points[0].tolist(), "goal": points[-1].tolist(),
-             "bounds": {"min": [0.0, 0.0, -40.0], "max": [1000.0, 1000.0, 0.0]},
-             "origin": {"latitude": 54.33, "longitude": 10.15},
-             "obstacles": [{"type": "sphere", "center": [500.0, 500.0, -35.0],
-                            "radius": 5.0}]}
-    return {"format": "uuvkit.path", "version": 1, "scene": scene, "algorithm": "survey",
-            "seed": 0, "knots": points.tolist(), "samples": points[::10].tolist()}
 
 
 #: command -> (argv with the output folder as {out}, exit code): export and view give a
