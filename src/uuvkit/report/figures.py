@@ -15,6 +15,9 @@ import numpy as np
 from uuvkit.arrays import FloatArray
 from uuvkit.io import write_figure
 from uuvkit.report.colours import assign_colours
+from uuvkit.report.obstacle_views import OBSTACLE_VIEWS
+from uuvkit.report.solid_views import draw_solids
+from uuvkit.scene.solids import is_solid_entry
 
 _CHANNELS = ("x (m)", "y (m)", "z (m)", "roll (rad)", "pitch (rad)", "yaw (rad)")
 _THRUSTS = ("F_XR", "F_XL", "F_Y", "F_ZR", "F_ZFR", "F_ZFL")
@@ -39,90 +42,14 @@ def _save(fig: Any, path: str | Path, paths: Sequence[str | Path] = ()) -> Path:
 
 
 def _draw_obstacles(ax: Any, scene: Mapping[str, Any]) -> None:
-    """Wireframes of the scene's obstacles, clipped to its bounds."""
+    """Wireframes of the scene's primitive obstacles (each type's
+    :class:`~uuvkit.report.obstacle_views.ObstacleView`), clipped to its bounds; solids such as
+    meshes are drawn by their kinds' views (:func:`~uuvkit.report.solid_views.draw_solids`)."""
     lo = np.asarray(scene["bounds"]["min"], float)
     hi = np.asarray(scene["bounds"]["max"], float)
-    for ob in scene.get("obstacles", []):
-        kind = ob["type"]
-        if kind == "sphere":
-            u, v = np.mgrid[0:2 * np.pi:24j, 0:np.pi:12j]
-            c, r = np.asarray(ob["center"], float), float(ob["radius"])
-            ax.plot_wireframe(c[0] + r * np.cos(u) * np.sin(v), c[1] + r * np.sin(u) * np.sin(v),
-                              c[2] + r * np.cos(v), color="grey", alpha=0.4, linewidth=0.5)
-        elif kind in ("cylinder", "disk"):
-            c = np.asarray(ob["center"], float)
-            axis = np.asarray(ob.get("axis", [0, 0, 1]), float)
-            axis = axis / np.linalg.norm(axis)
-            e1 = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
-            e1 /= np.linalg.norm(e1)
-            e2 = np.cross(axis, e1)
-            theta = np.linspace(0, 2 * np.pi, 48)
-            if kind == "cylinder":
-                half = 0.5 * float(ob["length"]) if ob.get("length") else float(np.max(hi - lo))
-                radii, along = [float(ob["radius"])], np.linspace(-half, half, 12)
-            else:
-                half = 0.5 * float(ob["thickness"])
-                radii = [float(ob["radius"])]
-                if ob.get("hole_radius"):
-                    radii.append(float(ob["hole_radius"]))
-                along = np.array([-half, half])
-            for r in radii:
-                for s in along:
-                    ring = (c + s * axis)[:, None] + r * (np.outer(e1, np.cos(theta))
-                                                          + np.outer(e2, np.sin(theta)))
-                    inside = np.all((ring >= lo[:, None] - 1e-9) & (ring <= hi[:, None] + 1e-9),
-                                    axis=0)
-                    ring = np.where(inside, ring, np.nan)
-                    ax.plot(ring[0], ring[1], ring[2], color="grey", alpha=0.5, linewidth=0.7)
-        elif kind == "box":
-            b0, b1 = np.asarray(ob["min"], float), np.asarray(ob["max"], float)
-            for i in range(3):
-                for j in (0, 1):
-                    for k in (0, 1):
-                        p, q = b0.copy(), b0.copy()
-                        others = [a for a in range(3) if a != i]
-                        p[others[0]] = q[others[0]] = (b0, b1)[j][others[0]]
-                        p[others[1]] = q[others[1]] = (b0, b1)[k][others[1]]
-                        q[i] = b1[i]
-                        ax.plot(*zip(p, q, strict=True), color="grey", linewidth=0.7)
-
-
-#: Nodes per side of the seabed drawn in a static figure, and most mesh triangles drawn.
-FIGURE_SEABED_NODES = 30
-FIGURE_MAX_TRIANGLES = 6000
-
-
-def _draw_file_layers(ax: Any, scene: Mapping[str, Any]) -> None:
-    """The seabed (chart-like depth colours) and the mesh obstacles (pilings, hull) of a scene
-    mapping, each named after its file in the legend."""
-    has_mesh = any(isinstance(o, Mapping) and o.get("type") == "mesh"
-                   for o in scene.get("obstacles", []) or [])
-    if "terrain" not in scene and not has_mesh:
-        return
-    from matplotlib.colors import LinearSegmentedColormap
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-    from uuvkit.report.layers import DEPTH_SCALE, OBSTACLE_COLOR, layer_names, seabed_grid
-    from uuvkit.scene import scene_from_mapping
-
-    sc = scene_from_mapping(scene)
-    names = layer_names(scene)
-    lower, upper = np.asarray(sc.bounds_min), np.asarray(sc.bounds_max)
-    depth_map = LinearSegmentedColormap.from_list("depth", [c for _, c in DEPTH_SCALE])
-    for solid in sc.solids:
-        if hasattr(solid, "height"):
-            xs, ys, gz = seabed_grid(solid, lower, upper, FIGURE_SEABED_NODES)
-            gx, gy = np.meshgrid(xs, ys)
-            depth = -gz
-            colours = depth_map(depth / max(float(np.max(depth)), 1e-9))
-            ax.plot_surface(gx, gy, gz, facecolors=colours, linewidth=0, alpha=0.8,
-                            shade=False, label=names.get("seabed", "seabed"))
-    for j, mesh in enumerate(sc.meshes):
-        tri = mesh.data.triangles[::max(1, mesh.data.triangles.shape[0]
-                                        // FIGURE_MAX_TRIANGLES)]
-        ax.add_collection3d(Poly3DCollection(
-            mesh.data.vertices[tri], facecolor=OBSTACLE_COLOR, edgecolor="none", alpha=0.7,
-            label=names.get(f"mesh {j}", f"mesh {j + 1}")))
+    for j, ob in enumerate(scene.get("obstacles", [])):
+        if not is_solid_entry(ob):
+            OBSTACLE_VIEWS.get(ob["type"], field=f"obstacles[{j}].type").wireframe(ax, ob, lo, hi)
 
 
 def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path: str | Path,
@@ -133,7 +60,7 @@ def path_figure(scene: Mapping[str, Any], paths: Mapping[str, FloatArray], path:
     fig = plt.figure(figsize=(7, 5.5))
     ax = fig.add_subplot(projection="3d")
     _draw_obstacles(ax, scene)
-    _draw_file_layers(ax, scene)
+    draw_solids(ax, scene)
     colours = assign_colours([*paths, *(trajectories or {})])
     for name, pts in paths.items():
         pts = np.asarray(pts)
