@@ -44,7 +44,8 @@ SCENE = textwrap.dedent(f"""\
 
 @pytest.fixture
 def toy_kind():
-    """The toy kind and its view, each registered in one line, removed afterwards."""
+    """The toy kind and its view, each registered in one line, removed afterwards (the view
+    line is optional: without it the kind is drawn by its level set)."""
     register_solid(toy_solid.KIND, SolidKind(compiled=toy_solid.CompiledFloor, distance=toy_solid.floor_min, collision=toy_solid.floor_mark, order=0, table=SceneTable(key="toy_floor", read=toy_solid.floor_from_table, write=toy_solid.floor_to_table)))  # noqa: E501 - the one line
     register_solid_view(toy_solid.KIND, SolidView(traces=toy_solid.floor_traces))
     yield
@@ -124,8 +125,9 @@ def test_a_plan_through_the_toy_floor_is_certified_and_its_path_json_reads_back(
                                   result.scene.field()(result.samples))
 
 
-def test_the_toy_is_drawn_by_its_view_and_a_kind_without_one_is_refused(toy_kind,
-                                                                        scene_file) -> None:
+def test_the_toy_is_drawn_by_its_view_and_without_one_by_its_level_set(toy_kind,
+                                                                       scene_file) -> None:
+    from uuvkit.report.solid_views import LEVEL_SET_NODES, solid_view
     from uuvkit.report.view3d import scene_figure
 
     mapping = scene_to_mapping(load_scene(scene_file))
@@ -134,8 +136,16 @@ def test_the_toy_is_drawn_by_its_view_and_a_kind_without_one_is_refused(toy_kind
     np.testing.assert_array_equal(np.asarray(floor.z), [[FLOOR, FLOOR], [FLOOR, FLOOR]])
     SOLID_VIEWS.unregister(toy_solid.KIND)
     try:
-        with pytest.raises(UnknownKindError, match="unknown solid kind with a view 'toy-floor'"):
-            scene_figure(mapping)
+        # the one solid line alone: drawn as the zero level set of its distance field
+        (level,) = [t for t in scene_figure(mapping).data if t.name == "toy floor"]
+        assert level.type == "isosurface" and level.isomin == level.isomax == 0.0
+        z, value = np.asarray(level.z), np.asarray(level.value)
+        assert z.size == value.size == LEVEL_SET_NODES ** 3
+        np.testing.assert_allclose(value, z - FLOOR)  # the floor's distance, by hand
+        # a kind that is not a solid at all is still refused
+        ghost = type("Ghost", (), {"solid_kind": "ghost", "label": "ghost"})()
+        with pytest.raises(UnknownKindError, match="'ghost'"):
+            solid_view(ghost)
     finally:
         register_solid_view(toy_solid.KIND, SolidView(traces=toy_solid.floor_traces))
 

@@ -5,7 +5,7 @@ its two kernels (numba, the signatures of :mod:`uuvkit.scene.solids`), its dista
 (guarantee, numpy definition, compiled call), its source in a scene (:class:`ToyFloor`, the
 ``[toy_floor]`` table: reader and writer) and its 3-D view. ``tests/scene/test_solid_registry.py``
 and ``tests/scene/test_solid_scene_file.py`` add it with one
-:func:`uuvkit.scene.solids.register_solid` line (and its view with one
+:func:`uuvkit.scene.solids.register_solid` line (and, optionally, its own view with one
 :func:`uuvkit.report.solid_views.register_solid_view` line).
 """
 

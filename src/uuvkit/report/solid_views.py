@@ -4,8 +4,10 @@ One :class:`SolidView` per kind of :data:`uuvkit.scene.solids.SOLIDS` that a sce
 source (the seabed, meshes, the land of a current grid): its traces in the interactive 3-D
 view, and optionally its drawing in the static figure and in the top-down chart. The views
 look the kind up in :data:`SOLID_VIEWS` instead of switching on it, so a new solid kind is one
-drawing and one :func:`register_solid_view` line, and a kind without a view raises
-:class:`~uuvkit.errors.UnknownKindError` naming the known ones. Every legend entry carries a
+drawing and one :func:`register_solid_view` line. A registered solid kind without a view of its
+own is drawn by :data:`LEVEL_SET_VIEW` (the zero level set of its distance field), so the one
+registry line that makes it a solid also makes it visible; a kind that is not a solid at all
+raises :class:`~uuvkit.errors.UnknownKindError` naming the known ones. Every legend entry carries a
 real name: the stem of the file the solid came from (``harbour-seabed``, ``pier``).
 
 plotly (``go``) and matplotlib (``ax``) are passed in by the callers, which import them.
@@ -34,12 +36,15 @@ from uuvkit.report.layers import (
     seabed_trace,
 )
 from uuvkit.scene import Scene
-from uuvkit.scene.solids import is_solid_entry, scene_tables
+from uuvkit.scene.solids import SOLIDS, is_solid_entry, scene_tables
 from uuvkit.scene.tables import SolidSource
 
 #: Nodes per side of the seabed drawn in a static figure, and most mesh triangles drawn.
 FIGURE_SEABED_NODES = 30
 FIGURE_MAX_TRIANGLES = 6000
+#: Nodes per side of the grid on which a kind without a view of its own is sampled (24^3 =
+#: 13,824 distance evaluations: a few ms, and cells of 1/23 of the bounds).
+LEVEL_SET_NODES = 24
 
 #: (go or ax, source, its field, bounds_min (3,), bounds_max (3,)) -> plotly traces.
 Traces = Callable[[Any, Any, Any, FloatArray, FloatArray], list[Any]]
@@ -142,6 +147,27 @@ def _land_traces(go: Any, source: Any, solid: Any, lower: FloatArray,
     return [] if trace is None else [trace]
 
 
+def _level_set_traces(go: Any, source: Any, solid: Any, lower: FloatArray,
+                      upper: FloatArray) -> list[Any]:
+    """A solid kind without a drawing of its own: the zero level set of its signed distance,
+    sampled on a :data:`LEVEL_SET_NODES`^3 grid over the bounds (plotly's isosurface draws it
+    by marching cubes); nothing when no node lies inside the solid."""
+    axes = [np.linspace(lo, hi, LEVEL_SET_NODES) for lo, hi in zip(lower, upper, strict=True)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+    values = np.asarray(solid.signed_distance(grid), dtype=np.float64)
+    if not np.any(values <= 0.0):
+        return []
+    return [go.Isosurface(
+        x=grid[..., 0].ravel(), y=grid[..., 1].ravel(), z=grid[..., 2].ravel(),
+        value=values.ravel(), isomin=0.0, isomax=0.0, surface_count=1, opacity=0.6,
+        caps={"x_show": False, "y_show": False, "z_show": False}, showscale=False,
+        colorscale=[[0.0, OBSTACLE_COLOR], [1.0, OBSTACLE_COLOR]], name=source.label,
+        showlegend=True, hovertemplate=f"{source.label}<extra></extra>")]
+
+
+#: The view of a solid kind that registered none: its level set in the 3-D view only.
+LEVEL_SET_VIEW = SolidView(traces=_level_set_traces)
+
 register_solid_view("terrain", SolidView(traces=_terrain_traces, figure=_terrain_figure,
                                          chart=_terrain_chart))
 register_solid_view("mesh", SolidView(traces=_mesh_traces, figure=_mesh_figure,
@@ -150,8 +176,13 @@ register_solid_view("land", SolidView(traces=_land_traces))
 
 
 def solid_view(source: SolidSource) -> SolidView:
-    """The view of a source's kind (an ``UnknownKindError`` for a kind without one)."""
-    return SOLID_VIEWS.get(source.solid_kind)
+    """The view of a source's kind: its registered one, else :data:`LEVEL_SET_VIEW` for a
+    registered solid kind (an ``UnknownKindError`` for a kind that is not a solid)."""
+    kind = source.solid_kind
+    if kind in SOLID_VIEWS:
+        return SOLID_VIEWS.get(kind)
+    SOLIDS.get(kind)  # raises for a kind that is no solid
+    return LEVEL_SET_VIEW
 
 
 def live_scene(scene: Mapping[str, Any]) -> Scene | None:
