@@ -195,6 +195,13 @@ class Browser:
             if state in ("ready", "error"):
                 break
             time.sleep(0.1)
+        if state == "ready":
+            # the page is ready once plotly's newPlot has resolved, but WebGL draws its scenes
+            # on the next animation frames: wait for a few (a loaded machine draws late)
+            self.call("Runtime.evaluate", {
+                "expression": "new Promise(function (done) { var n = 0; (function tick() {"
+                              " if (++n > 5) done(n); else requestAnimationFrame(tick); })(); })",
+                "awaitPromise": True, "returnByValue": True}, session=session)
         # the body only: the head holds 5 MB of plotly.js that no test reads
         html = self._value("document.body.outerHTML", session)
         status_text = self._value(
