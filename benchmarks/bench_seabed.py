@@ -152,7 +152,9 @@ def run() -> list[Row]:
     from uuvkit.planning.robust import plan_robust
     from uuvkit.scene import Scene, Sphere, load_scene
 
-    rows: list[Row] = tightness("harbour") + tightness("quay")
+    # the tightness rows come last: their brute-force distances would raise the process's
+    # peak RSS (ru_maxrss) above what the load needs, and the memory row would read 0
+    rows: list[Row] = []
     rng = np.random.default_rng(0)
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
@@ -160,7 +162,10 @@ def run() -> list[Row]:
                                    rng.uniform(-22, -8, 40)])
         _spheres(40, 4, centres, 3.0).export(folder / "big.stl")  # 204,800 triangles
         big = _scene(folder, _grid(folder, 2000, 200.0), folder / "big.stl", "big")
-        load_scene(_scene(folder, _grid(folder, 50, 200.0), folder / "big.stl", "warm"))
+        # warm: the same kernels on a 50^2 grid, planned once, so that the timed rows measure
+        # a warm numba cache (the first run with an empty cache is its own row below)
+        plan_robust(load_scene(_scene(folder, _grid(folder, 50, 200.0), folder / "big.stl",
+                                      "warm")), seed=0)
         before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         tick = time.perf_counter()
         scene = load_scene(big)
@@ -207,7 +212,7 @@ def run() -> list[Row]:
         rows.append(Row("seabed", "robust plan among 10,000 primitives", wall, "s",
                         target="<= 5 s", met=wall <= 5.0, higher_is_better=False,
                         note=f"certified={result.collision_free}"))
-    return rows
+    return tightness("harbour") + tightness("quay") + rows
 
 
 if __name__ == "__main__":
