@@ -250,7 +250,7 @@ def test_check_mission_finds_the_leg_through_env3s_wall(tmp_path, capsys):
     assert "unsafe: leg 1 (waypoint 1 -> 2)" in out
     findings = json.loads((tmp_path / "check" / "findings.json").read_text())
     assert [leg["safe"] for leg in findings["legs"]] == [True, False, True]
-    assert findings["legs"][1]["min_clearance_m"] < 0
+    assert findings["legs"][1]["measured_min_margin_m"] < 0
 
 
 @pytest.mark.parametrize(("args", "expect"), [

@@ -255,7 +255,7 @@ def test_check_mission_of_a_1000_km_leg_inside_the_bounds_samples_a_capped_numbe
     peak_mb = tracemalloc.get_traced_memory()[1] / 1e6
     tracemalloc.stop()
     assert not leg.outside and np.linalg.norm(leg.end - leg.start) > 0.98e6
-    assert leg.safe and leg.min_clearance == pytest.approx(20.0, abs=1e-6)  # 20 m to z = 0
+    assert leg.safe and leg.min_margin == pytest.approx(20.0, abs=1e-6)  # 20 m to z = 0
     assert elapsed < 2.0 and peak_mb < 200
 
 

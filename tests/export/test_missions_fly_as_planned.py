@@ -45,7 +45,7 @@ def test_the_tidal_channel_time_plan_flies_as_planned(tmp_path):
     flight = uuvkit.fly(done.path, scene=plan.scene, planned_time=plan.travel_time_s)
     assert flight.vehicle == "BlueROV2" and flight.start_time_s == plan.travel.start_time_s
     assert flight.success and flight.clearance_kind == "certified"
-    assert flight.clearance_bound_m is not None and flight.clearance_bound_m >= 0.0
+    assert flight.proven_min_margin_m is not None and flight.proven_min_margin_m >= 0.0
     assert flight.arrival_time_s == pytest.approx(plan.travel_time_s, rel=0.05)
 
 

@@ -329,7 +329,8 @@ def test_fly_page_says_the_verdict_first_and_lists_the_legs(harbour_flight, brow
     # the legs' smallest clearances, measured at the track's recorded samples (every 0.1 s
     # at 0.5 m/s: 5 cm apart), come within a centimetre of the flight's own at full rate
     smallest = min(float(r["smallest_clearance_m"]) for r in rows)
-    assert flight["min_clearance_m"] - 1e-9 <= smallest <= flight["min_clearance_m"] + 0.01
+    flown = flight["measured_min_margin_m"]
+    assert flown - 1e-9 <= smallest <= flown + 0.01
     assert [r["safe"] for r in rows] == [
         "true" if float(r["smallest_clearance_m"]) >= 0 else "false" for r in rows]
     assert rows[0]["safe"] == "false"  # past the pilings
@@ -384,3 +385,16 @@ def test_a_flight_without_leg_indices_shows_no_clearances_rather_than_wrong_ones
         legs = next(t for t in review.tables if t.name == "Legs").as_dicts()
         assert len(legs) == 3 and all(row["smallest_clearance_m"] is None for row in legs)
         assert "closest approach on each leg" not in review.views[0].spec
+
+
+def test_pages_read_both_names_of_the_clearances() -> None:
+    """Version 2 of flight.json / findings.json names the clearances apart; a version-1 file's
+    names are still read, and a version-2 name wins over an old one beside it."""
+    from uuvkit.report.pages.common import field_of, scalar_of
+
+    old = {"clearance_m": 0.25, "min_clearance_m": -0.5, "clearance_bound_m": None}
+    new = {"extra_clearance_m": 0.75, "measured_min_margin_m": 1.5, "proven_min_margin_m": 1.25}
+    assert [scalar_of(old, k) for k in new] == [0.25, -0.5, None]
+    assert [scalar_of(new, k) for k in new] == [0.75, 1.5, 1.25]
+    assert field_of({**old, **new}, "extra_clearance_m") == 0.75
+    assert field_of({}, "measured_min_margin_m") is None

@@ -92,7 +92,7 @@ def test_a_straight_leg_arrives_when_the_closed_form_says(current):
     assert result.cross_track_max_m < 0.1
     assert result.clearance_kind == "certified"
     # the track keeps at least 10 m from the bounds (y = +-30 m, z = -40..0 m)
-    assert result.clearance_bound_m == pytest.approx(10.0, abs=0.15)
+    assert result.proven_min_margin_m == pytest.approx(10.0, abs=0.15)
 
 
 @pytest.fixture(scope="module")
@@ -122,7 +122,7 @@ def test_fly_exits_0_on_a_clear_mission_1_through_a_wall_and_2_on_bad_input(env3
     assert "arrived after" in out and "certified margin" in out
     flight = json.loads((tmp_path / "good" / "flight.json").read_text())
     assert flight["format"] == "uuvkit.flight" and flight["success"] is True
-    assert flight["clearance_kind"] == "certified" and flight["clearance_bound_m"] > 0
+    assert flight["clearance_kind"] == "certified" and flight["proven_min_margin_m"] > 0
     track = np.asarray(flight["track"]["position"])
     assert np.linalg.norm(track[0] - np.asarray(flight["waypoints"][0])) < 1e-9
     assert np.linalg.norm(track[-1] - np.asarray(flight["waypoints"][-1])) <= 0.5 + 1e-6
@@ -133,7 +133,7 @@ def test_fly_exits_0_on_a_clear_mission_1_through_a_wall_and_2_on_bad_input(env3
                        "--out", tmp_path / "bad")
     assert code == 1 and "does NOT keep" in out
     flight = json.loads((tmp_path / "bad" / "flight.json").read_text())
-    assert flight["success"] is False and flight["min_clearance_m"] < 0
+    assert flight["success"] is False and flight["measured_min_margin_m"] < 0
     # latitude and longitude swapped: every waypoint 5000 km off, refused in one line
     code, _, err = cli(capsys, "fly", good, "--scene", "holed-wall", "--origin",
                        "10.15,54.33", "--out", tmp_path / "swapped")

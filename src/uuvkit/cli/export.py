@@ -116,7 +116,7 @@ def check_mission(mission: Path, scene_ref: str, clearance: float, origin: str |
         where = ", ".join(f"{v:.3f}" for v in leg.where)
         note = " (leaves the scene's bounds)" if leg.outside else ""
         click.echo(f"{leg.name}: {verdict}{note}, smallest distance beyond the scene's "
-                   f"clearance {leg.min_clearance:.4f} m at ({where})")
+                   f"clearance {leg.min_margin:.4f} m at ({where})")
     unsafe = [leg.name for leg in legs if not leg.safe]
     if out is not None:
         _write_findings(out, mission, scene, points, legs, clearance, force)
@@ -136,8 +136,8 @@ def _write_findings(out: Path, mission: Path, scene: object, points: object, leg
 
     prepare_output_dir(out, "check-mission", force)
     findings = {
-        "format": "uuvkit.mission-check", "version": 1, "mission": str(mission),
-        "clearance_m": clearance, "scene_clearance_m": scene.clearance,  # type: ignore[attr-defined]
+        "format": "uuvkit.mission-check", "version": 2, "mission": str(mission),
+        "extra_clearance_m": clearance, "scene_clearance_m": scene.clearance,  # type: ignore[attr-defined]
         "certified_distance_m": scene.clearance + clearance,  # type: ignore[attr-defined]
         "safe": all(leg.safe for leg in legs),
         "scene": scene_to_mapping(scene),  # type: ignore[arg-type]
@@ -145,7 +145,7 @@ def _write_findings(out: Path, mission: Path, scene: object, points: object, leg
     atomic_write_json(out / "findings.json", findings)
     view = ResultView(scene=dict(findings["scene"]), kind="mission", data=findings,
                       paths={"mission": np.asarray(points)}, sources=[str(mission)],
-                      summary=[("mission", str(mission)), ("clearance_m", clearance),
+                      summary=[("mission", str(mission)), ("extra_clearance_m", clearance),
                                ("certified_distance_m", findings["certified_distance_m"]),
                                ("safe", bool(findings["safe"]))])
     view_report([view], title=f"uuvkit check-mission: {mission.name}").write_html(

@@ -322,8 +322,9 @@ class LegCheck:
         True when the leg is proven to keep the clearance.
     lower_bound
         A proven lower bound of its distance beyond the clearance, m (``-inf`` when unsafe).
-    min_clearance
-        The smallest distance to the solids and bounds seen along it (sampled), m.
+    min_margin
+        The smallest distance beyond the scene's clearance to the solids and bounds seen
+        along it (sampled), m: findings.json's ``measured_min_margin_m``.
     where
         ``(3,)`` the point of that smallest distance, m.
     outside
@@ -335,7 +336,7 @@ class LegCheck:
     end: FloatArray
     safe: bool
     lower_bound: float
-    min_clearance: float
+    min_margin: float
     where: FloatArray
     outside: bool = False
 
@@ -350,7 +351,7 @@ class LegCheck:
                 "to_waypoint": self.index + 1, "from": self.start.tolist(),
                 "to": self.end.tolist(), "safe": self.safe, "outside_bounds": self.outside,
                 "proven_margin_m": self.lower_bound if math.isfinite(self.lower_bound) else None,
-                "min_clearance_m": self.min_clearance, "where": self.where.tolist()}
+                "measured_min_margin_m": self.min_margin, "where": self.where.tolist()}
 
 
 def mission_points(foreign: ForeignMission, scene: Scene,
@@ -395,7 +396,7 @@ def check_leg(index: int, a: FloatArray, b: FloatArray, scene: Scene, clearance:
         distance = evaluate(plain, ends)
         worst = int(np.argmin(distance))
         return LegCheck(index=index, start=a, end=b, safe=False, lower_bound=-math.inf,
-                        min_clearance=float(distance[worst]), where=ends[worst],
+                        min_margin=float(distance[worst]), where=ends[worst],
                         outside=True)
     safe, bound = certify_leg(a, b, scene.field(clearance=clearance))
     length = float(np.linalg.norm(b - a))
@@ -405,7 +406,7 @@ def check_leg(index: int, a: FloatArray, b: FloatArray, scene: Scene, clearance:
     distance = evaluate(plain, along)
     worst = int(np.argmin(distance))
     return LegCheck(index=index, start=a, end=b, safe=safe, lower_bound=bound,
-                    min_clearance=float(distance[worst]), where=along[worst])
+                    min_margin=float(distance[worst]), where=along[worst])
 
 
 def check_mission(mission_file: Path, scene: Scene, *, clearance: float = 0.0,

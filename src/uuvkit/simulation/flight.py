@@ -48,6 +48,12 @@ TIME_ALLOWANCE = 60.0
 TRACK_INTERVAL = 0.1
 
 
+#: flight.json's version: 2 names the three clearances apart (``scene_clearance_m``,
+#: ``extra_clearance_m``, ``measured_min_margin_m``, ``proven_min_margin_m``; version 1 said
+#: ``clearance_m``, ``min_clearance_m``, ``clearance_bound_m``, still read by the fly page).
+FLIGHT_VERSION = 2
+
+
 @dataclass(frozen=True, kw_only=True)
 class LegFlight:
     """How one leg was flown.
@@ -98,14 +104,17 @@ class FlightResult:
         The plan's travel time when known, else the mission's commanded time, s.
     commanded_time_s
         Sum of leg length / commanded ground speed, s.
-    clearance_m
+    scene_clearance_m
+        The scene's own clearance, m.
+    extra_clearance_m
         The extra clearance the track had to keep beyond the scene's own, m.
-    min_clearance_m
+    measured_min_margin_m
         Smallest distance of the track's samples to the solids and bounds beyond the scene's
-        clearance and ``clearance_m``, m (negative: inside).
-    clearance_bound_m
+        clearance and ``extra_clearance_m``, m (negative: inside).
+    proven_min_margin_m
         Certified lower bound of that distance along the whole polyline, m (None when the
-        scene's field cannot certify).
+        scene's field cannot certify). The three names are those of a plan's
+        :class:`~uuvkit.planning.records.Certification`.
     clearance_kind
         ``"certified"`` or ``"sampled"``: which figure decides ``success``.
     sample_spacing_m
@@ -132,9 +141,10 @@ class FlightResult:
     arrival_time_s: float | None
     planned_time_s: float
     commanded_time_s: float
-    clearance_m: float
-    min_clearance_m: float
-    clearance_bound_m: float | None
+    scene_clearance_m: float
+    extra_clearance_m: float
+    measured_min_margin_m: float
+    proven_min_margin_m: float | None
     clearance_kind: Literal["certified", "sampled"]
     sample_spacing_m: float
     cross_track_rms_m: float
@@ -151,7 +161,7 @@ class FlightResult:
         arrival = "not arrived" if self.arrival_time_s is None else \
             f"arrived {self.arrival_time_s:.2f} s"
         return (f"FlightResult(success={self.success}, {arrival}, planned "
-                f"{self.planned_time_s:.2f} s, min clearance {self.min_clearance_m:.4f} m "
+                f"{self.planned_time_s:.2f} s, measured margin {self.measured_min_margin_m:.4f} m "
                 f"({self.clearance_kind}))")
 
     @property
@@ -166,15 +176,16 @@ class FlightResult:
         keep = np.unique(np.append(np.arange(0, run.t.size, step), run.t.size - 1))
         assert run.legs is not None
         return {
-            "format": "uuvkit.flight", "version": 1,
+            "format": "uuvkit.flight", "version": FLIGHT_VERSION,
             "success": self.success, "message": self.message,
             "vehicle": self.vehicle, "controller": self.controller,
             "start_time_s": self.start_time_s,
             "arrived": self.arrived, "arrival_time_s": self.arrival_time_s,
             "planned_time_s": self.planned_time_s, "commanded_time_s": self.commanded_time_s,
-            "clearance_m": self.clearance_m,
-            "min_clearance_m": self.min_clearance_m,
-            "clearance_bound_m": self.clearance_bound_m,
+            "scene_clearance_m": self.scene_clearance_m,
+            "extra_clearance_m": self.extra_clearance_m,
+            "measured_min_margin_m": self.measured_min_margin_m,
+            "proven_min_margin_m": self.proven_min_margin_m,
             "clearance_kind": self.clearance_kind,
             "sample_spacing_m": self.sample_spacing_m,
             "cross_track_rms_m": self.cross_track_rms_m,
@@ -290,8 +301,9 @@ def _assess(run: ClosedLoopResult, guidance: WaypointGuidance, scene: Any, clear
                 f"{scene.clearance:g} m + {clearance:g} m): {kind} margin {shown:.4f} m")
     return FlightResult(
         success=success, message=message, arrived=arrived, arrival_time_s=arrival,
-        planned_time_s=planned, commanded_time_s=commanded, clearance_m=clearance,
-        min_clearance_m=smallest, clearance_bound_m=bound, clearance_kind=kind,
+        planned_time_s=planned, commanded_time_s=commanded,
+        scene_clearance_m=float(scene.clearance), extra_clearance_m=clearance,
+        measured_min_margin_m=smallest, proven_min_margin_m=bound, clearance_kind=kind,
         sample_spacing_m=spacing, cross_track_rms_m=float(np.sqrt(np.mean(xte ** 2))),
         cross_track_max_m=float(np.max(xte)),
         saturated_fraction=float(np.mean(run.saturated())), legs=legs, run=run,

@@ -45,6 +45,26 @@ def scalar(data: dict[str, Any], key: str) -> float | None:
     return float(value)
 
 
+#: Fields of flight.json and findings.json version 2 -> their version-1 names (the three
+#: clearances were named apart in version 2; a page still reads the older files).
+VERSION_1_NAMES = {"extra_clearance_m": "clearance_m",
+                   "measured_min_margin_m": "min_clearance_m",
+                   "proven_min_margin_m": "clearance_bound_m"}
+
+
+def field_of(data: dict[str, Any], key: str) -> Any:
+    """``data[key]``, or the field's version-1 name (:data:`VERSION_1_NAMES`) in an older
+    file; None when neither is there."""
+    if key in data:
+        return data[key]
+    return data.get(VERSION_1_NAMES.get(key, key))
+
+
+def scalar_of(data: dict[str, Any], key: str) -> float | None:
+    """:func:`scalar` of :func:`field_of`: a version-2 field or its version-1 name."""
+    return scalar({key: field_of(data, key)}, key)
+
+
 def where_text(point: Any) -> str:
     """A position ``(x, y, z)`` in m as text, rounded as lengths are (to the centimetre)."""
     return ", ".join(format_number(float(v), "m") for v in point)

@@ -10,7 +10,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from uuvkit.report.numbers import quantity
-from uuvkit.report.pages.common import add_details, add_scene_views, scalar, where_text
+from uuvkit.report.pages.common import (
+    add_details,
+    add_scene_views,
+    scalar,
+    scalar_of,
+    where_text,
+)
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -29,8 +35,9 @@ def verdict(data: dict[str, Any], scene_clearance: float,
             f" (planned {quantity(planned, 's')})" if planned is not None else "")
     else:
         text += "did not arrive"
-    required = scene_clearance + (scalar(data, "clearance_m") or 0.0)
-    bound, smallest = scalar(data, "clearance_bound_m"), scalar(data, "min_clearance_m")
+    required = scene_clearance + (scalar_of(data, "extra_clearance_m") or 0.0)
+    bound = scalar_of(data, "proven_min_margin_m")
+    smallest = scalar_of(data, "measured_min_margin_m")
     margin = bound if bound is not None else smallest
     if margin is None:
         return ("safe" if ok else "unsafe"), text + "."
@@ -47,7 +54,7 @@ def verdict(data: dict[str, Any], scene_clearance: float,
 
 def track_clearance(view: ResultView) -> Any:
     """The flown track's distance beyond the required clearance at each sample (m; the
-    scene's clearance plus the flight's ``clearance_m``, as ``uuvkit fly`` measures it), or
+    scene's clearance plus the flight's ``extra_clearance_m``, as ``uuvkit fly`` measures it), or
     None without a track."""
     track = view.trajectories.get("flown track")
     if track is None:
@@ -55,7 +62,7 @@ def track_clearance(view: ResultView) -> Any:
     from uuvkit.scene import scene_from_mapping
 
     scene = scene_from_mapping(view.scene)
-    extra = scalar(view.data, "clearance_m") or 0.0
+    extra = scalar_of(view.data, "extra_clearance_m") or 0.0
     field = scene.field(clearance=extra) if extra > 0 else scene.field()
     return np.asarray(field(track), dtype=float)
 
@@ -115,7 +122,7 @@ def add_page(report: Report, view: ResultView) -> None:
     if rms is not None and worst is not None:
         report.summary.append(f"Cross-track error RMS {quantity(rms, 'm')}, largest "
                               f"{quantity(worst, 'm')}.")
-    closest = scalar(data, "min_clearance_m")
+    closest = scalar_of(data, "measured_min_margin_m")
     if closest is not None:
         report.summary.append(f"Smallest clearance of the flown track {quantity(closest, 'm')} "
                               "beyond the required clearance (negative: inside).")

@@ -9,7 +9,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from uuvkit.report.numbers import quantity
-from uuvkit.report.pages.common import add_details, add_scene_views, where_text
+from uuvkit.report.pages.common import (
+    add_details,
+    add_scene_views,
+    field_of,
+    scalar_of,
+    where_text,
+)
 
 if TYPE_CHECKING:
     from uuvkit.report.document import Report
@@ -34,7 +40,8 @@ def leg_rows(legs: list[dict[str, Any]]) -> list[dict[str, Any]]:
         a, b = np.asarray(leg["from"], dtype=float), np.asarray(leg["to"], dtype=float)
         where = where_text(leg["where"])
         rows.append({"leg": leg["leg"], "length_m": float(np.linalg.norm(b - a)),
-                     "smallest_clearance_m": leg["min_clearance_m"], "where (x, y, z m)": where,
+                     "smallest_clearance_m": field_of(leg, "measured_min_margin_m"),
+                     "where (x, y, z m)": where,
                      "safe": bool(leg["safe"])})
     return rows
 
@@ -43,16 +50,17 @@ def add_page(report: Report, view: ResultView) -> None:
     """Verdict banner, scene views with the closest approaches, legs table, details."""
     data = view.data
     legs = list(data.get("legs") or [])
-    clearance = float(data.get("clearance_m") or 0.0)
+    clearance = scalar_of(data, "extra_clearance_m") or 0.0
     report.banner = verdict(legs, clearance)
     for leg in legs:
         if not leg.get("safe"):
             view.paths[f"UNSAFE leg {leg['leg']}"] = np.vstack([leg["from"], leg["to"]])
     if legs:
-        closest = min(legs, key=lambda leg: leg["min_clearance_m"])
+        closest = min(legs, key=lambda leg: field_of(leg, "measured_min_margin_m"))
+        nearest = field_of(closest, "measured_min_margin_m")
         report.summary.append(
             f"{len(legs)} legs, {quantity(sum(r['length_m'] for r in leg_rows(legs)), 'm')} in "
-            f"all; the closest approach is {quantity(closest['min_clearance_m'], 'm')} on leg "
+            f"all; the closest approach is {quantity(nearest, 'm')} on leg "
             f"{closest['leg']}, at ({where_text(closest['where'])}) m.")
         view.highlights["closest approach of each leg"] = np.array([leg["where"]
                                                                     for leg in legs])
