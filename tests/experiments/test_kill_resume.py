@@ -19,10 +19,19 @@ RUNS = 40
 DELAY = 0.06  # s per run: 40 runs on 2 workers take about 1.2 s
 
 
+def _as_from_a_shell() -> None:
+    """In the child before exec: Ctrl-C's default disposition, as a shell gives a foreground
+    command. An ignored SIGINT is inherited across exec and Python then keeps ignoring it, so
+    a sweep started from a pytest worker that ignores SIGINT (something earlier in the suite
+    can leave it so) would run to its end and exit 0."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start_sweep(out_dir: Path) -> subprocess.Popen:
     """The sweep in its own process group (like a command started from a shell)."""
     return subprocess.Popen([PYTHON, "-c", sweep_script(out_dir, RUNS, DELAY, workers=2)],
                             env=clean_env(), start_new_session=True,
+                            preexec_fn=_as_from_a_shell,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
