@@ -43,18 +43,29 @@ def wait_for_records(out_dir: Path, count: int, proc: subprocess.Popen) -> None:
         time.sleep(0.01)
 
 
+def _stat(stat: Path) -> list[str] | None:
+    """The fields of a ``/proc/PID/stat`` after the command name (state, ppid, pgrp, ...),
+    None when the process ended while we looked."""
+    try:
+        return stat.read_text().rsplit(")", 1)[1].split()
+    except (OSError, IndexError):
+        return None
+
+
+def _living(field: int, value: int) -> list[int]:
+    """PIDs whose stat field ``field`` (1: parent, 2: process group) is ``value``, zombies
+    awaiting their reaper left out."""
+    found = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        fields = _stat(stat)
+        if fields is not None and int(fields[field]) == value and fields[0] != "Z":
+            found.append(int(stat.parent.name))
+    return found
+
+
 def live_members(pgid: int) -> list[int]:
     """Processes of group ``pgid`` that still run (zombies awaiting their reaper left out)."""
-    members = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except (OSError, IndexError):
-            continue  # the process ended while we looked
-        state, group = fields[0], int(fields[2])
-        if group == pgid and state != "Z":
-            members.append(int(stat.parent.name))
-    return members
+    return _living(2, pgid)
 
 
 def group_gone(pgid: int, timeout: float = 10.0) -> bool:
@@ -131,23 +142,12 @@ def test_ctrl_c_stops_cleanly_keeps_finished_runs_and_resumes(tmp_path: Path,
 
 
 def _children(pid: int) -> list[int]:
-    found = []
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        try:
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-        except (OSError, IndexError):
-            continue
-        if int(fields[1]) == pid and fields[0] != "Z":
-            found.append(int(stat.parent.name))
-    return found
+    return _living(1, pid)
 
 
 def _running(pid: int) -> bool:
-    try:
-        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
-    except (OSError, IndexError):
-        return False
-    return state != "Z"
+    fields = _stat(Path(f"/proc/{pid}/stat"))
+    return fields is not None and fields[0] != "Z"
 
 
 @pytest.mark.slow
