@@ -9,12 +9,26 @@ export NUMBA_CACHE_DIR := $(CURDIR)/.cache/numba
 BYTECODE = $(BIN)/python -m compileall -q src/uuvkit
 export MPLBACKEND := Agg
 
-.PHONY: venv system-deps test demo lint bench bench-planning tuned-params clean
+.PHONY: venv compiler system-deps test demo lint bench bench-planning tuned-params clean
 
-venv: $(STAMP)
+# The planner's kernels compiled ahead of time (docs/kernels.md): rebuilt whenever a source
+# changes, since uuvkit.jit serves them only while the sources are the ones they were built from.
+AOT := src/uuvkit/_aot_kernels.json
+SOURCES := $(shell find src/uuvkit -name '*.py')
 
-# Debian packages the browser tests need (headless Chromium); installed once, as root.
-system-deps:
+venv: $(STAMP) $(AOT)
+
+$(AOT): $(STAMP) $(SOURCES) | compiler
+	$(BIN)/python -m uuvkit.cli.aot
+
+# Debian packages: a C compiler for the ahead-of-time kernels (numba.pycc links them with the
+# system's cc) and headless Chromium for the browser tests; installed once, as root.
+compiler:
+	@command -v cc >/dev/null 2>&1 || { \
+	  echo "installing Debian gcc for the ahead-of-time kernels"; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gcc libc6-dev >/dev/null; }
+
+system-deps: compiler
 	@command -v chromium >/dev/null 2>&1 || { \
 	  echo "installing Debian chromium for the browser tests"; \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; }
@@ -83,4 +97,4 @@ bench-planning: venv
 	  --out results/bench-planning
 
 clean:
-	rm -rf $(VENV) $(PEERS) .cache results build src/*.egg-info
+	rm -rf $(VENV) $(PEERS) .cache results build src/*.egg-info src/uuvkit/_aot_kernels.*

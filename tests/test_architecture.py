@@ -21,8 +21,8 @@ count, and why:
 
 A stage is the first package under ``uuvkit`` (``uuvkit.planning.cost`` is in ``planning``);
 the top-level modules (``errors``, ``io``, ``validation``, ``frames``, ``arrays``, ``registry``,
-``_lazy`` and the root ``__init__``, which only holds ``__version__`` and string-named lazy
-shortcuts) are the bottom.
+``jit``, ``_lazy`` and the root ``__init__``, which only holds ``__version__`` and string-named
+lazy shortcuts) are the bottom.
 """
 
 from __future__ import annotations
@@ -45,7 +45,7 @@ LEVELS: tuple[tuple[str, ...], ...] = (
 #: The stages, bottom first, siblings in their documented order.
 STAGES: tuple[str, ...] = tuple(stage for level in LEVELS for stage in level)
 #: Top-level modules of the bottom stage ("" above).
-BOTTOM = frozenset({"errors", "io", "validation", "frames", "arrays", "registry", "_lazy"})
+BOTTOM = frozenset({"errors", "io", "validation", "frames", "arrays", "registry", "_lazy", "jit"})
 #: The partial order as docs/DEVELOPING.md writes it.
 ORDER_LINE = " < ".join(" | ".join(level) for level in LEVELS[1:])
 

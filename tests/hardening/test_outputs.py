@@ -61,7 +61,9 @@ def test_inputs_are_data_no_pickle_eval_or_user_imports():
     banned_modules = {"pickle", "marshal", "shelve", "dill", "cloudpickle", "yaml"}
     lazy_loaders = {"__init__.py", "_lazy.py",  # lazy exports from fixed tables
                     "cli/main.py",
-                    "registry.py"}  # kinds' "module:attribute" specs written in the code
+                    "registry.py",  # kinds' "module:attribute" specs written in the code
+                    "jit.py",  # the one ahead-of-time extension module, named in the code
+                    "cli/aot.py"}  # the package's own kernel modules, found in its folder
     found = []
     for path in sorted(SOURCE.rglob("*.py")):
         rel = str(path.relative_to(SOURCE))

@@ -29,12 +29,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numba.extending import register_jitable
 
 from uuvkit import frames
 from uuvkit.control import error_transform as _transform
 from uuvkit.control import layout
+from uuvkit.jit import njit
 
 # Let compiled code call the plain scalar-style helpers, compiling the very same source.
 for _helper in (

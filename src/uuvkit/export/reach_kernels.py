@@ -15,9 +15,9 @@ Imported on first use (numba).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 
 
 @njit(cache=True)

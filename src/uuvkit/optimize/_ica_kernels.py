@@ -16,7 +16,8 @@ Imported on first use only (``import uuvkit`` does not load numba).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from uuvkit.jit import njit
 
 #: Codes of the normalisations passed to :func:`settle_kernel` (``empires.NORMALISATIONS``).
 NORMALISATION_CODES = {"cost": 0, "rank": 1, "log": 2}
@@ -146,7 +147,7 @@ def _round_half_up(value):  # type: ignore[no-untyped-def]
     return np.int64(np.floor(value + 0.5))
 
 
-@njit(cache=True)
+@njit(cache=True, ahead_of_time=True)
 def draw_kernel(rng, decades, width, n, d):  # type: ignore[no-untyped-def]
     """``rng.random((decades, width))`` then ``rng.standard_normal((decades, n, d))``.
 
@@ -372,7 +373,7 @@ def settle_kernel(positions, costs, empire, imperialists, k, index, moved, new_c
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, ahead_of_time=True)
 def step_kernel(positions, costs, empire, imperialists, k, index, moved, new_costs,  # type: ignore[no-untyped-def]
                 settle_uniform, uniform, tan_theta, side, row, beta, lower, upper, rate, zeta,
                 unite_distance, competition_probability, code, stop_at_one, settle, advance):

@@ -11,14 +11,14 @@ Importing this module imports numba.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 from uuvkit.scene.kernels import polyline_length_and_collisions
 
 
-@njit(cache=True)
+@njit(cache=True, ahead_of_time=True)
 def paper_parts(
     points: FloatArray,
     matrix: FloatArray,

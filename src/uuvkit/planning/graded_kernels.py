@@ -9,14 +9,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 from uuvkit.scene.kernels import field_planes
 
 
-@njit(cache=True)
+@njit(cache=True, ahead_of_time=True)
 def length_and_penetration(
     vertices: FloatArray,
     codes: NDArray[np.int64],

@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 
 
 @njit(cache=True)

@@ -15,9 +15,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 from uuvkit.planning.ground_speed_kernels import ground_speed_one
 from uuvkit.scene.current.kernels import current_at, locate
 

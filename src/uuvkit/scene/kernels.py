@@ -21,10 +21,10 @@ import math
 from typing import Protocol
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 from uuvkit.scene.field import CompiledField, CompiledSolid
 from uuvkit.scene.primitives.gaps import (
     gaps_signed_distance,
@@ -142,7 +142,7 @@ def field_planes(
                 out[i] = d
 
 
-@njit(cache=True)
+@njit(cache=True, ahead_of_time=True)
 def field_rows(
     points: FloatArray,
     codes: NDArray[np.int64],

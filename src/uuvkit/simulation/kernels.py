@@ -26,12 +26,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numba.extending import register_jitable
 
 from uuvkit.control import layout
 from uuvkit.control.kernels import controller_output, tracking_error
 from uuvkit.guidance import los as _los
+from uuvkit.jit import njit
 from uuvkit.scene.current.kernels import current_at
 from uuvkit.vehicle.allocation_kernels import allocate_into
 from uuvkit.vehicle.kernels import RK4_WORK_ROWS, outside_envelope, rk4_into

@@ -25,8 +25,8 @@ at the unique minimiser after finitely many steps (at most a few for n <= 8).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from uuvkit.jit import njit
 from uuvkit.vehicle.allocation import (
     CONSTRAINED_CODE,
     CONSTRAINED_GAIN,

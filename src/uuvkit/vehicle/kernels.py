@@ -16,10 +16,10 @@ inside an ``@njit`` loop an RK4 step of mUUV-WJ-1 costs a few microseconds.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from uuvkit.frames import euler_rate_matrix as _euler_rate_matrix
 from uuvkit.frames import rotation_matrix as _rotation_matrix
+from uuvkit.jit import njit
 from uuvkit.vehicle.model import PackedModel
 
 # The very same scalar-style code as the plain frames functions, compiled.

@@ -8,9 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from numba import njit
-
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 from uuvkit.scene.terrain.kernels import local_to_geodetic
 
 

@@ -25,10 +25,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 
 IntArray = NDArray[np.int64]
 

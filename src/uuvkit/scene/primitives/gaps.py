@@ -8,8 +8,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
+from uuvkit.jit import njit
 from uuvkit.scene.primitives.obstacles import BOX_CODE, SPHERE_CODE
 
 # Every primitive is written once, as its "gaps": signed distances to the slabs whose

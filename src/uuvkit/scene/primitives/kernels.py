@@ -22,10 +22,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray
+from uuvkit.jit import njit
 from uuvkit.scene.mesh.kernels import STACK
 from uuvkit.scene.primitives.gaps import gaps_signed_distance, gaps_within, packed_gaps
 

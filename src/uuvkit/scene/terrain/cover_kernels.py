@@ -20,9 +20,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from uuvkit.arrays import FloatArray, IntArray
+from uuvkit.jit import njit
 from uuvkit.scene.terrain.cover import MAX_SUBDIVISIONS, TOP_TOLERANCE, TWIST_TOLERANCE
 
 

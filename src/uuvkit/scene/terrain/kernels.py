@@ -10,10 +10,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from uuvkit.arrays import FloatArray, IntArray
+from uuvkit.jit import njit
 from uuvkit.scene.geodesy.frame import ITERATIONS, WGS84_A, WGS84_E2
 from uuvkit.scene.terrain.cover_kernels import blend, cover_distance
 
