@@ -10,6 +10,10 @@ core.
   does), with no uuvkit code at all. uuvkit's bytecode is compiled first, as an installed
   package has it (:func:`benchmarks.harness.compile_uuvkit`).
 
+The CLI runs the kernels ``make venv`` compiled ahead of time (:mod:`uuvkit.jit`, docs/kernels.md),
+so it imports no numba; beside it the same command with ``UUVKIT_AOT=0`` (numba's JIT loading
+its cached kernels, as before the build), whose floor is the numba row.
+
 ``benchmarks.run`` runs this section in both thread environments; the target is the one of the
 ``default`` environment (no thread variables set), where the robust polish's small SLSQP work
 used to lose most of its time to a multithreaded BLAS (now scoped to one thread,
@@ -80,22 +84,34 @@ def run(repeat: int = 5) -> list[Row]:
             target=f"<= {IN_PROCESS_TARGET:g} s", met=loaded <= IN_PROCESS_TARGET,
             note=f"OPENBLAS_NUM_THREADS={threads}")]
     env = {**os.environ, "MPLBACKEND": "Agg"}
+    jit_env = {**env, "UUVKIT_AOT": "0"}
+    from uuvkit import jit
+
+    served = "the ahead-of-time kernels" if jit.served() is not None else (
+        "numba's JIT: no current ahead-of-time build (make venv)")
     compile_uuvkit()
     with tempfile.TemporaryDirectory() as tmp:
         argv = [*_uuvkit(), "plan", "holed-wall", "--mode", "robust", "--no-figures",
                 "--out", str(Path(tmp) / "plan"), "--force"]
         command_time(argv, repeat=1, env=env)  # warm the kernel cache
+        command_time(argv, repeat=1, env=jit_env)
         with busy_core():
             baseline = command_time([sys.executable, "-c", "import numpy, scipy.optimize"],
                                     repeat=repeat, env=env)
             floor = command_time([sys.executable, "-c", NUMBA_FLOOR], repeat=repeat, env=env)
             wall = command_time(argv, repeat=repeat, env=env)
+            jit_wall = command_time(argv, repeat=repeat, env=jit_env)
     rows.append(Row("robust-load", "uuvkit plan holed-wall --mode robust --no-figures, one "
                     "busy core beside it", wall, "s",
                     peer="python -c 'import numpy, scipy.optimize' (same load)",
                     peer_value=baseline, higher_is_better=False,
                     target=f"<= {CLI_TARGET:g}x baseline", met=wall <= CLI_TARGET * baseline,
-                    note=f"{wall / baseline:.2f}x the start-up"))
+                    note=f"{wall / baseline:.2f}x the start-up; kernels: {served}"))
+    rows.append(Row("robust-load", "the same with UUVKIT_AOT=0 (numba's JIT loads its cached "
+                    "kernels), one busy core beside it", jit_wall, "s",
+                    peer="python -c 'import numpy, scipy.optimize' (same load)",
+                    peer_value=baseline, higher_is_better=False,
+                    note=f"{jit_wall / baseline:.2f}x the start-up"))
     rows.append(Row("robust-load", "python -c 'import numpy, scipy.optimize, numba' with "
                     "numba's CPU target initialised (the floor of a command running a cached "
                     "kernel), one busy core beside it", floor, "s",

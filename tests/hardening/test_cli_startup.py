@@ -83,8 +83,14 @@ def test_plan_and_track_import_only_what_they_use(tmp_path):
                             tmp_path)
     track = _command_modules(["track", "plan/path.json", "--controller", "it2", "--out",
                               "track"], tmp_path)
+    from uuvkit import jit
+
+    # the probe saw the kernels: the paper cost's, and the simulation's under numba's JIT
+    assert "uuvkit.planning.cost_kernels" in plan
+    assert "numba" in track and "scipy.linalg" in track
+    # with make venv's ahead-of-time build a preset plan imports no numba (docs/kernels.md)
+    assert ("numba" in plan) == (jit.served() is None)
     for name, modules in (("plan", plan), ("track", track)):
-        assert "numba" in modules and "scipy.linalg" in modules  # the probe saw the kernels
         unwanted = sorted(m for m in modules for prefix in NOT_IMPORTED[name]
                           if m == prefix or m.startswith(prefix + "."))
         assert unwanted == [], f"uuvkit {name} imported {unwanted}"
