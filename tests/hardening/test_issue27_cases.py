@@ -303,6 +303,8 @@ def test_a_path_of_100k_knots_within_2_s_and_500_mb(command: str, tmp_path: Path
     assert code == expected, (code, err)
     if expected:
         assert len(err.splitlines()) == 1 and "--speed" in err and "samples" in err, err
+        # the file and its field first: the path's length is the problem, the speed the remedy
+        assert err.startswith("uuvkit: long.json: knots: the path is too long to track"), err
         assert not (tmp_path / "o").exists()
     elif command == "export":
         from uuvkit.export.formats import read_mission

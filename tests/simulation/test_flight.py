@@ -93,6 +93,14 @@ def test_a_straight_leg_arrives_when_the_closed_form_says(current):
     assert result.clearance_kind == "certified"
     # the track keeps at least 10 m from the bounds (y = +-30 m, z = -40..0 m)
     assert result.proven_min_margin_m == pytest.approx(10.0, abs=0.15)
+    # the controller by its registered name, as the command line takes it (was "IT2Params")
+    assert result.controller == "it2"
+    from uuvkit.control.controllers import controller_name
+    from uuvkit.simulation.tuning import shipped_params
+
+    assert [controller_name(shipped_params(c, "BlueROV2")) for c in ("pid", "t1", "it2")] == [
+        "pid", "t1", "it2"]
+    assert controller_name(object()) == "object"
 
 
 @pytest.fixture(scope="module")

@@ -171,11 +171,19 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
     params_of = {name: load_params(params_file, name, vehicle=model.params.name) if params_file
                  else shipped_params(name, model) for name in names}
     # every controller runs before anything is written: a diverging one leaves no output
-    results = {name: track_path(planned.knots, params_of[name], vehicle=model, speed=speed,
-                                current=scene.current, ground_speed=profile,
-                                start_time=(0.0 if planned.travel is None
-                                            else planned.travel.start_time_s))
-               for name in names}
+    try:
+        results = {name: track_path(planned.knots, params_of[name], vehicle=model, speed=speed,
+                                    current=scene.current, ground_speed=profile,
+                                    start_time=(0.0 if planned.travel is None
+                                                else planned.travel.start_time_s))
+                   for name in names}
+    except ParameterError as error:
+        if error.field not in ("speed", "ground_speed"):
+            raise
+        # the reference's length is the path's (the file's knots) over the speed: name both
+        raise ParameterError(f"the path is too long to track at {speed:g} m/s: "
+                             f"{error.problem} (a higher --speed shortens it)",
+                             source=source, field="knots") from None
     tracked = TrackResult.from_runs(
         scene=scene_to_mapping(scene), knots=planned.knots, speed=speed, results=results,
         path_samples=planned.samples if planned.samples.size else None,

@@ -60,6 +60,15 @@ def controller_kind(name: str) -> ControllerKind:
     return CONTROLLERS.get(name)
 
 
+def controller_name(params: Any) -> str:
+    """The registered name of the controller whose parameter class ``params`` is an instance of
+    (``"it2"`` for :class:`~uuvkit.control.params.IT2Params`); the class name if none is."""
+    for name in CONTROLLERS:
+        if type(params) is controller_kind(name).params_type():
+            return name
+    return type(params).__name__
+
+
 register_controller("pid", ControllerKind(params="uuvkit.control.params:PIDParams",
                                           first_gain=0))
 register_controller("t1", ControllerKind(params="uuvkit.control.params:T1Params",

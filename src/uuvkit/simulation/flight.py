@@ -240,6 +240,7 @@ def fly_route(guidance: WaypointGuidance, *, scene: Any, vehicle: Any = None,
     options
         How the loop is run (thrust limits, saturation, ...).
     """
+    from uuvkit.control.controllers import controller_name
     from uuvkit.simulation.tuning import shipped_params
     from uuvkit.vehicle import resolve_vehicle
 
@@ -263,7 +264,7 @@ def fly_route(guidance: WaypointGuidance, *, scene: Any, vehicle: Any = None,
     arrived = run.t.size < n or bool(
         np.linalg.norm(run.states[-1, :3] - guidance.points[-1]) <= guidance.acceptance)
     return _assess(run, guidance, scene, clearance, planned_time, commanded, arrived,
-                   vehicle=model.params.name, controller=type(params).__name__,
+                   vehicle=model.params.name, controller=controller_name(params),
                    start_time=start_time)
 
 
