@@ -18,8 +18,11 @@ SOURCES := $(shell find src/uuvkit -name '*.py')
 
 venv: $(STAMP) $(AOT)
 
+# A failed build does not stop the other targets: numba's JIT serves every kernel as without
+# it (the tests then say that no build is served).
 $(AOT): $(STAMP) $(SOURCES) | compiler
-	$(BIN)/python -m uuvkit.cli.aot
+	$(BIN)/python -m uuvkit.cli.aot || echo "uuvkit: the kernels were not compiled ahead of \
+	time (the error is above); numba's JIT serves them, each command then starts 0.4-0.7 s later"
 
 # Debian packages: a C compiler for the ahead-of-time kernels (numba.pycc links them with the
 # system's cc) and headless Chromium for the browser tests; installed once, as root.
