@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import subprocess
@@ -85,26 +86,27 @@ def test_argument_spec_round_trips_the_manifest() -> None:
     assert jit.ArgSpec.from_json(json.loads(json.dumps(spec.to_json()))) == spec
 
 
-def _fake_build(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[Path, Path, str]:
+def _fake_build(tmp_path: Path) -> tuple[Path, Path, str]:
     """A package with one source, a pure-Python stand-in for the extension module, and a
     manifest made from them as the build makes it."""
     root = tmp_path / "pkg"
     root.mkdir()
     (root / "kernels.py").write_text("X = 1\n")
-    (tmp_path / "fake_extension.py").write_text("def k__0(a, b):\n    return ('aot', a, b)\n")
-    monkeypatch.syspath_prepend(str(tmp_path))
+    extension = tmp_path / "fake_extension.py"
+    extension.write_text("def k__0(a, b):\n    return ('aot', a, b)\n")
     spec = jit.ArgSpec(kind="float64").to_json()
     manifest = {"format": jit.MANIFEST_FORMAT, "digest": jit.source_digest(root),
                 "numpy": np.__version__, "requires": [str(root)],
+                "module": extension.name,
+                "module_sha256": hashlib.sha256(extension.read_bytes()).hexdigest(),
                 "exports": {"pkg.kernels.k": [{"symbol": "k__0", "args": [spec, spec]}]}}
     path = tmp_path / "manifest.json"
     path.write_text(json.dumps(manifest))
     return path, root, "fake_extension"
 
 
-def test_a_build_is_served_only_from_its_own_sources(tmp_path: Path,
-                                                      monkeypatch: pytest.MonkeyPatch) -> None:
-    path, root, module = _fake_build(tmp_path, monkeypatch)
+def test_a_build_is_served_only_from_its_own_sources(tmp_path: Path) -> None:
+    path, root, module = _fake_build(tmp_path)
     served = jit.load_served(path, root, module)
     assert served is not None
     ((entry, specs),) = served.compiled("pkg.kernels.k")
@@ -124,8 +126,21 @@ def test_a_build_is_served_only_from_its_own_sources(tmp_path: Path,
                        ("format", 0)):
         path.write_text(json.dumps({**manifest, key: value}))
         assert jit.load_served(path, root, module) is None, key
+    for broken in ({"pkg.kernels.k": [{"symbol": "gone", "args": []}]},  # not in the module
+                   {"pkg.kernels.k": [{"symbol": "k__0"}]}, {"pkg.kernels.k": 3}, []):
+        path.write_text(json.dumps({**manifest, "exports": broken}))
+        assert jit.load_served(path, root, module) is None, broken
     path.write_text(json.dumps(manifest))
-    assert jit.load_served(path, root, "no_such_extension") is None
+    extension = tmp_path / "fake_extension.py"
+    built = extension.read_bytes()
+    extension.write_bytes(built[:10])  # truncated (a truncated .so would crash the loader)
+    assert jit.load_served(path, root, module) is None
+    extension.write_bytes(built.replace(b"'aot'", b"'odd'"))  # another module of that name
+    assert jit.load_served(path, root, module) is None
+    extension.unlink()
+    assert jit.load_served(path, root, module) is None
+    extension.write_bytes(built)
+    assert jit.load_served(path, root, module) is not None
     path.write_text("{not json")
     assert jit.load_served(path, root, module) is None
     assert jit.load_served(tmp_path / "missing.json", root, module) is None
@@ -246,3 +261,17 @@ def test_preset_plans_import_no_numba_and_match_the_jit_bit_for_bit() -> None:
     unserved = _plans({jit.ENVIRONMENT_SWITCH: "0"})
     assert not unserved["served"] and unserved["numba"] is True
     assert served["plans"] == unserved["plans"]  # floats through JSON: exact
+
+
+def test_the_build_command_refuses_an_unknown_argument_in_one_line(capsys) -> None:
+    assert aot.main(["--bogus"]) == 2
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and "'--bogus'" in err[0] and "usage" in err[0]
+
+
+def test_clean_removes_the_build_and_nothing_else(tmp_path: Path) -> None:
+    for name in ("_aot_kernels.json", "_aot_kernels.cpython-311-x86_64-linux-gnu.so",
+                 "_aot_kernels_notes.txt", "kernels.py"):
+        (tmp_path / name).write_text("x")
+    aot.clean(tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["_aot_kernels_notes.txt", "kernels.py"]

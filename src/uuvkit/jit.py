@@ -28,9 +28,10 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import importlib
+import importlib.util
 import json
 import os
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -197,7 +198,12 @@ class Served:
 def load_served(manifest_path: Path = MANIFEST, root: Path = PACKAGE_DIR,
                 module: str = AOT_MODULE) -> Served | None:
     """The build, if it is there and was made from these sources with the installed numba
-    and numpy; None otherwise (then numba's JIT serves everything, as without a build)."""
+    and numpy; None otherwise (then numba's JIT serves everything, as without a build).
+
+    The module file is the one the manifest names beside it, with the sha256 it records: a
+    truncated file would crash the process when loaded (the loader maps what its header claims),
+    and another build's module would run code these sources do not describe.
+    """
     try:
         manifest = json.loads(manifest_path.read_text())
     except (OSError, ValueError):
@@ -212,16 +218,30 @@ def load_served(manifest_path: Path = MANIFEST, root: Path = PACKAGE_DIR,
     if manifest.get("digest") != source_digest(root):
         return None
     try:
-        extension = importlib.import_module(module)
-    except ImportError:
-        return None
-    exports = {}
-    for name, entries in manifest.get("exports", {}).items():
-        exports[name] = tuple(
-            (getattr(extension, entry["symbol"]),
-             tuple(ArgSpec.from_json(arg) for arg in entry["args"]))
-            for entry in entries)
+        path = manifest_path.parent / str(manifest["module"])
+        if hashlib.sha256(path.read_bytes()).hexdigest() != manifest["module_sha256"]:
+            return None
+        extension = _load_module(module, path)
+        exports = {
+            str(name): tuple((getattr(extension, entry["symbol"]),
+                              tuple(ArgSpec.from_json(arg) for arg in entry["args"]))
+                             for entry in entries)
+            for name, entries in manifest["exports"].items()}
+    except (OSError, ImportError, AttributeError, KeyError, TypeError, ValueError):
+        return None  # not the build this manifest describes: the JIT serves
     return Served(exports=exports)
+
+
+def _load_module(name: str, path: Path) -> Any:
+    """Import the module file ``path`` as ``name`` (that file, not the first of that name on
+    the import path)."""
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise ImportError(f"cannot load {path}")
+    loaded = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(loaded)
+    sys.modules[name] = loaded
+    return loaded
 
 
 @functools.cache

@@ -26,6 +26,7 @@ it does not describe, and a stale manifest is refused by its digest).
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import importlib.metadata
 import os
@@ -39,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from uuvkit import jit
+from uuvkit.cli.main import INTERNAL_ERROR_EXIT, USER_ERROR_EXIT
 from uuvkit.io import atomic_write_json
 
 #: (preset, mode) plans run to record the signatures (default options of ``uuvkit plan``).
@@ -142,6 +144,8 @@ def build(out_dir: Path = jit.PACKAGE_DIR, *, verbose: bool = True) -> dict[str,
             "digest": jit.source_digest(),
             "numpy": np.__version__,
             "requires": [_distribution_path("numba"), _distribution_path("numpy")],
+            "module": built.name,
+            "module_sha256": hashlib.sha256(built.read_bytes()).hexdigest(),
             "exports": exports,
         }
         target = out_dir / built.name
@@ -164,11 +168,32 @@ def clean(out_dir: Path = jit.PACKAGE_DIR) -> None:
             path.unlink()
 
 
-if __name__ == "__main__":
-    if sys.argv[1:] == ["--clean"]:
+USAGE = "usage: python -m uuvkit.cli.aot [--clean]"
+
+
+def main(argv: list[str]) -> int:
+    """Build (no arguments) or remove (``--clean``) the ahead-of-time kernels; the exit code.
+
+    0 on success, 2 for an argument it does not take, 70 (the CLI's internal error) if the build
+    fails: one line on stderr for each, after what numba and the compiler printed.
+    """
+    if argv not in ([], ["--clean"]):
+        print(f"uuvkit.cli.aot: unknown argument {' '.join(argv)!r} ({USAGE})", file=sys.stderr)
+        return USER_ERROR_EXIT
+    if argv:
         clean()
-    else:
-        # before any kernel module is imported: the build runs every kernel under numba's JIT,
-        # whose dispatchers record their signatures (and whose cache warms for what follows)
-        os.environ[jit.ENVIRONMENT_SWITCH] = "0"
+        return 0
+    # before any kernel module is imported: the build runs every kernel under numba's JIT,
+    # whose dispatchers record their signatures (and whose cache warms for what follows)
+    os.environ[jit.ENVIRONMENT_SWITCH] = "0"
+    try:
         build()
+    except Exception as error:  # the compiler's own output is above; this says what failed
+        print(f"uuvkit.cli.aot: the build failed: {type(error).__name__}: {error}",
+              file=sys.stderr)
+        return INTERNAL_ERROR_EXIT
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
