@@ -57,6 +57,8 @@ MARKED: list[Any] = []
 JIT_SERVED: list[str] = []
 
 _INT64 = (-(2**63), 2**63)
+#: numpy's array flag bits (``ndarray.flags.num``: NPY_ARRAY_C_CONTIGUOUS, _ALIGNED, _WRITEABLE).
+_C_CONTIGUOUS, _ALIGNED, _WRITEABLE = 0x1, 0x100, 0x400
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -76,24 +78,27 @@ class ArgSpec:
 
     def accepts(self, value: Any) -> bool:
         """Whether numba would type ``value`` as this argument (the compiled code may run)."""
-        kind = self.kind
-        if kind == "array":
-            if not isinstance(value, np.ndarray):
-                return False
-            flags = value.flags
-            return (value.ndim == self.ndim and value.dtype == self.dtype
-                    and flags.writeable != self.readonly and flags.aligned == self.aligned
-                    and (flags.c_contiguous or not self.contiguous))
-        kinds = type(value)
-        if kind == "float64":
-            return kinds is float or kinds is np.float64
-        if kind == "int64":
-            return (kinds is int and _INT64[0] <= value < _INT64[1]) or kinds is np.int64
-        if kind == "bool":
-            return kinds is bool or kinds is np.bool_
-        if kind == "generator":
-            return kinds is np.random.Generator
-        return False
+        return self.checker()(value)
+
+    def checker(self) -> Callable[[Any], bool]:
+        """:meth:`accepts` as a closure over its constants (a kernel call checks every
+        argument: one flags word instead of four flag lookups, dtypes not parsed per call)."""
+        if self.kind == "array":
+            dtype, ndim = np.dtype(self.dtype), self.ndim
+            mask = _WRITEABLE | _ALIGNED | (_C_CONTIGUOUS if self.contiguous else 0)
+            want = ((0 if self.readonly else _WRITEABLE) | (_ALIGNED if self.aligned else 0)
+                    | (_C_CONTIGUOUS if self.contiguous else 0))
+
+            def array(value: Any) -> bool:
+                return (isinstance(value, np.ndarray) and value.ndim == ndim
+                        and value.dtype == dtype and (value.flags.num & mask) == want)
+            return array
+        if self.kind == "int64":
+            return lambda value: ((type(value) is int and _INT64[0] <= value < _INT64[1])
+                                  or type(value) is np.int64)
+        types = {"float64": (float, np.float64), "bool": (bool, np.bool_),
+                 "generator": (np.random.Generator,)}.get(self.kind, ())
+        return lambda value: type(value) in types
 
     def to_json(self) -> dict[str, Any]:
         """The manifest's record of this argument."""
@@ -113,8 +118,8 @@ class ArgSpec:
 Compiled = tuple[Callable[..., Any], tuple[ArgSpec, ...]]
 
 
-def _accepts_all(specs: tuple[ArgSpec, ...], args: tuple[Any, ...]) -> bool:
-    return len(args) == len(specs) and all(map(ArgSpec.accepts, specs, args))
+#: One compiled entry point with the checks of its arguments.
+Checked = tuple[Callable[..., Any], tuple[Callable[[Any], bool], ...]]
 
 
 class Kernel:
@@ -132,13 +137,20 @@ class Kernel:
         self.py_func = function
         self.targetoptions = {"nopython": True, **options}
         self.compiled = tuple(compiled)
+        self._checked: tuple[Checked, ...] = tuple(
+            (entry, tuple(spec.checker() for spec in specs)) for entry, specs in self.compiled)
         self._dispatcher: Any = None
         functools.update_wrapper(self, function)
 
     def __call__(self, *args: Any, **kwargs: Any) -> Any:
         if not kwargs:
-            for entry, specs in self.compiled:
-                if _accepts_all(specs, args):
+            for entry, checks in self._checked:
+                if len(args) != len(checks):
+                    continue
+                for check, value in zip(checks, args):  # noqa: B905 - the lengths are equal
+                    if not check(value):
+                        break
+                else:
                     return entry(*args)
         return self.dispatcher(*args, **kwargs)
 
