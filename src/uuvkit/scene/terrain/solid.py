@@ -9,7 +9,6 @@ the arrays. It is the terrain kind's :class:`~uuvkit.scene.tables.SolidSource`;
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -133,4 +132,4 @@ def terrain_summary(grid: TerrainGrid, frame: Any, lower: Any, upper: Any) -> st
     return (f"{grid.u.size} x {grid.v.size} nodes, {name[0]} {grid.u[0]:.8g}..{grid.u[-1]:.8g} "
             f"{unit}, {name[1]} {grid.v[0]:.8g}..{grid.v[-1]:.8g} {unit}, elevation "
             f"{finite.min():.4g}..{finite.max():.4g} m, resolution {dx:.4g} x {dy:.4g} m, "
-            f"slope bound {f.slope:.3g}" + ("" if math.isfinite(f.slope) else ""))
+            f"slope bound {f.slope:.3g}")
