@@ -39,14 +39,16 @@ LONGEST = 80
 
 
 def test_no_function_in_planning_is_longer_than_80_lines() -> None:
-    """Every function and method, docstring included, from ``def`` to its last line."""
+    """Every function and method of planning/ and its subpackages (survey/), docstring
+    included, from ``def`` to its last line."""
     long = []
-    for module in sorted(PLANNING.glob("*.py")):
+    for module in sorted(PLANNING.rglob("*.py")):
         for node in ast.walk(ast.parse(module.read_text())):
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 size = node.end_lineno - node.lineno + 1
                 if size > LONGEST:
-                    long.append(f"{module.name}:{node.lineno} {node.name} ({size} lines)")
+                    where = f"{module.relative_to(PLANNING)}:{node.lineno}"
+                    long.append(f"{where} {node.name} ({size} lines)")
     assert long == []
 
 

@@ -65,6 +65,8 @@ class _Setting:
     travel: Any
     grid_step: float
     vehicle: Any
+    clearance: float
+    angle: float | None
 
 
 def _angles(area: Any, given: float | None) -> list[float]:
@@ -131,14 +133,27 @@ def _grid_step(spacing: float, given: Any) -> float:
     return step
 
 
-def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
-             depth: float | None, speed: float, vehicle: Any, start_time: Any,
-             origin: Any, grid_step: Any) -> tuple[_Setting, Any, Any]:
+def _setting(scene: Any, area: Any, *, altitude: Any, fov: Any, overlap: Any,
+             altitude_tolerance: Any, clearance: Any, depth: Any, angle: Any, vehicle: Any,
+             speed: Any, start_time: Any, origin: Any,
+             grid_step: Any) -> tuple[_Setting, Any, Any]:
+    """:func:`survey`'s arguments checked (in this order: the first bad one is named), and what
+    every angle's layout shares, with the area and its surveyable part."""
     from uuvkit.planning.survey.area import check_inside, read_area
     from uuvkit.planning.survey.footprints import footprints
     from uuvkit.planning.travel import TravelModel, start_seconds
+    from uuvkit.scene import resolve_scene
     from uuvkit.scene.geodesy.frame import LocalFrame
+    from uuvkit.vehicle import resolve_vehicle
 
+    scene = resolve_scene(scene)
+    sensor = Sensor(altitude=altitude, fov_deg=fov, overlap=overlap, tolerance=altitude_tolerance)
+    clearance = check_clearance(sensor, scene, clearance)
+    depth = check_depth(depth, scene)
+    angle = check_angle(angle)
+    vehicle = resolve_vehicle(vehicle)
+    speed = float(vehicle.params.cruise_speed) if speed is None else speed
+    speed = validation.real(speed, "speed", ParameterError, low=0.0, low_open=True)
     height = terrain_height(scene)
     frame = LocalFrame(latitude=origin[0], longitude=origin[1]) if origin is not None \
         else scene.origin
@@ -160,7 +175,7 @@ def _setting(scene: Scene, area: Any, sensor: Sensor, clearance: float,
                        plane=plane, spacing=spacing, step=step, height=height,
                        ceiling=float(scene.bounds_max[2]) - SURFACE_MARGIN,
                        gradient=climb_gradient(vehicle, speed), depth=depth, travel=travel,
-                       grid_step=grid, vehicle=vehicle)
+                       grid_step=grid, vehicle=vehicle, clearance=clearance, angle=angle)
     return setting, polygon, surveyable
 
 
@@ -226,27 +241,19 @@ def survey(
     SurveyResult
         Coverage, areas, length, travel time, gaps, certificate and the path.
     """
-    from uuvkit.scene import resolve_scene
-    from uuvkit.vehicle import resolve_vehicle
-
-    began = time.perf_counter()
-    scene = resolve_scene(scene)
-    sensor = Sensor(altitude=altitude, fov_deg=fov, overlap=overlap, tolerance=altitude_tolerance)
-    extra = check_clearance(sensor, scene, clearance)
-    constant = check_depth(depth, scene)
-    given = check_angle(angle)
-    model = resolve_vehicle(vehicle)
-    speed = float(model.params.cruise_speed) if speed is None else speed
-    speed = validation.real(speed, "speed", ParameterError, low=0.0, low_open=True)
-    setting, polygon, surveyable = _setting(scene, area, sensor, extra, constant, speed, model,
-                                            start_time, origin, grid_step)
-    best, times = _best_angle(setting, _angles(polygon, given))
-    robust = robust_connector(scene, extra, setting.height, sensor.altitude, setting.ceiling)
-    plan = layout(setting.region, setting.plane, best, setting.spacing, robust)
-    line = _profiled(setting, plan)
     from uuvkit.planning.survey.finish import finish
 
+    began = time.perf_counter()
+    setting, polygon, surveyable = _setting(
+        scene, area, altitude=altitude, fov=fov, overlap=overlap,
+        altitude_tolerance=altitude_tolerance, clearance=clearance, depth=depth, angle=angle,
+        vehicle=vehicle, speed=speed, start_time=start_time, origin=origin, grid_step=grid_step)
+    best, times = _best_angle(setting, _angles(polygon, setting.angle))
+    robust = robust_connector(setting.scene, setting.clearance, setting.height,
+                              setting.sensor.altitude, setting.ceiling)
+    plan = layout(setting.region, setting.plane, best, setting.spacing, robust)
+    line = _profiled(setting, plan)
     return finish(setting, plan, line, _gaps(setting, line), surveyable=surveyable,
-                  area_m2=float(polygon.area), angle=best, times=times, clearance=extra,
+                  area_m2=float(polygon.area), angle=best, times=times, clearance=setting.clearance,
                   seed=seed, began=began, connectors=dict(Counter(plan.connectors)),
                   knots=resample_knots(line.xyz, setting.step))
