@@ -71,7 +71,8 @@ def test_planned_path_in_a_uniform_current_is_the_straight_line_and_its_time(tmp
     assert result.cost == result.travel_time_s and result.objective == "time"
     assert result.length == pytest.approx(60.0, rel=1e-4)
     assert result.collision_free
-    assert result.travel_time_s <= result.shortest_path_travel_time_s  # never slower
+    # the shortest path is the same straight line here, so its time is the closed form too
+    assert result.shortest_path_travel_time_s == pytest.approx(expected, rel=1e-4)
 
 
 @pytest.fixture(scope="module")
