@@ -1,6 +1,7 @@
 """Compiled (numba) controller kernels, for use inside compiled closed-loop simulations.
 
-Loading this module imports numba; ``import uuvkit.control`` does not. The kernels read a
+Loading this module imports numba (without an ahead-of-time build: :mod:`uuvkit.jit`);
+``import uuvkit.control`` does not. The kernels read a
 controller as ``(kind, packed)`` = ``(params.kind_code, params.packed())`` laid out as
 :mod:`uuvkit.control.layout` says, and are tested against the plain definition
 (:mod:`uuvkit.control.fuzzy`, :func:`uuvkit.control.tracking_error`).

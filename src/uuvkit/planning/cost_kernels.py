@@ -5,7 +5,8 @@ One call per chunk: the knots of every candidate, their spline samples (the BLAS
 path (:func:`uuvkit.scene.kernels.polyline_length_and_collisions`), without Python between
 them. numba's ``np.dot`` calls the same dgemm as numpy's ``@`` (scipy's and numpy's wheels ship
 the same OpenBLAS), so the samples are the same numbers; the tests compare both.
-Importing this module imports numba.
+Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """Compiled (numba) planning field and graded penalty; see :mod:`uuvkit.planning.graded`.
 
 The plain numpy definition is :meth:`GradedCost.reference_parts`; the tests compare both. The
-field itself is :func:`uuvkit.scene.kernels.field_planes`. Importing this module imports numba.
+field itself is :func:`uuvkit.scene.kernels.field_planes`. Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

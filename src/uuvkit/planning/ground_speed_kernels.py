@@ -2,7 +2,8 @@
 
 The plain numpy definitions are :func:`uuvkit.planning.ground_speed.ground_speed` and
 :func:`~uuvkit.planning.ground_speed.slowness`; the tests compare both. Importing this module
-imports numba.
+imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

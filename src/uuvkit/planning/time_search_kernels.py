@@ -6,7 +6,8 @@ time-varying field the label of a node is the time the vehicle gets there, and e
 costed in the current at that time (a FIFO network: leaving later never arrives earlier when
 the field changes slowly against the edge times, the condition under which Dijkstra's label
 setting is exact for time-dependent edges; Kaufman and Smith 1993). Importing this module
-imports numba.
+imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

@@ -12,7 +12,8 @@ call a helper that takes arrays per point (such a compiled call pays reference c
 time, measured at 10x the geometry), and :func:`mark_collisions` runs obstacle-outer,
 point-inner over coordinate rows so that the point loop vectorises.
 
-Importing this module imports numba; :mod:`uuvkit.scene` itself does not.
+Importing this module imports numba (without an ahead-of-time build: :mod:`uuvkit.jit`);
+:mod:`uuvkit.scene` itself does not.
 """
 
 from __future__ import annotations

@@ -2,7 +2,8 @@
 
 The readable definitions are :meth:`uuvkit.vehicle.allocation.SaturatingAllocator.allocate`
 (scale, clip) and :meth:`uuvkit.vehicle.allocation.ConstrainedAllocator.allocate` (scipy's
-``lsq_linear``); the tests compare each with its kernel. Importing this module imports numba.
+``lsq_linear``); the tests compare each with its kernel. Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 
 The constrained kernel is an exact primal active-set method for the strictly convex
 box-constrained least-squares problem ``min ||A f - b||^2, lower <= f <= upper`` with

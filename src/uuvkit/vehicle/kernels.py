@@ -8,7 +8,8 @@ from other ``@njit`` code::
     packed = model.packed()
     state = rk4_step(state, thrusts, dt, packed)
 
-Importing this module imports numba; the first call compiles (cached on disk, cache=True).
+Importing this module imports numba (without an ahead-of-time build: :mod:`uuvkit.jit`);
+the first call compiles (cached on disk, cache=True).
 Called from Python, each call pays about 10-40 us of argument typing (the PackedModel tuple);
 inside an ``@njit`` loop an RK4 step of mUUV-WJ-1 costs a few microseconds.
 """

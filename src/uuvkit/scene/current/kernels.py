@@ -1,7 +1,8 @@
 """Compiled (numba) current field: the water velocity at a point and time.
 
 The plain numpy definition is :meth:`uuvkit.scene.current.field.CurrentField.velocity`; the tests
-compare both (and scipy's ``RegularGridInterpolator``). Importing this module imports numba.
+compare both (and scipy's ``RegularGridInterpolator``). Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

@@ -2,7 +2,8 @@
 
 The plain numpy definition is :meth:`uuvkit.scene.land.field.LandField.signed_distance` (every box);
 here only the columns within the reach are visited. The tests compare both.
-Importing this module imports numba.
+Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

@@ -17,7 +17,8 @@ sign by the generalised winding number); the tests compare both.
   true closest point c; faces use their normal, edges the sum of their two faces' normals,
   vertices the incident face normals weighted by their angles there.
 
-Importing this module imports numba.
+Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

@@ -1,7 +1,8 @@
 """The primitives' geometry as "gaps", compiled (numba): one definition for the loop kernels
 of :mod:`uuvkit.scene.kernels` and the indexed ones of :mod:`uuvkit.scene.primitives.kernels`.
 
-Importing this module imports numba.
+Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

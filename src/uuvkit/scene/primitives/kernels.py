@@ -14,7 +14,8 @@ N)``. A node whose bound cannot beat the best value so far (by a margin far abov
 skipped, and the minimum over the primitives visited is the minimum over all of them: the same
 numbers as the loop, not a bound (the exact guarantee of the field stands).
 
-Importing this module imports numba.
+Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

@@ -13,7 +13,8 @@ a lower bound of the distance to the seabed and 1-Lipschitz; :func:`cover_distan
 
 The plain numpy definition is :func:`uuvkit.scene.terrain.cover.cover_distance_reference` (every
 cell within the radius, no pruning); the tests compare both, and both against a dense search
-over the bilinear surface itself. Importing this module imports numba.
+over the bilinear surface itself. Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations

@@ -2,7 +2,8 @@
 
 The plain numpy definition is :meth:`uuvkit.scene.terrain.field.TerrainField.signed_distance` (with
 :class:`uuvkit.scene.geodesy.frame.LocalFrame` for lat/lon grids); the tests compare both.
-Importing this module imports numba.
+Importing this module imports numba
+(without an ahead-of-time build: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations
