@@ -135,6 +135,8 @@ class Kernel:
     def __init__(self, function: Callable[..., Any], options: dict[str, Any],
                  compiled: Sequence[Compiled]) -> None:
         self.py_func = function
+        self._options = dict(options)
+        #: What numba's inliner reads of a dispatcher (``inline`` among them).
         self.targetoptions = {"nopython": True, **options}
         self.compiled = tuple(compiled)
         self._checked: tuple[Checked, ...] = tuple(
@@ -161,8 +163,7 @@ class Kernel:
             import numba
 
             JIT_SERVED.append(qualified_name(self.py_func))
-            options = {k: v for k, v in self.targetoptions.items() if k != "nopython"}
-            self._dispatcher = numba.njit(**options)(self.py_func)
+            self._dispatcher = numba.njit(**self._options)(self.py_func)
         return self._dispatcher
 
     @property
