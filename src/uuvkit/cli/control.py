@@ -114,10 +114,9 @@ def load_path_knots(ref: str, *, seed: int, iterations: int) -> tuple[Any, Any, 
 
 def _planned_vehicle(planned: Any) -> str:
     """The preset a plan was made for (its ``vehicle`` record), else the default vehicle."""
-    from uuvkit.vehicle import preset_names
+    from uuvkit.vehicle import recorded_preset
 
-    record = planned.vehicle
-    return record.name if record is not None and record.name in preset_names() else "mUUV-WJ-1"
+    return recorded_preset(None if planned.vehicle is None else planned.vehicle.name)
 
 
 @click.command("track")

@@ -46,7 +46,6 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str | None, controller: str,
     vehicle preset the mission names, else mUUV-WJ-1. Exit 0 when the vehicle arrives and the
     flown track keeps the clearance, 1 when not, 2 for bad input."""
     from uuvkit.experiments.flight import fly as run_fly
-    from uuvkit.experiments.flight import mission_vehicle
     from uuvkit.export.formats import read_mission
     from uuvkit.guidance.los import DEFAULT_ACCEPTANCE, DEFAULT_LOOKAHEAD
     from uuvkit.io import atomic_write_json, check_output_dir, prepare_output_dir
@@ -64,17 +63,19 @@ def fly(mission: Path, scene_ref: str, vehicle_ref: str | None, controller: str,
         planned_time, plan_start = plan.travel_time_s, plan_start_time(plan)
     start_time, origin_of_start = _start_time(start_time, foreign.departure_time, plan_start)
     check_output_dir(out, "fly", force=force)
-    vehicle_ref = vehicle_ref or mission_vehicle(foreign)
-    result = run_fly(mission, scene=scene_ref, vehicle=vehicle_ref, controller=controller,
+    from uuvkit.scene import resolve_scene, scene_to_mapping
+    from uuvkit.vehicle import recorded_preset, resolve_vehicle
+
+    model = resolve_vehicle(vehicle_ref or recorded_preset(foreign.vehicle))
+    world = resolve_scene(scene_ref)  # once: flown in, then written with the flight
+    result = run_fly(mission, scene=world, vehicle=model, controller=controller,
                      origin=latlon, clearance=clearance, start_time=start_time,
                      planned_time=planned_time,
                      acceptance=DEFAULT_ACCEPTANCE if acceptance is None else acceptance,
                      lookahead=DEFAULT_LOOKAHEAD if lookahead is None else lookahead)
     prepare_output_dir(out, "fly", force)
-    from uuvkit.scene import resolve_scene, scene_to_mapping
-
     # the scene goes with the flight, so that `uuvkit view flight.json` can draw it
-    document = {**result.to_json(), "scene": scene_to_mapping(resolve_scene(scene_ref))}
+    document = {**result.to_json(), "scene": scene_to_mapping(world)}
     atomic_write_json(out / "flight.json", document)
     from uuvkit.report.results import read_result, view_report
 

@@ -21,8 +21,6 @@ from uuvkit.simulation.closed_loop import SimulationOptions
 from uuvkit.simulation.flight import FlightResult, fly_route
 
 MissionLike = str | os.PathLike[str] | Mission | Export | ForeignMission
-#: The vehicle flown when neither the caller nor the mission names a preset.
-DEFAULT_VEHICLE = "mUUV-WJ-1"
 
 
 def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
@@ -44,7 +42,7 @@ def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
         A :class:`uuvkit.scene.Scene`, a preset name or a scene TOML.
     vehicle
         A vehicle preset name, TOML file or model (default: the preset the mission names,
-        :func:`mission_vehicle`).
+        :func:`uuvkit.vehicle.recorded_preset`).
     controller
         ``"pid"``, ``"t1"``, ``"it2"`` (the vehicle's shipped parameters) or parameters.
     origin
@@ -74,11 +72,11 @@ def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
     InvalidInputError
         For a mission file that cannot be read, or waypoints all outside the scene's bounds.
     """
-    from uuvkit.vehicle import resolve_vehicle
+    from uuvkit.vehicle import recorded_preset, resolve_vehicle
 
     source = str(mission) if isinstance(mission, str | os.PathLike) else "mission"
     loaded = load_mission(mission)
-    model = resolve_vehicle(mission_vehicle(loaded) if vehicle is None else vehicle)
+    model = resolve_vehicle(recorded_preset(loaded.vehicle) if vehicle is None else vehicle)
     world = resolve_scene(scene)  # last: a scene with meshes and a seabed takes the longest
     points, speeds = _legs(loaded, world, origin, float(model.params.cruise_speed), source)
     guidance = WaypointGuidance(points=points, ground_speeds=speeds, lookahead=lookahead,
@@ -121,15 +119,6 @@ def departure_time(mission: Mission | ForeignMission) -> float:
     ``.waypoints`` records none)."""
     recorded = mission.departure_time
     return 0.0 if recorded is None else float(recorded)
-
-
-def mission_vehicle(mission: Mission | ForeignMission) -> str:
-    """The vehicle preset the mission names, else the default vehicle (mUUV-WJ-1): a name
-    that is no preset (a vehicle file's) is not guessed at."""
-    from uuvkit.vehicle import preset_names
-
-    name = mission.vehicle
-    return name if name is not None and name in preset_names() else DEFAULT_VEHICLE
 
 
 def _legs(mission: Mission | ForeignMission, scene: Scene,

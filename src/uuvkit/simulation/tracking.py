@@ -123,12 +123,11 @@ def track_path(
 def _plan_vehicle(plan: object, vehicle: VehicleModel | str | None) -> VehicleModel:
     """``vehicle`` resolved; None: the plan's recorded vehicle when it is a preset (issue 22),
     else the default vehicle."""
-    from uuvkit.vehicle import preset_names, resolve_vehicle
+    from uuvkit.vehicle import recorded_preset, resolve_vehicle
 
     if vehicle is None:
         record = getattr(plan, "vehicle", None)
-        if record is not None and record.name in preset_names():
-            vehicle = record.name
+        vehicle = recorded_preset(None if record is None else record.name)
     return resolve_vehicle(vehicle)
 
 

@@ -59,6 +59,13 @@ def preset_names() -> tuple[str, ...]:
     return tuple(_preset_files())
 
 
+def recorded_preset(name: str | None) -> str:
+    """The vehicle a plan or mission records (its vehicle's ``name``) when that is a preset,
+    else :data:`DEFAULT_VEHICLE`: a name that is no preset (a vehicle file's) is not guessed
+    at. What ``track`` and ``fly`` fly without a vehicle given."""
+    return name if name is not None and name in preset_names() else DEFAULT_VEHICLE
+
+
 @cache
 def preset_params(name: str = DEFAULT_VEHICLE) -> VehicleParams:
     """The parameters of a shipped preset (read from ``uuvkit/data/<name>.toml``)."""
@@ -121,6 +128,7 @@ __all__ = [
     "preset_names",
     "preset_params",
     "presets",
+    "recorded_preset",
     "resolve_vehicle",
     "rk4_step",
     "save_vehicle",
