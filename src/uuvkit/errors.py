@@ -80,6 +80,12 @@ class ParameterError(InvalidInputError):
     """Invalid algorithm, controller or experiment parameters, or CLI options."""
 
 
+class TooLongError(ParameterError):
+    """A reference or flight that would need more samples than the closed loop runs
+    (:data:`uuvkit.guidance.reference.MAX_SAMPLES`): a path too long for its speed and sample
+    time. Its ``field`` names the setting that makes it so."""
+
+
 class UnknownKindError(InvalidInputError):
     """A kind no registry knows (of solid, controller or allocator): the message lists the
     known ones (:class:`uuvkit.registry.Registry`)."""

@@ -52,3 +52,24 @@ def test_a_plan_carries_its_profile_and_bad_profiles_are_refused() -> None:
         path_reference(LINE, ground_speed=(np.array([0.0, 10.0]), np.array([0.5, 0.0])))
     with pytest.raises(ParameterError, match="arc lengths must increase"):
         path_reference(LINE, ground_speed=(np.array([0.0, 0.0]), np.array([0.5, 0.5])))
+
+
+def test_only_a_reference_too_long_for_the_loop_is_a_too_long_error() -> None:
+    """uuvkit track words TooLongError as "the path is too long to track": a bad profile
+    (same field, ground_speed) must not be one, a slow one must (10 m at 1e-6 m/s is 1e9
+    samples of 0.01 s, above MAX_SAMPLES)."""
+    from uuvkit.errors import TooLongError
+    from uuvkit.guidance.reference import MAX_SAMPLES
+
+    with pytest.raises(TooLongError) as slow:
+        path_reference(LINE, speed=1e-6)
+    assert slow.value.field == "speed" and isinstance(slow.value, ParameterError)
+    assert str(MAX_SAMPLES) in str(slow.value)
+    at = np.array([0.0, 10.0])
+    with pytest.raises(TooLongError) as crawling:
+        path_reference(LINE, ground_speed=(at, np.array([1e-6, 1e-6])))
+    assert crawling.value.field == "ground_speed"
+    for speeds in (np.array([0.5, 0.0]), np.array([0.5, np.nan])):
+        with pytest.raises(ParameterError) as bad:
+            path_reference(LINE, ground_speed=(at, speeds))
+        assert bad.value.field == "ground_speed" and not isinstance(bad.value, TooLongError)

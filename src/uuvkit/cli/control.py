@@ -17,7 +17,7 @@ from uuvkit.cli.options import (
     seed_option,
     vehicle_option,
 )
-from uuvkit.errors import ParameterError
+from uuvkit.errors import ParameterError, TooLongError
 from uuvkit.scene import scene_to_mapping
 
 
@@ -176,9 +176,7 @@ def track(source: str, controller: str, params_file: Path | None, iterations: in
                                     start_time=(0.0 if planned.travel is None
                                                 else planned.travel.start_time_s))
                    for name in names}
-    except ParameterError as error:
-        if error.field not in ("speed", "ground_speed"):
-            raise
+    except TooLongError as error:
         # the reference's length is the path's (the file's knots) over the speed: name both
         raise ParameterError(f"the path is too long to track at {speed:g} m/s: "
                              f"{error.problem} (a higher --speed shortens it)",

@@ -90,18 +90,21 @@ def fly(mission: MissionLike, *, scene: Scene | str, vehicle: Any = None,
 
 def _check_duration(guidance: WaypointGuidance, sample_time: float, source: str) -> None:
     """Refuse, naming the mission, legs that take longer than the loop can run (a leg of
-    1000 km: 8e8 samples), before any vehicle or controller is set up."""
-    from uuvkit.errors import InvalidInputError
-    from uuvkit.guidance.reference import MAX_SAMPLES
+    1000 km: 8e8 samples), before the controller and the closed loop are set up: the loop's
+    own check (:func:`~uuvkit.guidance.reference.check_sample_count`), worded for a mission."""
+    from uuvkit.errors import InvalidInputError, TooLongError
+    from uuvkit.guidance.reference import MAX_SAMPLES, check_sample_count
     from uuvkit.simulation.flight import flight_duration
 
-    longest = MAX_SAMPLES * sample_time
-    if flight_duration(guidance) > longest:
+    duration = flight_duration(guidance)
+    try:
+        check_sample_count(duration, sample_time, "legs")
+    except TooLongError:
         raise InvalidInputError(
             f"its legs take {guidance.nominal_time:.4g} s at their ground speeds; the flight "
-            f"(up to {flight_duration(guidance):.4g} s) would be longer than the {longest:g} s "
+            f"(up to {duration:.4g} s) would be longer than the {MAX_SAMPLES * sample_time:g} s "
             f"the closed loop runs ({MAX_SAMPLES} samples of {sample_time:g} s)",
-            source=source, field="legs")
+            source=source, field="legs") from None
 
 
 def load_mission(mission: MissionLike) -> Mission | ForeignMission:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uuvkit.arrays import FloatArray
-from uuvkit.errors import ParameterError
+from uuvkit.errors import ParameterError, TooLongError
 
 #: Most samples one reference holds (duration / sample time): 12 floats a sample, so a larger
 #: request (a tiny speed or sample time) is refused instead of exhausting memory.
@@ -15,10 +15,11 @@ MAX_SAMPLES = 2_000_000
 
 
 def check_sample_count(duration: float, sample_time: float, field: str) -> int:
-    """Number of samples of a reference lasting ``duration`` s, refused above MAX_SAMPLES."""
+    """Number of samples of a reference lasting ``duration`` s, refused above MAX_SAMPLES
+    (:class:`~uuvkit.errors.TooLongError`, a ParameterError of ``field``)."""
     n = duration / sample_time
     if not n <= MAX_SAMPLES:
-        raise ParameterError(f"the reference would need {n:.3g} samples (duration "
+        raise TooLongError(f"the reference would need {n:.3g} samples (duration "
                              f"{duration:.4g} s / sample time {sample_time:.4g} s), more than "
                              f"{MAX_SAMPLES}", field=field)
     return int(np.floor(n + 1e-9)) + 1
