@@ -17,9 +17,9 @@ import pytest
 
 from uuvkit.cli.main import main
 from uuvkit.report import Report, scene_figure
-from uuvkit.report.colours import SERIES_COLOURS
+from uuvkit.report.colours import OKABE_ITO, SERIES_COLOURS
 from uuvkit.report.tables import format_cell, parse_cell
-from uuvkit.report.view3d import OBSTACLE_COLOR, PALETTE
+from uuvkit.report.view3d import OBSTACLE_COLOR
 
 matplotlib.use("Agg")
 
@@ -148,7 +148,7 @@ def test_view_page_in_chromium(tmp_path, browser, tables_of):
     load = browser.load(page)
     assert_clean_load(load, page, views=2, webgl=1)  # the 3-D view and the chart
     # the planned path in the first free colour, the IT2FLC trajectory in its own
-    assert_drawn(load.views[0], [PALETTE[0], SERIES_COLOURS["it2"]])
+    assert_drawn(load.views[0], [next(iter(OKABE_ITO.values())), SERIES_COLOURS["it2"]])
     details = {cells[0][1]: (parse_cell(cells[1][1]), cells[2][1])
                for cells in tables_of(load.html)["Details"]}
     assert details == {"controller": ("IT2FLC", ""), "j_index": (0.205, ""),

@@ -18,12 +18,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from uuvkit.arrays import FloatArray
-from uuvkit.report.footprint import (  # noqa: F401 - the names this module always offered
-    FOOTPRINT_COLOR,
-    convex_hull_2d,
-    footprint_trace,
-    footprints,
-)
+from uuvkit.report.footprint import convex_hull_2d, footprint_trace
 from uuvkit.report.solid_views import solid_chart_traces
 from uuvkit.scene.solids import is_solid_entry
 

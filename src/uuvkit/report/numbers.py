@@ -73,8 +73,10 @@ def _significant(value: float, digits: int) -> str:
 
 def _length(value: float) -> str:
     size = abs(value)
-    if size >= EXPONENT_FROM or size >= 1000 or size == 0:
-        return _significant(value, 3) if size else "0"
+    if size == 0:
+        return "0"
+    if size >= 1000:  # three significant digits, in exponent form from EXPONENT_FROM
+        return _significant(value, 3)
     if size >= 1:
         return f"{value:.2f}"  # cm
     if size >= 1e-3:

@@ -22,7 +22,7 @@ from uuvkit.arrays import FloatArray
 from uuvkit.errors import InvalidInputError, SceneError
 from uuvkit.report import fields
 from uuvkit.report.camera import aspect_ratio, auto_exaggeration, camera, exaggeration_menu
-from uuvkit.report.colours import OKABE_ITO, assign_colours
+from uuvkit.report.colours import assign_colours
 from uuvkit.report.layers import (  # noqa: F401 - the names this module always offered
     CURRENT_ARROWS,
     CURRENT_DEPTHS,
@@ -44,9 +44,6 @@ MAX_POLYLINE_POINTS = 1200
 #: path behind or through them (the env-3 hole).
 OBSTACLE_OPACITY = 0.55
 OBSTACLE_COLOR = "#7f8fa6"
-#: Colours of paths and trajectories: the one palette of :mod:`uuvkit.report.colours`
-#: (an optimiser's or controller's own colour, else the next free one).
-PALETTE = tuple(OKABE_ITO.values())
 
 
 def decimate(points: ArrayLike, max_points: int = MAX_POLYLINE_POINTS) -> FloatArray:

@@ -63,7 +63,7 @@ def track_clearance(view: ResultView) -> Any:
 
     scene = scene_from_mapping(view.scene)
     extra = scalar_of(view.data, "extra_clearance_m") or 0.0
-    field = scene.field(clearance=extra) if extra > 0 else scene.field()
+    field = scene.field(clearance=extra)  # 0: the scene's own field
     return np.asarray(field(track), dtype=float)
 
 
