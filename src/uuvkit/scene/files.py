@@ -70,14 +70,14 @@ def netcdf_dimensions(path: Path, field: str = "terrain.file") -> dict[str, int]
             return {str(name): int(dim.size) for name, dim in data.dimensions.items()}
 
 
-def check_declared_size(path: Path, limit: int, what: str) -> None:
+def check_declared_size(path: Path, limit: int, what: str, field: str = "terrain.file") -> None:
     """Refuse a NetCDF file declaring a dimension longer than ``limit`` before xarray reads
     anything: it loads every dimension's coordinate into memory on opening (a 9.8 KB file
-    declaring 1e9 times took 15 GB)."""
-    for name, size in netcdf_dimensions(path).items():
+    declaring 1e9 times took 15 GB). ``field`` is the scene key that names the file."""
+    for name, size in netcdf_dimensions(path, field).items():
         if size > limit:
             raise SceneError(f"{path.name} declares dimension {name!r} of {size} entries, over "
-                             f"the limit of {limit} {what}", field="terrain.file")
+                             f"the limit of {limit} {what}", field=field)
 
 
 def check_grid_size(shape: tuple[int, ...], name: str, limit: int,

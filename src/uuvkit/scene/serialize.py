@@ -34,7 +34,6 @@ from uuvkit.scene.tables import (
     resolve_path,
     written_path,
 )
-from uuvkit.scene.terrain.solid import TERRAIN_OPTIONAL  # noqa: F401 - its old home
 
 _SCENE_REQUIRED = ("name", "start", "goal", "bounds")
 _BOUNDS_FIELDS = ("min", "max")

@@ -100,7 +100,7 @@ def read_current(path: str | os.PathLike[str], *, frame: LocalFrame | None = Non
     path = Path(path)
     check_file(path, field)
     try:
-        check_declared_size(path, MAX_CURRENT_NODES, "current nodes")
+        check_declared_size(path, MAX_CURRENT_NODES, "current nodes", field)
         with open_netcdf(path) as data:
             return _read(data, path, frame)
     except SceneError as exc:
