@@ -19,7 +19,8 @@ from numpy.typing import ArrayLike
 
 from uuvkit.arrays import FloatArray
 from uuvkit.report.footprint import convex_hull_2d, footprint_trace
-from uuvkit.report.solid_views import solid_chart_traces
+from uuvkit.report.solid_views import live_scene, solid_chart_traces
+from uuvkit.scene import Scene
 from uuvkit.scene.solids import is_solid_entry
 
 #: Colours of a path's depth (or speed) markers: another scale than the seabed's.
@@ -108,20 +109,17 @@ def path_trace(go: Any, name: str, xyz: FloatArray, colour: str,
 CHART_ARROWS = 24
 
 
-def current_chart_trace(go: Any, scene: Mapping[str, Any],
+def current_chart_trace(go: Any, sc: Scene | None,
                         paths: Mapping[str, ArrayLike] | None) -> Any:
     """The scene's current as arrows on the chart (None without a current): a grid of
     :data:`CHART_ARROWS` along the longer side, as dense across, at the paths' median depth
     (the middle of the bounds without a path), at the current's first time, pointing
-    downstream, coloured by speed with a colour bar (the 3-D view's speed scale)."""
-    if "current" not in scene:
+    downstream, coloured by speed with a colour bar (the 3-D view's speed scale). ``sc`` is the
+    live scene of :func:`~uuvkit.report.solid_views.live_scene` (None: no current)."""
+    if sc is None or sc.current is None:
         return None
     from uuvkit.report.layers import SPEED_SCALE
-    from uuvkit.scene import scene_from_mapping
 
-    sc = scene_from_mapping(scene)
-    if sc.current is None:
-        return None
     lower, upper = np.asarray(sc.bounds_min, float), np.asarray(sc.bounds_max, float)
     depths = [np.asarray(p, float)[:, 2] for p in (paths or {}).values()]
     z = float(np.median(np.concatenate(depths))) if depths else 0.5 * (lower[2] + upper[2])
@@ -183,8 +181,9 @@ def chart_figure(scene: Mapping[str, Any], paths: Mapping[str, ArrayLike] | None
     spec = read_scene(scene)
     lower, upper = spec["bounds_min"], spec["bounds_max"]
     # the solids first (a seabed's filled contours must lie under the footprints)
-    traces: list[Any] = solid_chart_traces(go, scene) + obstacle_footprint_traces(go, scene)
-    current = current_chart_trace(go, scene, paths)
+    live = live_scene(scene)  # once: its seabed, meshes and current are read from files
+    traces: list[Any] = solid_chart_traces(go, live) + obstacle_footprint_traces(go, scene)
+    current = current_chart_trace(go, live, paths)
     if current is not None:
         traces.append(current)
     colours = assign_colours(str(n) for n in paths or {})

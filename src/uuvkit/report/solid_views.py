@@ -227,10 +227,11 @@ def draw_solids(ax: Any, scene: Mapping[str, Any]) -> None:
             view.figure(ax, source, solid, lower, upper)
 
 
-def solid_chart_traces(go: Any, scene: Mapping[str, Any]) -> list[Any]:
-    """The chart traces of every solid of a scene mapping whose kind is on the chart."""
+def solid_chart_traces(go: Any, sc: Scene | None) -> list[Any]:
+    """The chart traces of every solid of a live scene (:func:`live_scene`; None: a scene of
+    primitives alone, no solids) whose kind is on the chart."""
     traces: list[Any] = []
-    for view, source, solid, lower, upper in _parts(live_scene(scene)):
+    for view, source, solid, lower, upper in _parts(sc):
         if view.chart is not None:
             traces += view.chart(go, source, solid, lower, upper)
     return traces
