@@ -79,20 +79,29 @@ def leg_indices(data: dict[str, Any], samples: int) -> Any:
     return np.asarray(legs, dtype=float)
 
 
-def leg_rows(data: dict[str, Any], track: Any, distance: Any) -> list[dict[str, Any]]:
+def closest_samples(distance: Any, legs_of: Any) -> dict[float, int]:
+    """Leg -> the index of the track sample where the track came closest on that leg (the
+    legs it flew; none without leg indices)."""
+    if distance is None or legs_of is None:
+        return {}
+    return {float(leg): int(on[np.argmin(distance[on])]) for leg in np.unique(legs_of)
+            if (on := np.flatnonzero(legs_of == leg)).size}
+
+
+def leg_rows(data: dict[str, Any], track: Any, distance: Any,
+             closest: dict[float, int]) -> list[dict[str, Any]]:
     """One row per leg: index, length (m), the flown track's smallest clearance on it (m,
-    beyond the required one), where, safe (clearance kept), commanded and flown ground speed
-    (m/s), held."""
-    legs_of = None if distance is None else leg_indices(data, len(distance))
+    beyond the required one; ``closest`` from :func:`closest_samples`), where, safe (clearance
+    kept), commanded and flown ground speed (m/s), held."""
     rows = []
     for leg in data.get("legs") or []:
         if not isinstance(leg, dict):
             continue
         row: dict[str, Any] = {"leg": leg.get("leg"), "length_m": leg.get("length_m")}
-        on = (np.flatnonzero(legs_of == leg.get("leg")) if legs_of is not None
-              else np.array([], dtype=int))
-        if on.size:
-            k = int(on[np.argmin(distance[on])])
+        index = leg.get("leg")  # an edited file's may be anything: only a number names a leg
+        k = (closest.get(float(index))
+             if isinstance(index, int | float) and not isinstance(index, bool) else None)
+        if k is not None:
             row |= {"smallest_clearance_m": float(distance[k]),
                     "where (x, y, z m)": where_text(track[k]),
                     "safe": bool(distance[k] >= 0.0)}
@@ -104,19 +113,14 @@ def leg_rows(data: dict[str, Any], track: Any, distance: Any) -> list[dict[str, 
     return rows
 
 
-def closest_points(track: Any, distance: Any, legs_of: Any) -> Any:
-    """``(n, 3)``: where the track came closest on each leg it flew."""
-    points = [track[on[np.argmin(distance[on])]] for leg in np.unique(legs_of)
-              if (on := np.flatnonzero(legs_of == leg)).size]
-    return np.array(points).reshape(-1, 3)
-
-
 def add_page(report: Report, view: ResultView) -> None:
     """Verdict banner, scene view with each leg's closest approach, summary, legs table,
     chart, details."""
     data = view.data
     track, distance = view.trajectories.get("flown track"), track_clearance(view)
-    rows = leg_rows(data, track, distance)
+    closest_on = closest_samples(distance, None if distance is None
+                                 else leg_indices(data, len(distance)))
+    rows = leg_rows(data, track, distance, closest_on)
     report.banner = verdict(data, float(view.scene.get("clearance") or 0.0), rows)
     rms, worst = scalar(data, "cross_track_rms_m"), scalar(data, "cross_track_max_m")
     if rms is not None and worst is not None:
@@ -126,10 +130,9 @@ def add_page(report: Report, view: ResultView) -> None:
     if closest is not None:
         report.summary.append(f"Smallest clearance of the flown track {quantity(closest, 'm')} "
                               "beyond the required clearance (negative: inside).")
-    legs_of = None if distance is None else leg_indices(data, len(distance))
-    if legs_of is not None:
-        view.highlights["closest approach on each leg"] = closest_points(track, distance,
-                                                                         legs_of)
+    if closest_on:  # where the track came closest on each leg it flew
+        view.highlights["closest approach on each leg"] = np.asarray(
+            track)[list(closest_on.values())].reshape(-1, 3)
     add_scene_views(report, view)
     report.add_table("Legs", rows, caption=(
         "Smallest clearance: the flown track's least distance beyond the required clearance "
