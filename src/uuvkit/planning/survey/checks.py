@@ -101,7 +101,7 @@ def check_work(area_m2: float, box: tuple[float, float, float, float], spacing: 
     any line is laid (a field of view of 1e-9 degrees asked for 6 TiB, an overlap of 0.999999
     ran for minutes)."""
     from uuvkit.planning.path_json import MAX_KNOTS
-    from uuvkit.planning.survey.coverage import MAX_CENTRES
+    from uuvkit.planning.survey.coverage import MAX_CENTRES, grid_shape
 
     length = area_m2 / spacing  # the lines' total length
     why = (f"lines {spacing:.3g} m apart (from the altitude, field of view and overlap) over "
@@ -111,7 +111,8 @@ def check_work(area_m2: float, box: tuple[float, float, float, float], spacing: 
                              f"{length / step:.3g} knots, more than the {MAX_KNOTS} a path.json "
                              "holds: survey a smaller area or space the lines wider",
                              field="area")
-    cells = math.ceil((box[2] - box[0]) / grid_step) * math.ceil((box[3] - box[1]) / grid_step)
+    nx, ny = grid_shape(box, grid_step)  # the grid coverage_map will lay
+    cells = nx * ny
     if cells > MAX_CENTRES:
         raise ParameterError(f"{why} need a coverage grid of {cells:.3g} cells, more than "
                              f"{MAX_CENTRES}: survey a smaller area or space the lines wider",

@@ -70,15 +70,20 @@ class CoverageMap:
                 "rows": ["".join(row) for row in code]}
 
 
+def grid_shape(bounds: tuple[float, float, float, float], step: float) -> tuple[int, int]:
+    """``(nx, ny)``: the cells of side ``step`` (m) that cover the box ``(x0, y0, x1, y1)``."""
+    x0, y0, x1, y1 = bounds
+    return max(1, math.ceil((x1 - x0) / step)), max(1, math.ceil((y1 - y0) / step))
+
+
 def grid_centres(region: object, step: float) -> tuple[float, float, BoolArray]:
     """Origin and inside mask of the grid of ``step`` over ``region``'s bounding box."""
     import shapely
 
     from uuvkit.errors import ParameterError
 
-    x0, y0, x1, y1 = region.bounds  # type: ignore[attr-defined]
-    nx = max(1, math.ceil((x1 - x0) / step))
-    ny = max(1, math.ceil((y1 - y0) / step))
+    x0, y0, _, _ = region.bounds  # type: ignore[attr-defined]
+    nx, ny = grid_shape(region.bounds, step)  # type: ignore[attr-defined]
     if nx * ny > MAX_CENTRES:
         raise ParameterError(f"the coverage grid would have {nx * ny} cells (more than "
                              f"{MAX_CENTRES}): a larger altitude or a smaller area",
