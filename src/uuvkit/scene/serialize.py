@@ -42,13 +42,13 @@ _BOUNDS_FIELDS = ("min", "max")
 def obstacle_from_mapping(data: Any, field: str = "obstacle") -> Obstacle:
     """Build one obstacle from its table (``type`` plus the class's fields)."""
     table = as_table(data, field)
-    known = ", ".join([*OBSTACLE_TYPES, *(t.key for t in scene_tables() if t.in_obstacles)])
     if "type" not in table:
-        raise SceneError(f"missing; one of {known}", field=f"{field}.type")
+        raise SceneError(f"missing; one of {_known_types()}", field=f"{field}.type")
     kind = table["type"]
     if not isinstance(kind, str) or kind not in OBSTACLE_TYPES:
         shown = repr(kind) if isinstance(kind, str) else describe(kind)
-        raise SceneError(f"unknown obstacle type {shown}; known: {known}", field=f"{field}.type")
+        raise SceneError(f"unknown obstacle type {shown}; known: {_known_types()}",
+                         field=f"{field}.type")
     cls = OBSTACLE_TYPES[kind]
     fields = obstacle_fields(cls)
     required = ["type"] + [name for name, default in fields.items() if default is REQUIRED]
@@ -58,6 +58,12 @@ def obstacle_from_mapping(data: Any, field: str = "obstacle") -> Obstacle:
         return cls(**{name: table[name] for name in fields if name in table})
     except SceneError as exc:
         raise exc.with_prefix(field) from None
+
+
+def _known_types() -> str:
+    """The ``type`` values an ``[[obstacles]]`` entry may have (for a refusal's message: a
+    walk of the solid registry, not made per obstacle read)."""
+    return ", ".join([*OBSTACLE_TYPES, *(t.key for t in scene_tables() if t.in_obstacles)])
 
 
 def obstacle_to_mapping(obstacle: Obstacle) -> dict[str, Any]:
