@@ -41,7 +41,7 @@ from uuvkit.arrays import FloatArray, IntArray
 from uuvkit.errors import InfeasibleError, ParameterError
 from uuvkit.planning.certify import certify_curve
 from uuvkit.planning.result import DENSE_SPACING
-from uuvkit.planning.spline import SplinePath
+from uuvkit.planning.spline import SplinePath, as_spline_path
 from uuvkit.scene.field import DistanceField, evaluate, require_certifiable, value_and_gradient
 
 T = TypeVar("T")
@@ -190,8 +190,7 @@ def certified_waypoints(knots: FloatArray | SplinePath, field: DistanceField, *,
     require_certifiable(field, "field")
     tolerance = validation.real(tolerance, "tolerance", ParameterError, low=0.0, low_open=True)
     clearance = validation.real(clearance, "clearance", ParameterError, low=0.0)
-    path = knots if isinstance(knots, SplinePath) else SplinePath(
-        np.asarray(knots, dtype=np.float64))
+    path = as_spline_path(knots)
     samples = path.resample(max(DENSE_SPACING, float(path.length) / 100_000))
     normals = _normals(field, samples)
     last = samples.shape[0] - 1

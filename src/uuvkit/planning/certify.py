@@ -22,11 +22,15 @@ piece is split in two and checked again. The result is a certificate up to float
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from uuvkit.arrays import FloatArray
 from uuvkit.scene.field import DistanceField, evaluate, require_certifiable
+
+if TYPE_CHECKING:
+    from uuvkit.planning.spline import SplinePath
 
 
 @dataclass(frozen=True)
@@ -83,7 +87,7 @@ def _speed_bound(coeffs: FloatArray, breaks: FloatArray, ka: FloatArray,
 
 
 def certify_curve(
-    knots: FloatArray,
+    knots: FloatArray | SplinePath,
     distance: DistanceField,
     *,
     margin: float = 0.0,
@@ -96,7 +100,8 @@ def certify_curve(
     Parameters
     ----------
     knots
-        (n, 3) points the spline passes through at uniform parameters 0 .. 1 (eq. 59-61).
+        (n, 3) points the spline passes through at uniform parameters 0 .. 1 (eq. 59-61), or
+        that spline (a :class:`~uuvkit.planning.spline.SplinePath`) already built.
     distance
         The field to keep clear of (obstacles and bounds): a
         :class:`~uuvkit.scene.field.DistanceField` whose guarantee is exact or a Lipschitz lower
@@ -116,11 +121,11 @@ def certify_curve(
         ``clear`` (proven ``> margin`` along the whole curve), the proven ``lower_bound`` (m),
         the smallest sampled distance and where it is.
     """
-    from uuvkit.planning.spline import SplinePath
+    from uuvkit.planning.spline import as_spline_path
 
     lipschitz = require_certifiable(distance).lipschitz
-    knots = np.asarray(knots, dtype=float)
-    curve = SplinePath(knots)
+    curve = as_spline_path(knots)
+    knots = curve.knots
     spline = curve.position
     coeffs, breaks = curve.piece_coefficients()
 

@@ -263,7 +263,7 @@ def check_path(scene: Scene, knots: FloatArray, *, margin: float = 0.0) -> Check
     samples = path.resample(max(DENSE_SPACING, float(path.length) / MAX_DENSE_SAMPLES))
     field_ = scene.field()
     distances = field_(samples)
-    certificate = certify_curve(knots, field_, margin=margin)
+    certificate = certify_curve(path, field_, margin=margin)
     return CheckedPath(samples=samples, length=float(path.length), certification=Certification(
         certified=bool(certificate.clear), scene_clearance_m=float(scene.clearance),
         extra_clearance_m=float(margin),

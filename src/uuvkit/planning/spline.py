@@ -487,3 +487,11 @@ class SplinePath:
         points = self.position(self.resample_parameters(spacing))
         points[0], points[-1] = self.knots[0], self.knots[-1]  # not within rounding: exactly
         return points
+
+
+def as_spline_path(curve: ArrayLike | SplinePath) -> SplinePath:
+    """``curve`` itself when it is a :class:`SplinePath`, else the spline through it as knots
+    ``(n, 3)``: callers holding the path pass it, and its moments and arc-length table are not
+    made again."""
+    return curve if isinstance(curve, SplinePath) else SplinePath(
+        np.asarray(curve, dtype=np.float64))

@@ -79,7 +79,7 @@ def finish(setting: Any, plan: Any, line: Any, gaps: tuple[Gap, ...], *, surveya
     path = SplinePath(knots)
     dense = parameter_samples(path, DENSE_SPACING, MAX_DENSE_SAMPLES)
     length = float(np.sum(np.linalg.norm(np.diff(dense, axis=0), axis=1)))
-    certificate = certify_curve(knots, scene.field(clearance=clearance), margin=0.0)
+    certificate = certify_curve(path, scene.field(clearance=clearance), margin=0.0)
     measured = float(np.min(scene.field()(dense)))  # the margin beyond the scene's clearance
     grid_step = setting.grid_step  # the definition: at most a quarter of the spacing
     samples = parameter_samples(path, sample_spacing(grid_step, sensor.altitude, sensor.band,
