@@ -95,6 +95,14 @@ def at_least(value: float, minimum: float, field: str | None,
     return value
 
 
+def boolean(value: Any, field: str | None,
+            error: type[InvalidInputError] = InvalidInputError) -> bool:
+    """``value`` when it is a bool (true or false in TOML and JSON; not 0 or 1)."""
+    if not isinstance(value, bool):
+        raise error(f"must be true or false, got {value!r}", field=field)
+    return value
+
+
 def integer(value: Any, field: str | None, error: type[InvalidInputError] = InvalidInputError,
             *, low: int | None = None, high: int | None = None) -> int:
     """``value`` as an int: an integer (numpy's too), not a bool, within ``[low, high]``."""

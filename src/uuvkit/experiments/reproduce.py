@@ -71,11 +71,10 @@ class ReproduceSettings:
     anti_windup: bool = True
 
     def __post_init__(self) -> None:
+        from uuvkit import validation
         from uuvkit.errors import ParameterError
 
-        if not isinstance(self.anti_windup, bool):
-            raise ParameterError(f"must be true or false, got {self.anti_windup!r}",
-                                 field="anti_windup")
+        validation.boolean(self.anti_windup, "anti_windup", ParameterError)
 
     def study_size(self) -> StudySize:
         """The optimiser study's size in a reproduction: ``StudySize.quick()`` (5 held-out

@@ -137,9 +137,7 @@ class RobustnessSetup:
                         low_open=True, allow_inf=True)
         validation.choice(self.saturation, ("auto", "scale", "clip", "constrained"),
                           "saturation", ParameterError)
-        if not isinstance(self.anti_windup, bool):
-            raise ParameterError(f"must be true or false, got {self.anti_windup!r}",
-                                 field="anti_windup")
+        validation.boolean(self.anti_windup, "anti_windup", ParameterError)
 
     # -- JSON form (run parameters) ---------------------------------------------------------
 

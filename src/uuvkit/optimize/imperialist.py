@@ -17,6 +17,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from uuvkit import validation
 from uuvkit.errors import ParameterError
 from uuvkit.optimize import empires as ops
 from uuvkit.optimize._validate import MAX_POPULATION, check_choice, check_float, check_int
@@ -116,11 +117,7 @@ class ICAOptions:
         check_float(owner, "power_margin", self.power_margin, low=0.0)
         check_float(owner, "uniting_threshold", self.uniting_threshold, low=0.0)
         check_choice(owner, "normalisation", self.normalisation, ops.NORMALISATIONS)
-        if not isinstance(self.stop_when_one_empire, bool):
-            raise ParameterError(
-                f"must be true or false, got {self.stop_when_one_empire!r}",
-                field="ica.stop_when_one_empire",
-            )
+        validation.boolean(self.stop_when_one_empire, "ica.stop_when_one_empire", ParameterError)
 
     def with_population(self, n: int) -> ICAOptions:
         """These options with ``n`` countries, the empires capped at a tenth of them

@@ -99,9 +99,7 @@ class SimulationOptions:
         validation.real(self.thrust_lag, "thrust_lag", ParameterError, low=0.0)
         validation.choice(self.saturation, saturations(), "saturation", ParameterError)
         validation.integer(self.measurement_delay, "measurement_delay", ParameterError, low=0)
-        if not isinstance(self.anti_windup, bool):
-            raise ParameterError(f"must be true or false, got {self.anti_windup!r}",
-                                 field="anti_windup")
+        validation.boolean(self.anti_windup, "anti_windup", ParameterError)
 
 
 @dataclass(frozen=True, kw_only=True)
