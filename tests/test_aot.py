@@ -146,6 +146,22 @@ def test_a_build_is_served_only_from_its_own_sources(tmp_path: Path) -> None:
     assert jit.load_served(tmp_path / "missing.json", root, module) is None
 
 
+def test_files_over_their_size_limits_are_not_read(tmp_path: Path, monkeypatch) -> None:
+    """A manifest or module far larger than a build writes is refused by its size, before any
+    read (valid content padded past the limit: only the size can refuse it)."""
+    path, root, module = _fake_build(tmp_path)
+    manifest = path.read_text()
+    assert jit.load_served(path, root, module) is not None
+    path.write_text(manifest + " " * jit.MAX_MANIFEST_BYTES)
+    assert jit.load_served(path, root, module) is None
+    path.write_text(manifest)
+    size = (tmp_path / "fake_extension.py").stat().st_size
+    monkeypatch.setattr(jit, "MAX_MODULE_BYTES", size - 1)
+    assert jit.load_served(path, root, module) is None
+    monkeypatch.setattr(jit, "MAX_MODULE_BYTES", size)
+    assert jit.load_served(path, root, module) is not None
+
+
 def _toy(x, y):  # type: ignore[no-untyped-def]
     return x * y + 1.0
 

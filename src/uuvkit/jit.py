@@ -46,6 +46,10 @@ AOT_MODULE = "uuvkit._aot_kernels"
 PACKAGE_DIR = Path(__file__).resolve().parent
 MANIFEST = PACKAGE_DIR / "_aot_kernels.json"
 MANIFEST_FORMAT = 1
+#: Largest manifest and module read (sizes checked before reading: the build writes about
+#: 5 KB and 0.9 MB; anything far larger is not its output, and is not read into memory).
+MAX_MANIFEST_BYTES = 1 << 20
+MAX_MODULE_BYTES = 64 << 20
 #: The switch: "0" serves every kernel by numba's JIT.
 ENVIRONMENT_SWITCH = "UUVKIT_AOT"
 
@@ -218,6 +222,8 @@ def load_served(manifest_path: Path = MANIFEST, root: Path = PACKAGE_DIR,
     and another build's module would run code these sources do not describe.
     """
     try:
+        if manifest_path.stat().st_size > MAX_MANIFEST_BYTES:
+            return None
         manifest = json.loads(manifest_path.read_text())
     except (OSError, ValueError):
         return None
@@ -232,6 +238,8 @@ def load_served(manifest_path: Path = MANIFEST, root: Path = PACKAGE_DIR,
         return None
     try:
         path = manifest_path.parent / str(manifest["module"])
+        if path.stat().st_size > MAX_MODULE_BYTES:
+            return None
         if hashlib.sha256(path.read_bytes()).hexdigest() != manifest["module_sha256"]:
             return None
         extension = _load_module(module, path)
