@@ -47,7 +47,7 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 MANIFEST = PACKAGE_DIR / "_aot_kernels.json"
 MANIFEST_FORMAT = 1
 #: Largest manifest and module read (sizes checked before reading: the build writes about
-#: 5 KB and 0.9 MB; anything far larger is not its output, and is not read into memory).
+#: 12 KB and 0.9 MB; anything far larger is not its output, and is not read into memory).
 MAX_MANIFEST_BYTES = 1 << 20
 MAX_MODULE_BYTES = 64 << 20
 #: The switch: "0" serves every kernel by numba's JIT.
