@@ -6,7 +6,7 @@ from collections import Counter
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from uuvkit.report.meshes import (
@@ -108,6 +108,7 @@ def test_orthonormal_frame_is_right_handed_with_axis_last(axis):
 
 @settings(max_examples=60, deadline=None)
 @given(point=vectors, direction=axes)
+@example(point=(19.999999999999996, 0.0, 6.0), direction=(1.0, 0.0, 1.0))  # grazes a corner
 def test_clip_line_to_box_matches_brute_force(point, direction):
     lower, upper = np.array([-5.0, -3.0, -8.0]), np.array([6.0, 4.0, 1.0])
     unit = np.asarray(direction) / np.linalg.norm(direction)
@@ -117,8 +118,13 @@ def test_clip_line_to_box_matches_brute_force(point, direction):
     span = clip_line_to_box(point, direction, lower, upper)
     if span is None:
         assert inside.sum() <= 1
+    elif not inside.any():
+        # a line grazing an edge or corner (x - z = 14 through (6, y, -8)) touches the box on
+        # a span shorter than the samples' step: that span is a point on the box's surface
+        assert span[1] - span[0] <= 2e-3
+        touch = np.asarray(point) + 0.5 * (span[0] + span[1]) * unit
+        assert np.all(touch >= lower - 1e-9) and np.all(touch <= upper + 1e-9)
     else:
-        assert inside.any()
         assert span[0] == pytest.approx(t[inside].min(), abs=2e-3)
         assert span[1] == pytest.approx(t[inside].max(), abs=2e-3)
 
