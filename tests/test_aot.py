@@ -11,11 +11,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import numba
@@ -216,11 +218,30 @@ def test_make_venvs_build_is_served() -> None:
     served = jit.served()
     assert served is not None, "no current ahead-of-time build: run make venv"
     manifest = json.loads(jit.MANIFEST.read_text())
-    # every kernel a preset plan calls from Python: the workload covered each marked kernel
+    # every kernel a preset plan or an export calls from Python: the workload covered each
+    # marked kernel
     assert set(manifest["exports"]) == {
         "uuvkit.scene.kernels.field_rows", "uuvkit.planning.graded_kernels.length_and_penetration",
         "uuvkit.optimize._ica_kernels.draw_kernel", "uuvkit.optimize._ica_kernels.step_kernel",
-        "uuvkit.planning.cost_kernels.paper_parts"}
+        "uuvkit.planning.cost_kernels.paper_parts",
+        "uuvkit.planning.spline_kernels.not_a_knot_moments",
+        "uuvkit.export.reach_kernels.tolerance_reach"}
+
+
+@contextlib.contextmanager
+def _jit_calls(kernel: jit.Kernel) -> Iterator[list[tuple[object, ...]]]:
+    """The calls a Kernel hands to numba's JIT while the block runs (its dispatcher wrapped)."""
+    dispatcher, calls = kernel.dispatcher, []
+
+    def counted(*args: object) -> object:
+        calls.append(args)
+        return dispatcher(*args)
+
+    kernel._dispatcher = counted
+    try:
+        yield calls
+    finally:
+        kernel._dispatcher = dispatcher
 
 
 @needs_build
@@ -232,11 +253,10 @@ def test_compiled_kernels_give_the_jits_numbers() -> None:
     points = np.random.default_rng(3).uniform(-12, 12, (5000, 3))
     arguments = (points, field.codes, field.params, 0.25, field.lower, field.upper, True)
     assert isinstance(kernels.field_rows, jit.Kernel)
-    compiled = kernels.field_rows(*arguments)
+    with _jit_calls(kernels.field_rows) as calls_to_the_jit:
+        compiled = kernels.field_rows(*arguments)
+    assert calls_to_the_jit == []  # the compiled entry ran
     assert np.array_equal(compiled, kernels.field_rows.dispatcher(*arguments))
-    served = jit.JIT_SERVED.count("uuvkit.scene.kernels.field_rows")
-    kernels.field_rows(*arguments)
-    assert jit.JIT_SERVED.count("uuvkit.scene.kernels.field_rows") == served  # no JIT call
 
     # a float32 array, which the compiled entry would read as float64 memory, goes to the JIT
     narrow = points.astype(np.float32)
@@ -248,6 +268,32 @@ def test_compiled_kernels_give_the_jits_numbers() -> None:
     jit_draws = _ica_kernels.draw_kernel.dispatcher(second, 3, 40, 8, 15)
     assert all(np.array_equal(a, b) for a, b in zip(aot_draws, jit_draws, strict=True))
     assert first.random() == second.random()  # the stream's state after them too
+
+
+@needs_build
+def test_the_export_kernels_give_the_jits_numbers() -> None:
+    """The spline's banded moments and the waypoint search, compiled, against their JIT on the
+    arguments export passes (a 600-knot curve; every start sample of its waypoint search)."""
+    from uuvkit.export.reach_kernels import tolerance_reach
+    from uuvkit.planning.spline import SplinePath
+    from uuvkit.planning.spline_kernels import not_a_knot_moments
+
+    rng = np.random.default_rng(5)
+    knots = np.cumsum(rng.normal(0.0, 1.0, (600, 3)), axis=0)
+    knots.setflags(write=False)  # as SplinePath passes them
+    assert isinstance(not_a_knot_moments, jit.Kernel)
+    assert np.array_equal(not_a_knot_moments(knots), not_a_knot_moments.dispatcher(knots))
+    samples = SplinePath(knots).resample(0.5)
+    normals = rng.normal(0.0, 1.0, samples.shape)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    pushes = np.array([0.0, 0.125, 0.25, 0.375, 0.5])
+    last = samples.shape[0] - 1
+    calls = [(samples, normals, samples[i], i, last, last, 0.5, pushes)
+             for i in range(0, last, 97)]
+    expected = [tolerance_reach.dispatcher(*arguments) for arguments in calls]
+    with _jit_calls(tolerance_reach) as calls_to_the_jit:
+        assert [tolerance_reach(*arguments) for arguments in calls] == expected
+    assert calls_to_the_jit == []  # every call ran the compiled entry
 
 
 PLANS = """

@@ -83,6 +83,8 @@ def test_plan_and_track_import_only_what_they_use(tmp_path):
                             tmp_path)
     track = _command_modules(["track", "plan/path.json", "--controller", "it2", "--out",
                               "track"], tmp_path)
+    export = _command_modules(["export", "plan/path.json", "--format", "qgc-plan", "--origin",
+                               "43.0,5.0", "--out", "export"], tmp_path)
     from uuvkit import jit
 
     # the probe saw the kernels: the paper cost's, and the simulation's under numba's JIT
@@ -90,6 +92,9 @@ def test_plan_and_track_import_only_what_they_use(tmp_path):
     assert "numba" in track and "scipy.linalg" in track
     # with make venv's ahead-of-time build a preset plan imports no numba (docs/kernels.md)
     assert ("numba" in plan) == (jit.served() is None)
+    # and an export, whose waypoint search is compiled too, neither
+    assert "uuvkit.export.reach_kernels" in export
+    assert ("numba" in export) == (jit.served() is None)
     for name, modules in (("plan", plan), ("track", track)):
         unwanted = sorted(m for m in modules for prefix in NOT_IMPORTED[name]
                           if m == prefix or m.startswith(prefix + "."))

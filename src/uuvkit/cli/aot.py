@@ -84,11 +84,28 @@ def arg_spec(numba_type: Any) -> jit.ArgSpec | None:
 
 
 def run_workload() -> None:
-    """Plan every :data:`WORKLOAD` case under the JIT (their kernels record their types)."""
+    """Plan every :data:`WORKLOAD` case under the JIT (their kernels record their types), then
+    export a long path (:func:`export_workload`)."""
     import uuvkit
 
     for scene, mode in WORKLOAD:
         uuvkit.plan(scene, mode=mode)
+    export_workload()
+
+
+def export_workload() -> None:
+    """Waypoints of a lawnmower of more than ``BANDED_KNOTS`` knots in open water, through the
+    calls ``uuvkit export`` makes: the spline's banded moments and the waypoint search, with
+    the argument types export passes them (a survey path is such a path)."""
+    from uuvkit.export.waypoints import certified_waypoints
+    from uuvkit.planning.spline import BANDED_KNOTS, SplinePath
+    from uuvkit.scene import preset
+
+    scene = preset("open-water")
+    t = np.linspace(0.0, 1.0, 2 * BANDED_KNOTS)
+    lines = 1.0 + 9.0 * (0.5 - 0.5 * np.cos(6.0 * np.pi * t))  # three sweeps east and back
+    knots = np.column_stack([lines, -8.0 + 20.0 * t, np.full(t.size, -10.0)])
+    certified_waypoints(SplinePath(knots), scene.field(), clearance=0.0)
 
 
 def _distribution_path(name: str) -> str:

@@ -9,7 +9,7 @@ array calls: a 100 km survey of 10^5 samples spent about a second in call overhe
 probe stops at the first sample beyond the tolerance. The leg it finds is checked again by the
 exact numpy code (and certified) before it is used; this search only decides where to look.
 
-Imported on first use (numba).
+Imported on first use (numba, unless the ahead-of-time build serves: :mod:`uuvkit.jit`).
 """
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ def _tolerant(samples: FloatArray, normals: FloatArray, start: FloatArray, i: in
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, ahead_of_time=True)
 def tolerance_reach(samples: FloatArray, normals: FloatArray, start: FloatArray, i: int,
                     high: int, last: int, tolerance: float, pushes: FloatArray) -> int:
     """The largest j in (i, high] whose leg is tolerant (:func:`_tolerant`), assuming that

@@ -22,7 +22,7 @@ from uuvkit.arrays import FloatArray
 from uuvkit.jit import njit
 
 
-@njit(cache=True)
+@njit(cache=True, ahead_of_time=True)
 def not_a_knot_moments(knots: FloatArray) -> FloatArray:
     """Moments ``(N, 3)`` of the not-a-knot spline through ``knots (N, 3)``, N >= 6."""
     n = knots.shape[0]
